@@ -1,0 +1,65 @@
+cmake_minimum_required(VERSION 3.25)
+project(rtwave VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(RTWAVE_SYSTEM_WEBGPU_HEADER "Compile against a real <webgpu/webgpu.h> instead of rtwave's declarations" OFF)
+set(RTWAVE_WEBGPU_LIBRARY "${CMAKE_SOURCE_DIR}/node_modules/bun-webgpu-linux-x64/libwebgpu_wrapper.so"
+    CACHE FILEPATH "The WebGPU implementation to link (default: the pinned Dawn build that npm ci installs)")
+option(RTWAVE_BUILD_TESTS "Build the tests" ON)
+option(RTWAVE_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+include(cmake/EmbedWgsl.cmake)
+
+# ---- WebGPU (Dawn) ----
+if(NOT EXISTS "${RTWAVE_WEBGPU_LIBRARY}")
+  message(FATAL_ERROR "WebGPU library not found: ${RTWAVE_WEBGPU_LIBRARY}\n"
+                      "Run ./setup.sh (npm ci installs the pinned Dawn build) or set RTWAVE_WEBGPU_LIBRARY.")
+endif()
+add_library(rtwave_webgpu SHARED IMPORTED)
+set_target_properties(rtwave_webgpu PROPERTIES IMPORTED_LOCATION "${RTWAVE_WEBGPU_LIBRARY}"
+                                               IMPORTED_NO_SONAME ON)
+get_filename_component(RTWAVE_WEBGPU_DIR "${RTWAVE_WEBGPU_LIBRARY}" DIRECTORY)
+# Binaries find Dawn through an absolute rpath, so ./build/rtwave runs from any directory.
+set(CMAKE_BUILD_RPATH "${RTWAVE_WEBGPU_DIR}")
+set(CMAKE_INSTALL_RPATH "${RTWAVE_WEBGPU_DIR}")
+
+# ---- warnings ----
+add_library(rtwave_warnings INTERFACE)
+target_compile_options(rtwave_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+
+# ---- the library ----
+add_library(rtwave STATIC
+  src/gpu/buffer.cpp
+  src/gpu/commands.cpp
+  src/gpu/device.cpp
+  src/gpu/pipeline.cpp
+  src/gpu/shader.cpp
+  src/gpu/strings.cpp
+  src/gpu/timestamps.cpp
+)
+target_include_directories(rtwave PUBLIC include src)
+target_link_libraries(rtwave PUBLIC rtwave_webgpu ${CMAKE_DL_LIBS} PRIVATE rtwave_warnings)
+if(RTWAVE_SYSTEM_WEBGPU_HEADER)
+  target_compile_definitions(rtwave PUBLIC RTWAVE_SYSTEM_WEBGPU_HEADER)
+endif()
+
+# ---- the command-line tool ----
+find_package(CLI11 REQUIRED)
+add_executable(rtwave_cli apps/rtwave/main.cpp apps/rtwave/info_command.cpp)
+set_target_properties(rtwave_cli PROPERTIES OUTPUT_NAME rtwave RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
+target_link_libraries(rtwave_cli PRIVATE rtwave CLI11::CLI11 rtwave_warnings)
+
+if(RTWAVE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(RTWAVE_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,127 @@
+#include "gpu/shader.h"
+
+#include <sstream>
+
+#include "gpu/strings.h"
+
+namespace rtwave::gpu {
+
+namespace {
+
+std::string lineOf(std::string_view text, uint64_t line) {
+  uint64_t current = 1;
+  size_t start = 0;
+  while (current < line) {
+    size_t nl = text.find('\n', start);
+    if (nl == std::string_view::npos) return {};
+    start = nl + 1;
+    ++current;
+  }
+  size_t end = text.find('\n', start);
+  return std::string(text.substr(start, end == std::string_view::npos ? text.size() - start : end - start));
+}
+
+ShaderMessage::Kind kindOf(WGPUCompilationMessageType type) {
+  switch (type) {
+    case WGPUCompilationMessageType_Warning: return ShaderMessage::Kind::Warning;
+    case WGPUCompilationMessageType_Info: return ShaderMessage::Kind::Info;
+    default: return ShaderMessage::Kind::Error;
+  }
+}
+
+}  // namespace
+
+std::string formatShaderMessage(const ShaderMessage& m) {
+  std::ostringstream out;
+  const char* kind = m.kind == ShaderMessage::Kind::Error     ? "error"
+                     : m.kind == ShaderMessage::Kind::Warning ? "warning"
+                                                              : "note";
+  out << m.file;
+  if (m.line > 0) out << ":" << m.line << ":" << m.column;
+  out << ": " << kind << ": " << m.text;
+  if (!m.sourceLine.empty()) {
+    out << "\n    " << m.sourceLine << "\n    ";
+    for (uint64_t i = 1; i < m.column && i <= m.sourceLine.size(); ++i) out << (m.sourceLine[i - 1] == '\t' ? '\t' : ' ');
+    out << "^";
+  }
+  return out.str();
+}
+
+ShaderModuleHandle createShaderModule(const Device& device, std::string_view wgsl, std::string_view label,
+                                      const SourceMapper& mapper, std::vector<ShaderMessage>* warnings) {
+  WGPUShaderSourceWGSL source{};
+  source.chain.sType = WGPUSType_ShaderSourceWGSL;
+  source.code = toView(wgsl);
+  WGPUShaderModuleDescriptor desc{};
+  desc.nextInChain = &source.chain;
+  desc.label = toView(label);
+
+  struct Collected {
+    std::vector<ShaderMessage> messages;
+    std::string_view wgsl;
+    std::string label;
+    const SourceMapper* mapper;
+  } collected{{}, wgsl, std::string(label), &mapper};
+  WGPUCompilationInfoCallbackInfo callback{};
+  callback.mode = WGPUCallbackMode_AllowProcessEvents;
+  callback.callback = [](WGPUCompilationInfoRequestStatus status, const WGPUCompilationInfo* info,
+                         void* userdata, void*) {
+    if (status != WGPUCompilationInfoRequestStatus_Success || info == nullptr) return;
+    auto* c = static_cast<Collected*>(userdata);
+    for (size_t i = 0; i < info->messageCount; ++i) {
+      const WGPUCompilationMessage& raw = info->messages[i];
+      ShaderMessage m;
+      m.kind = kindOf(raw.type);
+      m.text = toString(raw.message);
+      m.column = raw.linePos;
+      if (raw.lineNum > 0 && *c->mapper) {
+        SourceLocation where = (*c->mapper)(raw.lineNum);
+        m.file = where.file;
+        m.line = where.line;
+        m.sourceLine = where.lineText;
+      } else {
+        m.file = c->label;
+        m.line = raw.lineNum;
+        if (raw.lineNum > 0) m.sourceLine = lineOf(c->wgsl, raw.lineNum);
+      }
+      c->messages.push_back(std::move(m));
+    }
+  };
+  callback.userdata1 = &collected;
+
+  // The compilation info carries the located messages; the error scope keeps Dawn's own, unlocated
+  // copy of the error out of the uncaptured-error queue (it is used only if the info has none).
+  ShaderModuleHandle module;
+  std::string scopeError;
+  try {
+    device.scoped("compiling " + std::string(label), [&] {
+      module = ShaderModuleHandle(wgpuDeviceCreateShaderModule(device.get(), &desc));
+      device.wait(wgpuShaderModuleGetCompilationInfo(module.get(), callback));
+      return 0;
+    });
+  } catch (const GpuError& e) {
+    scopeError = e.what();
+  }
+
+  std::vector<ShaderMessage> errors;
+  for (auto& m : collected.messages) {
+    if (m.kind == ShaderMessage::Kind::Error)
+      errors.push_back(m);
+    else if (warnings != nullptr)
+      warnings->push_back(m);
+  }
+  if (errors.empty() && !scopeError.empty()) {
+    ShaderMessage m;
+    m.file = std::string(label);
+    m.text = scopeError;
+    errors.push_back(std::move(m));
+  }
+  if (!errors.empty()) {
+    std::string what;
+    for (const auto& m : errors) what += (what.empty() ? "" : "\n") + formatShaderMessage(m);
+    throw ShaderError(what, std::move(errors));
+  }
+  return module;
+}
+
+}  // namespace rtwave::gpu

@@ -1,0 +1,29 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per module; every TEST becomes its own CTest entry through gtest_discover_tests.
+add_executable(rtwave_gpu_tests
+  gpu/device_test.cpp
+  gpu/roundtrip_test.cpp
+  gpu/indirect_test.cpp
+  gpu/timestamp_test.cpp
+  gpu/shader_test.cpp
+)
+rtwave_embed_wgsl(rtwave_gpu_tests NAMESPACE rtwave::test_wgsl FILES
+  gpu/kernels/scale_u32.wgsl
+  gpu/kernels/emit_prep_consume.wgsl
+  gpu/kernels/busy_loop.wgsl
+)
+target_link_libraries(rtwave_gpu_tests PRIVATE rtwave GTest::gtest GTest::gtest_main rtwave_warnings)
+# Tests pick the CPU adapter unless RTWAVE_ADAPTER says otherwise, so CI and every machine test lavapipe.
+gtest_discover_tests(rtwave_gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+
+add_test(NAME cli.info_names_the_adapter COMMAND rtwave_cli info --adapter cpu)
+set_tests_properties(cli.info_names_the_adapter PROPERTIES PASS_REGULAR_EXPRESSION "type: +CPU"
+                     ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+add_test(NAME cli.bad_option_exits_2
+         COMMAND sh -c "\"$0\" info --no-such-option; test $? -eq 2" $<TARGET_FILE:rtwave_cli>)
+add_test(NAME cli.missing_vulkan_driver_names_the_package COMMAND rtwave_cli info)
+set_tests_properties(cli.missing_vulkan_driver_names_the_package PROPERTIES
+                     ENVIRONMENT "VK_DRIVER_FILES=/nonexistent/vulkan_icd.json;XDG_RUNTIME_DIR=/tmp"
+                     PASS_REGULAR_EXPRESSION "no Vulkan driver is installed: install mesa-vulkan-drivers")
