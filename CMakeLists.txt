@@ -34,8 +34,27 @@ set(CMAKE_INSTALL_RPATH "${RTWAVE_WEBGPU_DIR}")
 add_library(rtwave_warnings INTERFACE)
 target_compile_options(rtwave_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
 
+# ---- third-party libraries (Debian packages) ----
+find_package(tinyobjloader REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
 # ---- the library ----
 add_library(rtwave STATIC
+  src/accel/blas.cpp
+  src/accel/scene_accel.cpp
+  src/accel/tlas.cpp
+  src/cpu/reference_tracer.cpp
+  src/math/math.cpp
+  src/scene/camera.cpp
+  src/scene/gltf_loader.cpp
+  src/scene/image_io.cpp
+  src/scene/mesh_builder.cpp
+  src/scene/mesh_utils.cpp
+  src/scene/obj_loader.cpp
+  src/scene/procedural.cpp
+  src/scene/scene.cpp
   src/gpu/buffer.cpp
   src/gpu/commands.cpp
   src/gpu/device.cpp
@@ -45,7 +64,8 @@ add_library(rtwave STATIC
   src/gpu/timestamps.cpp
 )
 target_include_directories(rtwave PUBLIC include src)
-target_link_libraries(rtwave PUBLIC rtwave_webgpu ${CMAKE_DL_LIBS} PRIVATE rtwave_warnings)
+target_link_libraries(rtwave PUBLIC rtwave_webgpu ${CMAKE_DL_LIBS}
+                      PRIVATE tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json PkgConfig::STB rtwave_warnings)
 if(RTWAVE_SYSTEM_WEBGPU_HEADER)
   target_compile_definitions(rtwave PUBLIC RTWAVE_SYSTEM_WEBGPU_HEADER)
 endif()

@@ -27,3 +27,14 @@ add_test(NAME cli.missing_vulkan_driver_names_the_package COMMAND rtwave_cli inf
 set_tests_properties(cli.missing_vulkan_driver_names_the_package PROPERTIES
                      ENVIRONMENT "VK_DRIVER_FILES=/nonexistent/vulkan_icd.json;XDG_RUNTIME_DIR=/tmp"
                      PASS_REGULAR_EXPRESSION "no Vulkan driver is installed: install mesa-vulkan-drivers")
+
+# Scenes, acceleration structures and the CPU reference: no GPU needed.
+add_executable(rtwave_scene_tests
+  scene/loader_test.cpp
+  scene/procedural_test.cpp
+  accel/bvh_test.cpp
+  cpu/reference_test.cpp
+)
+target_include_directories(rtwave_scene_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rtwave_scene_tests PRIVATE rtwave GTest::gtest GTest::gtest_main rtwave_warnings)
+gtest_discover_tests(rtwave_scene_tests DISCOVERY_TIMEOUT 60)

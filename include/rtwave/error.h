@@ -26,4 +26,11 @@ class GpuError : public Error {
   using Error::Error;
 };
 
+// A scene file that cannot be loaded: the message starts with the file's path and names the problem
+// (missing buffer, index out of range, unreadable image, truncated file, ...).
+class SceneError : public Error {
+ public:
+  using Error::Error;
+};
+
 }  // namespace rtwave

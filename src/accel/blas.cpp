@@ -1,0 +1,210 @@
+#include "accel/blas.h"
+
+#include <algorithm>
+#include <array>
+
+namespace rtwave {
+
+namespace {
+
+struct BuildNode {
+  Aabb bounds;
+  uint32_t first = 0, count = 0;       // leaf: range in the reordered triangle list
+  uint32_t left = 0, right = 0;        // inner: build-node indices
+  bool leaf = true;
+};
+
+struct Bin {
+  Aabb bounds;
+  uint32_t count = 0;
+};
+
+class Builder {
+ public:
+  Builder(const Mesh& mesh, const BlasBuildSettings& s) : mesh_(mesh), s_(s) {
+    const size_t n = mesh.triangleCount();
+    boxes_.resize(n);
+    centroids_.resize(n);
+    order_.resize(n);
+    for (size_t t = 0; t < n; ++t) {
+      Aabb box;
+      for (int k = 0; k < 3; ++k) box.grow(mesh.positions[mesh.indices[3 * t + k]]);
+      boxes_[t] = box;
+      centroids_[t] = box.center();
+      order_[t] = uint32_t(t);
+    }
+    s_.bins = std::clamp<uint32_t>(s_.bins, 2, 64);
+    s_.maxLeafSize = std::max<uint32_t>(s_.maxLeafSize, 1);
+  }
+
+  Blas build() {
+    Blas out;
+    const uint32_t n = uint32_t(order_.size());
+    nodes_.reserve(2 * size_t(n) / std::max<uint32_t>(1, s_.maxLeafSize / 2) + 1);
+    nodes_.push_back({});
+    struct Task {
+      uint32_t node, begin, end, depth;
+    };
+    std::vector<Task> stack{{0, 0, n, 0}};
+    while (!stack.empty()) {
+      const Task task = stack.back();
+      stack.pop_back();
+      out.maxDepth = std::max(out.maxDepth, task.depth);
+      Aabb bounds, centroidBounds;
+      for (uint32_t i = task.begin; i < task.end; ++i) {
+        bounds.grow(boxes_[order_[i]]);
+        centroidBounds.grow(centroids_[order_[i]]);
+      }
+      nodes_[task.node].bounds = padBounds(bounds);
+      const uint32_t mid = split(task.begin, task.end, bounds, centroidBounds);
+      if (mid == task.begin) {  // leaf
+        nodes_[task.node].first = task.begin;
+        nodes_[task.node].count = task.end - task.begin;
+        continue;
+      }
+      const uint32_t left = uint32_t(nodes_.size()), right = left + 1;
+      nodes_.push_back({});
+      nodes_.push_back({});
+      nodes_[task.node].leaf = false;
+      nodes_[task.node].left = left;
+      nodes_[task.node].right = right;
+      stack.push_back({right, mid, task.end, task.depth + 1});
+      stack.push_back({left, task.begin, mid, task.depth + 1});
+    }
+
+    out.bounds = nodes_[0].bounds;
+    out.triangles.resize(n);
+    for (uint32_t i = 0; i < n; ++i) {
+      const uint32_t t = order_[i];
+      BvhTriangle& tri = out.triangles[i];
+      const Vec3 v[3] = {mesh_.positions[mesh_.indices[3 * t]], mesh_.positions[mesh_.indices[3 * t + 1]],
+                         mesh_.positions[mesh_.indices[3 * t + 2]]};
+      for (int a = 0; a < 3; ++a) {
+        tri.v0[a] = v[0][a];
+        tri.v1[a] = v[1][a];
+        tri.v2[a] = v[2][a];
+      }
+      tri.primitive = t;
+      tri.pad1 = tri.pad2 = 0;
+    }
+    emit(out);
+    return out;
+  }
+
+ private:
+  // Partitions order_[begin, end) and returns the first index of the right half, or `begin` for a leaf.
+  uint32_t split(uint32_t begin, uint32_t end, const Aabb& bounds, const Aabb& centroidBounds) {
+    const uint32_t count = end - begin;
+    if (count <= 1) return begin;
+    const float leafCost = s_.intersectionCost * float(count);
+    const float parentArea = std::max(bounds.area(), 1e-30f);
+    float bestCost = std::numeric_limits<float>::infinity();
+    int bestAxis = -1;
+    uint32_t bestCut = 0;
+    const Vec3 extent = centroidBounds.extent();
+    const uint32_t bins = s_.bins;
+    for (int axis = 0; axis < 3; ++axis) {
+      if (!(extent[axis] > 0)) continue;
+      std::array<Bin, 64> bin{};
+      const float scale = float(bins) / extent[axis];
+      for (uint32_t i = begin; i < end; ++i) {
+        const uint32_t t = order_[i];
+        const uint32_t b = std::min(bins - 1, uint32_t((centroids_[t][axis] - centroidBounds.lo[axis]) * scale));
+        bin[b].count++;
+        bin[b].bounds.grow(boxes_[t]);
+      }
+      // rightArea[c] / rightCount[c]: the bins from c to the end.
+      std::array<float, 64> rightArea{};
+      std::array<uint32_t, 64> rightCount{};
+      Aabb acc;
+      uint32_t accCount = 0;
+      for (uint32_t b = bins - 1; b > 0; --b) {
+        acc.grow(bin[b].bounds);
+        accCount += bin[b].count;
+        rightArea[b] = acc.area();
+        rightCount[b] = accCount;
+      }
+      acc = {};
+      accCount = 0;
+      for (uint32_t cut = 1; cut < bins; ++cut) {
+        acc.grow(bin[cut - 1].bounds);
+        accCount += bin[cut - 1].count;
+        if (accCount == 0 || rightCount[cut] == 0) continue;
+        const float cost = s_.traversalCost +
+                           s_.intersectionCost * (acc.area() * float(accCount) + rightArea[cut] * float(rightCount[cut])) /
+                               parentArea;
+        if (cost < bestCost) {
+          bestCost = cost;
+          bestAxis = axis;
+          bestCut = cut;
+        }
+      }
+    }
+    if (bestAxis >= 0 && (bestCost < leafCost || count > s_.maxLeafSize)) {
+      const float scale = float(bins) / extent[bestAxis];
+      const float lo = centroidBounds.lo[bestAxis];
+      auto* middle = std::partition(order_.data() + begin, order_.data() + end, [&](uint32_t t) {
+        return std::min(bins - 1, uint32_t((centroids_[t][bestAxis] - lo) * scale)) < bestCut;
+      });
+      return uint32_t(middle - order_.data());
+    }
+    if (count <= s_.maxLeafSize) return begin;
+    // Too many triangles with identical centroids for a leaf: split the range in half.
+    return begin + count / 2;
+  }
+
+  // Writes the GPU nodes (two siblings' subtrees allocated together) and the SAH cost.
+  void emit(Blas& out) {
+    const BuildNode& root = nodes_[0];
+    const float rootArea = std::max(root.bounds.area(), 1e-30f);
+    if (root.leaf) {
+      BvhNode node{};
+      setChild(node, 0, root.bounds, root.count ? root.first : kEmptyChild, root.count);
+      setChild(node, 1, Aabb{}, kEmptyChild, 0);
+      out.nodes.push_back(node);
+      out.leafCount = root.count ? 1 : 0;
+      out.sahCost = s_.traversalCost + s_.intersectionCost * root.count;
+      return;
+    }
+    struct Item {
+      uint32_t build, gpu;
+    };
+    out.nodes.push_back({});
+    std::vector<Item> stack{{0, 0}};
+    double cost = 0;
+    while (!stack.empty()) {
+      const Item item = stack.back();
+      stack.pop_back();
+      const BuildNode& b = nodes_[item.build];
+      cost += s_.traversalCost * b.bounds.area() / rootArea;
+      const uint32_t children[2] = {b.left, b.right};
+      for (int side = 0; side < 2; ++side) {
+        const BuildNode& c = nodes_[children[side]];
+        if (c.leaf) {
+          setChild(out.nodes[item.gpu], side, c.bounds, c.first, c.count);
+          cost += s_.intersectionCost * c.count * c.bounds.area() / rootArea;
+          ++out.leafCount;
+        } else {
+          const uint32_t gpu = uint32_t(out.nodes.size());
+          out.nodes.push_back({});
+          setChild(out.nodes[item.gpu], side, c.bounds, gpu, 0);
+          stack.push_back({children[side], gpu});
+        }
+      }
+    }
+    out.sahCost = cost;
+  }
+
+  const Mesh& mesh_;
+  BlasBuildSettings s_;
+  std::vector<Aabb> boxes_;
+  std::vector<Vec3> centroids_;
+  std::vector<uint32_t> order_;
+  std::vector<BuildNode> nodes_;
+};
+
+}  // namespace
+
+Blas buildBlas(const Mesh& mesh, const BlasBuildSettings& settings) { return Builder(mesh, settings).build(); }
+
+}  // namespace rtwave

@@ -1,0 +1,42 @@
+// The bottom-level acceleration structure of one mesh: a binned-SAH BVH built on the CPU.
+//
+// Binned SAH after I. Wald, "On fast Construction of SAH-based Bounding Volume Hierarchies",
+// IEEE Symposium on Interactive Ray Tracing 2007: at each node the triangles' centroid bounds are cut
+// into `bins` equal bins along every axis, and the cut with the lowest surface-area cost wins.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "accel/bvh_layout.h"
+#include "rtwave/scene.h"
+
+namespace rtwave {
+
+struct BlasBuildSettings {
+  // Most triangles in one leaf. 4 balances node fetches against triangle tests on GPUs; a node with
+  // more is always split, one with fewer becomes a leaf when splitting would not lower the cost.
+  uint32_t maxLeafSize = 4;
+  // Bins per axis. 16 comes within a few percent of a full sweep SAH (Wald 2007) at a fraction of the cost.
+  uint32_t bins = 16;
+  // SAH cost of traversing one node and of testing one triangle, in the same units.
+  float traversalCost = 1.0f;
+  float intersectionCost = 1.0f;
+};
+
+struct Blas {
+  // nodes[0] is the root; a mesh that fits one leaf has a root whose right child is empty.
+  std::vector<BvhNode> nodes;
+  std::vector<BvhTriangle> triangles;  // in leaf order
+  Aabb bounds;                         // of the whole mesh, object space, padded (padBounds)
+  // Expected cost of a random ray that hits the root box: sum over inner nodes of
+  // traversalCost * area / rootArea, plus over leaves of intersectionCost * count * area / rootArea.
+  double sahCost = 0;
+  uint32_t leafCount = 0;
+  uint32_t maxDepth = 0;  // edges from the root to the deepest leaf
+};
+
+// Builds the BVH of `mesh`. A mesh with no triangles gives a root with two empty children.
+Blas buildBlas(const Mesh& mesh, const BlasBuildSettings& settings = {});
+
+}  // namespace rtwave

@@ -1,0 +1,86 @@
+#include "accel/scene_accel.h"
+
+#include <chrono>
+#include <cstring>
+#include <string>
+
+#include "rtwave/error.h"
+
+namespace rtwave {
+
+namespace {
+
+void writeRecord(InstanceRecord& r, const Instance& instance, uint32_t blasRoot) {
+  const Mat3x4 inverse = instance.objectToWorld.inverse();
+  std::memcpy(r.objectToWorld, instance.objectToWorld.m, sizeof r.objectToWorld);
+  std::memcpy(r.worldToObject, inverse.m, sizeof r.worldToObject);
+  r.blasRoot = blasRoot;
+  r.mesh = instance.mesh;
+  r.customIndex = instance.customIndex;
+  r.mask = instance.mask;
+}
+
+void rebuildTlas(SceneAccel& accel, const std::vector<Instance>& instances) {
+  std::vector<Mat3x4> transforms;
+  std::vector<Aabb> bounds;
+  transforms.reserve(instances.size());
+  bounds.reserve(instances.size());
+  for (const Instance& i : instances) {
+    transforms.push_back(i.objectToWorld);
+    bounds.push_back(accel.blas[i.mesh].bounds);
+  }
+  accel.tlas = buildTlas(transforms, bounds);
+}
+
+}  // namespace
+
+SceneAccel buildSceneAccel(const Scene& scene, const BlasBuildSettings& settings) {
+  if (scene.instances.empty()) throw Error("scene \"" + scene.name + "\" has no instances to trace");
+  SceneAccel accel;
+  std::vector<bool> used(scene.meshes.size(), false);
+  for (const Instance& i : scene.instances) {
+    if (i.mesh >= scene.meshes.size())
+      throw Error("scene \"" + scene.name + "\": an instance uses mesh " + std::to_string(i.mesh) + " of " +
+                  std::to_string(scene.meshes.size()));
+    if (std::abs(i.objectToWorld.determinant()) < 1e-30)
+      throw Error("scene \"" + scene.name + "\": an instance of mesh " + std::to_string(i.mesh) + " has a singular transform");
+    used[i.mesh] = true;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  accel.blas.resize(scene.meshes.size());
+  accel.meshNodeOffset.resize(scene.meshes.size(), kEmptyChild);
+  accel.meshTriangleOffset.resize(scene.meshes.size(), kEmptyChild);
+  for (size_t m = 0; m < scene.meshes.size(); ++m) {
+    if (!used[m]) continue;
+    Blas& blas = accel.blas[m] = buildBlas(scene.meshes[m], settings);
+    if (blas.maxDepth + 1 > kMaxBlasDepth)
+      throw Error("mesh \"" + scene.meshes[m].name + "\": its BVH is " + std::to_string(blas.maxDepth + 1) +
+                  " levels deep, over the traversal stack's " + std::to_string(kMaxBlasDepth));
+    const uint32_t nodeBase = uint32_t(accel.nodes.size()), triBase = uint32_t(accel.triangles.size());
+    accel.meshNodeOffset[m] = nodeBase;
+    accel.meshTriangleOffset[m] = triBase;
+    for (BvhNode node : blas.nodes) {
+      for (auto [ref, count] : {std::pair{&node.leftRef, node.leftCount}, std::pair{&node.rightRef, node.rightCount}}) {
+        if (*ref == kEmptyChild) continue;
+        *ref += count == 0 ? nodeBase : triBase;
+      }
+      accel.nodes.push_back(node);
+    }
+    accel.triangles.insert(accel.triangles.end(), blas.triangles.begin(), blas.triangles.end());
+  }
+  accel.blasBuildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  accel.instances.resize(scene.instances.size());
+  for (size_t i = 0; i < scene.instances.size(); ++i)
+    writeRecord(accel.instances[i], scene.instances[i], accel.meshNodeOffset[scene.instances[i].mesh]);
+  rebuildTlas(accel, scene.instances);
+  return accel;
+}
+
+void updateInstances(SceneAccel& accel, const std::vector<Instance>& instances) {
+  accel.instances.resize(instances.size());
+  for (size_t i = 0; i < instances.size(); ++i)
+    writeRecord(accel.instances[i], instances[i], accel.meshNodeOffset[instances[i].mesh]);
+  rebuildTlas(accel, instances);
+}
+
+}  // namespace rtwave

@@ -1,0 +1,45 @@
+// Everything a ray needs from a scene, in the layouts the GPU reads: every mesh's BLAS concatenated
+// into one node array and one triangle array, one record per instance, and the TLAS.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "accel/blas.h"
+#include "accel/tlas.h"
+#include "rtwave/scene.h"
+
+namespace rtwave {
+
+// The deepest BLAS the traversal stacks hold (CPU and GPU); deeper trees are rejected at build time.
+inline constexpr uint32_t kMaxBlasDepth = 64;
+
+// Per-instance record as the GPU reads it (7 rows of 16 bytes).
+struct InstanceRecord {
+  float objectToWorld[3][4];
+  float worldToObject[3][4];
+  uint32_t blasRoot;       // index of the mesh's root in SceneAccel::nodes
+  uint32_t mesh;
+  uint32_t customIndex;
+  uint32_t mask;
+};
+static_assert(sizeof(InstanceRecord) == 112);
+
+struct SceneAccel {
+  std::vector<Blas> blas;              // per mesh (node refs local to that mesh)
+  std::vector<BvhNode> nodes;          // all BLAS nodes; refs rebased to these global arrays
+  std::vector<BvhTriangle> triangles;  // all BLAS triangles in leaf order
+  std::vector<uint32_t> meshNodeOffset, meshTriangleOffset;
+  std::vector<InstanceRecord> instances;
+  TlasBuild tlas;
+  double blasBuildSeconds = 0;
+};
+
+// Builds a BLAS per mesh (meshes no instance uses are skipped) and the CPU TLAS. Throws rtwave::Error
+// for a scene without instances, over kMaxInstances, or with a BLAS deeper than kMaxBlasDepth.
+SceneAccel buildSceneAccel(const Scene& scene, const BlasBuildSettings& settings = {});
+
+// Re-runs the TLAS build for moved instances (same meshes): updates the instance records and tlas.
+void updateInstances(SceneAccel& accel, const std::vector<Instance>& instances);
+
+}  // namespace rtwave

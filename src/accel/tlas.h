@@ -1,0 +1,48 @@
+// The top-level acceleration structure, CPU twin of the GPU build (SPEC §3). Every frame:
+//   instance world bounds -> 30-bit Morton codes of their centres -> sort of (code, index) over the
+//   padded power-of-two count, padding sentinels last -> a complete binary "sweep" tree of depth
+//   log2(paddedCount) over the sorted leaves -> bottom-up refit of the bounds.
+// The tree is implicit (heap order): inner node k has children 2k+1 and 2k+2; heap index
+// h >= paddedCount - 1 is leaf slot h - (paddedCount - 1). A single instance is a valid tree
+// (paddedCount = 1, depth 0, no inner node: the root is the leaf).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "accel/bvh_layout.h"
+#include "rtwave/math.h"
+
+namespace rtwave {
+
+// The most instances one TLAS holds: 2^20. The bounds are the buffers (112-byte instance records,
+// 64-byte nodes) staying under WebGPU's default 128 MiB binding, and the sort's dispatch count.
+inline constexpr uint32_t kMaxInstances = 1u << 20;
+inline constexpr uint32_t kSentinel = 0xFFFFFFFFu;  // sort key and instance of a padding leaf
+inline constexpr uint32_t kMortonBitsPerAxis = 10;
+
+struct TlasBuild {
+  uint32_t instanceCount = 0;
+  uint32_t paddedCount = 0;  // next power of two >= instanceCount (1 for one instance)
+  uint32_t depth = 0;        // log2(paddedCount)
+  // Quantisation: q[a] = min(1023, u32(max((centre[a] - centroidLo[a]) * centroidScale[a], 0))).
+  Vec3 centroidLo;
+  Vec3 centroidScale;
+  std::vector<Aabb> worldBounds;         // per instance, padded (padBounds)
+  std::vector<uint32_t> mortonCodes;     // per instance
+  std::vector<uint32_t> sortedCodes;     // paddedCount; kSentinel past instanceCount
+  std::vector<uint32_t> sortedInstances; // paddedCount; kSentinel past instanceCount
+  std::vector<BvhNode> nodes;            // paddedCount - 1 inner nodes, heap order
+};
+
+// Scale that maps a centroid extent onto the 1024 Morton cells of an axis (0 for a flat axis).
+float mortonScale(float extent);
+uint32_t mortonCode(Vec3 centre, Vec3 centroidLo, Vec3 centroidScale);
+uint32_t nextPowerOfTwo(uint32_t n);
+
+// `objectToWorld[i]` places an object whose bounds are `objectBounds[i]`. Throws rtwave::Error over
+// kMaxInstances or for no instance.
+TlasBuild buildTlas(std::span<const Mat3x4> objectToWorld, std::span<const Aabb> objectBounds);
+
+}  // namespace rtwave

@@ -1,0 +1,195 @@
+#include "cpu/reference_tracer.h"
+
+namespace rtwave::cpu {
+
+namespace {
+
+struct StackEntry {
+  uint32_t ref;
+  uint32_t count;  // BLAS: 0 inner node, > 0 leaf; TLAS: unused
+  float t;         // entry distance when pushed; re-culled against the closest hit on pop
+};
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+template <bool AnyHit>
+class Traversal {
+ public:
+  Traversal(const SceneAccel& accel, const Ray& ray, uint32_t mask, TraceCounters* counters)
+      : a_(accel), ray_(ray), mask_(mask), counters_(counters) {
+    best_.t = ray.tMax;
+  }
+
+  Hit run() {
+    const TlasBuild& tlas = a_.tlas;
+    const uint32_t inner = tlas.paddedCount - 1;
+    const BoxRay boxRay = prepareBoxRay(ray_.origin, ray_.direction, ray_.tMin);
+    StackEntry stack[32];
+    int sp = 0;
+    uint32_t cur = 0;  // heap index; a single-instance tree's root is its leaf
+    for (;;) {
+      bool descended = false;
+      if (cur >= inner) {
+        const uint32_t instance = tlas.sortedInstances[cur - inner];
+        if (instance != kSentinel && traceInstance(instance)) return best_;
+      } else {
+        const BvhNode& node = tlas.nodes[cur];
+        count(counters_ ? &counters_->nodes : nullptr);
+        const float tl = intersectBox(boxRay, node.leftLo, node.leftHi, best_.t);
+        const float tr = intersectBox(boxRay, node.rightLo, node.rightHi, best_.t);
+        const uint32_t left = 2 * cur + 1, right = 2 * cur + 2;
+        if (tl != kInf || tr != kInf) {
+          const bool leftFirst = tl <= tr;
+          const float tFar = leftFirst ? tr : tl;
+          if (tFar != kInf) stack[sp++] = {leftFirst ? right : left, 0, tFar};
+          cur = leftFirst ? left : right;
+          descended = true;
+        }
+      }
+      if (descended) continue;
+      if (!pop(stack, sp, cur)) return best_;
+    }
+  }
+
+ private:
+  static void count(uint64_t* c) {
+    if (c != nullptr) ++*c;
+  }
+
+  bool pop(const StackEntry* stack, int& sp, uint32_t& cur, uint32_t* countOut = nullptr) const {
+    while (sp > 0) {
+      const StackEntry& e = stack[--sp];
+      if (e.t <= best_.t) {
+        cur = e.ref;
+        if (countOut != nullptr) *countOut = e.count;
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // Returns true when an any-hit query can stop.
+  bool traceInstance(uint32_t instance) {
+    const InstanceRecord& rec = a_.instances[instance];
+    if ((rec.mask & mask_) == 0) return false;
+    Vec3 o, d;
+    toObjectSpace(rec.worldToObject, ray_, o, d);
+    const BoxRay boxRay = prepareBoxRay(o, d, ray_.tMin);
+    const TriangleRay triRay = prepareTriangleRay(o, d);
+    StackEntry stack[kMaxBlasDepth + 1];
+    int sp = 0;
+    uint32_t cur = rec.blasRoot, curCount = 0;
+    for (;;) {
+      bool descended = false;
+      if (curCount > 0) {
+        for (uint32_t i = cur; i < cur + curCount; ++i) {
+          count(counters_ ? &counters_->triangles : nullptr);
+          float t, b1, b2;
+          const BvhTriangle& tri = a_.triangles[i];
+          if (intersectTriangle(triRay, tri, ray_.tMin, best_.t, t, b1, b2) &&
+              beats(t, instance, tri.primitive, best_)) {
+            best_ = {t, instance, tri.primitive, b1, b2};
+            if constexpr (AnyHit) return true;
+          }
+        }
+      } else {
+        const BvhNode& node = a_.nodes[cur];
+        count(counters_ ? &counters_->nodes : nullptr);
+        const float tl = intersectBox(boxRay, node.leftLo, node.leftHi, best_.t);
+        const float tr = intersectBox(boxRay, node.rightLo, node.rightHi, best_.t);
+        if (tl != kInf || tr != kInf) {
+          const bool leftFirst = tl <= tr;
+          const float tFar = leftFirst ? tr : tl;
+          if (tFar != kInf)
+            stack[sp++] = leftFirst ? StackEntry{node.rightRef, node.rightCount, tFar}
+                                    : StackEntry{node.leftRef, node.leftCount, tFar};
+          cur = leftFirst ? node.leftRef : node.rightRef;
+          curCount = leftFirst ? node.leftCount : node.rightCount;
+          descended = true;
+        }
+      }
+      if (descended) continue;
+      if (!pop(stack, sp, cur, &curCount)) return false;
+    }
+  }
+
+  const SceneAccel& a_;
+  const Ray& ray_;
+  uint32_t mask_;
+  TraceCounters* counters_;
+  Hit best_;
+};
+
+}  // namespace
+
+Hit traceClosest(const SceneAccel& accel, const Ray& ray, uint32_t rayMask, TraceCounters* counters) {
+  return Traversal<false>(accel, ray, rayMask, counters).run();
+}
+
+bool traceAny(const SceneAccel& accel, const Ray& ray, uint32_t rayMask, TraceCounters* counters) {
+  return Traversal<true>(accel, ray, rayMask, counters).run().hit();
+}
+
+BruteForceTracer::BruteForceTracer(const SceneAccel& accel) : accel_(accel) {
+  for (const InstanceRecord& rec : accel.instances) {
+    Box box{{1e300, 1e300, 1e300}, {-1e300, -1e300, -1e300}};
+    const uint32_t first = accel.meshTriangleOffset[rec.mesh];
+    const size_t count = accel.blas[rec.mesh].triangles.size();
+    for (size_t i = first; i < first + count; ++i) {
+      const BvhTriangle& t = accel.triangles[i];
+      for (const float* v : {t.v0, t.v1, t.v2}) {
+        for (int r = 0; r < 3; ++r) {
+          const double w = double(rec.objectToWorld[r][0]) * v[0] + double(rec.objectToWorld[r][1]) * v[1] +
+                           double(rec.objectToWorld[r][2]) * v[2] + double(rec.objectToWorld[r][3]);
+          box.lo[r] = std::min(box.lo[r], w);
+          box.hi[r] = std::max(box.hi[r], w);
+        }
+      }
+    }
+    // Padding far above float rounding of the transform, so no hit is culled.
+    double size = 0;
+    for (int r = 0; r < 3; ++r) size = std::max(size, box.hi[r] - box.lo[r]);
+    for (int r = 0; r < 3; ++r) {
+      box.lo[r] -= 1e-3 * size + 1e-6;
+      box.hi[r] += 1e-3 * size + 1e-6;
+    }
+    instanceBounds_.push_back(box);
+  }
+}
+
+Hit BruteForceTracer::traceClosest(const Ray& ray, uint32_t rayMask) const {
+  Hit best;
+  best.t = ray.tMax;
+  for (uint32_t instance = 0; instance < accel_.instances.size(); ++instance) {
+    const InstanceRecord& rec = accel_.instances[instance];
+    if ((rec.mask & rayMask) == 0) continue;
+    const Box& box = instanceBounds_[instance];
+    double tNear = ray.tMin, tFar = std::isinf(ray.tMax) ? 1e300 : double(ray.tMax);
+    for (int a = 0; a < 3 && tNear <= tFar; ++a) {
+      const double o = ray.origin[a], d = ray.direction[a];
+      if (d == 0) {
+        if (o < box.lo[a] || o > box.hi[a]) tNear = 1e300;
+        continue;
+      }
+      double t0 = (box.lo[a] - o) / d, t1 = (box.hi[a] - o) / d;
+      if (t0 > t1) std::swap(t0, t1);
+      tNear = std::max(tNear, t0);
+      tFar = std::min(tFar, t1);
+    }
+    if (tNear > tFar) continue;
+    Vec3 o, d;
+    toObjectSpace(rec.worldToObject, ray, o, d);
+    const TriangleRay triRay = prepareTriangleRay(o, d);
+    const uint32_t first = accel_.meshTriangleOffset[rec.mesh];
+    const size_t count = accel_.blas[rec.mesh].triangles.size();
+    for (uint32_t i = first; i < first + count; ++i) {
+      float t, b1, b2;
+      const BvhTriangle& tri = accel_.triangles[i];
+      if (intersectTriangle(triRay, tri, ray.tMin, best.t, t, b1, b2) && beats(t, instance, tri.primitive, best))
+        best = {t, instance, tri.primitive, b1, b2};
+    }
+  }
+  return best;
+}
+
+}  // namespace rtwave::cpu

@@ -1,0 +1,395 @@
+// glTF 2.0 loading through tinygltf (Debian's libtinygltf-dev), with every accessor, buffer view and
+// index checked before use so that a malformed file gives a SceneError instead of a crash.
+#define TINYGLTF_IMPLEMENTATION
+#define TINYGLTF_NO_STB_IMAGE_WRITE
+#define TINYGLTF_USE_CPP14
+#include <tiny_gltf.h>
+
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <map>
+
+#include "rtwave/error.h"
+#include "rtwave/loaders.h"
+#include "scene/mesh_utils.h"
+
+namespace rtwave {
+
+namespace {
+
+class GltfReader {
+ public:
+  GltfReader(const std::filesystem::path& file, const tinygltf::Model& model, Scene& scene, LoadWarnings* warnings)
+      : file_(file.string()), model_(model), scene_(scene), warnings_(warnings) {}
+
+  void read() {
+    readMaterials();
+    if (model_.scenes.empty()) {
+      // No scene: every node without a parent is a root.
+      std::vector<bool> isChild(model_.nodes.size(), false);
+      for (const auto& node : model_.nodes)
+        for (int child : node.children)
+          if (child >= 0 && size_t(child) < isChild.size()) isChild[child] = true;
+      for (size_t i = 0; i < model_.nodes.size(); ++i)
+        if (!isChild[i]) visitNode(int(i), Mat3x4::identity(), 0);
+    } else {
+      const int sceneIndex = model_.defaultScene >= 0 ? model_.defaultScene : 0;
+      if (size_t(sceneIndex) >= model_.scenes.size()) fail("default scene " + std::to_string(sceneIndex) + " does not exist");
+      for (int root : model_.scenes[sceneIndex].nodes) visitNode(root, Mat3x4::identity(), 0);
+    }
+    if (scene_.instances.empty()) fail("no triangle meshes reachable from the scene's nodes");
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const { throw SceneError(file_ + ": " + what); }
+  void warn(const std::string& what) const {
+    if (warnings_ != nullptr) warnings_->messages.push_back(file_ + ": " + what);
+  }
+
+  void readMaterials() {
+    for (const auto& m : model_.materials) {
+      Material out;
+      out.name = m.name;
+      const auto& f = m.pbrMetallicRoughness.baseColorFactor;
+      if (f.size() == 4) out.baseColorFactor = {float(f[0]), float(f[1]), float(f[2]), float(f[3])};
+      if (m.pbrMetallicRoughness.baseColorTexture.index >= 0)
+        out.baseColorTexture = textureFor(m.pbrMetallicRoughness.baseColorTexture.index, m.name);
+      if (m.emissiveFactor.size() == 3)
+        out.emissive = {float(m.emissiveFactor[0]), float(m.emissiveFactor[1]), float(m.emissiveFactor[2])};
+      out.twoSided = m.doubleSided;
+      if (m.alphaMode == "MASK") out.alphaMode = AlphaMode::Mask;
+      else if (m.alphaMode == "BLEND") out.alphaMode = AlphaMode::Blend;
+      out.alphaCutoff = float(m.alphaCutoff);
+      scene_.materials.push_back(std::move(out));
+    }
+  }
+
+  uint32_t defaultMaterial() {
+    if (defaultMaterial_ < 0) {
+      defaultMaterial_ = int(scene_.materials.size());
+      Material m;
+      m.name = "default";
+      m.baseColorFactor = {0.8f, 0.8f, 0.8f, 1.0f};
+      scene_.materials.push_back(m);
+    }
+    return uint32_t(defaultMaterial_);
+  }
+
+  int32_t textureFor(int textureIndex, const std::string& materialName) {
+    if (size_t(textureIndex) >= model_.textures.size())
+      fail("material \"" + materialName + "\" uses texture " + std::to_string(textureIndex) + ", which does not exist");
+    const int source = model_.textures[textureIndex].source;
+    if (source < 0 || size_t(source) >= model_.images.size())
+      fail("texture " + std::to_string(textureIndex) + " has no valid image source");
+    if (auto it = imageToTexture_.find(source); it != imageToTexture_.end()) return it->second;
+    const tinygltf::Image& image = model_.images[source];
+    if (image.width <= 0 || image.height <= 0 || image.image.empty())
+      fail("image " + std::to_string(source) + " (\"" + image.uri + "\") could not be read");
+    if (image.bits != 8 && image.bits != 16)
+      fail("image " + std::to_string(source) + " has " + std::to_string(image.bits) + "-bit channels (8 or 16 supported)");
+    const size_t texels = size_t(image.width) * size_t(image.height);
+    const size_t channels = size_t(image.component);
+    const size_t bytesPerChannel = size_t(image.bits / 8);
+    if (channels < 1 || channels > 4 || image.image.size() < texels * channels * bytesPerChannel)
+      fail("image " + std::to_string(source) + " is truncated");
+    Texture tex;
+    tex.name = image.name.empty() ? image.uri : image.name;
+    Texture::Level level;
+    level.width = uint32_t(image.width);
+    level.height = uint32_t(image.height);
+    level.rgba.resize(texels * 4);
+    for (size_t i = 0; i < texels; ++i) {
+      uint8_t c[4] = {0, 0, 0, 255};
+      for (size_t k = 0; k < channels; ++k) {
+        // 16-bit channels are little-endian; keep the high byte.
+        const size_t at = (i * channels + k) * bytesPerChannel + (bytesPerChannel - 1);
+        c[k] = image.image[at];
+      }
+      if (channels == 1) c[1] = c[2] = c[0];
+      if (channels == 2) {  // grey + alpha
+        c[3] = c[1];
+        c[1] = c[2] = c[0];
+      }
+      std::memcpy(&level.rgba[i * 4], c, 4);
+    }
+    tex.mips.push_back(std::move(level));
+    tex.generateMips();
+    const int32_t index = int32_t(scene_.textures.size());
+    scene_.textures.push_back(std::move(tex));
+    imageToTexture_[source] = index;
+    return index;
+  }
+
+  static Mat3x4 nodeTransform(const tinygltf::Node& node) {
+    if (node.matrix.size() == 16) {
+      Mat3x4 m;  // glTF matrices are column-major 4x4
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 4; ++c) m.m[r][c] = float(node.matrix[c * 4 + r]);
+      return m;
+    }
+    Mat3x4 t = Mat3x4::identity(), r = Mat3x4::identity(), s = Mat3x4::identity();
+    if (node.translation.size() == 3)
+      t = Mat3x4::translation({float(node.translation[0]), float(node.translation[1]), float(node.translation[2])});
+    if (node.rotation.size() == 4) {
+      const double x = node.rotation[0], y = node.rotation[1], z = node.rotation[2], w = node.rotation[3];
+      const double n = std::sqrt(x * x + y * y + z * z + w * w);
+      const double qx = x / n, qy = y / n, qz = z / n, qw = w / n;
+      r.m[0][0] = float(1 - 2 * (qy * qy + qz * qz));
+      r.m[0][1] = float(2 * (qx * qy - qz * qw));
+      r.m[0][2] = float(2 * (qx * qz + qy * qw));
+      r.m[1][0] = float(2 * (qx * qy + qz * qw));
+      r.m[1][1] = float(1 - 2 * (qx * qx + qz * qz));
+      r.m[1][2] = float(2 * (qy * qz - qx * qw));
+      r.m[2][0] = float(2 * (qx * qz - qy * qw));
+      r.m[2][1] = float(2 * (qy * qz + qx * qw));
+      r.m[2][2] = float(1 - 2 * (qx * qx + qy * qy));
+    }
+    if (node.scale.size() == 3) s = Mat3x4::scale({float(node.scale[0]), float(node.scale[1]), float(node.scale[2])});
+    return t * r * s;
+  }
+
+  void visitNode(int index, const Mat3x4& parent, int depth) {
+    if (index < 0 || size_t(index) >= model_.nodes.size()) fail("node " + std::to_string(index) + " does not exist");
+    if (depth > 256) fail("the node hierarchy is deeper than 256 levels (a cycle?)");
+    const tinygltf::Node& node = model_.nodes[index];
+    const Mat3x4 world = parent * nodeTransform(node);
+    if (node.mesh >= 0) {
+      if (size_t(node.mesh) >= model_.meshes.size())
+        fail("node " + std::to_string(index) + " uses mesh " + std::to_string(node.mesh) + ", which does not exist");
+      const int meshIndex = meshFor(node.mesh);
+      if (meshIndex >= 0) {
+        if (std::abs(world.determinant()) < 1e-30)
+          warn("node " + std::to_string(index) + " has a singular transform; skipped");
+        else
+          scene_.instances.push_back({uint32_t(meshIndex), world, uint32_t(index), 0xFF});
+      }
+    }
+    for (int child : node.children) visitNode(child, world, depth + 1);
+  }
+
+  // Our mesh for glTF mesh `index` (its triangle primitives merged), or -1 when it has no triangles.
+  int meshFor(int index) {
+    if (auto it = gltfToMesh_.find(index); it != gltfToMesh_.end()) return it->second;
+    const tinygltf::Mesh& in = model_.meshes[index];
+    Mesh out;
+    out.name = in.name.empty() ? "mesh" + std::to_string(index) : in.name;
+    bool anyNormals = false, anyUvs = false, missingNormals = false;
+    for (size_t p = 0; p < in.primitives.size(); ++p) {
+      const tinygltf::Primitive& prim = in.primitives[p];
+      const std::string where = "mesh " + std::to_string(index) + " (\"" + in.name + "\") primitive " + std::to_string(p);
+      if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) {
+        warn(where + ": mode " + std::to_string(prim.mode) + " is not triangles; skipped");
+        continue;
+      }
+      auto pos = prim.attributes.find("POSITION");
+      if (pos == prim.attributes.end()) fail(where + " has no POSITION attribute");
+      const uint32_t base = uint32_t(out.positions.size());
+      std::vector<Vec3> positions = readVec<Vec3, 3>(pos->second, where + " POSITION");
+      const size_t vertexCount = positions.size();
+      out.positions.insert(out.positions.end(), positions.begin(), positions.end());
+
+      std::vector<Vec3> normals;
+      if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) {
+        normals = readVec<Vec3, 3>(it->second, where + " NORMAL");
+        if (normals.size() != vertexCount) fail(where + ": NORMAL count differs from POSITION count");
+        anyNormals = true;
+      } else {
+        missingNormals = true;
+      }
+      std::vector<Vec2> uvs;
+      if (auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end()) {
+        uvs = readVec<Vec2, 2>(it->second, where + " TEXCOORD_0");
+        if (uvs.size() != vertexCount) fail(where + ": TEXCOORD_0 count differs from POSITION count");
+        anyUvs = true;
+      }
+      // Attributes are kept per vertex for all primitives; gaps are filled below.
+      pendingNormals_.push_back(std::move(normals));
+      pendingUvs_.push_back(std::move(uvs));
+
+      std::vector<uint32_t> indices;
+      if (prim.indices >= 0) {
+        indices = readIndices(prim.indices, where);
+      } else {
+        indices.resize(vertexCount);
+        for (size_t i = 0; i < vertexCount; ++i) indices[i] = uint32_t(i);
+      }
+      if (indices.size() % 3 != 0) fail(where + ": " + std::to_string(indices.size()) + " indices is not a multiple of 3");
+      for (size_t i = 0; i < indices.size(); ++i)
+        if (indices[i] >= vertexCount)
+          fail(where + ": index " + std::to_string(indices[i]) + " at position " + std::to_string(i) +
+               " is out of range (" + std::to_string(vertexCount) + " vertices)");
+      uint32_t material = prim.material >= 0 ? uint32_t(prim.material) : defaultMaterial();
+      if (prim.material >= 0 && size_t(prim.material) >= model_.materials.size())
+        fail(where + " uses material " + std::to_string(prim.material) + ", which does not exist");
+      for (uint32_t i : indices) out.indices.push_back(base + i);
+      out.triangleMaterial.insert(out.triangleMaterial.end(), indices.size() / 3, material);
+      pendingCounts_.push_back(vertexCount);
+    }
+    // Merge per-primitive attributes; a primitive without them gets computed normals / zero UVs.
+    if (anyNormals || missingNormals) {
+      std::vector<Vec3> computed = computeVertexNormals(out);
+      size_t at = 0;
+      for (size_t p = 0; p < pendingCounts_.size(); ++p) {
+        for (size_t i = 0; i < pendingCounts_[p]; ++i, ++at)
+          out.normals.push_back(pendingNormals_[p].empty() ? computed[at] : pendingNormals_[p][i]);
+      }
+    }
+    if (anyUvs) {
+      for (size_t p = 0; p < pendingCounts_.size(); ++p)
+        for (size_t i = 0; i < pendingCounts_[p]; ++i)
+          out.uvs.push_back(pendingUvs_[p].empty() ? Vec2{} : pendingUvs_[p][i]);
+    }
+    pendingNormals_.clear();
+    pendingUvs_.clear();
+    pendingCounts_.clear();
+    int result = -1;
+    if (!out.indices.empty()) {
+      result = int(scene_.meshes.size());
+      scene_.meshes.push_back(std::move(out));
+    }
+    gltfToMesh_[index] = result;
+    return result;
+  }
+
+  // The bytes of an accessor, validated: returns a pointer to element 0 and the stride.
+  const unsigned char* accessorData(int accessorIndex, const std::string& what, size_t elementSize, size_t* stride,
+                                    size_t* count) const {
+    if (accessorIndex < 0 || size_t(accessorIndex) >= model_.accessors.size())
+      fail(what + ": accessor " + std::to_string(accessorIndex) + " does not exist");
+    const tinygltf::Accessor& a = model_.accessors[accessorIndex];
+    if (a.sparse.isSparse) fail(what + ": sparse accessors are not supported");
+    if (a.bufferView < 0 || size_t(a.bufferView) >= model_.bufferViews.size())
+      fail(what + ": accessor " + std::to_string(accessorIndex) + " has no valid buffer view");
+    const tinygltf::BufferView& view = model_.bufferViews[a.bufferView];
+    if (view.buffer < 0 || size_t(view.buffer) >= model_.buffers.size())
+      fail(what + ": buffer view " + std::to_string(a.bufferView) + " refers to missing buffer " + std::to_string(view.buffer));
+    const tinygltf::Buffer& buffer = model_.buffers[view.buffer];
+    *stride = view.byteStride != 0 ? view.byteStride : elementSize;
+    *count = a.count;
+    const size_t start = view.byteOffset + a.byteOffset;
+    const size_t needed = a.count == 0 ? 0 : (a.count - 1) * *stride + elementSize;
+    if (view.byteOffset + view.byteLength > buffer.data.size())
+      fail(what + ": buffer view " + std::to_string(a.bufferView) + " runs past the end of buffer " +
+           std::to_string(view.buffer) + " (" + std::to_string(buffer.data.size()) + " bytes; missing or truncated?)");
+    if (a.byteOffset + needed > view.byteLength)
+      fail(what + ": accessor " + std::to_string(accessorIndex) + " runs past the end of its buffer view");
+    return buffer.data.data() + start;
+  }
+
+  template <typename V, int N>
+  std::vector<V> readVec(int accessorIndex, const std::string& what) const {
+    if (accessorIndex < 0 || size_t(accessorIndex) >= model_.accessors.size())
+      fail(what + ": accessor " + std::to_string(accessorIndex) + " does not exist");
+    const tinygltf::Accessor& a = model_.accessors[accessorIndex];
+    const int expectedType = N == 3 ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC2;
+    if (a.type != expectedType) fail(what + ": expected a VEC" + std::to_string(N) + " accessor");
+    size_t componentSize = 0;
+    switch (a.componentType) {
+      case TINYGLTF_COMPONENT_TYPE_FLOAT: componentSize = 4; break;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: case TINYGLTF_COMPONENT_TYPE_SHORT: componentSize = 2; break;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: case TINYGLTF_COMPONENT_TYPE_BYTE: componentSize = 1; break;
+      default: fail(what + ": unsupported component type " + std::to_string(a.componentType));
+    }
+    if (componentSize != 4 && !a.normalized) fail(what + ": integer components must be normalized");
+    size_t stride = 0, count = 0;
+    const unsigned char* data = accessorData(accessorIndex, what, componentSize * N, &stride, &count);
+    std::vector<V> out(count);
+    for (size_t i = 0; i < count; ++i) {
+      float c[3] = {0, 0, 0};
+      for (int k = 0; k < N; ++k) {
+        const unsigned char* p = data + i * stride + k * componentSize;
+        switch (a.componentType) {
+          case TINYGLTF_COMPONENT_TYPE_FLOAT: std::memcpy(&c[k], p, 4); break;
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t v; std::memcpy(&v, p, 2); c[k] = v / 65535.0f; break; }
+          case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t v; std::memcpy(&v, p, 2); c[k] = std::max(v / 32767.0f, -1.0f); break; }
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: c[k] = *p / 255.0f; break;
+          default: c[k] = std::max(int8_t(*p) / 127.0f, -1.0f); break;
+        }
+        if (!std::isfinite(c[k])) fail(what + ": element " + std::to_string(i) + " is not finite");
+      }
+      if constexpr (N == 3) out[i] = V{c[0], c[1], c[2]};
+      else out[i] = V{c[0], c[1]};
+    }
+    return out;
+  }
+
+  std::vector<uint32_t> readIndices(int accessorIndex, const std::string& where) const {
+    const std::string what = where + " indices";
+    if (accessorIndex < 0 || size_t(accessorIndex) >= model_.accessors.size())
+      fail(what + ": accessor " + std::to_string(accessorIndex) + " does not exist");
+    const tinygltf::Accessor& a = model_.accessors[accessorIndex];
+    if (a.type != TINYGLTF_TYPE_SCALAR) fail(what + ": expected a SCALAR accessor");
+    size_t size = 0;
+    switch (a.componentType) {
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: size = 4; break;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: size = 2; break;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: size = 1; break;
+      default: fail(what + ": component type " + std::to_string(a.componentType) + " is not an index type");
+    }
+    size_t stride = 0, count = 0;
+    const unsigned char* data = accessorData(accessorIndex, what, size, &stride, &count);
+    std::vector<uint32_t> out(count);
+    for (size_t i = 0; i < count; ++i) {
+      const unsigned char* p = data + i * stride;
+      if (size == 4) std::memcpy(&out[i], p, 4);
+      else if (size == 2) { uint16_t v; std::memcpy(&v, p, 2); out[i] = v; }
+      else out[i] = *p;
+    }
+    return out;
+  }
+
+  std::string file_;
+  const tinygltf::Model& model_;
+  Scene& scene_;
+  LoadWarnings* warnings_;
+  int defaultMaterial_ = -1;
+  std::map<int, int> gltfToMesh_;
+  std::map<int, int32_t> imageToTexture_;
+  std::vector<std::vector<Vec3>> pendingNormals_;
+  std::vector<std::vector<Vec2>> pendingUvs_;
+  std::vector<size_t> pendingCounts_;
+};
+
+// tinygltf's own decoder, with the image's file named when it fails.
+bool loadImageNamingTheFile(tinygltf::Image* image, const int index, std::string* err, std::string* warn, int width,
+                            int height, const unsigned char* bytes, int size, void*) {
+  if (tinygltf::LoadImageData(image, index, err, warn, width, height, bytes, size, nullptr)) return true;
+  if (err != nullptr) {
+    while (!err->empty() && err->back() == '\n') err->pop_back();
+    *err += image->uri.empty() ? " (embedded image)" : " (unreadable image \"" + image->uri + "\")";
+  }
+  return false;
+}
+
+}  // namespace
+
+Scene loadGltf(const std::filesystem::path& file, LoadWarnings* warnings) {
+  const std::string name = file.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) throw SceneError(name + ": no such file");
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(loadImageNamingTheFile, nullptr);
+  tinygltf::Model model;
+  std::string err, warn;
+  bool ok = false;
+  try {
+    const std::string ext = file.extension().string();
+    ok = (ext == ".glb" || ext == ".GLB") ? loader.LoadBinaryFromFile(&model, &err, &warn, name)
+                                          : loader.LoadASCIIFromFile(&model, &err, &warn, name);
+  } catch (const std::exception& e) {
+    throw SceneError(name + ": malformed glTF (" + e.what() + ")");
+  }
+  if (!ok) {
+    while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
+    throw SceneError(name + ": " + (err.empty() ? "not a valid glTF file" : err));
+  }
+  if (warnings != nullptr && !warn.empty()) warnings->messages.push_back(name + ": " + warn);
+  Scene scene;
+  scene.name = file.stem().string();
+  GltfReader(file, model, scene, warnings).read();
+  scene.camera = defaultCameraFor(scene);
+  return scene;
+}
+
+}  // namespace rtwave

@@ -1,0 +1,17 @@
+// Helpers the loaders and procedural scenes share.
+#pragma once
+
+#include <vector>
+
+#include "rtwave/scene.h"
+
+namespace rtwave {
+
+// Area-weighted vertex normals from the mesh's triangles (degenerate triangles contribute nothing;
+// a vertex no triangle touches gets +Y).
+std::vector<Vec3> computeVertexNormals(const Mesh& mesh);
+
+// A view of the whole scene: from the front-right-above of its bounds, looking at the centre.
+Camera defaultCameraFor(const Scene& scene);
+
+}  // namespace rtwave

@@ -1,0 +1,381 @@
+// The built-in scenes: "triangle", "cubes:N" and "atrium". Deterministic: no clock, no global RNG.
+#include <charconv>
+#include <cmath>
+
+#include "rtwave/error.h"
+#include "rtwave/loaders.h"
+#include "scene/mesh_builder.h"
+#include "scene/mesh_utils.h"
+
+namespace rtwave {
+
+namespace {
+
+constexpr float kPi = 3.14159265358979f;
+
+// ---- procedural textures ----
+
+uint32_t hash2(int x, int y, uint32_t seed) {
+  uint32_t h = uint32_t(x) * 0x8DA6B343u ^ uint32_t(y) * 0xD8163841u ^ seed * 0xCB1AB31Fu;
+  h ^= h >> 13;
+  h *= 0x5BD1E995u;
+  return h ^ (h >> 15);
+}
+
+// Value noise in [0, 1) with wrap-around at `period` cells, so textures tile.
+float valueNoise(float x, float y, int period, uint32_t seed) {
+  const int x0 = int(std::floor(x)), y0 = int(std::floor(y));
+  const float fx = x - float(x0), fy = y - float(y0);
+  auto at = [&](int i, int j) {
+    return float(hash2(((i % period) + period) % period, ((j % period) + period) % period, seed) & 0xFFFF) / 65536.0f;
+  };
+  const float sx = fx * fx * (3 - 2 * fx), sy = fy * fy * (3 - 2 * fy);
+  const float a = at(x0, y0) + (at(x0 + 1, y0) - at(x0, y0)) * sx;
+  const float b = at(x0, y0 + 1) + (at(x0 + 1, y0 + 1) - at(x0, y0 + 1)) * sx;
+  return a + (b - a) * sy;
+}
+
+float fbm(float u, float v, int baseCells, uint32_t seed) {
+  float sum = 0, amp = 0.5f, norm = 0;
+  for (int octave = 0, cells = baseCells; octave < 4; ++octave, cells *= 2, amp *= 0.5f) {
+    sum += amp * valueNoise(u * float(cells), v * float(cells), cells, seed + uint32_t(octave));
+    norm += amp;
+  }
+  return sum / norm;
+}
+
+template <typename F>
+Texture makeTexture(const std::string& name, uint32_t size, F colorAt) {
+  Texture tex;
+  tex.name = name;
+  Texture::Level level;
+  level.width = level.height = size;
+  level.rgba.resize(size_t(size) * size * 4);
+  for (uint32_t y = 0; y < size; ++y)
+    for (uint32_t x = 0; x < size; ++x) {
+      const Vec3 c = colorAt((float(x) + 0.5f) / float(size), (float(y) + 0.5f) / float(size));
+      uint8_t* p = &level.rgba[(size_t(y) * size + x) * 4];
+      p[0] = uint8_t(std::clamp(c.x, 0.0f, 1.0f) * 255.0f + 0.5f);
+      p[1] = uint8_t(std::clamp(c.y, 0.0f, 1.0f) * 255.0f + 0.5f);
+      p[2] = uint8_t(std::clamp(c.z, 0.0f, 1.0f) * 255.0f + 0.5f);
+      p[3] = 255;
+    }
+  tex.mips.push_back(std::move(level));
+  tex.generateMips();
+  return tex;
+}
+
+Vec3 mix(Vec3 a, Vec3 b, float t) { return a + (b - a) * t; }
+
+// ---- triangle ----
+
+Scene triangleScene() {
+  Scene scene;
+  scene.name = "triangle";
+  MeshBuilder b("triangle");
+  const uint32_t v0 = b.vertex({-1, -1, 0}, {0, 0}), v1 = b.vertex({1, -1, 0}, {1, 0}), v2 = b.vertex({0, 1, 0}, {0.5f, 1});
+  b.triangle(v0, v1, v2, 0);
+  scene.meshes.push_back(b.take());
+  Material m;
+  m.name = "orange";
+  m.baseColorFactor = {0.9f, 0.55f, 0.2f, 1};
+  scene.materials.push_back(m);
+  scene.instances.push_back({0, Mat3x4::identity(), 0, 0xFF});
+  scene.camera = {{0, 0, 2.5f}, {0, 0, 0}, {0, 1, 0}, 60.0f};
+  return scene;
+}
+
+// ---- cubes:N ----
+
+Scene cubesScene(int n) {
+  Scene scene;
+  scene.name = "cubes:" + std::to_string(n);
+  MeshBuilder b("cube");
+  b.box({{-0.5f, -0.5f, -0.5f}, {0.5f, 0.5f, 0.5f}}, 0);
+  scene.meshes.push_back(b.take());
+  Material m;
+  m.name = "cube";
+  m.baseColorFactor = {0.75f, 0.75f, 0.78f, 1};
+  scene.materials.push_back(m);
+  const float spacing = 2.0f, offset = 0.5f * float(n - 1) * spacing;
+  uint32_t index = 0;
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x, ++index) {
+        const Vec3 p{float(x) * spacing - offset, float(y) * spacing - offset, float(z) * spacing - offset};
+        // A deterministic per-instance turn, so instance bounds are not all alike.
+        const float angle = float(hash2(x, y * 131 + z, 7) % 628) / 100.0f;
+        const Mat3x4 xf = Mat3x4::translation(p) * Mat3x4::rotation(normalize(Vec3{0.3f, 1.0f, 0.2f}), angle);
+        scene.instances.push_back({0, xf, index, 0xFF});
+      }
+  scene.sun.direction = normalize(Vec3{0.4f, 1.0f, 0.3f});
+  scene.camera = defaultCameraFor(scene);
+  return scene;
+}
+
+// ---- atrium ----
+// A Sponza-sized interior: a court 28 m x 10 m open to the sky, surrounded on two floors by colonnades
+// of round columns carrying semicircular arches, a balustrade along the gallery, hanging cloth
+// banners, a tiled floor, and the outer walls. About 250k triangles, in a few hundred instances.
+
+enum AtriumMaterial : uint32_t { kTiles, kStone, kPlaster, kBannerRed, kBannerGreen, kBannerBlue, kMaterialCount };
+
+struct AtriumLayout {
+  static constexpr float courtX = 14.0f, courtZ = 5.0f;  // half-extents of the open court
+  static constexpr float aisle = 3.5f;                   // depth of the colonnaded aisles
+  static constexpr float groundHeight = 5.0f, galleryY = 6.0f, upperHeight = 4.0f, roofY = 11.5f;
+};
+
+Mesh columnMesh(const std::string& name, float radius, float height) {
+  MeshBuilder b(name);
+  const float plinth = 0.25f, capital = 0.35f;
+  b.box({{-radius * 1.4f, 0, -radius * 1.4f}, {radius * 1.4f, plinth, radius * 1.4f}}, kStone);
+  // Base moulding, shaft with a slight entasis, capital flaring to the abacus.
+  b.lathe({0, plinth, 0}, 32, 6, [&](float v) { return Vec2{radius * (1.25f - 0.25f * v + 0.08f * std::sin(v * kPi)), 0.2f * v}; },
+          kStone);
+  const float shaftBottom = plinth + 0.2f, shaftTop = height - capital - 0.12f;
+  b.lathe({0, shaftBottom, 0}, 32, 16,
+          [&](float v) { return Vec2{radius * (1.0f - 0.12f * v * v), (shaftTop - shaftBottom) * v}; }, kStone, {2, 6});
+  b.lathe({0, shaftTop, 0}, 32, 6, [&](float v) { return Vec2{radius * (0.88f + 0.55f * v * v), capital * v}; },
+          kStone);
+  b.box({{-radius * 1.5f, height - 0.12f, -radius * 1.5f}, {radius * 1.5f, height, radius * 1.5f}}, kStone);
+  return b.take();
+}
+
+// An arch block between two columns `2 * halfWidth` apart: a semicircular opening of width `span`
+// springing at y = 0, the wall above it up to y = top, and piers over the columns from y = pierBottom
+// (the capitals' top). Depth along z.
+Mesh archMesh(const std::string& name, float span, float halfWidth, float pierBottom, float top, float depth) {
+  MeshBuilder b(name);
+  const float r = 0.5f * span, hz = 0.5f * depth;
+  const int n = 48;
+  // Intrados: the half-cylinder underside, facing down and inwards.
+  b.surface(n, 4, [&](float u, float v) {
+    const float a = kPi * u;
+    return Vec3{r * std::cos(a), r * std::sin(a), -hz + depth * v};
+  }, kStone, {4, 1});
+  // Front and back faces: each intrados point joined to the point straight above it on y = top.
+  for (int side = 0; side < 2; ++side) {
+    const float z = side == 0 ? hz : -hz;
+    b.surface(n, 1, [&](float u, float v) {
+      const float a = kPi * (side == 0 ? 1.0f - u : u);
+      const float x = r * std::cos(a), y = r * std::sin(a);
+      return Vec3{x, y + (top - y) * v, z};
+    }, kStone, {4, 1});
+  }
+  b.box({{-halfWidth, top - 0.15f, -hz}, {halfWidth, top - 0.01f, hz}}, kStone, 0.5f);
+  b.box({{r, pierBottom, -hz}, {halfWidth, top, hz}}, kStone, 0.5f);
+  b.box({{-halfWidth, pierBottom, -hz}, {-r, top, hz}}, kStone, 0.5f);
+  return b.take();
+}
+
+Mesh balusterMesh() {
+  MeshBuilder b("baluster");
+  b.lathe({0, 0, 0}, 16, 14, [](float v) {
+    const float r = 0.05f + 0.035f * std::sin(v * kPi * 1.5f + 0.3f) * std::sin(v * kPi);
+    return Vec2{r, 0.9f * v};
+  }, kStone);
+  return b.take();
+}
+
+Mesh bannerMesh(uint32_t material, float width, float height, uint32_t seed) {
+  MeshBuilder b("banner");
+  const float phase = float(seed % 100) / 100.0f * 2.0f * kPi;
+  // Hangs from its top edge (v = 0) downwards, in folds that deepen towards the hem.
+  b.surface(40, 60, [&](float u, float v) {
+    const float fold = 0.08f * v * std::sin(u * 6.0f * kPi + phase) + 0.12f * v * v;
+    const float sag = 0.05f * std::sin(u * kPi);
+    return Vec3{(u - 0.5f) * width, -v * height - sag * (1.0f - v), fold};
+  }, material, {1, 1});
+  return b.take();
+}
+
+Mesh tileMesh() {
+  MeshBuilder b("floor tile");
+  b.box({{0.02f, -0.05f, 0.02f}, {0.98f, 0.0f, 0.98f}}, kTiles, 1.0f);
+  return b.take();
+}
+
+Mesh wallsMesh() {
+  using L = AtriumLayout;
+  MeshBuilder b("walls");
+  const float ox = L::courtX + L::aisle, oz = L::courtZ + L::aisle, t = 0.4f;
+  b.box({{-ox - t, -0.05f, -oz - t}, {ox + t, L::roofY, -oz}}, kPlaster, 0.5f);
+  b.box({{-ox - t, -0.05f, oz}, {ox + t, L::roofY, oz + t}}, kPlaster, 0.5f);
+  b.box({{-ox - t, -0.05f, -oz}, {-ox, L::roofY, oz}}, kPlaster, 0.5f);
+  b.box({{ox, -0.05f, -oz}, {ox + t, L::roofY, oz}}, kPlaster, 0.5f);
+  // Gallery floor and aisle roofs: slabs over the aisles on all four sides.
+  for (float y : {L::galleryY - 0.3f, L::roofY - 0.3f}) {
+    b.box({{-ox, y, L::courtZ}, {ox, y + 0.3f, oz}}, kStone, 0.5f);
+    b.box({{-ox, y, -oz}, {ox, y + 0.3f, -L::courtZ}}, kStone, 0.5f);
+    b.box({{L::courtX, y, -L::courtZ}, {ox, y + 0.3f, L::courtZ}}, kStone, 0.5f);
+    b.box({{-ox, y, -L::courtZ}, {-L::courtX, y + 0.3f, L::courtZ}}, kStone, 0.5f);
+  }
+  // Handrail of the gallery balustrade.
+  const float rail = L::galleryY + 0.9f, cx = L::courtX, cz = L::courtZ;
+  b.box({{-cx, rail, cz - 0.1f}, {cx, rail + 0.1f, cz + 0.1f}}, kStone);
+  b.box({{-cx, rail, -cz - 0.1f}, {cx, rail + 0.1f, -cz + 0.1f}}, kStone);
+  b.box({{cx - 0.1f, rail, -cz}, {cx + 0.1f, rail + 0.1f, cz}}, kStone);
+  b.box({{-cx - 0.1f, rail, -cz}, {-cx + 0.1f, rail + 0.1f, cz}}, kStone);
+  return b.take();
+}
+
+// Column positions around the court's rectangle: every `step` along the long sides, and the
+// positions in between the corners on the short sides.
+std::vector<Vec3> colonnade(float step) {
+  using L = AtriumLayout;
+  std::vector<Vec3> out;
+  const int along = int(std::lround(2 * L::courtX / step));
+  for (int i = 0; i <= along; ++i) {
+    const float x = -L::courtX + float(i) * step;
+    out.push_back({x, 0, L::courtZ});
+    out.push_back({x, 0, -L::courtZ});
+  }
+  for (float z : {-2.5f, 0.0f, 2.5f}) {
+    out.push_back({L::courtX, 0, z});
+    out.push_back({-L::courtX, 0, z});
+  }
+  return out;
+}
+
+Scene atriumScene() {
+  using L = AtriumLayout;
+  Scene scene;
+  scene.name = "atrium";
+
+  // Textures: marble tiles, sandstone, plaster, and three banner cloths.
+  scene.textures.push_back(makeTexture("marble tiles", 256, [](float u, float v) {
+    const bool dark = (int(u * 2) + int(v * 2)) % 2 == 1;
+    const float vein = fbm(u, v, 4, 11);
+    const Vec3 base = dark ? Vec3{0.32f, 0.28f, 0.26f} : Vec3{0.82f, 0.78f, 0.7f};
+    return mix(base, base * 0.7f, std::pow(std::abs(std::sin((u + vein) * 12.0f)), 8.0f));
+  }));
+  scene.textures.push_back(makeTexture("sandstone", 256, [](float u, float v) {
+    const float n = fbm(u, v, 8, 23);
+    return mix(Vec3{0.62f, 0.52f, 0.4f}, Vec3{0.8f, 0.7f, 0.55f}, n);
+  }));
+  scene.textures.push_back(makeTexture("plaster", 128, [](float u, float v) {
+    const float n = fbm(u, v, 4, 37);
+    return mix(Vec3{0.72f, 0.66f, 0.58f}, Vec3{0.84f, 0.8f, 0.72f}, n);
+  }));
+  const Vec3 cloth[3] = {{0.6f, 0.08f, 0.06f}, {0.08f, 0.4f, 0.12f}, {0.08f, 0.14f, 0.5f}};
+  for (int i = 0; i < 3; ++i)
+    scene.textures.push_back(makeTexture("banner cloth " + std::to_string(i), 128, [&](float u, float v) {
+      const bool stripe = std::abs(u - 0.5f) > 0.38f || std::fmod(v * 6.0f, 1.0f) < 0.06f;
+      const Vec3 gold{0.75f, 0.6f, 0.2f};
+      return (stripe ? gold : cloth[i]) * (0.85f + 0.15f * fbm(u, v, 16, 51 + uint32_t(i)));
+    }));
+  const char* names[kMaterialCount] = {"tiles", "stone", "plaster", "banner red", "banner green", "banner blue"};
+  for (uint32_t i = 0; i < kMaterialCount; ++i) {
+    Material m;
+    m.name = names[i];
+    m.baseColorTexture = int32_t(i);
+    m.twoSided = i >= kBannerRed;  // cloth is seen from both sides
+    scene.materials.push_back(m);
+  }
+
+  // Meshes: one per distinct shape; every mesh is used by instances.
+  enum : uint32_t { kTile, kGroundColumn, kUpperColumn, kGroundArch, kUpperArch, kBaluster, kWalls, kBanner0 };
+  const float step = 2.8f;
+  scene.meshes.push_back(tileMesh());
+  scene.meshes.push_back(columnMesh("ground column", 0.35f, L::groundHeight));
+  scene.meshes.push_back(columnMesh("upper column", 0.28f, L::upperHeight));
+  // Each arch springs a radius below its capitals, so its crown meets the slab above.
+  const float groundRise = 0.5f * (step - 0.7f), upperRise = 0.5f * (step - 0.56f);
+  scene.meshes.push_back(archMesh("ground arch", step - 0.7f, step / 2, groundRise,
+                                  L::galleryY - 0.3f - L::groundHeight + groundRise, 0.7f));
+  scene.meshes.push_back(archMesh("upper arch", step - 0.56f, step / 2, upperRise,
+                                  L::roofY - 0.3f - (L::galleryY + L::upperHeight) + upperRise, 0.56f));
+  scene.meshes.push_back(balusterMesh());
+  scene.meshes.push_back(wallsMesh());
+  for (uint32_t i = 0; i < 6; ++i) scene.meshes.push_back(bannerMesh(kBannerRed + i % 3, 1.6f, 3.6f, 17 * i + 3));
+
+  uint32_t custom = 0;
+  auto place = [&](uint32_t mesh, const Mat3x4& xf) { scene.instances.push_back({mesh, xf, custom++, 0xFF}); };
+
+  // Floor tiles: 1 m tiles over the whole interior.
+  const int tilesX = int(2 * (L::courtX + L::aisle)), tilesZ = int(2 * (L::courtZ + L::aisle));
+  for (int z = 0; z < tilesZ; ++z)
+    for (int x = 0; x < tilesX; ++x)
+      place(kTile, Mat3x4::translation({-(L::courtX + L::aisle) + float(x), 0, -(L::courtZ + L::aisle) + float(z)}));
+  place(kWalls, Mat3x4::identity());
+
+  // Columns on both floors, and an arch over every gap between neighbouring columns.
+  const std::vector<Vec3> columns = colonnade(step);
+  for (const Vec3& c : columns) {
+    place(kGroundColumn, Mat3x4::translation(c));
+    place(kUpperColumn, Mat3x4::translation(c + Vec3{0, L::galleryY, 0}));
+  }
+  const Mat3x4 quarterTurn = Mat3x4::rotation({0, 1, 0}, kPi / 2);
+  auto archesAlong = [&](uint32_t mesh, float springY, float archSpan) {
+    for (float z : {L::courtZ, -L::courtZ})
+      for (float x = -L::courtX + archSpan / 2; x < L::courtX; x += archSpan)
+        place(mesh, Mat3x4::translation({x, springY, z}));
+    for (float x : {L::courtX, -L::courtX})
+      for (float z : {-3.75f, -1.25f, 1.25f, 3.75f})
+        place(mesh, Mat3x4::translation({x, springY, z}) * quarterTurn * Mat3x4::scale({2.5f / step, 1, 1}));
+  };
+  archesAlong(kGroundArch, L::groundHeight - groundRise, step);
+  archesAlong(kUpperArch, L::galleryY + L::upperHeight - upperRise, step);
+
+  // Balusters along the gallery edge, between the columns.
+  for (float z : {L::courtZ, -L::courtZ})
+    for (float x = -L::courtX + 0.45f; x < L::courtX - 0.3f; x += 0.35f) {
+      const float toColumn = std::abs(std::remainder(x + L::courtX, step));
+      if (toColumn > 0.4f) place(kBaluster, Mat3x4::translation({x, L::galleryY, z}));
+    }
+  for (float x : {L::courtX, -L::courtX})
+    for (float z = -L::courtZ + 0.45f; z < L::courtZ - 0.3f; z += 0.35f) {
+      const float toColumn = std::abs(std::remainder(z + L::courtZ, 2.5f));
+      if (toColumn > 0.4f) place(kBaluster, Mat3x4::translation({x, L::galleryY, z}));
+    }
+
+  // Banners hanging from the gallery handrail into the court, in the middle of alternate bays.
+  int banner = 0;
+  for (float z : {L::courtZ - 0.15f, -L::courtZ + 0.15f})
+    for (int bay = 1; bay < 10; bay += 2, ++banner) {
+      const float x = -L::courtX + (float(bay) + 0.5f) * step;
+      const Mat3x4 facing = z > 0 ? Mat3x4::rotation({0, 1, 0}, kPi) : Mat3x4::identity();
+      place(kBanner0 + uint32_t(banner % 6), Mat3x4::translation({x, L::galleryY + 1.0f, z}) * facing);
+    }
+
+  scene.sun.direction = normalize(Vec3{0.35f, 1.0f, 0.22f});
+  scene.sun.color = {3.2f, 3.0f, 2.7f};
+  scene.ambient = {0.22f, 0.26f, 0.34f};
+  scene.camera = {{-15.5f, 2.0f, 0.6f}, {10.0f, 4.8f, -0.8f}, {0, 1, 0}, 62.0f};
+  return scene;
+}
+
+}  // namespace
+
+bool isProceduralScene(std::string_view name) {
+  return name == "triangle" || name == "atrium" || name.rfind("cubes:", 0) == 0;
+}
+
+Scene makeProceduralScene(std::string_view name) {
+  if (name == "triangle") return triangleScene();
+  if (name == "atrium") return atriumScene();
+  if (name.rfind("cubes:", 0) == 0) {
+    const std::string_view digits = name.substr(6);
+    int n = 0;
+    auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), n);
+    if (ec != std::errc() || end != digits.data() + digits.size() || n < 1 || n > 64)
+      throw SceneError("scene \"" + std::string(name) + "\": cubes:N needs a whole number N from 1 to 64");
+    return cubesScene(n);
+  }
+  throw SceneError("unknown scene \"" + std::string(name) +
+                   "\": built-in scenes are triangle, cubes:N (1 <= N <= 64) and atrium; or give a .gltf, .glb "
+                   "or .obj file");
+}
+
+Scene loadScene(std::string_view nameOrPath, LoadWarnings* warnings) {
+  if (isProceduralScene(nameOrPath)) return makeProceduralScene(nameOrPath);
+  const std::filesystem::path path(nameOrPath);
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".gltf" || ext == ".glb") return loadGltf(path, warnings);
+  if (ext == ".obj") return loadObj(path, warnings);
+  return makeProceduralScene(nameOrPath);  // throws the "unknown scene" message
+}
+
+}  // namespace rtwave

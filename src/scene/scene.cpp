@@ -1,0 +1,52 @@
+#include "rtwave/scene.h"
+
+namespace rtwave {
+
+void Texture::generateMips() {
+  if (mips.empty()) return;
+  mips.resize(1);
+  while (mips.back().width > 1 || mips.back().height > 1) {
+    const Level& src = mips.back();
+    Level dst;
+    dst.width = std::max(1u, src.width / 2);
+    dst.height = std::max(1u, src.height / 2);
+    dst.rgba.resize(size_t(dst.width) * dst.height * 4);
+    for (uint32_t y = 0; y < dst.height; ++y) {
+      for (uint32_t x = 0; x < dst.width; ++x) {
+        for (int c = 0; c < 4; ++c) {
+          unsigned sum = 0;
+          for (uint32_t dy = 0; dy < 2; ++dy)
+            for (uint32_t dx = 0; dx < 2; ++dx) {
+              const uint32_t sx = std::min(src.width - 1, 2 * x + dx), sy = std::min(src.height - 1, 2 * y + dy);
+              sum += src.rgba[(size_t(sy) * src.width + sx) * 4 + c];
+            }
+          dst.rgba[(size_t(y) * dst.width + x) * 4 + c] = uint8_t((sum + 2) / 4);
+        }
+      }
+    }
+    mips.push_back(std::move(dst));
+  }
+}
+
+size_t Scene::meshTriangleCount() const {
+  size_t n = 0;
+  for (const Mesh& m : meshes) n += m.triangleCount();
+  return n;
+}
+
+size_t Scene::instancedTriangleCount() const {
+  size_t n = 0;
+  for (const Instance& i : instances) n += meshes[i.mesh].triangleCount();
+  return n;
+}
+
+Aabb Scene::worldBounds() const {
+  std::vector<Aabb> meshBounds(meshes.size());
+  for (size_t m = 0; m < meshes.size(); ++m)
+    for (const Vec3& p : meshes[m].positions) meshBounds[m].grow(p);
+  Aabb out;
+  for (const Instance& i : instances) out.grow(transformAabb(i.objectToWorld, meshBounds[i.mesh]));
+  return out;
+}
+
+}  // namespace rtwave

@@ -1,0 +1,211 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <random>
+
+#include "rtwave/error.h"
+#include "rtwave/loaders.h"
+#include "support/test_paths.h"
+
+namespace rtwave {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A fresh directory per test for the broken copies made at test time.
+class TempDir {
+ public:
+  TempDir() {
+    path_ = fs::temp_directory_path() / ("rtwave-test-" + std::to_string(::getpid()) + "-" +
+                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  [[nodiscard]] const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+void writeFile(const fs::path& p, const std::string& bytes) {
+  std::ofstream out(p, std::ios::binary);
+  out << bytes;
+}
+
+// Loading must throw SceneError naming the file (and `expect`, when given); anything else fails.
+void expectLoadError(const fs::path& file, const std::string& expect = {}) {
+  try {
+    Scene scene = loadScene(file.string());
+    ADD_FAILURE() << file << " loaded (" << scene.instances.size() << " instances); expected an error";
+  } catch (const SceneError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(file.string()), std::string::npos) << "the error does not name the file: " << what;
+    if (!expect.empty()) EXPECT_NE(what.find(expect), std::string::npos) << what;
+  }
+}
+
+TEST(GltfLoader, BoxTexturedCounts) {
+  LoadWarnings warnings;
+  const Scene scene = loadGltf(test::kBoxTextured, &warnings);
+  EXPECT_EQ(scene.meshTriangleCount(), 12u);
+  EXPECT_EQ(scene.instances.size(), 1u);
+  EXPECT_EQ(scene.materials.size(), 1u);
+  ASSERT_EQ(scene.textures.size(), 1u);
+  EXPECT_EQ(scene.materials[0].baseColorTexture, 0);
+  const Texture& tex = scene.textures[0];
+  EXPECT_GT(tex.mips.size(), 1u);
+  EXPECT_EQ(tex.mips.back().width, 1u);
+  EXPECT_EQ(tex.mips.back().height, 1u);
+  EXPECT_EQ(scene.meshes[0].uvs.size(), scene.meshes[0].positions.size());
+  EXPECT_EQ(scene.meshes[0].normals.size(), scene.meshes[0].positions.size());
+}
+
+// 75,730 triangles in the meshes; 121,496 once its 82 nodes are instanced (shared/notes): 67 of those
+// nodes carry a mesh.
+TEST(GltfLoader, CylinderEngineCounts) {
+  const Scene scene = loadGltf(test::kCylinderEngine);
+  EXPECT_EQ(scene.meshTriangleCount(), 75730u);
+  EXPECT_EQ(scene.instancedTriangleCount(), 121496u);
+  EXPECT_EQ(scene.instances.size(), 67u);
+  EXPECT_LT(scene.meshes.size(), scene.instances.size()) << "meshes used by several nodes must be shared";
+  EXPECT_GT(scene.materials.size(), 1u);
+}
+
+TEST(GltfLoader, EmbeddedAndBinaryVariantsMatchTheSeparateFiles) {
+  const Scene separate = loadGltf(test::kBoxTextured);
+  for (const char* variant : {"glTF2/BoxTextured-glTF-Embedded/BoxTextured.gltf", "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"}) {
+    const Scene other = loadGltf(test::kModels / variant);
+    EXPECT_EQ(other.meshTriangleCount(), separate.meshTriangleCount()) << variant;
+    ASSERT_EQ(other.textures.size(), 1u) << variant;
+    EXPECT_EQ(other.textures[0].mips[0].rgba, separate.textures[0].mips[0].rgba) << variant;
+  }
+}
+
+TEST(GltfLoader, MalformedFilesShippedByAssimpGiveErrors) {
+  expectLoadError(test::kModels / "glTF2/IndexOutOfRange/IndexOutOfRange.gltf", "out of range");
+  expectLoadError(test::kModels / "glTF2/IndexOutOfRange/AllIndicesOutOfRange.gltf", "out of range");
+  expectLoadError(test::kModels / "glTF2/MissingBin/BoxTextured.gltf");
+  expectLoadError(test::kModels / "glTF2/SchemaFailures/sceneWrongType.gltf");
+}
+
+TEST(GltfLoader, RecursiveNodesDoNotHang) {
+  // A node that is its own descendant: either a clear error or a bounded load, never a crash.
+  try {
+    loadGltf(test::kModels / "glTF2/RecursiveNodes/RecursiveNodes.gltf");
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("RecursiveNodes.gltf"), std::string::npos);
+  }
+}
+
+TEST(GltfLoader, TruncatedBinaryGivesAnError) {
+  TempDir dir;
+  const std::string bytes = readFile(test::kCylinderEngine);
+  for (size_t keep : {size_t(0), size_t(11), size_t(20), bytes.size() / 2, bytes.size() - 1}) {
+    const fs::path cut = dir.path() / ("cut" + std::to_string(keep) + ".glb");
+    writeFile(cut, bytes.substr(0, keep));
+    expectLoadError(cut);
+  }
+}
+
+TEST(GltfLoader, CorruptedCopiesNeverCrash) {
+  TempDir dir;
+  const std::string json = readFile(test::kBoxTextured);
+  std::mt19937 rng(1234);
+  fs::copy_file(test::kBoxTextured.parent_path() / "BoxTextured0.bin", dir.path() / "BoxTextured0.bin");
+  fs::copy_file(test::kBoxTextured.parent_path() / "CesiumLogoFlat.png", dir.path() / "CesiumLogoFlat.png");
+  for (int trial = 0; trial < 40; ++trial) {
+    std::string broken = json;
+    for (int k = 0; k < 4; ++k) broken[rng() % broken.size()] = char("{}[]\",:0-9x"[rng() % 11]);
+    const fs::path file = dir.path() / ("broken" + std::to_string(trial) + ".gltf");
+    writeFile(file, broken);
+    try {
+      loadGltf(file);  // some corruptions are harmless (inside a name): loading is fine then
+    } catch (const SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(GltfLoader, UnreadableImageIsNamed) {
+  TempDir dir;
+  fs::copy_file(test::kBoxTextured, dir.path() / "box.gltf");
+  fs::copy_file(test::kBoxTextured.parent_path() / "BoxTextured0.bin", dir.path() / "BoxTextured0.bin");
+  writeFile(dir.path() / "CesiumLogoFlat.png", "this is not a PNG");
+  expectLoadError(dir.path() / "box.gltf", "CesiumLogoFlat.png");
+}
+
+TEST(GltfLoader, MissingBufferIsNamed) {
+  TempDir dir;
+  fs::copy_file(test::kBoxTextured, dir.path() / "box.gltf");
+  expectLoadError(dir.path() / "box.gltf", "BoxTextured0.bin");
+}
+
+TEST(GltfLoader, NonTrianglePrimitivesAreSkippedWithAWarning) {
+  TempDir dir;
+  // Two primitives over the same three vertices: a triangle and a line strip.
+  const std::string gltf = R"({
+    "asset": {"version": "2.0"},
+    "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                   "min": [0, 0, 0], "max": [1, 1, 0]}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}, {"attributes": {"POSITION": 0}, "mode": 3}]}],
+    "nodes": [{"mesh": 0}],
+    "scenes": [{"nodes": [0]}],
+    "scene": 0
+  })";
+  writeFile(dir.path() / "mixed.gltf", gltf);
+  LoadWarnings warnings;
+  const Scene scene = loadGltf(dir.path() / "mixed.gltf", &warnings);
+  EXPECT_EQ(scene.meshTriangleCount(), 1u);
+  ASSERT_EQ(warnings.messages.size(), 1u);
+  EXPECT_NE(warnings.messages[0].find("not triangles"), std::string::npos) << warnings.messages[0];
+  ASSERT_EQ(scene.meshes[0].normals.size(), 3u) << "missing normals are computed";
+  EXPECT_FLOAT_EQ(std::abs(scene.meshes[0].normals[0].z), 1.0f);
+}
+
+TEST(ObjLoader, SpiderLoadsWithItsTextures) {
+  LoadWarnings warnings;
+  const Scene scene = loadObj(test::kSpiderObj, &warnings);
+  EXPECT_EQ(scene.meshTriangleCount(), 1368u);
+  EXPECT_EQ(scene.instances.size(), 1u);
+  EXPECT_GE(scene.materials.size(), 5u);
+  // Its MTL names the textures with Windows paths (".\\SpiderTex.jpg"); all five are found.
+  EXPECT_EQ(scene.textures.size(), 5u);
+}
+
+TEST(ObjLoader, MissingTextureIsAWarning) {
+  TempDir dir;
+  writeFile(dir.path() / "tex.mtl", "newmtl painted\nKd 1 0 0\nmap_Kd missing.png\n");
+  writeFile(dir.path() / "tex.obj", "mtllib tex.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl painted\nf 1 2 3\n");
+  LoadWarnings warnings;
+  const Scene scene = loadObj(dir.path() / "tex.obj", &warnings);
+  EXPECT_EQ(scene.materials[0].baseColorTexture, -1);
+  ASSERT_EQ(warnings.messages.size(), 1u);
+  EXPECT_NE(warnings.messages[0].find("missing.png"), std::string::npos) << warnings.messages[0];
+}
+
+TEST(ObjLoader, BrokenFilesGiveErrors) {
+  TempDir dir;
+  writeFile(dir.path() / "bad_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
+  expectLoadError(dir.path() / "bad_index.obj");
+  writeFile(dir.path() / "empty.obj", "# nothing\n");
+  expectLoadError(dir.path() / "empty.obj", "no faces");
+  expectLoadError(dir.path() / "missing.obj", "no such file");
+}
+
+TEST(Scenes, UnknownNamesAndBadCubeCountsAreErrors) {
+  EXPECT_THROW(loadScene("cubes:0"), SceneError);
+  EXPECT_THROW(loadScene("cubes:65"), SceneError);
+  EXPECT_THROW(loadScene("cubes:8x"), SceneError);
+  EXPECT_THROW(loadScene("no-such-scene"), SceneError);
+}
+
+}  // namespace
+}  // namespace rtwave

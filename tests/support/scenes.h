@@ -1,0 +1,22 @@
+// The scenes the accel and reference tests run on, by name: the built-ins and Debian's real glTF files.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "rtwave/loaders.h"
+#include "support/test_paths.h"
+
+namespace rtwave::test {
+
+inline std::vector<std::string> testSceneNames() {
+  return {"triangle", "cubes:4", "atrium", kBoxTextured.string(), kCylinderEngine.string()};
+}
+
+// A short name for test output.
+inline std::string shortName(const std::string& scene) {
+  const size_t slash = scene.find_last_of('/');
+  return slash == std::string::npos ? scene : scene.substr(slash + 1);
+}
+
+}  // namespace rtwave::test
