@@ -1,1 +1,5 @@
-# Benchmarks report ratios against a baseline measured in the same run (see README); none are timed tests.
+# Benchmarks: programs that print Markdown tables of medians, spreads and ratios against a baseline
+# measured in the same run. Speed targets live here, never in tests.
+add_executable(rtwave_cpu_bench cpu_bench.cpp)
+set_target_properties(rtwave_cpu_bench PROPERTIES OUTPUT_NAME rtwave-cpu-bench)
+target_link_libraries(rtwave_cpu_bench PRIVATE rtwave rtwave_warnings)

@@ -42,22 +42,24 @@ class Builder {
     const uint32_t n = uint32_t(order_.size());
     nodes_.reserve(2 * size_t(n) / std::max<uint32_t>(1, s_.maxLeafSize / 2) + 1);
     nodes_.push_back({});
+    // Each task carries its bounds and centroid bounds, computed by the parent's split.
     struct Task {
       uint32_t node, begin, end, depth;
+      Aabb bounds, centroids;
     };
-    std::vector<Task> stack{{0, 0, n, 0}};
+    Task root{0, 0, n, 0, {}, {}};
+    for (uint32_t t = 0; t < n; ++t) {
+      root.bounds.grow(boxes_[t]);
+      root.centroids.grow(centroids_[t]);
+    }
+    std::vector<Task> stack{root};
     while (!stack.empty()) {
       const Task task = stack.back();
       stack.pop_back();
       out.maxDepth = std::max(out.maxDepth, task.depth);
-      Aabb bounds, centroidBounds;
-      for (uint32_t i = task.begin; i < task.end; ++i) {
-        bounds.grow(boxes_[order_[i]]);
-        centroidBounds.grow(centroids_[order_[i]]);
-      }
-      nodes_[task.node].bounds = padBounds(bounds);
-      const uint32_t mid = split(task.begin, task.end, bounds, centroidBounds);
-      if (mid == task.begin) {  // leaf
+      nodes_[task.node].bounds = padBounds(task.bounds);
+      Split split = findSplit(task.begin, task.end, task.bounds, task.centroids);
+      if (split.mid == task.begin) {  // leaf
         nodes_[task.node].first = task.begin;
         nodes_[task.node].count = task.end - task.begin;
         continue;
@@ -68,8 +70,8 @@ class Builder {
       nodes_[task.node].leaf = false;
       nodes_[task.node].left = left;
       nodes_[task.node].right = right;
-      stack.push_back({right, mid, task.end, task.depth + 1});
-      stack.push_back({left, task.begin, mid, task.depth + 1});
+      stack.push_back({right, split.mid, task.end, task.depth + 1, split.rightBounds, split.rightCentroids});
+      stack.push_back({left, task.begin, split.mid, task.depth + 1, split.leftBounds, split.leftCentroids});
     }
 
     out.bounds = nodes_[0].bounds;
@@ -92,47 +94,58 @@ class Builder {
   }
 
  private:
-  // Partitions order_[begin, end) and returns the first index of the right half, or `begin` for a leaf.
-  uint32_t split(uint32_t begin, uint32_t end, const Aabb& bounds, const Aabb& centroidBounds) {
+  struct Split {
+    uint32_t mid;  // first index of the right half; == begin for a leaf
+    Aabb leftBounds, rightBounds, leftCentroids, rightCentroids;
+  };
+
+  // Chooses the cheapest binned cut over all three axes (one pass over the triangles bins all three),
+  // or a leaf; partitions order_[begin, end) and returns both halves' bounds.
+  Split findSplit(uint32_t begin, uint32_t end, const Aabb& bounds, const Aabb& centroidBounds) {
+    Split result{begin, {}, {}, {}, {}};
     const uint32_t count = end - begin;
-    if (count <= 1) return begin;
+    if (count <= 1) return result;
     const float leafCost = s_.intersectionCost * float(count);
     const float parentArea = std::max(bounds.area(), 1e-30f);
+    const uint32_t bins = s_.bins;
+    const Vec3 extent = centroidBounds.extent();
+    float scale[3];
+    for (int a = 0; a < 3; ++a) scale[a] = extent[a] > 0 ? float(bins) / extent[a] : 0.0f;
+    auto& bin = bins_;  // reset only the bins in use: zeroing all 3 x 64 per node dominated the build
+    for (auto& axisBins : bin) std::fill(axisBins.begin(), axisBins.begin() + bins, Bin{});
+    for (uint32_t i = begin; i < end; ++i) {
+      const uint32_t t = order_[i];
+      for (int a = 0; a < 3; ++a) {
+        const uint32_t b = std::min(bins - 1, uint32_t((centroids_[t][a] - centroidBounds.lo[a]) * scale[a]));
+        bin[a][b].count++;
+        bin[a][b].bounds.grow(boxes_[t]);
+      }
+    }
     float bestCost = std::numeric_limits<float>::infinity();
     int bestAxis = -1;
     uint32_t bestCut = 0;
-    const Vec3 extent = centroidBounds.extent();
-    const uint32_t bins = s_.bins;
     for (int axis = 0; axis < 3; ++axis) {
       if (!(extent[axis] > 0)) continue;
-      std::array<Bin, 64> bin{};
-      const float scale = float(bins) / extent[axis];
-      for (uint32_t i = begin; i < end; ++i) {
-        const uint32_t t = order_[i];
-        const uint32_t b = std::min(bins - 1, uint32_t((centroids_[t][axis] - centroidBounds.lo[axis]) * scale));
-        bin[b].count++;
-        bin[b].bounds.grow(boxes_[t]);
-      }
       // rightArea[c] / rightCount[c]: the bins from c to the end.
-      std::array<float, 64> rightArea{};
-      std::array<uint32_t, 64> rightCount{};
+      std::array<float, 64> rightArea;
+      std::array<uint32_t, 64> rightCount;
       Aabb acc;
       uint32_t accCount = 0;
       for (uint32_t b = bins - 1; b > 0; --b) {
-        acc.grow(bin[b].bounds);
-        accCount += bin[b].count;
+        acc.grow(bin[axis][b].bounds);
+        accCount += bin[axis][b].count;
         rightArea[b] = acc.area();
         rightCount[b] = accCount;
       }
       acc = {};
       accCount = 0;
       for (uint32_t cut = 1; cut < bins; ++cut) {
-        acc.grow(bin[cut - 1].bounds);
-        accCount += bin[cut - 1].count;
+        acc.grow(bin[axis][cut - 1].bounds);
+        accCount += bin[axis][cut - 1].count;
         if (accCount == 0 || rightCount[cut] == 0) continue;
-        const float cost = s_.traversalCost +
-                           s_.intersectionCost * (acc.area() * float(accCount) + rightArea[cut] * float(rightCount[cut])) /
-                               parentArea;
+        const float cost = s_.traversalCost + s_.intersectionCost *
+                                                  (acc.area() * float(accCount) + rightArea[cut] * float(rightCount[cut])) /
+                                                  parentArea;
         if (cost < bestCost) {
           bestCost = cost;
           bestAxis = axis;
@@ -141,16 +154,29 @@ class Builder {
       }
     }
     if (bestAxis >= 0 && (bestCost < leafCost || count > s_.maxLeafSize)) {
-      const float scale = float(bins) / extent[bestAxis];
-      const float lo = centroidBounds.lo[bestAxis];
-      auto* middle = std::partition(order_.data() + begin, order_.data() + end, [&](uint32_t t) {
-        return std::min(bins - 1, uint32_t((centroids_[t][bestAxis] - lo) * scale)) < bestCut;
-      });
-      return uint32_t(middle - order_.data());
+      for (uint32_t b = 0; b < bins; ++b) (b < bestCut ? result.leftBounds : result.rightBounds).grow(bin[bestAxis][b].bounds);
+      const float lo = centroidBounds.lo[bestAxis], sc = scale[bestAxis];
+      auto goesLeft = [&](uint32_t t) { return std::min(bins - 1, uint32_t((centroids_[t][bestAxis] - lo) * sc)) < bestCut; };
+      // Hoare partition that also gathers each side's centroid bounds.
+      uint32_t i = begin, j = end;
+      while (true) {
+        while (i < j && goesLeft(order_[i])) result.leftCentroids.grow(centroids_[order_[i++]]);
+        while (i < j && !goesLeft(order_[j - 1])) result.rightCentroids.grow(centroids_[order_[--j]]);
+        if (i >= j) break;
+        std::swap(order_[i], order_[j - 1]);
+      }
+      result.mid = i;
+      return result;
     }
-    if (count <= s_.maxLeafSize) return begin;
+    if (count <= s_.maxLeafSize) return result;
     // Too many triangles with identical centroids for a leaf: split the range in half.
-    return begin + count / 2;
+    result.mid = begin + count / 2;
+    for (uint32_t k = begin; k < end; ++k) {
+      const uint32_t t = order_[k];
+      (k < result.mid ? result.leftBounds : result.rightBounds).grow(boxes_[t]);
+      (k < result.mid ? result.leftCentroids : result.rightCentroids).grow(centroids_[t]);
+    }
+    return result;
   }
 
   // Writes the GPU nodes (two siblings' subtrees allocated together) and the SAH cost.
@@ -201,6 +227,7 @@ class Builder {
   std::vector<Vec3> centroids_;
   std::vector<uint32_t> order_;
   std::vector<BuildNode> nodes_;
+  std::array<std::array<Bin, 64>, 3> bins_;
 };
 
 }  // namespace

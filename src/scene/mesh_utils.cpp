@@ -34,4 +34,39 @@ Camera defaultCameraFor(const Scene& scene) {
   return camera;
 }
 
+Scene flattenInstances(const Scene& scene) {
+  Scene out;
+  out.name = scene.name + " (flattened)";
+  out.materials = scene.materials;
+  out.textures = scene.textures;
+  out.sun = scene.sun;
+  out.ambient = scene.ambient;
+  out.camera = scene.camera;
+  Mesh mesh;
+  mesh.name = out.name;
+  for (const Instance& inst : scene.instances) {
+    const Mesh& m = scene.meshes[inst.mesh];
+    const uint32_t base = uint32_t(mesh.positions.size());
+    // Normals go through the inverse transpose: the transpose of the inverse's 3x3 part.
+    const Mat3x4 inv = inst.objectToWorld.inverse();
+    for (size_t v = 0; v < m.positions.size(); ++v) {
+      mesh.positions.push_back(inst.objectToWorld.transformPoint(m.positions[v]));
+      if (!m.normals.empty()) {
+        const Vec3 n = m.normals[v];
+        const Vec3 w{inv.m[0][0] * n.x + inv.m[1][0] * n.y + inv.m[2][0] * n.z,
+                     inv.m[0][1] * n.x + inv.m[1][1] * n.y + inv.m[2][1] * n.z,
+                     inv.m[0][2] * n.x + inv.m[1][2] * n.y + inv.m[2][2] * n.z};
+        mesh.normals.push_back(normalize(w));
+      }
+      mesh.uvs.push_back(m.uvs.empty() ? Vec2{} : m.uvs[v]);
+    }
+    for (uint32_t i : m.indices) mesh.indices.push_back(base + i);
+    mesh.triangleMaterial.insert(mesh.triangleMaterial.end(), m.triangleMaterial.begin(), m.triangleMaterial.end());
+  }
+  if (mesh.normals.size() != mesh.positions.size()) mesh.normals = computeVertexNormals(mesh);
+  out.meshes.push_back(std::move(mesh));
+  out.instances.push_back({0, Mat3x4::identity(), 0, 0xFF});
+  return out;
+}
+
 }  // namespace rtwave

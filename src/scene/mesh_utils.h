@@ -14,4 +14,8 @@ std::vector<Vec3> computeVertexNormals(const Mesh& mesh);
 // A view of the whole scene: from the front-right-above of its bounds, looking at the centre.
 Camera defaultCameraFor(const Scene& scene);
 
+// The scene with every instance baked into one world-space mesh and one identity instance: the
+// "one big mesh" form of a scene (benchmarks compare it with the two-level form).
+Scene flattenInstances(const Scene& scene);
+
 }  // namespace rtwave
