@@ -62,6 +62,10 @@ add_library(rtwave STATIC
   src/gpu/shader.cpp
   src/gpu/strings.cpp
   src/gpu/timestamps.cpp
+  src/trace/gpu_scene.cpp
+)
+rtwave_embed_wgsl(rtwave NAMESPACE rtwave::wgsl FILES
+  src/accel/tlas_build.wgsl
 )
 target_include_directories(rtwave PUBLIC include src)
 target_link_libraries(rtwave PUBLIC rtwave_webgpu ${CMAKE_DL_LIBS}

@@ -38,3 +38,11 @@ add_executable(rtwave_scene_tests
 target_include_directories(rtwave_scene_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rtwave_scene_tests PRIVATE rtwave GTest::gtest GTest::gtest_main rtwave_warnings)
 gtest_discover_tests(rtwave_scene_tests DISCOVERY_TIMEOUT 60)
+
+# The wavefront pipeline and its GPU structures, against the CPU reference (lavapipe).
+add_executable(rtwave_trace_tests
+  trace/tlas_gpu_test.cpp
+)
+target_include_directories(rtwave_trace_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rtwave_trace_tests PRIVATE rtwave GTest::gtest GTest::gtest_main rtwave_warnings)
+gtest_discover_tests(rtwave_trace_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")

@@ -10,16 +10,6 @@ namespace rtwave {
 
 namespace {
 
-void writeRecord(InstanceRecord& r, const Instance& instance, uint32_t blasRoot) {
-  const Mat3x4 inverse = instance.objectToWorld.inverse();
-  std::memcpy(r.objectToWorld, instance.objectToWorld.m, sizeof r.objectToWorld);
-  std::memcpy(r.worldToObject, inverse.m, sizeof r.worldToObject);
-  r.blasRoot = blasRoot;
-  r.mesh = instance.mesh;
-  r.customIndex = instance.customIndex;
-  r.mask = instance.mask;
-}
-
 void rebuildTlas(SceneAccel& accel, const std::vector<Instance>& instances) {
   std::vector<Mat3x4> transforms;
   std::vector<Aabb> bounds;
@@ -33,6 +23,18 @@ void rebuildTlas(SceneAccel& accel, const std::vector<Instance>& instances) {
 }
 
 }  // namespace
+
+InstanceRecord makeInstanceRecord(const Instance& instance, uint32_t blasRoot) {
+  InstanceRecord r;
+  const Mat3x4 inverse = instance.objectToWorld.inverse();
+  std::memcpy(r.objectToWorld, instance.objectToWorld.m, sizeof r.objectToWorld);
+  std::memcpy(r.worldToObject, inverse.m, sizeof r.worldToObject);
+  r.blasRoot = blasRoot;
+  r.mesh = instance.mesh;
+  r.customIndex = instance.customIndex;
+  r.mask = instance.mask;
+  return r;
+}
 
 SceneAccel buildSceneAccel(const Scene& scene, const BlasBuildSettings& settings) {
   if (scene.instances.empty()) throw Error("scene \"" + scene.name + "\" has no instances to trace");
@@ -71,7 +73,7 @@ SceneAccel buildSceneAccel(const Scene& scene, const BlasBuildSettings& settings
   accel.blasBuildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   accel.instances.resize(scene.instances.size());
   for (size_t i = 0; i < scene.instances.size(); ++i)
-    writeRecord(accel.instances[i], scene.instances[i], accel.meshNodeOffset[scene.instances[i].mesh]);
+    accel.instances[i] = makeInstanceRecord(scene.instances[i], accel.meshNodeOffset[scene.instances[i].mesh]);
   rebuildTlas(accel, scene.instances);
   return accel;
 }
@@ -79,7 +81,7 @@ SceneAccel buildSceneAccel(const Scene& scene, const BlasBuildSettings& settings
 void updateInstances(SceneAccel& accel, const std::vector<Instance>& instances) {
   accel.instances.resize(instances.size());
   for (size_t i = 0; i < instances.size(); ++i)
-    writeRecord(accel.instances[i], instances[i], accel.meshNodeOffset[instances[i].mesh]);
+    accel.instances[i] = makeInstanceRecord(instances[i], accel.meshNodeOffset[instances[i].mesh]);
   rebuildTlas(accel, instances);
 }
 

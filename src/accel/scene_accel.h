@@ -25,6 +25,9 @@ struct InstanceRecord {
 };
 static_assert(sizeof(InstanceRecord) == 112);
 
+// The record of `instance` whose mesh's BLAS root is node `blasRoot`.
+InstanceRecord makeInstanceRecord(const Instance& instance, uint32_t blasRoot);
+
 struct SceneAccel {
   std::vector<Blas> blas;              // per mesh (node refs local to that mesh)
   std::vector<BvhNode> nodes;          // all BLAS nodes; refs rebased to these global arrays

@@ -1,6 +1,7 @@
 #include "accel/tlas.h"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "rtwave/error.h"
@@ -20,7 +21,12 @@ uint32_t expandBits(uint32_t v) {
 
 }  // namespace
 
-float mortonScale(float extent) { return extent > 0 ? 1024.0f / extent : 0.0f; }
+float mortonScale(float extent) {
+  if (!(extent > 0)) return 0.0f;
+  int exponent = 0;
+  std::frexp(extent, &exponent);  // extent = m * 2^exponent, m in [0.5, 1)
+  return std::ldexp(1.0f, 10 - exponent);
+}
 
 uint32_t mortonCode(Vec3 centre, Vec3 lo, Vec3 scale) {
   uint32_t q[3];

@@ -36,7 +36,10 @@ struct TlasBuild {
   std::vector<BvhNode> nodes;            // paddedCount - 1 inner nodes, heap order
 };
 
-// Scale that maps a centroid extent onto the 1024 Morton cells of an axis (0 for a flat axis).
+// Scale that maps a centroid extent into the 1024 Morton cells of an axis: the power of two
+// 2^(10 - e) for extent = m * 2^e, m in [0.5, 1), so (centre - lo) * scale < 1024 and every product is
+// exact: the GPU computes the same codes bit for bit, without a division (whose WGSL precision is
+// 2.5 ulp). It uses between 512 and 1024 of the cells. 0 for a flat axis.
 float mortonScale(float extent);
 uint32_t mortonCode(Vec3 centre, Vec3 centroidLo, Vec3 centroidScale);
 uint32_t nextPowerOfTwo(uint32_t n);

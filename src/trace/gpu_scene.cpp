@@ -1,0 +1,303 @@
+#include "trace/gpu_scene.h"
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+
+#include "gpu/commands.h"
+#include "gpu/pipeline.h"
+#include "gpu/shader.h"
+#include "rtwave/error.h"
+#include "rtwave_wgsl.h"
+
+namespace rtwave {
+
+namespace {
+
+constexpr uint32_t kGroupSize = 256;  // GROUP_SIZE in tlas_build.wgsl
+constexpr uint32_t kInstanceRows = 7;
+constexpr uint32_t kNodeRows = 4;
+
+// Mirrors struct BuildPass in tlas_build.wgsl.
+struct BuildPassParams {
+  uint32_t instanceCount, paddedCount, k, j, level, leafRow, instanceRow, pad;
+};
+
+uint32_t floatBits(float f) {
+  uint32_t u;
+  std::memcpy(&u, &f, 4);
+  return u;
+}
+
+void appendBox(std::vector<uint32_t>& words, const Aabb& box) {
+  const bool empty = box.empty();
+  for (int row = 0; row < 2; ++row) {
+    for (int a = 0; a < 3; ++a)
+      words.push_back(floatBits(empty ? (row == 0 ? kEmptyLo : kEmptyHi) : (row == 0 ? box.lo[a] : box.hi[a])));
+    words.push_back(0);
+  }
+}
+
+void checkBinding(const gpu::Device& device, uint64_t bytes, const std::string& what) {
+  const uint64_t limit = device.limits().maxStorageBufferBindingSize;
+  if (bytes > limit)
+    throw Error("the scene's " + what + " need " + std::to_string(bytes) + " bytes, over the device's " +
+                "maxStorageBufferBindingSize of " + std::to_string(limit) + " (adapter " +
+                device.adapterInfo().name() + ")");
+}
+
+// Scene data words; textures are shrunk (largest first, one mip level at a time) to fit `limit`.
+std::vector<uint32_t> packSceneData(const Scene& scene, GpuSceneInfo& info, uint64_t limit,
+                                    std::vector<std::string>& notes) {
+  std::vector<uint32_t> words;
+  auto at = [&] { return uint32_t(words.size()); };
+  info.meshWord = at();
+  words.resize(words.size() + scene.meshes.size() * kMeshRecordWords);
+  uint32_t indexBase = 0, vertexBase = 0, triangleBase = 0;
+  // Indices, normals, uvs and triangle materials each in one section; a mesh record points into them.
+  std::vector<uint32_t> indices, normals, uvs, materials;
+  for (size_t m = 0; m < scene.meshes.size(); ++m) {
+    const Mesh& mesh = scene.meshes[m];
+    uint32_t* rec = &words[info.meshWord + m * kMeshRecordWords];
+    rec[0] = indexBase;
+    rec[1] = vertexBase;
+    rec[2] = mesh.normals.empty() ? 0 : 1;
+    rec[3] = mesh.uvs.empty() ? 0 : 1;
+    rec[4] = triangleBase;
+    rec[5] = uint32_t(mesh.triangleCount());
+    rec[6] = uint32_t(mesh.positions.size());
+    rec[7] = 0;
+    indices.insert(indices.end(), mesh.indices.begin(), mesh.indices.end());
+    for (size_t v = 0; v < mesh.positions.size(); ++v) {
+      const Vec3 n = mesh.normals.empty() ? Vec3{0, 0, 0} : mesh.normals[v];
+      normals.insert(normals.end(), {floatBits(n.x), floatBits(n.y), floatBits(n.z)});
+      const Vec2 uv = mesh.uvs.empty() ? Vec2{} : mesh.uvs[v];
+      uvs.insert(uvs.end(), {floatBits(uv.x), floatBits(uv.y)});
+    }
+    for (size_t t = 0; t < mesh.triangleCount(); ++t)
+      materials.push_back(t < mesh.triangleMaterial.size() ? mesh.triangleMaterial[t] : 0);
+    indexBase += uint32_t(mesh.indices.size());
+    vertexBase += uint32_t(mesh.positions.size());
+    triangleBase += uint32_t(mesh.triangleCount());
+  }
+  info.indexWord = at();
+  words.insert(words.end(), indices.begin(), indices.end());
+  info.normalWord = at();
+  words.insert(words.end(), normals.begin(), normals.end());
+  info.uvWord = at();
+  words.insert(words.end(), uvs.begin(), uvs.end());
+  info.triangleMaterialWord = at();
+  words.insert(words.end(), materials.begin(), materials.end());
+
+  info.materialWord = at();
+  info.materialCount = uint32_t(scene.materials.size());
+  for (const Material& mat : scene.materials) {
+    const uint32_t flags = (mat.twoSided ? 1u : 0u) | (uint32_t(mat.alphaMode) << 1);
+    words.insert(words.end(), {floatBits(mat.baseColorFactor.x), floatBits(mat.baseColorFactor.y),
+                               floatBits(mat.baseColorFactor.z), floatBits(mat.baseColorFactor.w),
+                               floatBits(mat.emissive.x), floatBits(mat.emissive.y), floatBits(mat.emissive.z),
+                               uint32_t(mat.baseColorTexture), flags, floatBits(mat.alphaCutoff), 0u, 0u});
+  }
+
+  // Textures: drop top mip levels of the largest texture until everything fits the binding.
+  std::vector<std::vector<Texture::Level>> levels;
+  uint64_t texels = 0;
+  for (const Texture& tex : scene.textures) {
+    std::vector<Texture::Level> mips(tex.mips.begin(), tex.mips.begin() + std::min<size_t>(tex.mips.size(), kMaxTextureMips));
+    for (const auto& l : mips) texels += uint64_t(l.width) * l.height;
+    levels.push_back(std::move(mips));
+  }
+  const uint64_t fixedBytes = (uint64_t(words.size()) + scene.textures.size() * kTextureRecordWords) * 4;
+  while (fixedBytes + texels * 4 > limit) {
+    auto largest = std::max_element(levels.begin(), levels.end(), [](const auto& a, const auto& b) {
+      return a.empty() || (!b.empty() && uint64_t(a[0].width) * a[0].height < uint64_t(b[0].width) * b[0].height);
+    });
+    if (largest == levels.end() || largest->size() <= 1)
+      throw Error("the scene's geometry and materials need " + std::to_string(fixedBytes) +
+                  " bytes of scene data, over the device's maxStorageBufferBindingSize of " + std::to_string(limit));
+    texels -= uint64_t((*largest)[0].width) * (*largest)[0].height;
+    notes.push_back("texture " + std::to_string(largest - levels.begin()) + " (" +
+                    scene.textures[size_t(largest - levels.begin())].name + "): dropped its " +
+                    std::to_string((*largest)[0].width) + "x" + std::to_string((*largest)[0].height) +
+                    " level to fit the storage binding limit");
+    largest->erase(largest->begin());
+  }
+  info.textureWord = at();
+  info.textureCount = uint32_t(scene.textures.size());
+  words.resize(words.size() + scene.textures.size() * kTextureRecordWords);
+  info.texelWord = at();
+  for (size_t t = 0; t < levels.size(); ++t) {
+    uint32_t* rec = &words[info.textureWord + t * kTextureRecordWords];
+    rec[0] = levels[t].empty() ? 0 : levels[t][0].width;
+    rec[1] = levels[t].empty() ? 0 : levels[t][0].height;
+    rec[2] = uint32_t(levels[t].size());
+    rec[3] = scene.textures[t].srgb ? 1 : 0;
+    for (size_t m = 0; m < levels[t].size(); ++m) {
+      words[info.textureWord + t * kTextureRecordWords + 4 + m] = at() - info.texelWord;
+      const auto& rgba = levels[t][m].rgba;
+      const size_t start = words.size();
+      words.resize(start + rgba.size() / 4);
+      std::memcpy(&words[start], rgba.data(), rgba.size());
+    }
+  }
+  if (words.empty()) words.push_back(0);
+  return words;
+}
+
+}  // namespace
+
+gpu::BindGroupLayoutHandle GpuScene::createLayout(const gpu::Device& device) {
+  const gpu::BufferSlot slots[] = {{0, WGPUBufferBindingType_Uniform},
+                                   {1, WGPUBufferBindingType_ReadOnlyStorage},
+                                   {2, WGPUBufferBindingType_ReadOnlyStorage},
+                                   {3, WGPUBufferBindingType_ReadOnlyStorage}};
+  return gpu::createBindGroupLayout(device, slots, "rtwave scene (group 1)");
+}
+
+GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAccel& accel) : device_(&device) {
+  using namespace gpu;
+  const TlasBuild& tlas = accel.tlas;
+  const uint32_t n = tlas.instanceCount, padded = tlas.paddedCount;
+  meshCount_ = uint32_t(scene.meshes.size());
+  info_.instanceCount = n;
+  info_.tlasPaddedCount = padded;
+  info_.tlasDepth = tlas.depth;
+  const uint32_t innerRows = (padded - 1) * kNodeRows;
+  info_.leafRow = innerRows;
+  info_.instanceRow = info_.leafRow + (padded + 3) / 4;
+  info_.blasRow = info_.instanceRow + n * kInstanceRows;
+  const Vec3 sun = normalize(scene.sun.direction);
+  const float sunDir[3] = {sun.x, sun.y, sun.z};
+  std::memcpy(info_.sunDirection, sunDir, 12);
+  std::memcpy(info_.sunColor, &scene.sun.color, 12);
+  std::memcpy(info_.ambient, &scene.ambient, 12);
+
+  // accel rows: TLAS nodes are written by the build; the rest is uploaded now.
+  const uint64_t accelRows = uint64_t(info_.blasRow) + accel.nodes.size() * kNodeRows;
+  checkBinding(device, accelRows * 16, "BVH nodes and instance records");
+  checkBinding(device, accel.triangles.size() * 48 + 48, "BVH triangles");
+  const WGPUBufferUsage storage = WGPUBufferUsage_Storage | WGPUBufferUsage_CopyDst | WGPUBufferUsage_CopySrc;
+  accel_ = Buffer::create(device, accelRows * 16, storage, "rtwave accel");
+  triangles_ = Buffer::create(device, accel.triangles.size() * 48 + 48, storage, "rtwave triangles");
+  fillWords(device, accel_, 0xDEADBEEFu);  // TLAS rows stay poisoned until the first build
+  upload(device, accel_, std::as_bytes(std::span(accel.instances)), uint64_t(info_.instanceRow) * 16);
+  upload(device, accel_, std::as_bytes(std::span(accel.nodes)), uint64_t(info_.blasRow) * 16);
+  upload(device, triangles_, std::as_bytes(std::span(accel.triangles)));
+
+  const std::vector<uint32_t> data = packSceneData(scene, info_, device.limits().maxStorageBufferBindingSize, notes_);
+  sceneData_ = Buffer::create(device, data.size() * 4, storage, "rtwave scene data");
+  uploadArray<uint32_t>(device, sceneData_, data);
+  infoBuffer_ = Buffer::create(device, sizeof(GpuSceneInfo), WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst,
+                               "rtwave scene info");
+  upload(device, infoBuffer_, std::as_bytes(std::span(&info_, 1)));
+
+  layout_ = createLayout(device);
+  const BufferBinding bindings[] = {{0, infoBuffer_.get()}, {1, accel_.get()}, {2, triangles_.get()}, {3, sceneData_.get()}};
+  group_ = createBindGroup(device, layout_.get(), bindings, "rtwave scene (group 1)");
+
+  // The TLAS build: work buffer (keys, values, instance bounds, mesh bounds) and its passes.
+  // Everything the build writes starts poisoned, so a build that did not run cannot pass a check.
+  constexpr uint32_t kPoison = 0xDEADBEEFu;
+  std::vector<uint32_t> work(2 * size_t(padded) + 8 * size_t(n), kPoison);
+  for (size_t m = 0; m < scene.meshes.size(); ++m) appendBox(work, accel.blas[m].bounds);
+  work_ = Buffer::create(device, work.size() * 4, storage, "tlas work");
+  uploadArray<uint32_t>(device, work_, work);
+  centroidBounds_ = Buffer::create(device, 32, WGPUBufferUsage_Storage, "tlas centroid bounds");
+
+  meshRoots_ = accel.meshNodeOffset;
+  std::vector<BuildPassParams> params;
+  const BuildPassParams base{n, padded, 0, 0, 0, info_.leafRow, info_.instanceRow, 0};
+  paramStride_ = std::max<uint32_t>(sizeof(BuildPassParams), device.limits().minUniformBufferOffsetAlignment);
+
+  buildModule_ = createShaderModule(device, wgsl::tlas_build, "tlas_build.wgsl");
+  const BufferSlot buildSlots[] = {{0, WGPUBufferBindingType_Uniform, true, sizeof(BuildPassParams)},
+                                   {1, WGPUBufferBindingType_Storage},
+                                   {2, WGPUBufferBindingType_Storage},
+                                   {3, WGPUBufferBindingType_Storage}};
+  buildLayout_ = createBindGroupLayout(device, buildSlots, "tlas build");
+  const WGPUBindGroupLayout layouts[] = {buildLayout_.get()};
+  reset_ = createComputePipeline(device, buildModule_.get(), "tlasReset", layouts, "tlasReset");
+  bounds_ = createComputePipeline(device, buildModule_.get(), "tlasBounds", layouts, "tlasBounds");
+  morton_ = createComputePipeline(device, buildModule_.get(), "tlasMorton", layouts, "tlasMorton");
+  sort_ = createComputePipeline(device, buildModule_.get(), "tlasSort", layouts, "tlasSort");
+  refit_ = createComputePipeline(device, buildModule_.get(), "tlasRefit", layouts, "tlasRefit");
+  leaves_ = createComputePipeline(device, buildModule_.get(), "tlasLeaves", layouts, "tlasLeaves");
+
+  steps_.push_back({reset_.get(), 1, 1, 0});
+  params.push_back(base);
+  steps_.push_back({bounds_.get(), n, kGroupSize, 0});
+  steps_.push_back({morton_.get(), padded, kGroupSize, 0});
+  for (uint32_t k = 2; k <= padded; k <<= 1)
+    for (uint32_t j = k >> 1; j > 0; j >>= 1) {
+      BuildPassParams p = base;
+      p.k = k;
+      p.j = j;
+      steps_.push_back({sort_.get(), padded / 2, kGroupSize, uint32_t(params.size())});
+      params.push_back(p);
+    }
+  for (int level = int(tlas.depth) - 1; level >= 0; --level) {
+    BuildPassParams p = base;
+    p.level = uint32_t(level);
+    steps_.push_back({refit_.get(), 1u << level, kGroupSize, uint32_t(params.size())});
+    params.push_back(p);
+  }
+  steps_.push_back({leaves_.get(), (padded + 3) / 4, kGroupSize, 0});
+
+  std::vector<std::byte> ring(params.size() * paramStride_);
+  for (size_t i = 0; i < params.size(); ++i) std::memcpy(ring.data() + i * paramStride_, &params[i], sizeof(BuildPassParams));
+  buildParams_ = Buffer::create(device, ring.size(), WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst, "tlas build params");
+  upload(device, buildParams_, ring);
+  const BufferBinding buildBindings[] = {{0, buildParams_.get(), 0, sizeof(BuildPassParams)},
+                                         {1, accel_.get()},
+                                         {2, work_.get()},
+                                         {3, centroidBounds_.get()}};
+  buildGroup_ = createBindGroup(device, buildLayout_.get(), buildBindings, "tlas build");
+}
+
+void GpuScene::setInstances(const std::vector<Instance>& instances) {
+  if (instances.size() != info_.instanceCount)
+    throw Error("setInstances: " + std::to_string(instances.size()) + " instances given, the scene has " +
+                std::to_string(info_.instanceCount));
+  std::vector<InstanceRecord> records(instances.size());
+  for (size_t i = 0; i < instances.size(); ++i) {
+    if (instances[i].mesh >= meshCount_ || meshRoots_[instances[i].mesh] == kEmptyChild)
+      throw Error("setInstances: instance " + std::to_string(i) + " uses a mesh without a BLAS");
+    records[i] = makeInstanceRecord(instances[i], meshRoots_[instances[i].mesh]);
+  }
+  gpu::upload(*device_, accel_, std::as_bytes(std::span(records)), uint64_t(info_.instanceRow) * 16);
+}
+
+void GpuScene::recordTlasBuild(WGPUCommandEncoder encoder, const WGPUPassTimestampWrites* timestamps) const {
+  gpu::ComputePass pass(encoder, "TLAS build", timestamps);
+  const uint32_t maxX = device_->limits().maxComputeWorkgroupsPerDimension;
+  for (const Step& step : steps_) {
+    const uint32_t groups = std::max(1u, gpu::groupsFor(step.threads, step.groupSize));
+    const uint32_t gx = std::min(groups, maxX), gy = gpu::groupsFor(groups, gx);
+    pass.pipeline(step.pipeline).bindGroup(0, buildGroup_.get(), {step.ringIndex * paramStride_}).dispatch(gx, gy);
+  }
+}
+
+GpuTlas GpuScene::readTlas() const {
+  using namespace gpu;
+  GpuTlas out;
+  const uint32_t n = info_.instanceCount, padded = info_.tlasPaddedCount;
+  const std::vector<uint32_t> work = readArray<uint32_t>(*device_, work_, 2 * size_t(padded) + 8 * size_t(n));
+  out.sortedCodes.assign(work.begin(), work.begin() + padded);
+  out.sortedInstances.assign(work.begin() + padded, work.begin() + 2 * padded);
+  for (uint32_t i = 0; i < n; ++i) {
+    Aabb box;
+    const uint32_t* w = &work[2 * size_t(padded) + 8 * size_t(i)];
+    float lo[3], hi[3];
+    std::memcpy(lo, w, 12);
+    std::memcpy(hi, w + 4, 12);
+    if (!(lo[0] > hi[0])) box = {{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}};
+    out.worldBounds.push_back(box);
+  }
+  const auto rows = readArray<uint32_t>(*device_, accel_, size_t(info_.instanceRow) * 4);
+  out.nodes.resize(padded - 1);
+  if (padded > 1) std::memcpy(out.nodes.data(), rows.data(), out.nodes.size() * sizeof(BvhNode));
+  out.leafInstances.assign(rows.begin() + size_t(info_.leafRow) * 4, rows.begin() + size_t(info_.leafRow) * 4 + padded);
+  return out;
+}
+
+}  // namespace rtwave

@@ -1,0 +1,96 @@
+// The scene on the GPU: bind group 1 of every rtwave kernel (scene info, BVH rows, triangles, scene
+// data), and the TLAS build that refreshes its TLAS part every frame (src/accel/tlas_build.wgsl).
+//
+// Buffers (all rows are 16 bytes, read as vec4<u32> and bitcast):
+//   accel:     TLAS inner nodes (4 rows each, heap order) | leaf instance ids (4 per row) |
+//              instance records (7 rows each, InstanceRecord) | BLAS nodes (4 rows each, BvhNode)
+//   triangles: BvhTriangle, 3 rows each
+//   sceneData: u32 words: mesh records | indices | normals | uvs | triangle materials | materials |
+//              texture records | texels (RGBA8)
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "accel/scene_accel.h"
+#include "gpu/buffer.h"
+#include "gpu/device.h"
+#include "gpu/handle.h"
+#include "gpu/timestamps.h"
+#include "rtwave/scene.h"
+
+namespace rtwave {
+
+// Mirrors struct RtSceneInfo in src/trace/rt_scene.wgsl, field for field (16-byte rows).
+struct GpuSceneInfo {
+  uint32_t instanceCount, tlasPaddedCount, tlasDepth, leafRow;
+  uint32_t instanceRow, blasRow, meshWord, indexWord;
+  uint32_t normalWord, uvWord, triangleMaterialWord, materialWord;
+  uint32_t textureWord, texelWord, materialCount, textureCount;
+  float sunDirection[3], pad0;
+  float sunColor[3], pad1;
+  float ambient[3], pad2;
+};
+static_assert(sizeof(GpuSceneInfo) == 112);
+
+// Words per record in sceneData (mirrored in rt_scene.wgsl).
+inline constexpr uint32_t kMeshRecordWords = 8;
+inline constexpr uint32_t kMaterialRecordWords = 12;
+inline constexpr uint32_t kTextureRecordWords = 20;  // width, height, mips, srgb, 16 mip offsets
+inline constexpr uint32_t kMaxTextureMips = 16;
+
+// What the GPU TLAS build produced, read back (tests).
+struct GpuTlas {
+  std::vector<uint32_t> sortedCodes, sortedInstances;  // paddedCount each
+  std::vector<Aabb> worldBounds;                        // per instance
+  std::vector<BvhNode> nodes;                           // paddedCount - 1
+  std::vector<uint32_t> leafInstances;                  // paddedCount, from the leaf rows
+};
+
+class GpuScene {
+ public:
+  // Uploads everything. Throws rtwave::Error when a buffer would exceed the device's limits
+  // (textures are first shrunk by dropping their largest mip levels; see notes()).
+  GpuScene(const gpu::Device& device, const Scene& scene, const SceneAccel& accel);
+
+  // New transforms for the same instances (same meshes); the next recordTlasBuild uses them.
+  void setInstances(const std::vector<Instance>& instances);
+  // Records the TLAS build (SPEC §3) into `encoder`, as compute passes labelled "TLAS build".
+  void recordTlasBuild(WGPUCommandEncoder encoder, const WGPUPassTimestampWrites* timestamps = nullptr) const;
+
+  [[nodiscard]] WGPUBindGroupLayout layout() const noexcept { return layout_.get(); }
+  [[nodiscard]] WGPUBindGroup bindGroup() const noexcept { return group_.get(); }
+  [[nodiscard]] const GpuSceneInfo& info() const noexcept { return info_; }
+  [[nodiscard]] const std::vector<std::string>& notes() const noexcept { return notes_; }
+  [[nodiscard]] uint32_t buildDispatchCount() const noexcept { return uint32_t(steps_.size()); }
+
+  // Blocks: the TLAS as the last recorded build left it.
+  GpuTlas readTlas() const;
+
+  // The bind group layout of group 1 (same for every scene).
+  static gpu::BindGroupLayoutHandle createLayout(const gpu::Device& device);
+
+ private:
+  struct Step {
+    WGPUComputePipeline pipeline;
+    uint32_t threads;
+    uint32_t groupSize;
+    uint32_t ringIndex;  // entry of the build-parameter ring
+  };
+  const gpu::Device* device_;
+  GpuSceneInfo info_{};
+  uint32_t meshCount_ = 0;
+  gpu::Buffer infoBuffer_, accel_, triangles_, sceneData_;
+  gpu::Buffer work_, centroidBounds_, buildParams_;
+  gpu::BindGroupLayoutHandle layout_, buildLayout_;
+  gpu::BindGroupHandle group_, buildGroup_;
+  gpu::ShaderModuleHandle buildModule_;
+  gpu::ComputePipelineHandle reset_, bounds_, morton_, sort_, refit_, leaves_;
+  std::vector<Step> steps_;
+  std::vector<uint32_t> meshRoots_;  // BLAS root node per mesh
+  uint32_t paramStride_ = 256;
+  std::vector<std::string> notes_;
+};
+
+}  // namespace rtwave

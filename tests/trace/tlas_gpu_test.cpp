@@ -1,0 +1,98 @@
+// GPU TLAS build == CPU twin, bit for bit: the same Morton codes and leaf order, the same bounds.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+#include "accel/scene_accel.h"
+#include "gpu/commands.h"
+#include "gpu/test_device.h"
+#include "scene/mesh_builder.h"
+#include "trace/gpu_scene.h"
+
+namespace rtwave {
+namespace {
+
+// `n` instances of a unit cube, randomly rotated, scaled and placed (deterministic).
+Scene randomInstances(uint32_t n, uint32_t seed) {
+  Scene scene;
+  MeshBuilder cube("cube");
+  cube.box({{-0.5f, -0.5f, -0.5f}, {0.5f, 0.5f, 0.5f}}, 0);
+  scene.meshes.push_back(cube.take());
+  scene.materials.push_back({});
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+  const float spread = 2.0f * std::cbrt(float(n));
+  for (uint32_t i = 0; i < n; ++i) {
+    const Vec3 axis = normalize(Vec3{unit(rng), unit(rng), unit(rng)} + Vec3{0, 0, 1e-3f});
+    const Mat3x4 xf = Mat3x4::translation({spread * unit(rng), spread * unit(rng), spread * unit(rng)}) *
+                      Mat3x4::rotation(axis, 3.0f * unit(rng)) *
+                      Mat3x4::scale({1.5f + unit(rng), 1.5f + unit(rng), 1.5f + unit(rng)});
+    scene.instances.push_back({0, xf, i, 0xFF});
+  }
+  return scene;
+}
+
+uint32_t bits(float f) {
+  uint32_t u;
+  std::memcpy(&u, &f, 4);
+  return u;
+}
+
+class GpuTlasBuild : public ::testing::TestWithParam<uint32_t> {};
+
+TEST_P(GpuTlasBuild, MatchesTheCpuTwinBitForBit) {
+  const uint32_t n = GetParam();
+  gpu::Device device = test::makeTestDevice();
+  const Scene scene = randomInstances(n, 99 + n);
+  const SceneAccel accel = buildSceneAccel(scene);
+  GpuScene gpuScene(device, scene, accel);
+  gpu::CommandEncoder encoder(device, "tlas build");
+  gpuScene.recordTlasBuild(encoder.get());
+  device.submit(encoder.finish());
+  const GpuTlas got = gpuScene.readTlas();
+  const TlasBuild& want = accel.tlas;
+
+  ASSERT_EQ(got.worldBounds.size(), n);
+  for (uint32_t i = 0; i < n; ++i) {
+    const Aabb& g = got.worldBounds[i];
+    const Aabb& w = want.worldBounds[i];
+    for (int a = 0; a < 3; ++a) {
+      ASSERT_EQ(bits(g.lo[a]), bits(w.lo[a])) << "instance " << i << " bounds lo[" << a << "]: " << g.lo[a] << " vs " << w.lo[a];
+      ASSERT_EQ(bits(g.hi[a]), bits(w.hi[a])) << "instance " << i << " bounds hi[" << a << "]: " << g.hi[a] << " vs " << w.hi[a];
+    }
+  }
+  for (uint32_t s = 0; s < want.paddedCount; ++s) {
+    ASSERT_EQ(got.sortedCodes[s], want.sortedCodes[s]) << "slot " << s << " Morton code";
+    ASSERT_EQ(got.sortedInstances[s], want.sortedInstances[s]) << "slot " << s << " instance";
+    ASSERT_EQ(got.leafInstances[s], want.sortedInstances[s]) << "leaf " << s;
+  }
+  ASSERT_EQ(got.nodes.size(), want.nodes.size());
+  if (!want.nodes.empty())
+    for (size_t k = 0; k < want.nodes.size(); ++k)
+      ASSERT_EQ(std::memcmp(&got.nodes[k], &want.nodes[k], sizeof(BvhNode)), 0) << "node " << k;
+  device.throwIfError();
+}
+
+INSTANTIATE_TEST_SUITE_P(InstanceCounts, GpuTlasBuild, ::testing::Values(1u, 2u, 3u, 512u, 4097u, 8000u, 65536u));
+
+// Moving instances and building again gives the new twin.
+TEST(GpuTlasBuild, RebuildAfterMovingInstances) {
+  gpu::Device device = test::makeTestDevice();
+  Scene scene = randomInstances(300, 5);
+  SceneAccel accel = buildSceneAccel(scene);
+  GpuScene gpuScene(device, scene, accel);
+  for (Instance& i : scene.instances) i.objectToWorld = Mat3x4::translation({3, -2, 1}) * i.objectToWorld;
+  updateInstances(accel, scene.instances);
+  gpuScene.setInstances(scene.instances);
+  gpu::CommandEncoder encoder(device, "tlas build");
+  gpuScene.recordTlasBuild(encoder.get());
+  device.submit(encoder.finish());
+  const GpuTlas got = gpuScene.readTlas();
+  EXPECT_EQ(got.sortedInstances, accel.tlas.sortedInstances);
+  ASSERT_EQ(got.nodes.size(), accel.tlas.nodes.size());
+  EXPECT_EQ(std::memcmp(got.nodes.data(), accel.tlas.nodes.data(), got.nodes.size() * sizeof(BvhNode)), 0);
+}
+
+}  // namespace
+}  // namespace rtwave
