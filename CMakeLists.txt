@@ -63,9 +63,12 @@ add_library(rtwave STATIC
   src/gpu/strings.cpp
   src/gpu/timestamps.cpp
   src/trace/gpu_scene.cpp
+  src/trace/module_source.cpp
+  src/trace/ray_query.cpp
 )
 rtwave_embed_wgsl(rtwave NAMESPACE rtwave::wgsl FILES
   src/accel/tlas_build.wgsl
+  src/trace/rt_scene.wgsl
 )
 target_include_directories(rtwave PUBLIC include src)
 target_link_libraries(rtwave PUBLIC rtwave_webgpu ${CMAKE_DL_LIBS}

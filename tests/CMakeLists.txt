@@ -42,6 +42,10 @@ gtest_discover_tests(rtwave_scene_tests DISCOVERY_TIMEOUT 60)
 # The wavefront pipeline and its GPU structures, against the CPU reference (lavapipe).
 add_executable(rtwave_trace_tests
   trace/tlas_gpu_test.cpp
+  trace/trace_gpu_test.cpp
+)
+rtwave_embed_wgsl(rtwave_trace_tests NAMESPACE rtwave::test_wgsl FILES
+  trace/kernels/trace_rays.wgsl
 )
 target_include_directories(rtwave_trace_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rtwave_trace_tests PRIVATE rtwave GTest::gtest GTest::gtest_main rtwave_warnings)

@@ -48,7 +48,8 @@ BindGroupHandle createBindGroup(const Device& device, WGPUBindGroupLayout layout
 ComputePipelineHandle createComputePipeline(const Device& device, WGPUShaderModule module,
                                             std::string_view entryPoint,
                                             std::span<const WGPUBindGroupLayout> layouts,
-                                            std::string_view label) {
+                                            std::string_view label,
+                                            std::span<const OverrideConstant> constants) {
   const std::string what = "creating compute pipeline \"" + std::string(label) + "\"";
   WGPUPipelineLayoutDescriptor layoutDesc{};
   layoutDesc.label = toView(label);
@@ -62,6 +63,13 @@ ComputePipelineHandle createComputePipeline(const Device& device, WGPUShaderModu
   desc.layout = pipelineLayout.get();
   desc.compute.module = module;
   desc.compute.entryPoint = toView(entryPoint);
+  std::vector<WGPUConstantEntry> entries(constants.size());
+  for (size_t i = 0; i < constants.size(); ++i) {
+    entries[i].key = toView(constants[i].name);
+    entries[i].value = constants[i].value;
+  }
+  desc.compute.constantCount = entries.size();
+  desc.compute.constants = entries.empty() ? nullptr : entries.data();
   return device.scoped(what, [&] {
     return ComputePipelineHandle(wgpuDeviceCreateComputePipeline(device.get(), &desc));
   });

@@ -31,11 +31,18 @@ BindGroupLayoutHandle createBindGroupLayout(const Device& device, std::span<cons
 BindGroupHandle createBindGroup(const Device& device, WGPUBindGroupLayout layout,
                                 std::span<const BufferBinding> bindings, std::string_view label);
 
+// A value for a WGSL `override` constant.
+struct OverrideConstant {
+  std::string_view name;
+  double value;
+};
+
 // A compute pipeline over `layouts` (group i = layouts[i]); throws GpuError naming `label` when Dawn
 // rejects it (e.g. a shader binding that does not match the layout).
 ComputePipelineHandle createComputePipeline(const Device& device, WGPUShaderModule module,
                                             std::string_view entryPoint,
                                             std::span<const WGPUBindGroupLayout> layouts,
-                                            std::string_view label);
+                                            std::string_view label,
+                                            std::span<const OverrideConstant> constants = {});
 
 }  // namespace rtwave::gpu

@@ -1,0 +1,347 @@
+// rtwave's scene (bind group 1) and its traversal: TLAS -> BLAS, ordered nearest child first, with
+// the watertight triangle test. The same expressions, in the same order, as src/cpu/intersect.h and
+// src/cpu/reference_tracer.cpp, so GPU and CPU agree up to the rounding the tests state.
+// Names starting with "rt" are rtwave's; user code must not declare them.
+
+// Set to false for the unordered traversal (left child first): the same hits, more work.
+override RT_ORDERED: bool = true;
+
+const RT_FAR: f32 = 3.0e38;           // "no hit" distance; ray tMax values are clamped to it
+const RT_BOX_WIDEN: f32 = 1.0000003576; // 1 + 2 gamma(3), see kBoxWiden
+const RT_NO_HIT: u32 = 0xFFFFFFFFu;
+const RT_SENTINEL: u32 = 0xFFFFFFFFu;
+const RT_EMPTY_CHILD: u32 = 0xFFFFFFFFu;
+const RT_TLAS_STACK: u32 = 32u;
+const RT_BLAS_STACK: u32 = 64u;       // kMaxBlasDepth
+const RT_INSTANCE_ROWS: u32 = 7u;
+const RT_MESH_WORDS: u32 = 8u;
+const RT_MATERIAL_WORDS: u32 = 12u;
+const RT_TEXTURE_WORDS: u32 = 20u;
+
+// Mirrors GpuSceneInfo in src/trace/gpu_scene.h.
+struct RtSceneInfo {
+  instanceCount: u32,
+  tlasPaddedCount: u32,
+  tlasDepth: u32,
+  leafRow: u32,
+  instanceRow: u32,
+  blasRow: u32,
+  meshWord: u32,
+  indexWord: u32,
+  normalWord: u32,
+  uvWord: u32,
+  triangleMaterialWord: u32,
+  materialWord: u32,
+  textureWord: u32,
+  texelWord: u32,
+  materialCount: u32,
+  textureCount: u32,
+  sunDirection: vec3f,  // towards the sun, normalized
+  sunColor: vec3f,
+  ambient: vec3f,
+}
+
+@group(1) @binding(0) var<uniform> rtScene: RtSceneInfo;
+@group(1) @binding(1) var<storage, read> rtAccel: array<vec4u>;
+@group(1) @binding(2) var<storage, read> rtTriangles: array<vec4u>;
+@group(1) @binding(3) var<storage, read> rtSceneData: array<u32>;
+
+// A ray to trace. t is measured in units of |direction|; hits count in (tMin, tMax].
+struct RtRayDesc {
+  origin: vec3f,
+  tMin: f32,
+  direction: vec3f,
+  tMax: f32,
+  flags: u32,  // RT_FLAG_* and, in bits 8..15, a user ray type
+  mask: u32,   // instances whose mask shares no bit are skipped
+}
+
+const RT_FLAG_TERMINATE_ON_FIRST_HIT: u32 = 1u;  // any hit is enough (shadow rays)
+const RT_FLAG_SKIP_CLOSEST_HIT: u32 = 2u;        // SHADE runs only miss for this ray
+
+// A ray with the defaults: from tMin = 0 to RT_FAR, every instance, no flags.
+fn rtRay(origin: vec3f, direction: vec3f) -> RtRayDesc {
+  return RtRayDesc(origin, 0.0, direction, RT_FAR, 0u, 0xFFu);
+}
+
+// What a traversal found. instance == RT_NO_HIT for a miss.
+struct RtHitRecord {
+  t: f32,
+  instance: u32,
+  primitive: u32,  // the triangle's index in its mesh
+  b1: f32,         // barycentric weight of vertex 1
+  b2: f32,         // barycentric weight of vertex 2
+}
+
+fn rtMissRecord(tMax: f32) -> RtHitRecord {
+  return RtHitRecord(tMax, RT_NO_HIT, RT_NO_HIT, 0.0, 0.0);
+}
+
+// Nearer, or as near with a lower (instance, primitive): the order-independent tie rule of beats().
+fn rtBeats(t: f32, instance: u32, primitive: u32, best: RtHitRecord) -> bool {
+  if (t != best.t) {
+    return t < best.t;
+  }
+  if (instance != best.instance) {
+    return instance < best.instance;
+  }
+  return primitive < best.primitive;
+}
+
+// Reciprocal direction with zero components replaced by a tiny value of the same sign.
+fn rtSafeInverse(d: vec3f) -> vec3f {
+  let tiny = bitcast<vec3f>((bitcast<vec3u>(d) & vec3u(0x80000000u)) | vec3u(bitcast<u32>(1e-30f)));
+  return 1.0 / select(tiny, d, abs(d) > vec3f(1e-30));
+}
+
+// Entry distance into the box, or RT_FAR when missed within [tMin, tMax] (see intersectBox).
+fn rtIntersectBox(o: vec3f, inv: vec3f, lo: vec3f, hi: vec3f, tMin: f32, tMax: f32) -> f32 {
+  let positive = inv >= vec3f(0.0);
+  let nearPlane = select(hi, lo, positive);
+  let farPlane = select(lo, hi, positive);
+  let tn = (nearPlane - o) * inv;
+  let tf = (farPlane - o) * inv * RT_BOX_WIDEN;
+  let tNear = max(max(max(tMin, tn.x), tn.y), tn.z);
+  let tFar = min(min(min(tMax, tf.x), tf.y), tf.z);
+  return select(RT_FAR, tNear, tNear <= tFar);
+}
+
+// Woop, Benthin, Wald 2013 watertight test; the ray's permutation and shear are prepared once.
+struct RtTriangleRay {
+  o: vec3f,
+  kx: u32,
+  ky: u32,
+  kz: u32,
+  s: vec3f,  // sx, sy, sz
+}
+
+fn rtPrepareTriangleRay(o: vec3f, d: vec3f) -> RtTriangleRay {
+  let a = abs(d);
+  var kz = 2u;
+  if (a.x > a.y) {
+    if (a.x > a.z) {
+      kz = 0u;
+    }
+  } else if (a.y > a.z) {
+    kz = 1u;
+  }
+  var kx = (kz + 1u) % 3u;
+  var ky = (kx + 1u) % 3u;
+  if (d[kz] < 0.0) {
+    let t = kx;
+    kx = ky;
+    ky = t;
+  }
+  return RtTriangleRay(o, kx, ky, kz, vec3f(d[kx] / d[kz], d[ky] / d[kz], 1.0 / d[kz]));
+}
+
+struct RtTriangleHit {
+  hit: bool,
+  t: f32,
+  b1: f32,
+  b2: f32,
+}
+
+fn rtIntersectTriangle(r: RtTriangleRay, row: u32, tMin: f32, tMax: f32) -> RtTriangleHit {
+  let v0 = bitcast<vec3f>(rtTriangles[row].xyz) - r.o;
+  let v1 = bitcast<vec3f>(rtTriangles[row + 1u].xyz) - r.o;
+  let v2 = bitcast<vec3f>(rtTriangles[row + 2u].xyz) - r.o;
+  let ax = v0[r.kx];
+  let ay = v0[r.ky];
+  let az = v0[r.kz];
+  let bx = v1[r.kx];
+  let by = v1[r.ky];
+  let bz = v1[r.kz];
+  let cx = v2[r.kx];
+  let cy = v2[r.ky];
+  let cz = v2[r.kz];
+  let Ax = ax - r.s.x * az;
+  let Ay = ay - r.s.y * az;
+  let Bx = bx - r.s.x * bz;
+  let By = by - r.s.y * bz;
+  let Cx = cx - r.s.x * cz;
+  let Cy = cy - r.s.y * cz;
+  let U = Cx * By - Cy * Bx;
+  let V = Ax * Cy - Ay * Cx;
+  let W = Bx * Ay - By * Ax;
+  var miss = RtTriangleHit(false, 0.0, 0.0, 0.0);
+  if ((U < 0.0 || V < 0.0 || W < 0.0) && (U > 0.0 || V > 0.0 || W > 0.0)) {
+    return miss;
+  }
+  let det = U + V + W;
+  if (det == 0.0) {
+    return miss;
+  }
+  let T = U * (r.s.z * az) + V * (r.s.z * bz) + W * (r.s.z * cz);
+  let invDet = 1.0 / det;
+  let t = T * invDet;
+  if (!(t > tMin && t <= tMax)) {
+    return miss;
+  }
+  return RtTriangleHit(true, t, V * invDet, W * invDet);
+}
+
+// The ray in an instance's object space (not renormalised: t carries over).
+fn rtWorldToObject(instance: u32) -> mat3x4f {
+  let row = rtScene.instanceRow + instance * RT_INSTANCE_ROWS;
+  return mat3x4f(bitcast<vec4f>(rtAccel[row + 3u]), bitcast<vec4f>(rtAccel[row + 4u]), bitcast<vec4f>(rtAccel[row + 5u]));
+}
+
+fn rtObjectToWorld(instance: u32) -> mat3x4f {
+  let row = rtScene.instanceRow + instance * RT_INSTANCE_ROWS;
+  return mat3x4f(bitcast<vec4f>(rtAccel[row]), bitcast<vec4f>(rtAccel[row + 1u]), bitcast<vec4f>(rtAccel[row + 2u]));
+}
+
+// (blasRoot, mesh, customIndex, mask) of an instance.
+fn rtInstanceInfo(instance: u32) -> vec4u {
+  return rtAccel[rtScene.instanceRow + instance * RT_INSTANCE_ROWS + 6u];
+}
+
+fn rtTransformPoint(m: mat3x4f, p: vec3f) -> vec3f {
+  return vec3f(m[0].x * p.x + m[0].y * p.y + m[0].z * p.z + m[0].w,
+               m[1].x * p.x + m[1].y * p.y + m[1].z * p.z + m[1].w,
+               m[2].x * p.x + m[2].y * p.y + m[2].z * p.z + m[2].w);
+}
+
+fn rtTransformVector(m: mat3x4f, v: vec3f) -> vec3f {
+  return vec3f(m[0].x * v.x + m[0].y * v.y + m[0].z * v.z,
+               m[1].x * v.x + m[1].y * v.y + m[1].z * v.z,
+               m[2].x * v.x + m[2].y * v.y + m[2].z * v.z);
+}
+
+// Traverses one instance's BLAS, tightening `best`. Returns true when an any-hit query may stop.
+fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<function, RtHitRecord>) -> bool {
+  let info = rtInstanceInfo(instance);
+  if ((info.w & ray.mask) == 0u) {
+    return false;
+  }
+  let w2o = rtWorldToObject(instance);
+  let o = rtTransformPoint(w2o, ray.origin);
+  let d = rtTransformVector(w2o, ray.direction);
+  let inv = rtSafeInverse(d);
+  let triRay = rtPrepareTriangleRay(o, d);
+  var stackRef: array<u32, RT_BLAS_STACK>;
+  var stackCount: array<u32, RT_BLAS_STACK>;
+  var stackT: array<f32, RT_BLAS_STACK>;
+  var sp = 0u;
+  var cur = info.x;
+  var curCount = 0u;
+  loop {
+    var descended = false;
+    if (curCount > 0u) {
+      for (var i = cur; i < cur + curCount; i++) {
+        let h = rtIntersectTriangle(triRay, i * 3u, ray.tMin, (*best).t);
+        if (h.hit) {
+          let primitive = rtTriangles[i * 3u].w;
+          if (rtBeats(h.t, instance, primitive, *best)) {
+            *best = RtHitRecord(h.t, instance, primitive, h.b1, h.b2);
+            if (anyHit) {
+              return true;
+            }
+          }
+        }
+      }
+    } else {
+      let row = rtScene.blasRow + cur * 4u;
+      let r0 = rtAccel[row];
+      let r1 = rtAccel[row + 1u];
+      let r2 = rtAccel[row + 2u];
+      let r3 = rtAccel[row + 3u];
+      let tl = rtIntersectBox(o, inv, bitcast<vec3f>(r0.xyz), bitcast<vec3f>(r1.xyz), ray.tMin, (*best).t);
+      let tr = rtIntersectBox(o, inv, bitcast<vec3f>(r2.xyz), bitcast<vec3f>(r3.xyz), ray.tMin, (*best).t);
+      if (tl < RT_FAR || tr < RT_FAR) {
+        let leftFirst = select(tl < RT_FAR, tl <= tr, RT_ORDERED);
+        let tFar = select(tl, tr, leftFirst);  // the child not taken
+        if (tFar < RT_FAR && sp < RT_BLAS_STACK) {
+          stackRef[sp] = select(r0.w, r2.w, leftFirst);
+          stackCount[sp] = select(r1.w, r3.w, leftFirst);
+          stackT[sp] = tFar;
+          sp++;
+        }
+        cur = select(r2.w, r0.w, leftFirst);
+        curCount = select(r3.w, r1.w, leftFirst);
+        descended = true;
+      }
+    }
+    if (descended) {
+      continue;
+    }
+    var popped = false;
+    while (sp > 0u) {
+      sp--;
+      if (stackT[sp] <= (*best).t) {
+        cur = stackRef[sp];
+        curCount = stackCount[sp];
+        popped = true;
+        break;
+      }
+    }
+    if (!popped) {
+      return false;
+    }
+  }
+  return false;
+}
+
+// The closest hit (anyHit = false) or the first found (anyHit = true) along `ray`.
+fn rtTraverse(ray: RtRayDesc, anyHit: bool) -> RtHitRecord {
+  var best = rtMissRecord(min(ray.tMax, RT_FAR));
+  let inner = rtScene.tlasPaddedCount - 1u;
+  let inv = rtSafeInverse(ray.direction);
+  var stackNode: array<u32, RT_TLAS_STACK>;
+  var stackT: array<f32, RT_TLAS_STACK>;
+  var sp = 0u;
+  var cur = 0u;  // heap index; a single-instance tree's root is its leaf
+  loop {
+    var descended = false;
+    if (cur >= inner) {
+      let slot = cur - inner;
+      let instance = rtAccel[rtScene.leafRow + slot / 4u][slot % 4u];
+      if (instance != RT_SENTINEL && rtTraceInstance(ray, instance, anyHit, &best)) {
+        return best;
+      }
+    } else {
+      let row = cur * 4u;
+      let tl = rtIntersectBox(ray.origin, inv, bitcast<vec3f>(rtAccel[row].xyz), bitcast<vec3f>(rtAccel[row + 1u].xyz),
+                              ray.tMin, best.t);
+      let tr = rtIntersectBox(ray.origin, inv, bitcast<vec3f>(rtAccel[row + 2u].xyz), bitcast<vec3f>(rtAccel[row + 3u].xyz),
+                              ray.tMin, best.t);
+      if (tl < RT_FAR || tr < RT_FAR) {
+        let leftFirst = select(tl < RT_FAR, tl <= tr, RT_ORDERED);
+        let tFar = select(tl, tr, leftFirst);  // the child not taken
+        if (tFar < RT_FAR && sp < RT_TLAS_STACK) {
+          stackNode[sp] = select(2u * cur + 1u, 2u * cur + 2u, leftFirst);
+          stackT[sp] = tFar;
+          sp++;
+        }
+        cur = select(2u * cur + 2u, 2u * cur + 1u, leftFirst);
+        descended = true;
+      }
+    }
+    if (descended) {
+      continue;
+    }
+    var popped = false;
+    while (sp > 0u) {
+      sp--;
+      if (stackT[sp] <= best.t) {
+        cur = stackNode[sp];
+        popped = true;
+        break;
+      }
+    }
+    if (!popped) {
+      return best;
+    }
+  }
+  return best;
+}
+
+// Ray queries for user code: the closest hit, or whether anything lies along the ray.
+fn rtTraceClosest(ray: RtRayDesc) -> RtHitRecord {
+  return rtTraverse(ray, false);
+}
+
+fn rtTraceAny(ray: RtRayDesc) -> bool {
+  return rtTraverse(ray, true).instance != RT_NO_HIT;
+}
