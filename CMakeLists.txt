@@ -65,10 +65,12 @@ add_library(rtwave STATIC
   src/trace/gpu_scene.cpp
   src/trace/module_source.cpp
   src/trace/ray_query.cpp
+  src/trace/wavefront.cpp
 )
 rtwave_embed_wgsl(rtwave NAMESPACE rtwave::wgsl FILES
   src/accel/tlas_build.wgsl
   src/trace/rt_scene.wgsl
+  src/trace/wavefront.wgsl
 )
 target_include_directories(rtwave PUBLIC include src)
 target_link_libraries(rtwave PUBLIC rtwave_webgpu ${CMAKE_DL_LIBS}

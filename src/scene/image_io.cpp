@@ -27,3 +27,24 @@ Texture loadTextureFile(const std::filesystem::path& file, const std::string& us
 }
 
 }  // namespace rtwave
+
+#include <stb_image_write.h>
+
+namespace rtwave {
+
+void writePng(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<uint8_t>& rgba) {
+  if (rgba.size() != size_t(width) * height * 4) throw Error(file.string() + ": image data does not match its size");
+  if (stbi_write_png(file.string().c_str(), int(width), int(height), 4, rgba.data(), int(width * 4)) == 0)
+    throw Error(file.string() + ": cannot write the PNG file");
+}
+
+std::vector<uint8_t> toRgba8(const std::vector<float>& rgba) {
+  std::vector<uint8_t> out(rgba.size());
+  for (size_t i = 0; i < rgba.size(); ++i) {
+    const float v = rgba[i];
+    out[i] = uint8_t(std::lround((v > 0 ? (v < 1 ? v : 1.0f) : 0.0f) * 255.0f));
+  }
+  return out;
+}
+
+}  // namespace rtwave

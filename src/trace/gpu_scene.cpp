@@ -55,7 +55,7 @@ std::vector<uint32_t> packSceneData(const Scene& scene, GpuSceneInfo& info, uint
   words.resize(words.size() + scene.meshes.size() * kMeshRecordWords);
   uint32_t indexBase = 0, vertexBase = 0, triangleBase = 0;
   // Indices, normals, uvs and triangle materials each in one section; a mesh record points into them.
-  std::vector<uint32_t> indices, normals, uvs, materials;
+  std::vector<uint32_t> indices, positions, normals, uvs, materials;
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
     const Mesh& mesh = scene.meshes[m];
     uint32_t* rec = &words[info.meshWord + m * kMeshRecordWords];
@@ -69,6 +69,8 @@ std::vector<uint32_t> packSceneData(const Scene& scene, GpuSceneInfo& info, uint
     rec[7] = 0;
     indices.insert(indices.end(), mesh.indices.begin(), mesh.indices.end());
     for (size_t v = 0; v < mesh.positions.size(); ++v) {
+      const Vec3 p = mesh.positions[v];
+      positions.insert(positions.end(), {floatBits(p.x), floatBits(p.y), floatBits(p.z)});
       const Vec3 n = mesh.normals.empty() ? Vec3{0, 0, 0} : mesh.normals[v];
       normals.insert(normals.end(), {floatBits(n.x), floatBits(n.y), floatBits(n.z)});
       const Vec2 uv = mesh.uvs.empty() ? Vec2{} : mesh.uvs[v];
@@ -82,6 +84,8 @@ std::vector<uint32_t> packSceneData(const Scene& scene, GpuSceneInfo& info, uint
   }
   info.indexWord = at();
   words.insert(words.end(), indices.begin(), indices.end());
+  info.positionWord = at();
+  words.insert(words.end(), positions.begin(), positions.end());
   info.normalWord = at();
   words.insert(words.end(), normals.begin(), normals.end());
   info.uvWord = at();

@@ -5,7 +5,7 @@
 //   accel:     TLAS inner nodes (4 rows each, heap order) | leaf instance ids (4 per row) |
 //              instance records (7 rows each, InstanceRecord) | BLAS nodes (4 rows each, BvhNode)
 //   triangles: BvhTriangle, 3 rows each
-//   sceneData: u32 words: mesh records | indices | normals | uvs | triangle materials | materials |
+//   sceneData: u32 words: mesh records | indices | positions | normals | uvs | triangle materials | materials |
 //              texture records | texels (RGBA8)
 #pragma once
 
@@ -28,11 +28,12 @@ struct GpuSceneInfo {
   uint32_t instanceRow, blasRow, meshWord, indexWord;
   uint32_t normalWord, uvWord, triangleMaterialWord, materialWord;
   uint32_t textureWord, texelWord, materialCount, textureCount;
+  uint32_t positionWord, padWords[3];
   float sunDirection[3], pad0;
   float sunColor[3], pad1;
   float ambient[3], pad2;
 };
-static_assert(sizeof(GpuSceneInfo) == 112);
+static_assert(sizeof(GpuSceneInfo) == 128);
 
 // Words per record in sceneData (mirrored in rt_scene.wgsl).
 inline constexpr uint32_t kMeshRecordWords = 8;

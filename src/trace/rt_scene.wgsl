@@ -36,6 +36,10 @@ struct RtSceneInfo {
   texelWord: u32,
   materialCount: u32,
   textureCount: u32,
+  positionWord: u32,
+  _pad0: u32,
+  _pad1: u32,
+  _pad2: u32,
   sunDirection: vec3f,  // towards the sun, normalized
   sunColor: vec3f,
   ambient: vec3f,

@@ -1,0 +1,343 @@
+#include "trace/wavefront.h"
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <regex>
+
+#include "gpu/commands.h"
+#include "gpu/pipeline.h"
+#include "gpu/shader.h"
+#include "rtwave/error.h"
+#include "rtwave_wgsl.h"
+#include "trace/module_source.h"
+
+namespace rtwave {
+
+namespace {
+
+constexpr uint32_t kGroupSize = 64;             // RT_GROUP_SIZE
+constexpr uint64_t kProbeBytes = uint64_t{1} << 24;  // payload-stride probe binding
+
+// Removes // and /* */ comments so declarations inside them are not taken for real ones.
+std::string stripComments(const std::string& src) {
+  std::string out;
+  out.reserve(src.size());
+  for (size_t i = 0; i < src.size(); ++i) {
+    if (src.compare(i, 2, "//") == 0) {
+      while (i < src.size() && src[i] != '\n') ++i;
+      if (i < src.size()) out.push_back('\n');
+    } else if (src.compare(i, 2, "/*") == 0) {
+      const size_t end = src.find("*/", i + 2);
+      for (size_t k = i; k < (end == std::string::npos ? src.size() : end + 2); ++k)
+        if (src[k] == '\n') out.push_back('\n');
+      i = end == std::string::npos ? src.size() : end + 1;
+    } else {
+      out.push_back(src[i]);
+    }
+  }
+  return out;
+}
+
+std::vector<UserBinding> parseUserBindings(const std::string& code, const std::string& file) {
+  std::vector<UserBinding> out;
+  const std::regex decl(
+      R"(@(group|binding)\s*\(\s*(\d+)\s*\)\s*@(group|binding)\s*\(\s*(\d+)\s*\)\s*var\s*(<\s*([a-z_]+)\s*(,\s*([a-z_]+)\s*)?>)?\s*([A-Za-z_][A-Za-z0-9_]*))");
+  for (auto it = std::sregex_iterator(code.begin(), code.end(), decl); it != std::sregex_iterator(); ++it) {
+    const std::smatch& m = *it;
+    const uint32_t first = uint32_t(std::stoul(m[2])), second = uint32_t(std::stoul(m[4]));
+    const uint32_t group = m[1] == "group" ? first : second, binding = m[1] == "group" ? second : first;
+    if (group != 3) {
+      if (group <= 2)
+        throw Error(file + ": @group(" + std::to_string(group) + ") is rtwave's; put your bindings in @group(3) (\"" +
+                    m[9].str() + "\")");
+      continue;
+    }
+    UserBinding b;
+    b.binding = binding;
+    b.name = m[9];
+    const std::string space = m[6], access = m[8];
+    if (space == "uniform") b.type = WGPUBufferBindingType_Uniform;
+    else if (space == "storage") b.type = access == "read_write" ? WGPUBufferBindingType_Storage : WGPUBufferBindingType_ReadOnlyStorage;
+    else throw Error(file + ": @group(3) binding \"" + b.name + "\": only uniform and storage buffers are supported");
+    out.push_back(b);
+  }
+  return out;
+}
+
+bool declaresFunction(const std::string& code, const std::string& name) {
+  return std::regex_search(code, std::regex("\\bfn\\s+" + name + "\\s*\\("));
+}
+
+constexpr const char* kIdentityResolve =
+    "// rtwave: the identity resolve, used when the program declares none.\n"
+    "fn resolve(radiance: vec3f, pixel: vec2u) -> vec4f {\n"
+    "  return vec4f(radiance, 1.0);\n"
+    "}\n";
+
+std::array<uint32_t, 2> grid(uint32_t threads, uint32_t maxPerDimension) {
+  const uint32_t groups = gpu::groupsFor(threads, kGroupSize);
+  const uint32_t x = std::max(1u, std::min(groups, maxPerDimension));
+  return {groups == 0 ? 0 : x, groups == 0 ? 1 : gpu::groupsFor(groups, x)};
+}
+
+}  // namespace
+
+WavefrontProgram::WavefrontProgram(const gpu::Device& device, const ProgramDesc& desc) : maxDepth_(desc.maxDepth) {
+  using namespace gpu;
+  if (desc.maxDepth < 1) throw Error(desc.file + ": maxDepth must be at least 1");
+  const std::string code = stripComments(desc.source);
+  for (const char* required : {"raygen", "closesthit", "miss"})
+    if (!declaresFunction(code, required))
+      throw Error(desc.file + ": the program must declare fn " + std::string(required) + " (see README: user stages)");
+  if (!std::regex_search(code, std::regex(R"(\bstruct\s+Payload\b)")))
+    throw Error(desc.file + ": the program must declare struct Payload (the data each ray carries)");
+  userBindings_ = parseUserBindings(code, desc.file);
+
+  std::vector<ModulePart> parts = {{"rtwave/rt_scene.wgsl", wgsl::rt_scene}, {"rtwave/wavefront.wgsl", wgsl::wavefront}};
+  if (!declaresFunction(code, "resolve")) parts.push_back({"rtwave/identity_resolve.wgsl", kIdentityResolve});
+  const ModuleSource source(desc.source, desc.file, std::move(parts));
+  module_ = createShaderModule(device, source.text(), desc.file, source.mapper());
+
+  const BufferSlot group0[] = {{0, WGPUBufferBindingType_Uniform, true, sizeof(WavefrontParams)},
+                               {1, WGPUBufferBindingType_Storage},
+                               {2, WGPUBufferBindingType_Storage},
+                               {3, WGPUBufferBindingType_Storage},
+                               {4, WGPUBufferBindingType_Storage}};
+  group0_ = createBindGroupLayout(device, group0, "rtwave ray state (group 0)");
+  scene_ = GpuScene::createLayout(device);
+  const BufferSlot args[] = {{0, WGPUBufferBindingType_Storage}};
+  args_ = createBindGroupLayout(device, args, "rtwave indirect arguments (group 2)");
+  empty_ = createBindGroupLayout(device, {}, "rtwave empty group 2");
+  std::vector<BufferSlot> user;
+  for (const UserBinding& b : userBindings_) user.push_back({b.binding, b.type});
+  user_ = createBindGroupLayout(device, user, "user bindings (group 3)");
+
+  // Payload stride, from the compiler itself: arrayLength over a binding of known size.
+  {
+    const WGPUBindGroupLayout probeLayouts[] = {group0_.get()};
+    ComputePipelineHandle probe = createComputePipeline(device, module_.get(), "rtProbePayloadStride", probeLayouts,
+                                                        "payload stride probe");
+    Buffer params = Buffer::create(device, sizeof(WavefrontParams), WGPUBufferUsage_Uniform, "probe params");
+    Buffer rays = Buffer::create(device, kRayStateBytes, WGPUBufferUsage_Storage, "probe rays");
+    Buffer payloads = Buffer::create(device, kProbeBytes, WGPUBufferUsage_Storage, "probe payloads");
+    Buffer counters = Buffer::create(device, kCounterWords * 4, WGPUBufferUsage_Storage | WGPUBufferUsage_CopySrc, "probe counters");
+    Buffer frame = Buffer::create(device, kFrameWordsPerPixel * 4, WGPUBufferUsage_Storage, "probe frame");
+    const BufferBinding bindings[] = {{0, params.get(), 0, sizeof(WavefrontParams)}, {1, rays.get()}, {2, payloads.get()},
+                                      {3, counters.get()}, {4, frame.get()}};
+    BindGroupHandle group = createBindGroup(device, group0_.get(), bindings, "probe");
+    CommandEncoder encoder(device, "payload stride probe");
+    {
+      ComputePass pass(encoder.get(), "payload stride probe");
+      pass.pipeline(probe.get()).bindGroup(0, group.get(), {0}).dispatch(1);
+    }
+    device.submit(encoder.finish());
+    const uint32_t count = readArray<uint32_t>(device, counters, 1)[0];
+    if (count == 0 || kProbeBytes / count > 8192)
+      throw Error(desc.file + ": struct Payload is larger than 8 KiB per ray");
+    // The stride s is the multiple of 4 with floor(kProbeBytes / s) == count; unique below 8 KiB.
+    uint32_t stride = uint32_t((kProbeBytes / (count + 1) + 4) & ~uint64_t{3});
+    while (kProbeBytes / stride > count) stride += 4;
+    payloadStride_ = stride;
+  }
+
+  const WGPUBindGroupLayout stageLayouts[] = {group0_.get(), scene_.get(), empty_.get(), user_.get()};
+  const WGPUBindGroupLayout prepLayouts[] = {group0_.get(), scene_.get(), args_.get(), user_.get()};
+  const OverrideConstant constants[] = {{"RT_ORDERED", desc.orderedTraversal ? 1.0 : 0.0}};
+  generate_ = createComputePipeline(device, module_.get(), "rtGenerate", stageLayouts, "GENERATE", constants);
+  prep_ = createComputePipeline(device, module_.get(), "rtPrep", prepLayouts, "PREP", constants);
+  trace_ = createComputePipeline(device, module_.get(), "rtTrace", stageLayouts, "TRACE", constants);
+  shade_ = createComputePipeline(device, module_.get(), "rtShade", stageLayouts, "SHADE", constants);
+  resolve_ = createComputePipeline(device, module_.get(), "rtResolve", stageLayouts, "RESOLVE", constants);
+}
+
+Renderer::Renderer(const gpu::Device& device, const WavefrontProgram& program, GpuScene& scene,
+                   const RenderTargetDesc& target)
+    : device_(device), program_(program), scene_(scene), target_(target) {
+  using namespace gpu;
+  if (target.width == 0 || target.height == 0) throw Error("render target: width and height must be positive");
+  const uint64_t pixels = uint64_t(target.width) * target.height;
+  if (pixels > 0xFFFFFFFFull / 2) throw Error("render target: too many pixels");
+  const uint32_t rpp = std::max(1u, target.raysPerPixel);
+  const uint64_t binding = target.maxBindingBytes ? std::min<uint64_t>(target.maxBindingBytes, device.limits().maxStorageBufferBindingSize)
+                                                  : device.limits().maxStorageBufferBindingSize;
+  const uint64_t maxBuffer = device.limits().maxBufferSize;
+  const uint64_t limit = std::min(binding, maxBuffer);
+  // Bytes per pixel of each binding: A/B rays, A/B payloads, the frame.
+  const uint64_t perPixel = std::max({uint64_t{2} * rpp * kRayStateBytes, uint64_t{2} * rpp * program.payloadStride(),
+                                      uint64_t{kFrameWordsPerPixel} * 4});
+  uint64_t tile = std::min<uint64_t>(pixels, limit / perPixel);
+  if (tile < pixels) tile = tile / kGroupSize * kGroupSize;
+  if (tile == 0) throw Error("render target: one tile of 64 pixels needs more than the binding limit of " + std::to_string(limit) + " bytes");
+  tilePixels_ = uint32_t(tile);
+  capacity_ = tilePixels_ * rpp;
+  paramStride_ = std::max<uint32_t>(sizeof(WavefrontParams), device.limits().minUniformBufferOffsetAlignment);
+
+  rays_ = Buffer::create(device, uint64_t{2} * capacity_ * kRayStateBytes, WGPUBufferUsage_Storage, "rays A/B");
+  payloads_ = Buffer::create(device, uint64_t{2} * capacity_ * program.payloadStride(), WGPUBufferUsage_Storage, "payloads A/B");
+  counters_ = Buffer::create(device, kCounterWords * 4, WGPUBufferUsage_Storage | WGPUBufferUsage_CopyDst | WGPUBufferUsage_CopySrc,
+                             "ray counters");
+  indirect_ = Buffer::create(device, 16, WGPUBufferUsage_Storage | WGPUBufferUsage_Indirect, "indirect arguments");
+  const uint32_t tileCount = uint32_t((pixels + tilePixels_ - 1) / tilePixels_);
+  const uint32_t entriesPerTile = program.maxDepth() + 2;  // GENERATE, each round, RESOLVE
+  params_ = Buffer::create(device, uint64_t{paramStride_} * entriesPerTile * tileCount,
+                           WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst, "per-pass parameter ring");
+  for (uint32_t t = 0; t < tileCount; ++t) {
+    Tile tileState;
+    tileState.first = t * tilePixels_;
+    tileState.pixels = uint32_t(std::min<uint64_t>(tilePixels_, pixels - tileState.first));
+    tileState.frame = Buffer::create(device, uint64_t{tileState.pixels} * kFrameWordsPerPixel * 4,
+                                     WGPUBufferUsage_Storage | WGPUBufferUsage_CopyDst | WGPUBufferUsage_CopySrc, "frame tile");
+    const BufferBinding bindings[] = {{0, params_.get(), 0, sizeof(WavefrontParams)}, {1, rays_.get()}, {2, payloads_.get()},
+                                      {3, counters_.get()}, {4, tileState.frame.get()}};
+    tileState.group0 = createBindGroup(device, program.group0_.get(), bindings, "ray state (group 0)");
+    tiles_.push_back(std::move(tileState));
+  }
+  const BufferBinding args[] = {{0, indirect_.get()}};
+  argsGroup_ = createBindGroup(device, program.args_.get(), args, "indirect arguments (group 2)");
+  emptyGroup_ = createBindGroup(device, program.empty_.get(), {}, "empty group 2");
+  userBuffers_.resize(program.userBindings().size());
+  if (program.userBindings().empty()) rebuildUserGroup();
+
+  passNames_.push_back("TLAS build");
+  for (uint32_t t = 0; t < tileCount; ++t) {
+    const std::string suffix = tileCount > 1 ? " (tile " + std::to_string(t) + ")" : "";
+    passNames_.push_back("GENERATE" + suffix);
+    for (uint32_t b = 0; b < program.maxDepth(); ++b)
+      for (const char* stage : {"PREP", "TRACE", "SHADE"}) passNames_.push_back(std::string(stage) + " " + std::to_string(b) + suffix);
+    passNames_.push_back("RESOLVE" + suffix);
+  }
+  timer_ = std::make_unique<PassTimer>(device, uint32_t(passNames_.size()));
+}
+
+void Renderer::setUserBuffer(uint32_t binding, WGPUBuffer buffer, uint64_t offset, uint64_t size) {
+  const auto& decls = program_.userBindings();
+  for (size_t i = 0; i < decls.size(); ++i) {
+    if (decls[i].binding != binding) continue;
+    userBuffers_[i] = {binding, buffer, offset, size};
+    if (std::all_of(userBuffers_.begin(), userBuffers_.end(), [](const auto& b) { return b.buffer != nullptr; }))
+      rebuildUserGroup();
+    return;
+  }
+  throw Error("setUserBuffer: the program declares no @group(3) @binding(" + std::to_string(binding) + ")");
+}
+
+void Renderer::rebuildUserGroup() {
+  userGroup_ = gpu::createBindGroup(device_, program_.user_.get(), userBuffers_, "user bindings (group 3)");
+}
+
+void Renderer::renderFrame(const Camera& camera) {
+  using namespace gpu;
+  if (!userGroup_) {
+    std::string missing;
+    for (size_t i = 0; i < userBuffers_.size(); ++i)
+      if (userBuffers_[i].buffer == nullptr) missing += " " + program_.userBindings()[i].name;
+    throw Error("renderFrame: @group(3) bindings without a buffer:" + missing);
+  }
+  const bool reset = samples_ == 0;
+  ++samples_;
+  const CameraBasis basis = cameraBasis(camera);
+  WavefrontParams base{};
+  base.launchSize[0] = target_.width;
+  base.launchSize[1] = target_.height;
+  base.rayCapacity = capacity_;
+  base.maxDepth = program_.maxDepth();
+  base.sampleIndex = samples_ - 1;
+  base.samples = samples_;
+  std::memcpy(base.cameraEye, &camera.eye, 12);
+  std::memcpy(base.cameraForward, &basis.forward, 12);
+  std::memcpy(base.cameraRight, &basis.right, 12);
+  std::memcpy(base.cameraUp, &basis.up, 12);
+  base.cameraTanHalfFov = basis.tanHalfFov;
+  base.cameraAspect = float(target_.width) / float(target_.height);
+
+  const uint32_t entriesPerTile = program_.maxDepth() + 2;
+  std::vector<std::byte> ring(params_.size());
+  for (size_t t = 0; t < tiles_.size(); ++t) {
+    for (uint32_t e = 0; e < entriesPerTile; ++e) {
+      WavefrontParams p = base;
+      p.tileFirst = tiles_[t].first;
+      p.tilePixels = tiles_[t].pixels;
+      const uint32_t bounce = e == 0 ? 0 : std::min(e - 1, program_.maxDepth() - 1);
+      p.bounce = bounce;
+      p.current = bounce % 2;
+      std::memcpy(ring.data() + (t * entriesPerTile + e) * paramStride_, &p, sizeof p);
+    }
+  }
+  upload(device_, params_, ring);
+
+  const uint32_t maxX = device_.limits().maxComputeWorkgroupsPerDimension;
+  uint32_t timed = 0;
+  CommandEncoder encoder(device_, "rtwave frame");
+  scene_.recordTlasBuild(encoder.get(), timer_->pass(timed++));
+  wgpuCommandEncoderClearBuffer(encoder.get(), counters_.get(), 0, counters_.size());
+  for (size_t t = 0; t < tiles_.size(); ++t) {
+    const Tile& tile = tiles_[t];
+    auto offset = [&](uint32_t entry) { return uint32_t((t * entriesPerTile + entry) * paramStride_); };
+    if (reset) wgpuCommandEncoderClearBuffer(encoder.get(), tile.frame.get(), 0, tile.frame.size());
+    if (t > 0) wgpuCommandEncoderClearBuffer(encoder.get(), counters_.get(), 0, 8);  // the A/B live counts
+    auto bindStage = [&](ComputePass& pass, WGPUComputePipeline pipeline, uint32_t entry, WGPUBindGroup group2) {
+      pass.pipeline(pipeline)
+          .bindGroup(0, tile.group0.get(), {offset(entry)})
+          .bindGroup(1, scene_.bindGroup())
+          .bindGroup(2, group2)
+          .bindGroup(3, userGroup_.get());
+    };
+    const auto pixelsGrid = grid(tile.pixels, maxX);
+    {
+      ComputePass pass(encoder.get(), "GENERATE", timer_->pass(timed++));
+      bindStage(pass, program_.generate_.get(), 0, emptyGroup_.get());
+      pass.dispatch(pixelsGrid[0], pixelsGrid[1]);
+    }
+    for (uint32_t b = 0; b < program_.maxDepth(); ++b) {
+      {
+        ComputePass pass(encoder.get(), "PREP", timer_->pass(timed++));
+        bindStage(pass, program_.prep_.get(), 1 + b, argsGroup_.get());
+        pass.dispatch(1);
+      }
+      {
+        ComputePass pass(encoder.get(), "TRACE", timer_->pass(timed++));
+        bindStage(pass, program_.trace_.get(), 1 + b, emptyGroup_.get());
+        pass.dispatchIndirect(indirect_.get(), 0);
+      }
+      {
+        ComputePass pass(encoder.get(), "SHADE", timer_->pass(timed++));
+        bindStage(pass, program_.shade_.get(), 1 + b, emptyGroup_.get());
+        pass.dispatchIndirect(indirect_.get(), 0);
+      }
+    }
+    {
+      ComputePass pass(encoder.get(), "RESOLVE", timer_->pass(timed++));
+      bindStage(pass, program_.resolve_.get(), entriesPerTile - 1, emptyGroup_.get());
+      pass.dispatch(pixelsGrid[0], pixelsGrid[1]);
+    }
+  }
+  timer_->endFrame(encoder.get(), timed, frameIndex_++);
+  device_.submit(encoder.finish());
+  timer_->submitted();
+}
+
+std::vector<float> Renderer::readImage() const {
+  std::vector<float> image(size_t(target_.width) * target_.height * 4);
+  for (const Tile& tile : tiles_) {
+    const std::vector<uint32_t> words =
+        gpu::readArray<uint32_t>(device_, tile.frame, size_t(tile.pixels) * kFrameWordsPerPixel);
+    for (uint32_t i = 0; i < tile.pixels; ++i)
+      std::memcpy(&image[(size_t(tile.first) + i) * 4], &words[size_t(i) * kFrameWordsPerPixel + 6], 16);
+  }
+  return image;
+}
+
+FrameStats Renderer::readStats() const {
+  const std::vector<uint32_t> c = gpu::readArray<uint32_t>(device_, counters_, kCounterWords);
+  FrameStats s;
+  s.overflowed = c[2];
+  s.primary = c[3];
+  s.secondary = c[4];
+  s.shadow = c[5];
+  s.pastMaxDepth = c[6];
+  s.traced = c[7];
+  return s;
+}
+
+}  // namespace rtwave

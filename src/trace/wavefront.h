@@ -1,0 +1,141 @@
+// The wavefront ray-tracing pipeline (SPEC §4): a program built from the user's WGSL stages, and a
+// renderer that records  GENERATE -> (PREP -> TRACE -> SHADE) x maxDepth -> RESOLVE  in one submit per
+// frame, with the bounce loop driven by the GPU (PREP turns live ray counts into indirect dispatches;
+// the CPU never reads a count back during a frame).
+//
+// Bind groups: 0 per-pass parameters (dynamic-offset uniform ring) and ray state; 1 the scene
+// (GpuScene); 2 the indirect arguments, bound only by PREP so no dispatch that consumes them as
+// INDIRECT has them bound writable; 3 the user's bindings.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gpu/buffer.h"
+#include "gpu/device.h"
+#include "gpu/handle.h"
+#include "gpu/pipeline.h"
+#include "gpu/timestamps.h"
+#include "rtwave/camera.h"
+#include "trace/gpu_scene.h"
+
+namespace rtwave {
+
+// Mirrors struct RtParams in wavefront.wgsl.
+struct WavefrontParams {
+  uint32_t launchSize[2], tileFirst, tilePixels;
+  uint32_t bounce, current, rayCapacity, maxDepth;
+  uint32_t sampleIndex, samples, pad0, pad1;
+  float cameraEye[3], cameraTanHalfFov;
+  float cameraForward[3], cameraAspect;
+  float cameraRight[3], pad2;
+  float cameraUp[3], pad3;
+};
+static_assert(sizeof(WavefrontParams) == 112);
+
+inline constexpr uint32_t kRayStateBytes = 64;     // struct RtRayState
+inline constexpr uint32_t kFrameWordsPerPixel = 10; // RT_FRAME_WORDS
+inline constexpr uint32_t kCounterWords = 8;
+
+struct ProgramDesc {
+  std::string source;                 // the user's WGSL: Payload, raygen, closesthit, miss[, resolve]
+  std::string file = "program.wgsl";  // the name compiler messages use
+  uint32_t maxDepth = 1;              // rounds of PREP -> TRACE -> SHADE
+  bool orderedTraversal = true;
+};
+
+// A buffer binding the user's code declares in @group(3).
+struct UserBinding {
+  uint32_t binding = 0;
+  WGPUBufferBindingType type = WGPUBufferBindingType_Uniform;
+  std::string name;
+};
+
+// The compiled stages. Throws gpu::ShaderError with lines and columns in the user's file.
+class WavefrontProgram {
+ public:
+  WavefrontProgram(const gpu::Device& device, const ProgramDesc& desc);
+
+  [[nodiscard]] uint32_t maxDepth() const noexcept { return maxDepth_; }
+  [[nodiscard]] uint32_t payloadStride() const noexcept { return payloadStride_; }
+  [[nodiscard]] const std::vector<UserBinding>& userBindings() const noexcept { return userBindings_; }
+
+ private:
+  friend class Renderer;
+  uint32_t maxDepth_ = 1;
+  uint32_t payloadStride_ = 0;
+  std::vector<UserBinding> userBindings_;
+  gpu::BindGroupLayoutHandle group0_, scene_, args_, empty_, user_;
+  gpu::ShaderModuleHandle module_;
+  gpu::ComputePipelineHandle generate_, prep_, trace_, shade_, resolve_;
+};
+
+// Rays and work done in the last frame (all tiles).
+struct FrameStats {
+  uint64_t primary = 0, secondary = 0, shadow = 0;  // rays emitted, by kind
+  uint64_t traced = 0;                              // rays TRACE processed
+  uint64_t overflowed = 0;     // rays dropped because their buffer was full (raise raysPerPixel)
+  uint64_t pastMaxDepth = 0;   // rays emitted in the last round, which nothing traces
+};
+
+struct RenderTargetDesc {
+  uint32_t width = 0, height = 0;
+  // Ray slots per pixel in each of the A/B buffers: a primary ray that emits a continuation and a
+  // shadow ray needs 2. Rays beyond it are counted in FrameStats::overflowed.
+  uint32_t raysPerPixel = 2;
+  // Largest buffer binding to use; 0: the device's maxStorageBufferBindingSize. A frame whose ray
+  // buffers would need more is rendered in tiles (row-major pixel ranges), all in one submit.
+  uint64_t maxBindingBytes = 0;
+};
+
+class Renderer {
+ public:
+  Renderer(const gpu::Device& device, const WavefrontProgram& program, GpuScene& scene, const RenderTargetDesc& target);
+
+  // Binds a buffer to a @group(3) binding the program declares (all must be set before rendering).
+  void setUserBuffer(uint32_t binding, WGPUBuffer buffer, uint64_t offset = 0, uint64_t size = WGPU_WHOLE_SIZE);
+
+  // Records and submits one frame: one sample per pixel, added to the accumulated image.
+  void renderFrame(const Camera& camera);
+  // The next frame starts a new accumulation.
+  void resetAccumulation() noexcept { samples_ = 0; }
+  [[nodiscard]] uint32_t samples() const noexcept { return samples_; }
+
+  // Blocks: the resolved image, RGBA float per pixel, row-major from the top-left pixel.
+  std::vector<float> readImage() const;
+  // Blocks: counters of the last frame.
+  FrameStats readStats() const;
+
+  [[nodiscard]] uint32_t tileCount() const noexcept { return uint32_t(tiles_.size()); }
+  [[nodiscard]] uint32_t tilePixels() const noexcept { return tilePixels_; }
+  [[nodiscard]] uint32_t rayCapacity() const noexcept { return capacity_; }
+  // Timestamps of every pass of a frame, in the order of passNames().
+  [[nodiscard]] gpu::PassTimer& timer() noexcept { return *timer_; }
+  [[nodiscard]] const std::vector<std::string>& passNames() const noexcept { return passNames_; }
+
+ private:
+  struct Tile {
+    uint32_t first, pixels;
+    gpu::Buffer frame;
+    gpu::BindGroupHandle group0;
+  };
+  void rebuildUserGroup();
+
+  const gpu::Device& device_;
+  const WavefrontProgram& program_;
+  GpuScene& scene_;
+  RenderTargetDesc target_;
+  uint32_t tilePixels_ = 0, capacity_ = 0, paramStride_ = 256;
+  uint32_t samples_ = 0;
+  uint64_t frameIndex_ = 0;
+  gpu::Buffer params_, rays_, payloads_, counters_, indirect_;
+  gpu::BindGroupHandle argsGroup_, emptyGroup_, userGroup_;
+  std::vector<gpu::BufferBinding> userBuffers_;
+  std::vector<Tile> tiles_;
+  std::unique_ptr<gpu::PassTimer> timer_;
+  std::vector<std::string> passNames_;
+};
+
+}  // namespace rtwave
