@@ -388,9 +388,12 @@ fn rtResolve(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups)
   let base = i * RT_FRAME_WORDS;
   var sum: vec3f;
   for (var c = 0u; c < 3u; c++) {
+    // (hi * 2^32 + lo) / 2^16 = (hi * 2^16 + lo / 2^16) + (lo % 2^16) / 2^16: the whole part in
+    // integers, so the sum is rounded to f32 once (exact while |sum| < 2^24 and below 2^31 in all).
     let lo = atomicLoad(&rtFrame[base + 2u * c]);
     let hi = bitcast<i32>(atomicLoad(&rtFrame[base + 2u * c + 1u]));
-    sum[c] = f32(hi) * RT_FIXED_SCALE + f32(lo) / RT_FIXED_SCALE;
+    let whole = hi * 65536 + i32(lo >> 16u);
+    sum[c] = f32(whole) + f32(lo & 0xFFFFu) / RT_FIXED_SCALE;
   }
   let out = resolve(sum / f32(max(rtParams.samples, 1u)), rtLaunchId());
   for (var c = 0u; c < 4u; c++) {

@@ -1,0 +1,266 @@
+// The wavefront pipeline's contracts: overflow counted, exact accumulation of several rays of one
+// pixel, maxDepth bounding the rounds, user bindings in SHADE, identity resolve, determinism, tiles,
+// and compiler messages located in the user's file.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "gpu/buffer.h"
+#include "gpu/shader.h"
+#include "gpu/test_device.h"
+#include "rtwave/error.h"
+#include "rtwave/loaders.h"
+#include "trace/wavefront.h"
+
+namespace rtwave {
+namespace {
+
+struct Fixture {
+  gpu::Device device = test::makeTestDevice();
+  Scene scene;
+  SceneAccel accel;
+  std::unique_ptr<GpuScene> gpuScene;
+
+  explicit Fixture(const std::string& sceneName = "triangle") : scene(loadScene(sceneName)), accel(buildSceneAccel(scene)) {
+    gpuScene = std::make_unique<GpuScene>(device, scene, accel);
+  }
+
+  std::vector<float> render(const std::string& source, uint32_t maxDepth, RenderTargetDesc target, FrameStats* stats = nullptr,
+                            const std::function<void(Renderer&)>& bind = {}) {
+    ProgramDesc desc;
+    desc.source = source;
+    desc.file = "test.wgsl";
+    desc.maxDepth = maxDepth;
+    WavefrontProgram program(device, desc);
+    Renderer renderer(device, program, *gpuScene, target);
+    if (bind) bind(renderer);
+    renderer.renderFrame(scene.camera);
+    std::vector<float> image = renderer.readImage();
+    if (stats) *stats = renderer.readStats();
+    device.throwIfError();
+    return image;
+  }
+};
+
+// Quantisation of one rtAccumulate (RT_FIXED_SCALE).
+float fixedPoint(float v) { return std::round(v * 65536.0f) / 65536.0f; }
+
+TEST(Pipeline, RaysThatWouldOverflowAreCounted) {
+  Fixture f;
+  const char* program = R"(
+struct Payload { unused: u32 }
+fn raygen() {
+  for (var i = 0u; i < 3u; i++) { rtEmitPrimaryRay(rtCameraRay(vec2f(0.5)), Payload(0u)); }
+}
+fn closesthit(p: Payload, hit: RtHit) { rtAccumulate(vec3f(1.0)); }
+fn miss(p: Payload, ray: RtRayDesc) { rtAccumulate(vec3f(1.0)); }
+)";
+  FrameStats stats;
+  const uint32_t w = 32, h = 16;
+  const auto image = f.render(program, 1, {w, h, 2, 0}, &stats);
+  // Three rays per pixel into two slots per pixel: one per pixel overflows, none is lost silently.
+  EXPECT_EQ(stats.primary + stats.overflowed, 3u * w * h);
+  EXPECT_EQ(stats.overflowed, uint64_t(w) * h);
+  EXPECT_EQ(stats.traced, 2u * w * h);
+  double total = 0;
+  for (size_t i = 0; i < size_t(w) * h; ++i) total += image[i * 4];
+  EXPECT_DOUBLE_EQ(total, 2.0 * w * h) << "every traced ray accumulated once";
+}
+
+TEST(Pipeline, SeveralRaysOfOnePixelSumExactly) {
+  Fixture f;
+  // Eight rays per pixel shade in the same SHADE pass, each adding a value that is not a power of two.
+  const char* program = R"(
+struct Payload { k: u32 }
+fn raygen() {
+  for (var i = 0u; i < 8u; i++) { rtEmitPrimaryRay(rtCameraRay(vec2f(0.5)), Payload(i)); }
+}
+fn closesthit(p: Payload, hit: RtHit) { rtAccumulate(vec3f(0.1, 1.0 / 3.0, -0.7) * f32(p.k + 1u)); }
+fn miss(p: Payload, ray: RtRayDesc) { rtAccumulate(vec3f(0.1, 1.0 / 3.0, -0.7) * f32(p.k + 1u)); }
+)";
+  const uint32_t w = 16, h = 16;
+  FrameStats stats;
+  const auto image = f.render(program, 1, {w, h, 8, 0}, &stats);
+  EXPECT_EQ(stats.overflowed, 0u);
+  const float base[3] = {0.1f, 1.0f / 3.0f, -0.7f};
+  for (int c = 0; c < 3; ++c) {
+    double want = 0;  // the exact sum of the eight quantised contributions
+    for (int k = 1; k <= 8; ++k) want += double(fixedPoint(base[c] * float(k)));
+    for (size_t i = 0; i < size_t(w) * h; ++i)
+      ASSERT_EQ(double(image[i * 4 + c]), double(float(want))) << "pixel " << i << " channel " << c;
+  }
+}
+
+TEST(Pipeline, MaxDepthBoundsTheRounds) {
+  Fixture f;
+  // Every ray emits a continuation: only maxDepth rounds run.
+  const char* program = R"(
+struct Payload { unused: u32 }
+fn raygen() { rtEmitPrimaryRay(rtCameraRay(vec2f(0.5)), Payload(0u)); }
+fn closesthit(p: Payload, hit: RtHit) { rtAccumulate(vec3f(1.0)); rtEmitRay(rtRay(hit.position, -hit.rayDirection), p); }
+fn miss(p: Payload, ray: RtRayDesc) { rtAccumulate(vec3f(1.0)); rtEmitRay(rtRay(ray.origin, ray.direction), p); }
+)";
+  for (uint32_t depth : {1u, 3u}) {
+    FrameStats stats;
+    const uint32_t w = 16, h = 8;
+    const auto image = f.render(program, depth, {w, h, 2, 0}, &stats);
+    EXPECT_EQ(stats.traced, uint64_t(w) * h * depth) << "maxDepth " << depth;
+    EXPECT_EQ(stats.pastMaxDepth, uint64_t(w) * h) << "maxDepth " << depth;
+    for (size_t i = 0; i < size_t(w) * h; ++i) ASSERT_EQ(image[i * 4], float(depth)) << "pixel " << i;
+  }
+}
+
+TEST(Pipeline, UserGroup3BindingIsReadableInShade) {
+  Fixture f;
+  const char* program = R"(
+struct Payload { unused: u32 }
+struct Tint { color: vec4f }
+@group(3) @binding(0) var<uniform> tint: Tint;
+@group(3) @binding(1) var<storage, read> scale: array<f32>;
+fn raygen() { rtEmitPrimaryRay(rtCameraRay(vec2f(0.5)), Payload(0u)); }
+fn closesthit(p: Payload, hit: RtHit) { rtAccumulate(tint.color.rgb * scale[0]); }
+fn miss(p: Payload, ray: RtRayDesc) { rtAccumulate(tint.color.rgb * scale[1]); }
+)";
+  gpu::Buffer tint = gpu::Buffer::create(f.device, 16, WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst, "tint");
+  gpu::Buffer scale = gpu::Buffer::create(f.device, 8, WGPUBufferUsage_Storage | WGPUBufferUsage_CopyDst, "scale");
+  const float color[4] = {0.25f, 0.5f, 0.75f, 1.0f}, scales[2] = {2.0f, 1.0f};
+  gpu::uploadArray<float>(f.device, tint, color);
+  gpu::uploadArray<float>(f.device, scale, scales);
+  const uint32_t w = 64, h = 36;
+  const auto image = f.render(program, 1, {w, h, 1, 0}, nullptr, [&](Renderer& r) {
+    r.setUserBuffer(0, tint.get());
+    r.setUserBuffer(1, scale.get());
+  });
+  // The centre pixel sees the triangle (scale 2), the corner misses it (scale 1).
+  const size_t centre = (h / 2) * w + w / 2, corner = 0;
+  EXPECT_EQ(image[centre * 4 + 0], 0.5f);
+  EXPECT_EQ(image[centre * 4 + 2], 1.5f);
+  EXPECT_EQ(image[corner * 4 + 0], 0.25f);
+  EXPECT_EQ(image[corner * 4 + 1], 0.5f);
+}
+
+TEST(Pipeline, IdentityResolvePassesRadianceThrough) {
+  Fixture f;
+  const char* program = R"(
+struct Payload { unused: u32 }
+fn raygen() {
+  let id = rtLaunchId();
+  rtEmitPrimaryRay(rtCameraRay(vec2f(0.5)), Payload(id.x + 1000u * id.y));
+}
+fn closesthit(p: Payload, hit: RtHit) { rtAccumulate(vec3f(f32(p.unused % 1000u) / 64.0, f32(p.unused / 1000u) / 64.0, 3.25)); }
+fn miss(p: Payload, ray: RtRayDesc) { rtAccumulate(vec3f(f32(p.unused % 1000u) / 64.0, f32(p.unused / 1000u) / 64.0, 3.25)); }
+)";
+  const uint32_t w = 40, h = 30;
+  const auto image = f.render(program, 1, {w, h, 1, 0});
+  for (uint32_t y = 0; y < h; ++y)
+    for (uint32_t x = 0; x < w; ++x) {
+      const float* p = &image[(size_t(y) * w + x) * 4];
+      ASSERT_EQ(p[0], float(x) / 64.0f) << x << "," << y;
+      ASSERT_EQ(p[1], float(y) / 64.0f) << x << "," << y;
+      ASSERT_EQ(p[2], 3.25f);
+      ASSERT_EQ(p[3], 1.0f) << "identity resolve: alpha 1";
+    }
+}
+
+// A shading program over the atrium, with shadow rays and a second bounce.
+constexpr const char* kShadingProgram = R"(
+struct Payload { throughput: vec3f, kind: u32 }
+fn raygen() { rtEmitPrimaryRay(rtCameraRay(vec2f(0.5)), Payload(vec3f(1.0), 0u)); }
+fn closesthit(p: Payload, hit: RtHit) {
+  if (p.kind == 1u) { return; }  // shadow ray blocked
+  let n = select(-hit.normal, hit.normal, hit.frontFace);
+  let albedo = rtBaseColor(hit).rgb;
+  rtAccumulate(p.throughput * albedo * rtAmbient());
+  var shadow = rtRay(hit.position + n * 1e-3, rtSunDirection());
+  shadow.flags = RT_FLAG_TERMINATE_ON_FIRST_HIT;
+  rtEmitRay(shadow, Payload(p.throughput * albedo * max(dot(n, rtSunDirection()), 0.0) * rtSunColor(), 1u));
+}
+fn miss(p: Payload, ray: RtRayDesc) {
+  if (p.kind == 1u) { rtAccumulate(p.throughput); } else { rtAccumulate(p.throughput * rtAmbient()); }
+}
+fn resolve(radiance: vec3f, pixel: vec2u) -> vec4f {
+  let mapped = radiance / (1.0 + radiance);
+  return vec4f(pow(mapped, vec3f(1.0 / 2.2)), 1.0);
+}
+)";
+
+TEST(Pipeline, TheSameFrameRendersBitIdenticallyTwice) {
+  Fixture f("atrium");
+  const RenderTargetDesc target{96, 54, 2, 0};
+  FrameStats stats;
+  const auto a = f.render(kShadingProgram, 2, target, &stats);
+  const auto b = f.render(kShadingProgram, 2, target);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * 4), 0);
+  EXPECT_GT(stats.shadow, 0u);
+  EXPECT_EQ(stats.overflowed, 0u);
+}
+
+TEST(Pipeline, TilesRenderTheSameImage) {
+  Fixture f("atrium");
+  const auto whole = f.render(kShadingProgram, 2, {96, 54, 2, 0});
+  // A binding limit of 64 KiB forces ray buffers of 256 pixels: 21 tiles in one submit.
+  ProgramDesc desc{kShadingProgram, "test.wgsl", 2, true};
+  WavefrontProgram program(f.device, desc);
+  Renderer tiled(f.device, program, *f.gpuScene, {96, 54, 2, 64 * 1024});
+  EXPECT_GT(tiled.tileCount(), 1u);
+  tiled.renderFrame(f.scene.camera);
+  const auto pieces = tiled.readImage();
+  EXPECT_EQ(std::memcmp(whole.data(), pieces.data(), whole.size() * 4), 0);
+}
+
+TEST(Pipeline, SamplesAccumulateAcrossFrames) {
+  Fixture f;
+  const char* program = R"(
+struct Payload { unused: u32 }
+fn raygen() { rtEmitPrimaryRay(rtCameraRay(vec2f(0.5)), Payload(0u)); }
+fn closesthit(p: Payload, hit: RtHit) { rtAccumulate(vec3f(f32(rtSampleIndex()))); }
+fn miss(p: Payload, ray: RtRayDesc) { rtAccumulate(vec3f(f32(rtSampleIndex()))); }
+)";
+  ProgramDesc desc{program, "test.wgsl", 1, true};
+  WavefrontProgram prog(f.device, desc);
+  Renderer r(f.device, prog, *f.gpuScene, {8, 8, 1, 0});
+  for (int s = 0; s < 4; ++s) r.renderFrame(f.scene.camera);
+  EXPECT_EQ(r.readImage()[0], (0.0f + 1 + 2 + 3) / 4) << "the mean of samples 0..3";
+  r.resetAccumulation();
+  r.renderFrame(f.scene.camera);
+  EXPECT_EQ(r.readImage()[0], 0.0f);
+}
+
+TEST(Pipeline, SyntaxErrorReportsTheLineInTheUsersFile) {
+  Fixture f;
+  const char* program =
+      "struct Payload { unused: u32 }\n"                                            // 1
+      "fn raygen() {\n"                                                             // 2
+      "  rtEmitPrimaryRay(rtCameraRay(vec2f(0.5)), Payload(0u));\n"                 // 3
+      "}\n"                                                                         // 4
+      "fn closesthit(p: Payload, hit: RtHit) { rtAccumulate(vec3f(1.0)); }\n"       // 5
+      "fn miss(p: Payload, ray: RtRayDesc) {\n"                                     // 6
+      "  rtAccumulate(vec3f(1.0) +* 2.0);\n"                                        // 7
+      "}\n";
+  ProgramDesc desc{program, "user.wgsl", 1, true};
+  try {
+    WavefrontProgram prog(f.device, desc);
+    FAIL() << "expected a ShaderError";
+  } catch (const gpu::ShaderError& e) {
+    ASSERT_FALSE(e.messages().empty());
+    EXPECT_EQ(e.messages()[0].file, "user.wgsl");
+    EXPECT_EQ(e.messages()[0].line, 7u) << e.what();
+    EXPECT_NE(std::string(e.what()).find("user.wgsl:7:"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Pipeline, MissingStagesAreNamed) {
+  Fixture f;
+  ProgramDesc desc{"struct Payload { x: u32 }\nfn raygen() {}\nfn miss(p: Payload, r: RtRayDesc) {}\n", "user.wgsl", 1, true};
+  try {
+    WavefrontProgram prog(f.device, desc);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("closesthit"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace rtwave
