@@ -85,6 +85,8 @@ add_executable(rtwave_cli apps/rtwave/main.cpp apps/rtwave/info_command.cpp)
 set_target_properties(rtwave_cli PROPERTIES OUTPUT_NAME rtwave RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
 target_link_libraries(rtwave_cli PRIVATE rtwave CLI11::CLI11 rtwave_warnings)
 
+add_subdirectory(examples)
+
 if(RTWAVE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -142,7 +142,9 @@ WavefrontProgram::WavefrontProgram(const gpu::Device& device, const ProgramDesc&
   }
 
   const WGPUBindGroupLayout stageLayouts[] = {group0_.get(), scene_.get(), empty_.get(), user_.get()};
-  const WGPUBindGroupLayout prepLayouts[] = {group0_.get(), scene_.get(), args_.get(), user_.get()};
+  // PREP sees neither the scene nor the user's bindings: its layout stays within 8 storage buffers
+  // per stage however many the other stages use.
+  const WGPUBindGroupLayout prepLayouts[] = {group0_.get(), empty_.get(), args_.get()};
   const OverrideConstant constants[] = {{"RT_ORDERED", desc.orderedTraversal ? 1.0 : 0.0}};
   generate_ = createComputePipeline(device, module_.get(), "rtGenerate", stageLayouts, "GENERATE", constants);
   prep_ = createComputePipeline(device, module_.get(), "rtPrep", prepLayouts, "PREP", constants);
@@ -292,7 +294,10 @@ void Renderer::renderFrame(const Camera& camera) {
     for (uint32_t b = 0; b < program_.maxDepth(); ++b) {
       {
         ComputePass pass(encoder.get(), "PREP", timer_->pass(timed++));
-        bindStage(pass, program_.prep_.get(), 1 + b, argsGroup_.get());
+        pass.pipeline(program_.prep_.get())
+            .bindGroup(0, tile.group0.get(), {offset(1 + b)})
+            .bindGroup(1, emptyGroup_.get())
+            .bindGroup(2, argsGroup_.get());
         pass.dispatch(1);
       }
       {

@@ -264,3 +264,48 @@ TEST(Pipeline, MissingStagesAreNamed) {
 
 }  // namespace
 }  // namespace rtwave
+
+namespace rtwave {
+namespace {
+
+// On an adapter that offers only WebGPU's defaults (8 storage buffers per stage, 128 MiB per binding,
+// 256 MiB per buffer) a 1080p frame renders, tiled, with a user storage buffer in group 3; a 4K frame
+// plans its tiles within the limits.
+TEST(Pipeline, FullHdRendersOnDefaultLimits) {
+  gpu::DeviceOptions options = test::testDeviceOptions();
+  options.defaultLimitsOnly = true;
+  gpu::Device device = gpu::Device::create(options);
+  ASSERT_EQ(device.limits().maxStorageBuffersPerShaderStage, 8u);
+  const Scene scene = loadScene("triangle");
+  const SceneAccel accel = buildSceneAccel(scene);
+  GpuScene gpuScene(device, scene, accel);
+  const char* program = R"(
+struct Payload { unused: u32 }
+@group(3) @binding(0) var<storage, read> value: array<f32>;
+fn raygen() { rtEmitPrimaryRay(rtCameraRay(vec2f(0.5)), Payload(0u)); }
+fn closesthit(p: Payload, hit: RtHit) { rtAccumulate(vec3f(value[0])); }
+fn miss(p: Payload, ray: RtRayDesc) { rtAccumulate(vec3f(0.0)); }
+)";
+  WavefrontProgram prog(device, {program, "test.wgsl", 1, true});
+  gpu::Buffer value = gpu::Buffer::create(device, 4, WGPUBufferUsage_Storage | WGPUBufferUsage_CopyDst, "value");
+  const float one[1] = {1.0f};
+  gpu::uploadArray<float>(device, value, one);
+  {
+    Renderer r4k(device, prog, gpuScene, {3840, 2160});
+    EXPECT_GT(r4k.tileCount(), 1u);
+    EXPECT_LE(uint64_t(r4k.rayCapacity()) * 2 * kRayStateBytes, device.limits().maxStorageBufferBindingSize);
+  }
+  Renderer r(device, prog, gpuScene, {1920, 1080});
+  r.setUserBuffer(0, value.get());
+  r.renderFrame(scene.camera);
+  const auto image = r.readImage();
+  const FrameStats stats = r.readStats();
+  EXPECT_EQ(stats.primary, 1920u * 1080u);
+  EXPECT_EQ(stats.overflowed, 0u);
+  EXPECT_EQ(image[(540 * 1920 + 960) * 4], 1.0f) << "the centre pixel sees the triangle";
+  EXPECT_EQ(image[0], 0.0f) << "the corner misses it";
+  device.throwIfError();
+}
+
+}  // namespace
+}  // namespace rtwave

@@ -1,0 +1,3 @@
+add_executable(hello_triangle hello_triangle/main.cpp)
+target_compile_definitions(hello_triangle PRIVATE HELLO_TRIANGLE_WGSL="${CMAKE_CURRENT_SOURCE_DIR}/hello_triangle/hello_triangle.wgsl")
+target_link_libraries(hello_triangle PRIVATE rtwave rtwave_warnings)
