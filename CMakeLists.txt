@@ -66,11 +66,16 @@ add_library(rtwave STATIC
   src/trace/module_source.cpp
   src/trace/ray_query.cpp
   src/trace/wavefront.cpp
+  src/trace/frame_timing.cpp
+  src/programs/builtin_programs.cpp
 )
 rtwave_embed_wgsl(rtwave NAMESPACE rtwave::wgsl FILES
   src/accel/tlas_build.wgsl
   src/trace/rt_scene.wgsl
   src/trace/wavefront.wgsl
+  examples/triangle/triangle.wgsl
+  examples/stress/stress.wgsl
+  examples/sponza/sponza.wgsl
 )
 target_include_directories(rtwave PUBLIC include src)
 target_link_libraries(rtwave PUBLIC rtwave_webgpu ${CMAKE_DL_LIBS}

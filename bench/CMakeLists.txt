@@ -3,3 +3,7 @@
 add_executable(rtwave_cpu_bench cpu_bench.cpp)
 set_target_properties(rtwave_cpu_bench PROPERTIES OUTPUT_NAME rtwave-cpu-bench)
 target_link_libraries(rtwave_cpu_bench PRIVATE rtwave rtwave_warnings)
+
+add_executable(rtwave_wavefront_bench wavefront_bench.cpp)
+set_target_properties(rtwave_wavefront_bench PROPERTIES OUTPUT_NAME rtwave-wavefront-bench)
+target_link_libraries(rtwave_wavefront_bench PRIVATE rtwave rtwave_warnings)

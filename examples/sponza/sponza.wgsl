@@ -1,0 +1,80 @@
+// sponza: for the atrium or any glTF/OBJ. Base-colour textures, two-sided materials, sun + ambient,
+// shadow rays, one diffuse bounce (maxDepth = 2), Reinhard tone mapping and gamma in resolve.
+struct Payload {
+  throughput: vec3f,  // what the ray's radiance is multiplied by
+  kind: u32,          // 0 camera ray, 1 shadow ray, 2 bounce ray
+}
+
+fn hash(x: u32) -> u32 {
+  var h = x * 0x9E3779B1u;
+  h ^= h >> 15u;
+  h *= 0x85EBCA77u;
+  h ^= h >> 13u;
+  return h;
+}
+
+fn random2(seed: u32) -> vec2f {
+  let a = hash(seed);
+  let b = hash(a ^ 0x68E31DA4u);
+  return vec2f(f32(a >> 8u), f32(b >> 8u)) / 16777216.0;
+}
+
+fn pixelSeed() -> u32 {
+  let id = rtLaunchId();
+  return hash(id.x + id.y * 65521u) ^ hash(rtSampleIndex() * 7919u + rtBounce());
+}
+
+fn raygen() {
+  let jitter = select(vec2f(0.5), random2(pixelSeed()), rtSampleIndex() > 0u);
+  rtEmitPrimaryRay(rtCameraRay(jitter), Payload(vec3f(1.0), 0u));
+}
+
+// A cosine-weighted direction around n.
+fn cosineSample(n: vec3f, u: vec2f) -> vec3f {
+  let r = sqrt(u.x);
+  let phi = 6.2831853 * u.y;
+  let t = select(vec3f(1.0, 0.0, 0.0), vec3f(0.0, 1.0, 0.0), abs(n.x) > 0.5);
+  let b1 = normalize(cross(n, t));
+  let b2 = cross(n, b1);
+  return normalize(b1 * (r * cos(phi)) + b2 * (r * sin(phi)) + n * sqrt(max(0.0, 1.0 - u.x)));
+}
+
+fn closesthit(payload: Payload, hit: RtHit) {
+  if (payload.kind == 1u) {
+    return;  // shadow ray: the sun is blocked
+  }
+  let material = rtMaterial(hit.material);
+  var n = hit.normal;
+  if (!hit.frontFace) {
+    if (!material.twoSided) {
+      return;  // the back of a one-sided surface: black
+    }
+    n = -n;
+  }
+  let albedo = rtBaseColor(hit).rgb;
+  rtAccumulate(payload.throughput * (material.emissive + albedo * rtAmbient() * 0.5));
+  let lambert = dot(n, rtSunDirection());
+  if (lambert > 0.0 && rtCanEmit()) {
+    var shadow = rtRay(hit.position + n * 1e-3, rtSunDirection());
+    shadow.flags = RT_FLAG_TERMINATE_ON_FIRST_HIT | RT_FLAG_SKIP_CLOSEST_HIT;
+    rtEmitRay(shadow, Payload(payload.throughput * albedo * lambert * rtSunColor(), 1u));
+  }
+  if (payload.kind == 0u && rtCanEmit()) {
+    let d = cosineSample(n, random2(pixelSeed() ^ hit.primitive));
+    rtEmitRay(rtRay(hit.position + n * 1e-3, d), Payload(payload.throughput * albedo * 0.5, 2u));
+  }
+}
+
+fn miss(payload: Payload, ray: RtRayDesc) {
+  if (payload.kind == 1u) {
+    rtAccumulate(payload.throughput);  // the sun is visible
+  } else {
+    let sky = mix(rtAmbient(), rtAmbient() * 2.0, clamp(ray.direction.y, 0.0, 1.0));
+    rtAccumulate(payload.throughput * sky);
+  }
+}
+
+fn resolve(radiance: vec3f, pixel: vec2u) -> vec4f {
+  let mapped = radiance / (1.0 + radiance);  // Reinhard
+  return vec4f(pow(mapped, vec3f(1.0 / 2.2)), 1.0);
+}

@@ -1,0 +1,22 @@
+#include "programs/builtin_programs.h"
+
+#include "rtwave_wgsl.h"
+
+namespace rtwave {
+
+const std::vector<BuiltinProgram>& builtinPrograms() {
+  static const std::vector<BuiltinProgram> programs = {
+      {"triangle", wgsl::triangle, 1, "flat base colour, one ray per pixel (maxDepth 1)"},
+      {"stress", wgsl::stress, 2, "primary + shadow rays, sun + ambient, colour per instance"},
+      {"sponza", wgsl::sponza, 2, "textures, two-sided, sun + ambient, shadows, one bounce, Reinhard + gamma"},
+  };
+  return programs;
+}
+
+std::optional<BuiltinProgram> findBuiltinProgram(std::string_view name) {
+  for (const BuiltinProgram& p : builtinPrograms())
+    if (p.name == name) return p;
+  return std::nullopt;
+}
+
+}  // namespace rtwave

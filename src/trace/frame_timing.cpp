@@ -1,0 +1,64 @@
+#include "trace/frame_timing.h"
+
+#include <algorithm>
+#include <chrono>
+
+namespace rtwave {
+
+namespace {
+
+PassStat summarise(std::string name, std::vector<double> values) {
+  PassStat s;
+  s.name = std::move(name);
+  if (values.empty()) return s;
+  std::sort(values.begin(), values.end());
+  s.medianUs = values[values.size() / 2];
+  s.minUs = values.front();
+  s.maxUs = values.back();
+  return s;
+}
+
+}  // namespace
+
+FrameTimings measureFrames(Renderer& renderer, const Camera& camera, uint32_t warmup, uint32_t frames) {
+  gpu::PassTimer& timer = renderer.timer();
+  for (uint32_t i = 0; i < warmup; ++i) {
+    renderer.renderFrame(camera);
+    timer.flush();
+  }
+  const auto& names = renderer.passNames();
+  std::vector<std::vector<double>> perPass(names.size());
+  std::vector<double> totals;
+  FrameTimings out;
+  out.timestamps = timer.enabled();
+  double wall = 0;
+  for (uint32_t i = 0; i < frames; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    renderer.renderFrame(camera);
+    std::optional<gpu::PassTimings> t = timer.flush();
+    if (!out.timestamps) renderer.readStats();  // waits for the frame
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!t) continue;
+    double total = 0;
+    for (size_t p = 0; p < t->microseconds.size() && p < names.size(); ++p) {
+      perPass[p].push_back(t->microseconds[p]);
+      total += t->microseconds[p];
+    }
+    totals.push_back(total);
+  }
+  for (size_t p = 0; p < names.size(); ++p) out.passes.push_back(summarise(names[p], perPass[p]));
+  out.total = summarise("total", totals);
+  out.rays = renderer.readStats();
+  out.frames = frames;
+  out.wallSecondsPerFrame = frames ? wall / frames : 0;
+  return out;
+}
+
+double medianOf(const FrameTimings& t, const std::string& prefix) {
+  double sum = 0;
+  for (const PassStat& p : t.passes)
+    if (p.name.rfind(prefix, 0) == 0) sum += p.medianUs;
+  return sum;
+}
+
+}  // namespace rtwave

@@ -1,0 +1,34 @@
+// Per-pass GPU timings over several frames: the medians and spreads `rtwave bench` and the
+// benchmarks report.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "trace/wavefront.h"
+
+namespace rtwave {
+
+struct PassStat {
+  std::string name;
+  double medianUs = 0, minUs = 0, maxUs = 0;
+};
+
+struct FrameTimings {
+  std::vector<PassStat> passes;  // in pass order
+  PassStat total;                // sum of the passes of a frame
+  FrameStats rays;               // of the last frame
+  uint32_t frames = 0;
+  double wallSecondsPerFrame = 0;  // CPU-side, submit to readback, for adapters without timestamps
+  bool timestamps = false;
+};
+
+// Renders `warmup` frames, then `frames` frames, waiting for each one's timestamps (flush), and
+// summarises them. The same camera every frame; accumulation continues across them.
+FrameTimings measureFrames(Renderer& renderer, const Camera& camera, uint32_t warmup, uint32_t frames);
+
+// Sum of the medians of passes whose name starts with `prefix` ("TRACE" -> every TRACE round).
+double medianOf(const FrameTimings& t, const std::string& prefix);
+
+}  // namespace rtwave
