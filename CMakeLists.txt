@@ -76,6 +76,7 @@ rtwave_embed_wgsl(rtwave NAMESPACE rtwave::wgsl FILES
   examples/triangle/triangle.wgsl
   examples/stress/stress.wgsl
   examples/sponza/sponza.wgsl
+  src/programs/aov.wgsl
 )
 target_include_directories(rtwave PUBLIC include src)
 target_link_libraries(rtwave PUBLIC rtwave_webgpu ${CMAKE_DL_LIBS}
@@ -86,9 +87,10 @@ endif()
 
 # ---- the command-line tool ----
 find_package(CLI11 REQUIRED)
-add_executable(rtwave_cli apps/rtwave/main.cpp apps/rtwave/info_command.cpp)
+add_executable(rtwave_cli apps/rtwave/main.cpp apps/rtwave/info_command.cpp apps/rtwave/render_command.cpp
+                          apps/rtwave/bench_command.cpp apps/rtwave/frame_setup.cpp)
 set_target_properties(rtwave_cli PROPERTIES OUTPUT_NAME rtwave RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
-target_link_libraries(rtwave_cli PRIVATE rtwave CLI11::CLI11 rtwave_warnings)
+target_link_libraries(rtwave_cli PRIVATE rtwave CLI11::CLI11 nlohmann_json::nlohmann_json rtwave_warnings)
 
 add_subdirectory(examples)
 

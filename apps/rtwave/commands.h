@@ -16,5 +16,7 @@ struct Command {
 };
 
 Command addInfoCommand(CLI::App& app);
+Command addRenderCommand(CLI::App& app);
+Command addBenchCommand(CLI::App& app);
 
 }  // namespace rtwave::cli

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "gpu/shader.h"
 #include "rtwave/error.h"
 
 namespace {
@@ -27,6 +28,8 @@ int main(int argc, char** argv) {
   CLI::App app{"rtwave: real-time ray tracing on WebGPU (wavefront pipeline)"};
   app.require_subcommand(1);
   const std::vector<rtwave::cli::Command> commands = {
+      rtwave::cli::addRenderCommand(app),
+      rtwave::cli::addBenchCommand(app),
       rtwave::cli::addInfoCommand(app),
   };
   try {
@@ -43,6 +46,13 @@ int main(int argc, char** argv) {
   try {
     for (const auto& command : commands)
       if (command.app->parsed()) return command.run();
+  } catch (const rtwave::gpu::ShaderError& e) {
+    // One line per compiler error: "file:line:column: error: text".
+    for (rtwave::gpu::ShaderMessage m : e.messages()) {
+      m.sourceLine.clear();
+      std::cerr << "rtwave: " << rtwave::gpu::formatShaderMessage(m) << "\n";
+    }
+    return 1;
   } catch (const rtwave::Error& e) {
     std::cerr << "rtwave: " << e.what() << "\n";
     return 1;

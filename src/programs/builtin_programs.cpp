@@ -20,3 +20,17 @@ std::optional<BuiltinProgram> findBuiltinProgram(std::string_view name) {
 }
 
 }  // namespace rtwave
+
+namespace rtwave {
+
+std::optional<Aov> parseAov(std::string_view name) {
+  if (name == "depth") return Aov::Depth;
+  if (name == "normal") return Aov::Normal;
+  if (name == "instance") return Aov::Instance;
+  if (name == "primitive") return Aov::Primitive;
+  return std::nullopt;
+}
+
+std::string_view aovProgramSource() { return wgsl::aov; }
+
+}  // namespace rtwave

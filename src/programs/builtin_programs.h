@@ -1,6 +1,7 @@
 // The example programs (examples/<name>/<name>.wgsl), built into the library by name.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -18,5 +19,15 @@ struct BuiltinProgram {
 // "triangle", "stress", "sponza".
 [[nodiscard]] const std::vector<BuiltinProgram>& builtinPrograms();
 [[nodiscard]] std::optional<BuiltinProgram> findBuiltinProgram(std::string_view name);
+
+}  // namespace rtwave
+
+namespace rtwave {
+
+// First-hit quantities `rtwave render --aov` writes (see src/programs/aov.wgsl for miss values).
+enum class Aov : uint32_t { Depth = 0, Normal = 1, Instance = 2, Primitive = 3 };
+[[nodiscard]] std::optional<Aov> parseAov(std::string_view name);
+// The AOV program: group 3 binding 0 a uniform u32 kind, binding 1 RGBA float bits per pixel.
+[[nodiscard]] std::string_view aovProgramSource();
 
 }  // namespace rtwave

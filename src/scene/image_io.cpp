@@ -48,3 +48,23 @@ std::vector<uint8_t> toRgba8(const std::vector<float>& rgba) {
 }
 
 }  // namespace rtwave
+
+#include <fstream>
+
+namespace rtwave {
+
+void writePfm(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<float>& rgba) {
+  if (rgba.size() != size_t(width) * height * 4) throw Error(file.string() + ": image data does not match its size");
+  std::ofstream out(file, std::ios::binary);
+  if (!out) throw Error(file.string() + ": cannot write the PFM file");
+  out << "PF\n" << width << " " << height << "\n-1.0\n";
+  std::vector<float> row(size_t(width) * 3);
+  for (uint32_t y = height; y-- > 0;) {
+    for (uint32_t x = 0; x < width; ++x)
+      for (int c = 0; c < 3; ++c) row[size_t(x) * 3 + c] = rgba[(size_t(y) * width + x) * 4 + c];
+    out.write(reinterpret_cast<const char*>(row.data()), std::streamsize(row.size() * sizeof(float)));
+  }
+  if (!out) throw Error(file.string() + ": writing the PFM file failed");
+}
+
+}  // namespace rtwave

@@ -27,3 +27,11 @@ void writePng(const std::filesystem::path& file, uint32_t width, uint32_t height
 std::vector<uint8_t> toRgba8(const std::vector<float>& rgba);
 
 }  // namespace rtwave
+
+namespace rtwave {
+
+// Writes RGB floats (from RGBA, rows top to bottom) as a little-endian PFM (which stores the bottom
+// row first). Infinities are kept.
+void writePfm(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<float>& rgba);
+
+}  // namespace rtwave

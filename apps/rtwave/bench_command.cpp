@@ -1,0 +1,102 @@
+// rtwave bench SCENE: per-pass GPU times (median and spread over frames after a warm-up), rays per
+// frame by kind and rays per second; --json writes the same figures with adapter, scene, size, date.
+#include <ctime>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "frame_setup.h"
+#include "gpu/strings.h"
+#include "trace/frame_timing.h"
+
+namespace rtwave::cli {
+
+namespace {
+
+struct BenchOptions {
+  FrameOptions frame;
+  uint32_t frames = 20;
+  uint32_t warmup = 3;
+  std::string json;
+};
+
+std::string utcNow() {
+  const std::time_t now = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return buf;
+}
+
+int runBench(const BenchOptions& o) {
+  FrameSetup s = prepareFrame(o.frame);
+  Renderer renderer(s.device, *s.program, *s.gpuScene, {s.width, s.height});
+  const FrameTimings t = measureFrames(renderer, s.camera, o.warmup, o.frames);
+  const gpu::AdapterInfo& adapter = s.device.adapterInfo();
+  std::cout << "adapter: " << adapter.name() << " (" << gpu::backendName(adapter.backend) << ", "
+            << gpu::adapterTypeName(adapter.type) << ")\n"
+            << "scene: " << o.frame.scene << " (" << s.scene.instances.size() << " instances, "
+            << s.scene.instancedTriangleCount() << " triangles), program " << s.programName << ", " << o.frame.size
+            << ", " << o.frames << " frames after " << o.warmup << " warm-up frames\n";
+  const double traceUs = medianOf(t, "TRACE");
+  if (!t.timestamps) {
+    std::cout << "timestamp-query is not available on this adapter: no per-pass times; " << std::fixed << std::setprecision(2)
+              << t.wallSecondsPerFrame * 1000 << " ms per frame (wall clock)\n";
+  } else {
+    std::cout << std::left << std::setw(22) << "pass" << std::right << std::setw(12) << "median us" << std::setw(12) << "min us"
+              << std::setw(12) << "max us" << "\n";
+    for (const PassStat& p : t.passes)
+      std::cout << std::left << std::setw(22) << p.name << std::right << std::fixed << std::setprecision(1) << std::setw(12)
+                << p.medianUs << std::setw(12) << p.minUs << std::setw(12) << p.maxUs << "\n";
+    std::cout << std::left << std::setw(22) << "total" << std::right << std::setw(12) << t.total.medianUs << std::setw(12)
+              << t.total.minUs << std::setw(12) << t.total.maxUs << "\n";
+  }
+  const FrameStats& r = t.rays;
+  const double frameUs = t.timestamps ? t.total.medianUs : t.wallSecondsPerFrame * 1e6;
+  std::cout << "rays per frame: " << r.primary << " primary, " << r.secondary << " secondary, " << r.shadow << " shadow; "
+            << r.traced << " traced, " << r.overflowed << " overflowed\n"
+            << std::setprecision(2) << "rays/s: " << (frameUs > 0 ? r.traced / frameUs : 0) << " M per frame time";
+  if (t.timestamps && traceUs > 0) std::cout << ", " << r.traced / traceUs << " M in TRACE";
+  std::cout << "\n";
+  if (!o.json.empty()) {
+    nlohmann::json j;
+    j["date"] = utcNow();
+    j["adapter"] = {{"name", adapter.name()}, {"vendor", adapter.vendor}, {"backend", std::string(gpu::backendName(adapter.backend))},
+                    {"type", std::string(gpu::adapterTypeName(adapter.type))}};
+    j["scene"] = {{"name", o.frame.scene}, {"instances", s.scene.instances.size()}, {"triangles", s.scene.instancedTriangleCount()}};
+    j["program"] = s.programName;
+    j["size"] = {{"width", s.width}, {"height", s.height}};
+    j["frames"] = o.frames;
+    j["warmup"] = o.warmup;
+    j["timestamps"] = t.timestamps;
+    nlohmann::json passes = nlohmann::json::array();
+    for (const PassStat& p : t.passes) passes.push_back({{"name", p.name}, {"median_us", p.medianUs}, {"min_us", p.minUs}, {"max_us", p.maxUs}});
+    j["passes"] = passes;
+    j["total"] = {{"median_us", t.total.medianUs}, {"min_us", t.total.minUs}, {"max_us", t.total.maxUs}};
+    j["wall_ms_per_frame"] = t.wallSecondsPerFrame * 1000;
+    j["rays"] = {{"primary", r.primary}, {"secondary", r.secondary}, {"shadow", r.shadow}, {"traced", r.traced}, {"overflowed", r.overflowed}};
+    j["mrays_per_second"] = frameUs > 0 ? r.traced / frameUs : 0;
+    std::ofstream out(o.json);
+    if (!out) throw Error(o.json + ": cannot write the JSON file");
+    out << j.dump(2) << "\n";
+    std::cout << "wrote " << o.json << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command addBenchCommand(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand("bench", "Time every pass of a frame with GPU timestamp queries");
+  auto o = std::make_shared<BenchOptions>();
+  addFrameOptions(cmd, o->frame);
+  cmd->add_option("--frames", o->frames, "frames measured")->capture_default_str()->check(CLI::Range(1, 100000));
+  cmd->add_option("--warmup", o->warmup, "frames rendered before measuring")->capture_default_str()->check(CLI::Range(0, 1000));
+  cmd->add_option("--json", o->json, "also write the figures, adapter, scene, size and date to this JSON file");
+  return {cmd, [o] { return runBench(*o); }};
+}
+
+}  // namespace rtwave::cli

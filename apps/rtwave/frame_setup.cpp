@@ -1,0 +1,133 @@
+#include "frame_setup.h"
+
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "programs/builtin_programs.h"
+
+namespace rtwave::cli {
+
+std::pair<uint32_t, uint32_t> parseSize(const std::string& text) {
+  unsigned w = 0, h = 0;
+  char x = 0, extra = 0;
+  std::istringstream in(text);
+  if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || (in >> extra) || w == 0 || h == 0 || w > 16384 || h > 16384)
+    throw CLI::ValidationError("--size", "\"" + text + "\" is not WIDTHxHEIGHT (1..16384 each), e.g. 640x360");
+  return {w, h};
+}
+
+Camera parseCamera(const std::string& text, const Camera& fallback) {
+  if (text.empty()) return fallback;
+  std::vector<float> v;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    try {
+      size_t used = 0;
+      v.push_back(std::stof(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw CLI::ValidationError("--camera", "\"" + item + "\" is not a number");
+    }
+  }
+  Camera c = fallback;
+  if (v.size() == 7) {
+    c = {{v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {0, 1, 0}, v[6]};
+  } else if (v.size() == 10) {
+    c = {{v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[6], v[7], v[8]}, v[9]};
+  } else {
+    throw CLI::ValidationError("--camera", "needs 7 numbers (eye, target, vertical fov) or 10 (eye, target, up, fov)");
+  }
+  if (!(c.fovYDegrees > 0 && c.fovYDegrees < 180)) throw CLI::ValidationError("--camera", "the field of view must be in (0, 180) degrees");
+  if (length(c.target - c.eye) == 0) throw CLI::ValidationError("--camera", "eye and target coincide");
+  if (length(cross(c.target - c.eye, c.up)) == 0) throw CLI::ValidationError("--camera", "up is parallel to the view direction");
+  return c;
+}
+
+void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
+  cmd->add_option("scene", o.scene, "triangle, cubes:N (1..64), atrium, or a .gltf/.glb/.obj file")->required();
+  std::string programs;
+  for (const BuiltinProgram& p : builtinPrograms()) programs += (programs.empty() ? "" : ", ") + p.name;
+  cmd->add_option("--program", o.program,
+                  "built-in program (" + programs + ") or a .wgsl file (default: triangle for the triangle scene, "
+                  "stress for cubes:N, sponza otherwise)");
+  cmd->add_option("--size", o.size, "image size WIDTHxHEIGHT")->capture_default_str()->check([](const std::string& s) {
+    try {
+      parseSize(s);
+      return std::string();
+    } catch (const CLI::ValidationError& e) {
+      return std::string(e.what());
+    }
+  });
+  cmd->add_option("--camera", o.camera,
+                  "ex,ey,ez,tx,ty,tz,fov or ex,ey,ez,tx,ty,tz,ux,uy,uz,fov: eye, target, [up,] vertical fov in degrees "
+                  "(default: the scene's camera)")
+      ->check([](const std::string& s) {
+        try {
+          parseCamera(s, Camera{});
+          return std::string();
+        } catch (const CLI::ValidationError& e) {
+          return std::string(e.what());
+        }
+      });
+  cmd->add_option("--max-depth", o.maxDepth, "rounds of TRACE + SHADE (default: the program's; 0 keeps it)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 64));
+  cmd->add_option("--adapter", o.adapter, "cpu, gpu or a substring of the adapter name (default: $RTWAVE_ADAPTER, "
+                                          "else a GPU if present, else the CPU adapter)");
+}
+
+namespace {
+
+std::string defaultProgramFor(const std::string& scene) {
+  if (scene == "triangle") return "triangle";
+  if (scene.rfind("cubes:", 0) == 0) return "stress";
+  return "sponza";
+}
+
+}  // namespace
+
+FrameSetup prepareFrame(const FrameOptions& o, const std::string* sourceOverride, uint32_t maxDepthOverride) {
+  const auto [width, height] = parseSize(o.size);
+  std::string source, file;
+  uint32_t maxDepth = 1;
+  if (sourceOverride != nullptr) {
+    source = *sourceOverride;
+    file = "aov.wgsl";
+    maxDepth = maxDepthOverride;
+  } else {
+    const std::string name = o.program.empty() ? defaultProgramFor(o.scene) : o.program;
+    if (auto builtin = findBuiltinProgram(name)) {
+      source = std::string(builtin->source);
+      file = builtin->name + ".wgsl";
+      maxDepth = builtin->maxDepth;
+    } else if (name.size() > 5 && name.substr(name.size() - 5) == ".wgsl") {
+      std::ifstream in(name);
+      if (!in) throw Error("--program " + name + ": no such file");
+      std::stringstream text;
+      text << in.rdbuf();
+      source = text.str();
+      file = name;
+      maxDepth = 1;
+    } else {
+      std::string names;
+      for (const BuiltinProgram& p : builtinPrograms()) names += (names.empty() ? "" : ", ") + p.name;
+      throw Error("--program " + name + ": not a built-in program (" + names + ") nor a .wgsl file");
+    }
+    if (o.maxDepth > 0) maxDepth = o.maxDepth;
+  }
+  gpu::DeviceOptions deviceOptions;
+  deviceOptions.adapter = o.adapter;
+  FrameSetup s{gpu::Device::create(deviceOptions), {}, {}, nullptr, nullptr, file, {}, width, height};
+  LoadWarnings warnings;
+  s.scene = loadScene(o.scene, &warnings);
+  for (const std::string& w : warnings.messages) std::cerr << "rtwave: warning: " << w << "\n";
+  s.accel = buildSceneAccel(s.scene);
+  s.gpuScene = std::make_unique<GpuScene>(s.device, s.scene, s.accel);
+  for (const std::string& note : s.gpuScene->notes()) std::cerr << "rtwave: note: " << note << "\n";
+  s.program = std::make_unique<WavefrontProgram>(s.device, ProgramDesc{source, file, maxDepth, true});
+  s.camera = parseCamera(o.camera, s.scene.camera);
+  return s;
+}
+
+}  // namespace rtwave::cli

@@ -1,0 +1,46 @@
+// What `render`, `bench` and `view` share: the scene, program, size, camera and adapter options, and
+// everything built from them.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "rtwave/rtwave.h"
+
+namespace rtwave::cli {
+
+struct FrameOptions {
+  std::string scene;
+  std::string program;   // built-in name or .wgsl file; empty: the scene's default
+  std::string size = "640x360";
+  std::string camera;    // "ex,ey,ez,tx,ty,tz,fov" or "ex,ey,ez,tx,ty,tz,ux,uy,uz,fov"; empty: the scene's
+  uint32_t maxDepth = 0; // 0: the program's own
+  std::string adapter;
+};
+
+// Registers the shared options on `cmd` (SCENE positional, --program, --size, --camera, --max-depth, --adapter).
+void addFrameOptions(CLI::App* cmd, FrameOptions& options);
+
+struct FrameSetup {
+  gpu::Device device;
+  Scene scene;
+  SceneAccel accel;
+  std::unique_ptr<GpuScene> gpuScene;
+  std::unique_ptr<WavefrontProgram> program;
+  std::string programName;
+  Camera camera;
+  uint32_t width = 0, height = 0;
+};
+
+// Loads the scene, builds its structures, compiles the program (or `sourceOverride` with
+// `maxDepthOverride`). Throws rtwave::Error with a one-line message.
+FrameSetup prepareFrame(const FrameOptions& options, const std::string* sourceOverride = nullptr,
+                        uint32_t maxDepthOverride = 0);
+
+// "WxH" -> (W, H); throws CLI::ValidationError.
+std::pair<uint32_t, uint32_t> parseSize(const std::string& text);
+Camera parseCamera(const std::string& text, const Camera& fallback);
+
+}  // namespace rtwave::cli

@@ -1,0 +1,132 @@
+// rtwave render SCENE: renders to PNG (or PFM), or writes a first-hit AOV.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "commands.h"
+#include "frame_setup.h"
+#include "programs/builtin_programs.h"
+
+namespace rtwave::cli {
+
+namespace {
+
+struct RenderOptions {
+  FrameOptions frame;
+  uint32_t spp = 1;
+  std::string output = "render.png";
+  std::string aov;
+};
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// "[=====     ] 12/64 samples, 3.1 s left" on one line of stderr, once the render has taken a second.
+class Progress {
+ public:
+  explicit Progress(uint32_t total) : total_(total), start_(std::chrono::steady_clock::now()) {}
+  void update(uint32_t done) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (elapsed < 1.0 && done < total_) return;
+    if (elapsed < 1.0 && !shown_) return;
+    shown_ = true;
+    const int width = 30, filled = int(width * double(done) / total_);
+    const double left = done ? elapsed / done * (total_ - done) : 0;
+    std::fprintf(stderr, "\r[%s%s] %u/%u samples, %.1f s left ", std::string(size_t(filled), '=').c_str(),
+                 std::string(size_t(width - filled), ' ').c_str(), done, total_, left);
+    if (done == total_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  uint32_t total_;
+  std::chrono::steady_clock::time_point start_;
+  bool shown_ = false;
+};
+
+// AOV floats to a viewable PNG: depth as grey (nearest white), normals as 0.5 n + 0.5, ids as colours.
+std::vector<uint8_t> aovToPng(Aov kind, const std::vector<float>& rgba) {
+  const size_t pixels = rgba.size() / 4;
+  std::vector<float> shown(rgba.size(), 0.0f);
+  float far = 0;
+  for (size_t i = 0; i < pixels; ++i)
+    if (std::isfinite(rgba[i * 4])) far = std::max(far, rgba[i * 4]);
+  for (size_t i = 0; i < pixels; ++i) {
+    const float* p = &rgba[i * 4];
+    float* q = &shown[i * 4];
+    q[3] = 1.0f;
+    if (kind == Aov::Depth) {
+      const float v = std::isfinite(p[0]) && far > 0 ? 1.0f - p[0] / far * 0.9f : 0.0f;
+      q[0] = q[1] = q[2] = v;
+    } else if (kind == Aov::Normal) {
+      for (int c = 0; c < 3; ++c) q[c] = p[3] > 0 ? p[c] * 0.5f + 0.5f : 0.0f;
+    } else if (p[0] >= 0) {
+      const uint32_t h = uint32_t(p[0]) * 2654435761u;
+      for (int c = 0; c < 3; ++c) q[c] = float((h >> (8 * c)) & 0xFF) / 255.0f;
+    }
+  }
+  return toRgba8(shown);
+}
+
+int runRender(const RenderOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!o.aov.empty()) {
+    const Aov kind = *parseAov(o.aov);
+    const std::string source(aovProgramSource());
+    FrameSetup s = prepareFrame(o.frame, &source, 1);
+    Renderer renderer(s.device, *s.program, *s.gpuScene, {s.width, s.height, 1, 0});
+    gpu::Buffer params = gpu::Buffer::create(s.device, 16, WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst, "aov kind");
+    const uint64_t bytes = uint64_t(s.width) * s.height * 16;
+    if (bytes > s.device.limits().maxStorageBufferBindingSize)
+      throw Error("--aov at " + o.frame.size + " needs " + std::to_string(bytes) + " bytes in one binding, over the device's " +
+                  std::to_string(s.device.limits().maxStorageBufferBindingSize));
+    gpu::Buffer out = gpu::Buffer::create(s.device, bytes, WGPUBufferUsage_Storage | WGPUBufferUsage_CopySrc | WGPUBufferUsage_CopyDst, "aov");
+    const uint32_t k[4] = {uint32_t(kind), 0, 0, 0};
+    gpu::uploadArray<uint32_t>(s.device, params, k);
+    gpu::fillWords(s.device, out, 0x7FC00000u);  // NaN: a pixel no stage wrote stays visible
+    renderer.setUserBuffer(0, params.get());
+    renderer.setUserBuffer(1, out.get());
+    renderer.renderFrame(s.camera);
+    const std::vector<float> values = gpu::readArray<float>(s.device, out, size_t(s.width) * s.height * 4);
+    if (endsWith(o.output, ".pfm")) writePfm(o.output, s.width, s.height, values);
+    else writePng(o.output, s.width, s.height, aovToPng(kind, values));
+  } else {
+    FrameSetup s = prepareFrame(o.frame);
+    Renderer renderer(s.device, *s.program, *s.gpuScene, {s.width, s.height});
+    Progress progress(o.spp);
+    for (uint32_t i = 0; i < o.spp; ++i) {
+      renderer.renderFrame(s.camera);
+      s.device.waitIdle();
+      progress.update(i + 1);
+    }
+    const std::vector<float> image = renderer.readImage();
+    const FrameStats stats = renderer.readStats();
+    if (stats.overflowed > 0)
+      std::cerr << "rtwave: warning: " << stats.overflowed << " rays of the last frame found the ray buffer full and were not traced\n";
+    if (endsWith(o.output, ".pfm")) writePfm(o.output, s.width, s.height, image);
+    else writePng(o.output, s.width, s.height, toRgba8(image));
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << "wrote " << o.output << " (" << o.frame.size << ", " << (o.aov.empty() ? std::to_string(o.spp) + " spp" : "aov " + o.aov)
+            << ", " << seconds << " s)\n";
+  return 0;
+}
+
+}  // namespace
+
+Command addRenderCommand(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand("render", "Render a scene to a PNG (or PFM) image");
+  auto o = std::make_shared<RenderOptions>();
+  addFrameOptions(cmd, o->frame);
+  cmd->add_option("--spp", o->spp, "samples per pixel, accumulated")->capture_default_str()->check(CLI::Range(1, 1 << 16));
+  cmd->add_option("-o,--output", o->output, "output file: .png, or .pfm for floats")->capture_default_str();
+  cmd->add_option("--aov", o->aov,
+                  "write a first-hit quantity instead: depth (hit distance along the normalized ray; +inf for a miss), "
+                  "normal (world shading normal; 0 for a miss), instance or primitive (index; -1 for a miss)")
+      ->check(CLI::IsMember({"depth", "normal", "instance", "primitive"}));
+  return {cmd, [o] { return runRender(*o); }};
+}
+
+}  // namespace rtwave::cli

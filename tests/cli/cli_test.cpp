@@ -1,0 +1,187 @@
+// The rtwave tool, run as a user runs it: outputs, exit codes and one-line errors.
+#include <gtest/gtest.h>
+
+#include <stb_image.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "rtwave/camera.h"
+#include "rtwave/loaders.h"
+
+#ifndef RTWAVE_CLI
+#error "RTWAVE_CLI (the path of the rtwave binary) is set by tests/CMakeLists.txt"
+#endif
+
+namespace rtwave {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exitCode;
+  std::string output;  // stdout and stderr together
+};
+
+Result run(const std::string& args) {
+  const std::string command = std::string(RTWAVE_CLI) + " " + args + " 2>&1";
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
+  Result r{-1, {}};
+  std::array<char, 4096> buf;
+  while (size_t n = fread(buf.data(), 1, buf.size(), pipe.get())) r.output.append(buf.data(), n);
+  const int status = pclose(pipe.release());
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("rtwave-cli-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+std::string readAll(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// The lines of output that are not Dawn's or the Vulkan loader's own warnings.
+size_t ownLines(const std::string& out) {
+  size_t n = 0, start = 0;
+  while (start < out.size()) {
+    const size_t end = out.find('\n', start);
+    const std::string line = out.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    if (line.rfind("rtwave:", 0) == 0) ++n;
+    start = end == std::string::npos ? out.size() : end + 1;
+  }
+  return n;
+}
+
+TEST_F(Cli, RenderWritesAPngOfTheRequestedSize) {
+  const Result r = run("render cubes:2 --size 64x40 -o " + path("cubes.png"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  int w = 0, h = 0, c = 0;
+  ASSERT_TRUE(stbi_info(path("cubes.png").c_str(), &w, &h, &c)) << r.output;
+  EXPECT_EQ(w, 64);
+  EXPECT_EQ(h, 40);
+}
+
+TEST_F(Cli, TriangleImageIsBitIdenticalAcrossRuns) {
+  ASSERT_EQ(run("render triangle --size 96x64 -o " + path("a.png")).exitCode, 0);
+  ASSERT_EQ(run("render triangle --size 96x64 -o " + path("b.png")).exitCode, 0);
+  const std::string a = readAll(path("a.png")), b = readAll(path("b.png"));
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+}
+
+// PFM: "PF", width height, scale (negative: little-endian), then RGB floats from the bottom row up.
+std::vector<float> readPfm(const std::string& file, int& w, int& h) {
+  std::ifstream in(file, std::ios::binary);
+  std::string magic;
+  float scale = 0;
+  in >> magic >> w >> h >> scale;
+  in.get();
+  std::vector<float> rows(size_t(w) * h * 3);
+  in.read(reinterpret_cast<char*>(rows.data()), std::streamsize(rows.size() * 4));
+  if (magic != "PF" || scale >= 0 || !in) return {};
+  std::vector<float> topDown(rows.size());
+  for (int y = 0; y < h; ++y)
+    std::memcpy(&topDown[size_t(y) * w * 3], &rows[size_t(h - 1 - y) * w * 3], size_t(w) * 12);
+  return topDown;
+}
+
+TEST_F(Cli, DepthAovOfTheTriangleIsTheDistanceToItsPlane) {
+  const int W = 80, H = 60;
+  const Result r = run("render triangle --aov depth --size 80x60 -o " + path("depth.pfm"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  int w = 0, h = 0;
+  const std::vector<float> depth = readPfm(path("depth.pfm"), w, h);
+  ASSERT_EQ(w, W);
+  ASSERT_EQ(h, H);
+  ASSERT_EQ(depth.size(), size_t(W) * H * 3);
+  const Camera camera = makeProceduralScene("triangle").camera;  // eye (0, 0, 2.5), the triangle in z = 0
+  size_t hits = 0, misses = 0;
+  for (int y = 0; y < H; y += 3)
+    for (int x = 0; x < W; x += 3) {
+      const Ray ray = primaryRay(camera, uint32_t(x), uint32_t(y), W, H);
+      const float t = -ray.origin.z / ray.direction.z;  // distance to z = 0 along the normalized ray
+      const Vec3 p = ray.origin + ray.direction * t;
+      // Inside the triangle (-1,-1), (1,-1), (0,1), away from its edges by a margin.
+      const bool inside = p.y > -1 + 1e-3f && p.y < 1 - 1e-3f && std::abs(p.x) < (1 - p.y) / 2 - 1e-3f;
+      const bool outside = p.y < -1 - 1e-3f || p.y > 1 + 1e-3f || std::abs(p.x) > (1 - p.y) / 2 + 1e-3f;
+      const float got = depth[(size_t(y) * W + x) * 3];
+      if (inside) {
+        ++hits;
+        EXPECT_NEAR(got, t, 1e-5f * t) << "pixel " << x << "," << y;
+      } else if (outside) {
+        ++misses;
+        EXPECT_TRUE(std::isinf(got) && got > 0) << "pixel " << x << "," << y << " is a miss: +inf, got " << got;
+      }
+    }
+  EXPECT_GT(hits, 20u);
+  EXPECT_GT(misses, 20u);
+}
+
+TEST_F(Cli, BenchJsonHasEveryPass) {
+  const Result r = run("bench triangle --size 32x32 --frames 3 --warmup 1 --json " + path("bench.json"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(readAll(path("bench.json")));
+  for (const char* key : {"adapter", "scene", "size", "date", "passes", "total", "rays"}) EXPECT_TRUE(j.contains(key)) << key;
+  std::vector<std::string> names;
+  for (const auto& p : j["passes"]) names.push_back(p["name"]);
+  for (const char* pass : {"TLAS build", "GENERATE", "PREP 0", "TRACE 0", "SHADE 0", "RESOLVE"})
+    EXPECT_NE(std::find(names.begin(), names.end(), pass), names.end()) << pass;
+  EXPECT_EQ(j["rays"]["primary"], 32 * 32);
+}
+
+TEST_F(Cli, BadArgumentsExitTwoWithOneLine) {
+  for (const char* args : {"render", "render triangle --size 10", "render triangle --spp 0", "render triangle --aov colour",
+                           "render triangle --camera 1,2,3", "render triangle --no-such-option", "frobnicate"}) {
+    const Result r = run(args);
+    EXPECT_EQ(r.exitCode, 2) << args << "\n" << r.output;
+    EXPECT_EQ(ownLines(r.output), 1u) << args << "\n" << r.output;
+  }
+}
+
+TEST_F(Cli, BadInputsExitNonZeroNamingTheProblem) {
+  std::ofstream(path("broken.gltf")) << "{ \"asset\": { \"version\": \"2.0\" }, \"meshes\": [ { \"primitives\": [ { \"attributes\": { \"POSITION\": 7 } } ] } ], \"nodes\": [ { \"mesh\": 0 } ] }";
+  std::ofstream(path("bad.wgsl")) << "struct Payload { x: u32 }\nfn raygen() {}\nfn closesthit(p: Payload, h: RtHit) {}\n"
+                                     "fn miss(p: Payload, r: RtRayDesc) {\n  let y = ;\n}\n";
+  const struct {
+    std::string args, expect;
+  } cases[] = {
+      {"render " + path("missing.glb"), "missing.glb: no such file"},
+      {"render " + path("broken.gltf"), "broken.gltf"},
+      {"render triangle --program " + path("bad.wgsl"), "bad.wgsl:5:"},
+      {"render triangle --program nope", "not a built-in program"},
+  };
+  for (const auto& c : cases) {
+    const Result r = run(c.args);
+    EXPECT_NE(r.exitCode, 0) << c.args;
+    EXPECT_EQ(ownLines(r.output), 1u) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << "\n" << r.output;
+  }
+}
+
+TEST_F(Cli, HelpListsEveryOptionWithItsDefault) {
+  const Result r = run("render --help");
+  EXPECT_EQ(r.exitCode, 0);
+  for (const char* option : {"--program", "--size", "--camera", "--spp", "--max-depth", "--adapter", "--output", "--aov"})
+    EXPECT_NE(r.output.find(option), std::string::npos) << option;
+  EXPECT_NE(r.output.find("640x360"), std::string::npos) << "the --size default";
+}
+
+}  // namespace
+}  // namespace rtwave
