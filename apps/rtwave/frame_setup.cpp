@@ -13,7 +13,7 @@ std::pair<uint32_t, uint32_t> parseSize(const std::string& text) {
   char x = 0, extra = 0;
   std::istringstream in(text);
   if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || (in >> extra) || w == 0 || h == 0 || w > 16384 || h > 16384)
-    throw CLI::ValidationError("--size", "\"" + text + "\" is not WIDTHxHEIGHT (1..16384 each), e.g. 640x360");
+    throw CLI::ValidationError("\"" + text + "\" is not WIDTHxHEIGHT (1..16384 each), e.g. 640x360");
   return {w, h};
 }
 
@@ -27,7 +27,7 @@ Camera parseCamera(const std::string& text, const Camera& fallback) {
       v.push_back(std::stof(item, &used));
       if (used != item.size()) throw std::invalid_argument(item);
     } catch (const std::exception&) {
-      throw CLI::ValidationError("--camera", "\"" + item + "\" is not a number");
+      throw CLI::ValidationError("\"" + item + "\" is not a number");
     }
   }
   Camera c = fallback;
@@ -36,11 +36,11 @@ Camera parseCamera(const std::string& text, const Camera& fallback) {
   } else if (v.size() == 10) {
     c = {{v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[6], v[7], v[8]}, v[9]};
   } else {
-    throw CLI::ValidationError("--camera", "needs 7 numbers (eye, target, vertical fov) or 10 (eye, target, up, fov)");
+    throw CLI::ValidationError("needs 7 numbers (eye, target, vertical fov) or 10 (eye, target, up, fov)");
   }
-  if (!(c.fovYDegrees > 0 && c.fovYDegrees < 180)) throw CLI::ValidationError("--camera", "the field of view must be in (0, 180) degrees");
-  if (length(c.target - c.eye) == 0) throw CLI::ValidationError("--camera", "eye and target coincide");
-  if (length(cross(c.target - c.eye, c.up)) == 0) throw CLI::ValidationError("--camera", "up is parallel to the view direction");
+  if (!(c.fovYDegrees > 0 && c.fovYDegrees < 180)) throw CLI::ValidationError("the field of view must be in (0, 180) degrees");
+  if (length(c.target - c.eye) == 0) throw CLI::ValidationError("eye and target coincide");
+  if (length(cross(c.target - c.eye, c.up)) == 0) throw CLI::ValidationError("up is parallel to the view direction");
   return c;
 }
 

@@ -14,8 +14,12 @@ fn raygen() {
 }
 
 fn palette(i: u32) -> vec3f {
-  let h = f32((i * 2654435761u) >> 8u) / 16777216.0;
-  return 0.35 + 0.55 * cos(6.2831853 * (h + vec3f(0.0, 0.33, 0.67)));
+  var x = i * 0x9E3779B1u;
+  x ^= x >> 16u;
+  x *= 0x85EBCA77u;
+  x ^= x >> 13u;
+  let h = f32(x >> 8u) / 16777216.0;
+  return 0.4 + 0.5 * cos(6.2831853 * (h + vec3f(0.0, 0.33, 0.67)));
 }
 
 fn closesthit(payload: Payload, hit: RtHit) {
