@@ -18,5 +18,6 @@ struct Command {
 Command addInfoCommand(CLI::App& app);
 Command addRenderCommand(CLI::App& app);
 Command addBenchCommand(CLI::App& app);
+Command addViewCommand(CLI::App& app);
 
 }  // namespace rtwave::cli

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   const std::vector<rtwave::cli::Command> commands = {
       rtwave::cli::addRenderCommand(app),
       rtwave::cli::addBenchCommand(app),
+      rtwave::cli::addViewCommand(app),
       rtwave::cli::addInfoCommand(app),
   };
   try {

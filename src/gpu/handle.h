@@ -51,5 +51,6 @@ using ComputePipelineHandle = Handle<WGPUComputePipeline, wgpuComputePipelineRel
 using CommandEncoderHandle = Handle<WGPUCommandEncoder, wgpuCommandEncoderRelease>;
 using CommandBufferHandle = Handle<WGPUCommandBuffer, wgpuCommandBufferRelease>;
 using ComputePassHandle = Handle<WGPUComputePassEncoder, wgpuComputePassEncoderRelease>;
+using SurfaceHandle = Handle<WGPUSurface, wgpuSurfaceRelease>;
 
 }  // namespace rtwave::gpu

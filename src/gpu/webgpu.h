@@ -50,6 +50,7 @@ typedef struct WGPUSamplerImpl* WGPUSampler;
 typedef struct WGPUShaderModuleImpl* WGPUShaderModule;
 typedef struct WGPUTextureImpl* WGPUTexture;
 typedef struct WGPUTextureViewImpl* WGPUTextureView;
+typedef struct WGPUSurfaceImpl* WGPUSurface;
 
 // ---- enums (values of the pinned Dawn build) ----
 typedef enum WGPUAdapterType {
@@ -238,6 +239,8 @@ typedef enum WGPURequestDeviceStatus {
 typedef enum WGPUSType {
   WGPUSType_ShaderSourceSPIRV = 1,
   WGPUSType_ShaderSourceWGSL = 2,
+  WGPUSType_SurfaceSourceXlibWindow = 6,
+  WGPUSType_SurfaceSourceWaylandSurface = 7,
   WGPUSType_Force32 = 0x7FFFFFFF
 } WGPUSType;
 
@@ -293,6 +296,31 @@ typedef enum WGPUTextureFormat {
   WGPUTextureFormat_RGBA32Float = 35,
   WGPUTextureFormat_Force32 = 0x7FFFFFFF
 } WGPUTextureFormat;
+
+typedef enum WGPUPresentMode {
+  WGPUPresentMode_Undefined = 0,
+  WGPUPresentMode_Fifo = 1,
+  WGPUPresentMode_FifoRelaxed = 2,
+  WGPUPresentMode_Immediate = 3,
+  WGPUPresentMode_Mailbox = 4,
+  WGPUPresentMode_Force32 = 0x7FFFFFFF
+} WGPUPresentMode;
+
+typedef enum WGPUCompositeAlphaMode {
+  WGPUCompositeAlphaMode_Auto = 0,
+  WGPUCompositeAlphaMode_Opaque = 1,
+  WGPUCompositeAlphaMode_Premultiplied = 2,
+  WGPUCompositeAlphaMode_Unpremultiplied = 3,
+  WGPUCompositeAlphaMode_Inherit = 4,
+  WGPUCompositeAlphaMode_Force32 = 0x7FFFFFFF
+} WGPUCompositeAlphaMode;
+
+// Only success is told apart; the failure values differ between header versions.
+typedef enum WGPUSurfaceGetCurrentTextureStatus {
+  WGPUSurfaceGetCurrentTextureStatus_SuccessOptimal = 1,
+  WGPUSurfaceGetCurrentTextureStatus_SuccessSuboptimal = 2,
+  WGPUSurfaceGetCurrentTextureStatus_Force32 = 0x7FFFFFFF
+} WGPUSurfaceGetCurrentTextureStatus;
 
 // ---- flags ----
 typedef WGPUFlags WGPUBufferUsage;
@@ -551,6 +579,54 @@ typedef struct WGPUQuerySetDescriptor {
   uint32_t count;
 } WGPUQuerySetDescriptor;
 
+// ---- surfaces ----
+typedef struct WGPUSurfaceDescriptor {
+  WGPUChainedStruct const* nextInChain;
+  WGPUStringView label;
+} WGPUSurfaceDescriptor;
+
+typedef struct WGPUSurfaceSourceXlibWindow {
+  WGPUChainedStruct chain;
+  void* display;
+  uint64_t window;
+} WGPUSurfaceSourceXlibWindow;
+
+typedef struct WGPUSurfaceSourceWaylandSurface {
+  WGPUChainedStruct chain;
+  void* display;
+  void* surface;
+} WGPUSurfaceSourceWaylandSurface;
+
+typedef struct WGPUSurfaceCapabilities {
+  WGPUChainedStruct* nextInChain;
+  WGPUTextureUsage usages;
+  size_t formatCount;
+  WGPUTextureFormat const* formats;
+  size_t presentModeCount;
+  WGPUPresentMode const* presentModes;
+  size_t alphaModeCount;
+  WGPUCompositeAlphaMode const* alphaModes;
+} WGPUSurfaceCapabilities;
+
+typedef struct WGPUSurfaceConfiguration {
+  WGPUChainedStruct const* nextInChain;
+  WGPUDevice device;
+  WGPUTextureFormat format;
+  WGPUTextureUsage usage;
+  uint32_t width;
+  uint32_t height;
+  size_t viewFormatCount;
+  WGPUTextureFormat const* viewFormats;
+  WGPUCompositeAlphaMode alphaMode;
+  WGPUPresentMode presentMode;
+} WGPUSurfaceConfiguration;
+
+typedef struct WGPUSurfaceTexture {
+  WGPUChainedStruct* nextInChain;
+  WGPUTexture texture;
+  WGPUSurfaceGetCurrentTextureStatus status;
+} WGPUSurfaceTexture;
+
 // ---- shaders ----
 typedef struct WGPUShaderModuleDescriptor {
   WGPUChainedStruct const* nextInChain;
@@ -780,6 +856,10 @@ void wgpuCommandEncoderCopyTextureToBuffer(WGPUCommandEncoder commandEncoder,
                                            WGPUTexelCopyTextureInfo const* source,
                                            WGPUTexelCopyBufferInfo const* destination,
                                            WGPUExtent3D const* copySize);
+void wgpuCommandEncoderCopyBufferToTexture(WGPUCommandEncoder commandEncoder,
+                                           WGPUTexelCopyBufferInfo const* source,
+                                           WGPUTexelCopyTextureInfo const* destination,
+                                           WGPUExtent3D const* copySize);
 void wgpuCommandEncoderClearBuffer(WGPUCommandEncoder commandEncoder, WGPUBuffer buffer,
                                    uint64_t offset, uint64_t size);
 void wgpuCommandEncoderResolveQuerySet(WGPUCommandEncoder commandEncoder, WGPUQuerySet querySet,
@@ -802,6 +882,16 @@ void wgpuComputePassEncoderDispatchWorkgroupsIndirect(WGPUComputePassEncoder com
                                                       WGPUBuffer indirectBuffer, uint64_t indirectOffset);
 void wgpuComputePassEncoderEnd(WGPUComputePassEncoder computePassEncoder);
 void wgpuComputePassEncoderRelease(WGPUComputePassEncoder computePassEncoder);
+
+WGPUSurface wgpuInstanceCreateSurface(WGPUInstance instance, WGPUSurfaceDescriptor const* descriptor);
+WGPUStatus wgpuSurfaceGetCapabilities(WGPUSurface surface, WGPUAdapter adapter,
+                                      WGPUSurfaceCapabilities* capabilities);
+void wgpuSurfaceCapabilitiesFreeMembers(WGPUSurfaceCapabilities surfaceCapabilities);
+void wgpuSurfaceConfigure(WGPUSurface surface, WGPUSurfaceConfiguration const* config);
+void wgpuSurfaceUnconfigure(WGPUSurface surface);
+void wgpuSurfaceGetCurrentTexture(WGPUSurface surface, WGPUSurfaceTexture* surfaceTexture);
+WGPUStatus wgpuSurfacePresent(WGPUSurface surface);
+void wgpuSurfaceRelease(WGPUSurface surface);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -333,6 +333,12 @@ std::vector<float> Renderer::readImage() const {
   return image;
 }
 
+std::vector<Renderer::FrameTile> Renderer::frameTiles() const {
+  std::vector<FrameTile> out;
+  for (const Tile& t : tiles_) out.push_back({t.first, t.pixels, t.frame.get()});
+  return out;
+}
+
 FrameStats Renderer::readStats() const {
   const std::vector<uint32_t> c = gpu::readArray<uint32_t>(device_, counters_, kCounterWords);
   FrameStats s;

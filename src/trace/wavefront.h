@@ -109,6 +109,15 @@ class Renderer {
   FrameStats readStats() const;
 
   [[nodiscard]] uint32_t tileCount() const noexcept { return uint32_t(tiles_.size()); }
+  // The frame buffers RESOLVE writes: per pixel kFrameWordsPerPixel words, the RGBA output floats at
+  // word 6 (for presenting without a readback).
+  struct FrameTile {
+    uint32_t first, pixels;
+    WGPUBuffer frame;
+  };
+  [[nodiscard]] std::vector<FrameTile> frameTiles() const;
+  [[nodiscard]] uint32_t width() const noexcept { return target_.width; }
+  [[nodiscard]] uint32_t height() const noexcept { return target_.height; }
   [[nodiscard]] uint32_t tilePixels() const noexcept { return tilePixels_; }
   [[nodiscard]] uint32_t rayCapacity() const noexcept { return capacity_; }
   // Timestamps of every pass of a frame, in the order of passNames().

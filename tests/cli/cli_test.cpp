@@ -6,6 +6,8 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -173,6 +175,23 @@ TEST_F(Cli, BadInputsExitNonZeroNamingTheProblem) {
     EXPECT_EQ(ownLines(r.output), 1u) << c.args << "\n" << r.output;
     EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << "\n" << r.output;
   }
+}
+
+// The interactive window under a virtual X server: 30 frames of moving instances, the last saved.
+TEST_F(Cli, ViewUnderXvfbSavesANonBlankScreenshot) {
+  if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run (Debian package xvfb) is not installed";
+  const std::string command = "xvfb-run -a " + std::string(RTWAVE_CLI) + " view cubes:3 --size 96x64 --frames 30 --animate --screenshot " +
+                              path("view.png") + " > " + path("view.log") + " 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << readAll(path("view.log"));
+  int w = 0, h = 0, c = 0;
+  unsigned char* pixels = stbi_load(path("view.png").c_str(), &w, &h, &c, 4);
+  ASSERT_NE(pixels, nullptr);
+  EXPECT_EQ(w, 96);
+  EXPECT_EQ(h, 64);
+  size_t differing = 0;
+  for (int i = 1; i < w * h; ++i) differing += std::memcmp(pixels + 4 * i, pixels, 4) != 0;
+  stbi_image_free(pixels);
+  EXPECT_GT(differing, size_t(w * h / 20)) << "the screenshot is (nearly) one colour";
 }
 
 TEST_F(Cli, HelpListsEveryOptionWithItsDefault) {

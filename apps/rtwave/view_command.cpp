@@ -1,0 +1,148 @@
+// rtwave view SCENE: an interactive window. Mouse drag looks around, W/A/S/D move, Q/E go down/up,
+// Shift runs, Esc quits. The HUD line (per-pass GPU times, about once a second) goes to the title and
+// stdout. --frames N --screenshot FILE.png renders N frames and saves the last one.
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "commands.h"
+#include "frame_setup.h"
+#include "trace/frame_timing.h"
+#include "window_surface.h"
+
+namespace rtwave::cli {
+
+namespace {
+
+struct ViewOptions {
+  FrameOptions frame;
+  uint32_t frames = 0;  // 0: until the window closes
+  std::string screenshot;
+  bool animate = false;
+};
+
+// A first-person camera: eye, yaw and pitch (radians), the scene's up and field of view.
+struct FlyCamera {
+  Vec3 eye;
+  float yaw = 0, pitch = 0;
+  Camera base;
+
+  explicit FlyCamera(const Camera& c) : eye(c.eye), base(c) {
+    const Vec3 f = normalize(c.target - c.eye);
+    yaw = std::atan2(f.x, -f.z);
+    pitch = std::asin(std::clamp(f.y, -1.0f, 1.0f));
+  }
+  [[nodiscard]] Vec3 forward() const {
+    return {std::cos(pitch) * std::sin(yaw), std::sin(pitch), -std::cos(pitch) * std::cos(yaw)};
+  }
+  [[nodiscard]] Camera camera() const { return {eye, eye + forward(), base.up, base.fovYDegrees}; }
+};
+
+// The HUD line from the newest timings: GENERATE, TRACE (all rounds), SHADE (all rounds), total, rays/s.
+std::string hudLine(const std::vector<std::string>& names, const gpu::PassTimings& t, uint64_t rays) {
+  double generate = 0, trace = 0, shade = 0, total = 0;
+  for (size_t i = 0; i < t.microseconds.size() && i < names.size(); ++i) {
+    const double us = t.microseconds[i];
+    total += us;
+    if (names[i].rfind("GENERATE", 0) == 0) generate += us;
+    if (names[i].rfind("TRACE", 0) == 0) trace += us;
+    if (names[i].rfind("SHADE", 0) == 0) shade += us;
+  }
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "GENERATE %.2f ms | TRACE %.2f ms | SHADE %.2f ms | total %.2f ms | %.1f Mrays/s",
+                generate / 1000, trace / 1000, shade / 1000, total / 1000, total > 0 ? rays / total : 0.0);
+  return buf;
+}
+
+// Turns every instance about its own centre, `seconds` into the animation.
+std::vector<Instance> animated(const Scene& scene, float seconds) {
+  std::vector<Instance> out = scene.instances;
+  for (size_t i = 0; i < out.size(); ++i) {
+    const Mat3x4& m = scene.instances[i].objectToWorld;
+    const Vec3 centre{m.m[0][3], m.m[1][3], m.m[2][3]};
+    const float angle = seconds * (0.5f + float(i % 7) * 0.15f);
+    out[i].objectToWorld = Mat3x4::translation(centre) * Mat3x4::rotation(normalize(Vec3{0.2f, 1.0f, 0.1f}), angle) *
+                           Mat3x4::translation(-centre) * m;
+  }
+  return out;
+}
+
+int runView(const ViewOptions& o) {
+  FrameSetup s = prepareFrame(o.frame);
+  Renderer renderer(s.device, *s.program, *s.gpuScene, {s.width, s.height});
+  WindowSurface window(s.device, s.width, s.height, "rtwave " + o.frame.scene);
+  FlyCamera fly(s.camera);
+  const float speed = std::max(0.5f, length(s.scene.worldBounds().extent()) * 0.15f);  // metres per second
+  double lastX = 0, lastY = 0;
+  glfwGetCursorPos(window.window(), &lastX, &lastY);
+  const auto start = std::chrono::steady_clock::now();
+  auto last = start, lastHud = start;
+  uint64_t rays = 0;
+  for (uint32_t frame = 0; o.frames == 0 || frame < o.frames; ++frame) {
+    glfwPollEvents();
+    if (window.shouldClose() || glfwGetKey(window.window(), GLFW_KEY_ESCAPE) == GLFW_PRESS) break;
+    const auto now = std::chrono::steady_clock::now();
+    const float dt = std::chrono::duration<float>(now - last).count();
+    last = now;
+    bool moved = false;
+    double x = 0, y = 0;
+    glfwGetCursorPos(window.window(), &x, &y);
+    if (glfwGetMouseButton(window.window(), GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS && (x != lastX || y != lastY)) {
+      fly.yaw += float(x - lastX) * 0.004f;
+      fly.pitch = std::clamp(fly.pitch - float(y - lastY) * 0.004f, -1.5f, 1.5f);
+      moved = true;
+    }
+    lastX = x;
+    lastY = y;
+    const float step = speed * dt * (glfwGetKey(window.window(), GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS ? 4.0f : 1.0f);
+    const Vec3 f = fly.forward(), r = normalize(cross(f, fly.base.up));
+    const std::pair<int, Vec3> keys[] = {{GLFW_KEY_W, f}, {GLFW_KEY_S, -f}, {GLFW_KEY_D, r}, {GLFW_KEY_A, -r},
+                                         {GLFW_KEY_E, fly.base.up}, {GLFW_KEY_Q, -fly.base.up}};
+    for (const auto& [key, dir] : keys)
+      if (glfwGetKey(window.window(), key) == GLFW_PRESS) {
+        fly.eye = fly.eye + dir * step;
+        moved = true;
+      }
+    if (o.animate) {
+      // Instances move every frame: the GPU rebuilds the TLAS from the new transforms.
+      s.gpuScene->setInstances(animated(s.scene, std::chrono::duration<float>(now - start).count()));
+      moved = true;
+    }
+    if (moved) renderer.resetAccumulation();  // a still view converges; a moving one starts over
+    renderer.renderFrame(fly.camera());
+    window.present(renderer);
+    if (auto t = renderer.timer().poll(); t && std::chrono::duration<double>(now - lastHud).count() >= 1.0) {
+      lastHud = now;
+      rays = renderer.readStats().traced;
+      const std::string hud = hudLine(renderer.passNames(), *t, rays);
+      std::cout << hud << std::endl;
+      window.setTitle("rtwave " + o.frame.scene + " | " + hud);
+    }
+  }
+  s.device.waitIdle();
+  if (!o.screenshot.empty()) {
+    writePng(o.screenshot, s.width, s.height, toRgba8(renderer.readImage()));
+    std::cout << "wrote " << o.screenshot << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command addViewCommand(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand("view", "Open an interactive window (mouse drag looks, WASD/QE move, Esc quits)");
+  auto o = std::make_shared<ViewOptions>();
+  addFrameOptions(cmd, o->frame);
+  cmd->add_option("--frames", o->frames, "render this many frames, then close (0: until closed)")->capture_default_str();
+  cmd->add_option("--screenshot", o->screenshot, "save the last frame to this PNG file");
+  cmd->add_flag("--animate", o->animate, "turn every instance each frame (the TLAS is rebuilt on the GPU every frame anyway)");
+  return {cmd, [o] { return runView(*o); }};
+}
+
+}  // namespace rtwave::cli

@@ -1,0 +1,42 @@
+// A GLFW window with a WebGPU surface (X11), and the copy of a
+// renderer's resolved frame into it.
+#pragma once
+
+#include <string>
+
+#include "gpu/buffer.h"
+#include "gpu/device.h"
+#include "gpu/handle.h"
+#include "trace/wavefront.h"
+
+struct GLFWwindow;
+
+namespace rtwave::cli {
+
+class WindowSurface {
+ public:
+  // Opens a width x height window. Throws rtwave::Error when there is no display or no surface.
+  WindowSurface(const gpu::Device& device, uint32_t width, uint32_t height, const std::string& title);
+  ~WindowSurface();
+  WindowSurface(const WindowSurface&) = delete;
+  WindowSurface& operator=(const WindowSurface&) = delete;
+
+  [[nodiscard]] GLFWwindow* window() const noexcept { return window_; }
+  [[nodiscard]] bool shouldClose() const;
+  void setTitle(const std::string& title);
+  // Copies the renderer's last resolved frame into the surface and presents it.
+  void present(const Renderer& renderer);
+
+ private:
+  const gpu::Device& device_;
+  GLFWwindow* window_ = nullptr;
+  gpu::SurfaceHandle surface_;
+  WGPUTextureFormat format_ = WGPUTextureFormat_Undefined;
+  uint32_t width_, height_, rowWords_;
+  gpu::Buffer rows_, params_;
+  gpu::BindGroupLayoutHandle layout_;
+  gpu::ShaderModuleHandle module_;
+  gpu::ComputePipelineHandle pipeline_;
+};
+
+}  // namespace rtwave::cli
