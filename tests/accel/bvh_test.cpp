@@ -124,13 +124,7 @@ TEST_P(BvhInvariants, TlasIsACompleteSortedRefittedTree) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, BvhInvariants, ::testing::ValuesIn(test::testSceneNames()),
-                         [](const auto& info) {
-                           std::string name = test::shortName(info.param);
-                           for (char& c : name)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(Scenes, BvhInvariants, ::testing::ValuesIn(test::testSceneNames()), test::SceneParamName());
 
 TEST(Tlas, PaddedCountsAndDepths) {
   for (uint32_t n : {1u, 2u, 3u, 512u, 4097u, 8000u, 65536u}) {

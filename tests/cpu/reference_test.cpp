@@ -77,13 +77,7 @@ TEST_P(ReferenceVsBruteForce, HundredThousandRandomRays) {
   EXPECT_GT(hits, rays.size() / 4) << "too few hits for the comparison to mean much";
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, ReferenceVsBruteForce, ::testing::ValuesIn(test::testSceneNames()),
-                         [](const auto& info) {
-                           std::string name = test::shortName(info.param);
-                           for (char& c : name)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(Scenes, ReferenceVsBruteForce, ::testing::ValuesIn(test::testSceneNames()), test::SceneParamName());
 
 // A closed icosphere, subdivided: every edge is shared by two triangles.
 Mesh icosphere(int subdivisions) {

@@ -136,13 +136,7 @@ TEST_P(GpuTraceVsReference, ClosestHitAndShadowModeOnHundredThousandRays) {
 
 INSTANTIATE_TEST_SUITE_P(Scenes, GpuTraceVsReference,
                          ::testing::Values(std::string("triangle"), std::string("cubes:8"), std::string("atrium"),
-                                           test::kCylinderEngine.string()),
-                         [](const auto& info) {
-                           std::string name = test::shortName(info.param);
-                           for (char& c : name)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return name;
-                         });
+                                           test::kCylinderEngine.string()), test::SceneParamName());
 
 TEST(GpuTraversal, OrderedAndUnorderedGiveTheSameHits) {
   gpu::Device device = test::makeTestDevice();
