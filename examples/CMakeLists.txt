@@ -1,3 +1,8 @@
-add_executable(hello_triangle hello_triangle/main.cpp)
-target_compile_definitions(hello_triangle PRIVATE HELLO_TRIANGLE_WGSL="${CMAKE_CURRENT_SOURCE_DIR}/hello_triangle/hello_triangle.wgsl")
-target_link_libraries(hello_triangle PRIVATE rtwave rtwave_warnings)
+# One folder per example: its WGSL program and a small C++ driver. The same programs are built into
+# the rtwave tool by name (src/programs/builtin_programs.cpp).
+foreach(example triangle stress sponza)
+  add_executable(example_${example} ${example}/main.cpp)
+  set_target_properties(example_${example} PROPERTIES OUTPUT_NAME ${example})
+  target_compile_definitions(example_${example} PRIVATE EXAMPLE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/${example}")
+  target_link_libraries(example_${example} PRIVATE rtwave rtwave_warnings)
+endforeach()

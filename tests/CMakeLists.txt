@@ -58,3 +58,10 @@ target_compile_definitions(rtwave_cli_tests PRIVATE RTWAVE_CLI="$<TARGET_FILE:rt
 target_link_libraries(rtwave_cli_tests PRIVATE rtwave GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json PkgConfig::STB rtwave_warnings)
 add_dependencies(rtwave_cli_tests rtwave_cli)
 gtest_discover_tests(rtwave_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+
+# The examples, run as a user runs them.
+add_test(NAME examples.triangle COMMAND example_triangle triangle ${CMAKE_CURRENT_BINARY_DIR}/example_triangle.png)
+add_test(NAME examples.stress COMMAND example_stress 3 4)
+add_test(NAME examples.sponza_box COMMAND example_sponza /usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf 1
+         ${CMAKE_CURRENT_BINARY_DIR}/example_sponza.png)
+set_tests_properties(examples.triangle examples.stress examples.sponza_box PROPERTIES ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")

@@ -269,9 +269,8 @@ namespace rtwave {
 namespace {
 
 // On an adapter that offers only WebGPU's defaults (8 storage buffers per stage, 128 MiB per binding,
-// 256 MiB per buffer) a 1080p frame renders, tiled, with a user storage buffer in group 3; a 4K frame
-// plans its tiles within the limits.
-TEST(Pipeline, FullHdRendersOnDefaultLimits) {
+// 256 MiB per buffer) 1080p and 4K frames render, tiled, with a user storage buffer in group 3.
+TEST(Pipeline, FullHdAnd4KRenderOnDefaultLimits) {
   gpu::DeviceOptions options = test::testDeviceOptions();
   options.defaultLimitsOnly = true;
   gpu::Device device = gpu::Device::create(options);
@@ -290,21 +289,20 @@ fn miss(p: Payload, ray: RtRayDesc) { rtAccumulate(vec3f(0.0)); }
   gpu::Buffer value = gpu::Buffer::create(device, 4, WGPUBufferUsage_Storage | WGPUBufferUsage_CopyDst, "value");
   const float one[1] = {1.0f};
   gpu::uploadArray<float>(device, value, one);
-  {
-    Renderer r4k(device, prog, gpuScene, {3840, 2160});
-    EXPECT_GT(r4k.tileCount(), 1u);
-    EXPECT_LE(uint64_t(r4k.rayCapacity()) * 2 * kRayStateBytes, device.limits().maxStorageBufferBindingSize);
+  for (auto [w, h] : {std::pair{1920u, 1080u}, std::pair{3840u, 2160u}}) {
+    Renderer r(device, prog, gpuScene, {w, h});
+    EXPECT_LE(uint64_t(r.rayCapacity()) * 2 * kRayStateBytes, device.limits().maxStorageBufferBindingSize);
+    r.setUserBuffer(0, value.get());
+    r.renderFrame(scene.camera);
+    const auto image = r.readImage();
+    const FrameStats stats = r.readStats();
+    EXPECT_GT(r.tileCount(), 1u) << w << "x" << h;
+    EXPECT_EQ(stats.primary, uint64_t(w) * h);
+    EXPECT_EQ(stats.overflowed, 0u);
+    EXPECT_EQ(image[(size_t(h / 2) * w + w / 2) * 4], 1.0f) << "the centre pixel sees the triangle";
+    EXPECT_EQ(image[0], 0.0f) << "the corner misses it";
+    device.throwIfError();
   }
-  Renderer r(device, prog, gpuScene, {1920, 1080});
-  r.setUserBuffer(0, value.get());
-  r.renderFrame(scene.camera);
-  const auto image = r.readImage();
-  const FrameStats stats = r.readStats();
-  EXPECT_EQ(stats.primary, 1920u * 1080u);
-  EXPECT_EQ(stats.overflowed, 0u);
-  EXPECT_EQ(image[(540 * 1920 + 960) * 4], 1.0f) << "the centre pixel sees the triangle";
-  EXPECT_EQ(image[0], 0.0f) << "the corner misses it";
-  device.throwIfError();
 }
 
 }  // namespace
