@@ -72,7 +72,9 @@ add_library(rtwave STATIC
 rtwave_embed_wgsl(rtwave NAMESPACE rtwave::wgsl FILES
   src/accel/tlas_build.wgsl
   src/trace/rt_scene.wgsl
+  src/trace/rt_stages.wgsl
   src/trace/wavefront.wgsl
+  src/trace/megakernel.wgsl
   examples/triangle/triangle.wgsl
   examples/stress/stress.wgsl
   examples/sponza/sponza.wgsl

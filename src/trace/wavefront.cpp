@@ -83,7 +83,8 @@ std::array<uint32_t, 2> grid(uint32_t threads, uint32_t maxPerDimension) {
 
 }  // namespace
 
-WavefrontProgram::WavefrontProgram(const gpu::Device& device, const ProgramDesc& desc) : maxDepth_(desc.maxDepth) {
+WavefrontProgram::WavefrontProgram(const gpu::Device& device, const ProgramDesc& desc)
+    : mode_(desc.mode), maxDepth_(desc.maxDepth) {
   using namespace gpu;
   if (desc.maxDepth < 1) throw Error(desc.file + ": maxDepth must be at least 1");
   const std::string code = stripComments(desc.source);
@@ -94,7 +95,9 @@ WavefrontProgram::WavefrontProgram(const gpu::Device& device, const ProgramDesc&
     throw Error(desc.file + ": the program must declare struct Payload (the data each ray carries)");
   userBindings_ = parseUserBindings(code, desc.file);
 
-  std::vector<ModulePart> parts = {{"rtwave/rt_scene.wgsl", wgsl::rt_scene}, {"rtwave/wavefront.wgsl", wgsl::wavefront}};
+  std::vector<ModulePart> parts = {{"rtwave/rt_scene.wgsl", wgsl::rt_scene}, {"rtwave/rt_stages.wgsl", wgsl::rt_stages}};
+  if (mode_ == ExecutionMode::Wavefront) parts.push_back({"rtwave/wavefront.wgsl", wgsl::wavefront});
+  else parts.push_back({"rtwave/megakernel.wgsl", wgsl::megakernel});
   if (!declaresFunction(code, "resolve")) parts.push_back({"rtwave/identity_resolve.wgsl", kIdentityResolve});
   const ModuleSource source(desc.source, desc.file, std::move(parts));
   module_ = createShaderModule(device, source.text(), desc.file, source.mapper());
@@ -146,10 +149,14 @@ WavefrontProgram::WavefrontProgram(const gpu::Device& device, const ProgramDesc&
   // per stage however many the other stages use.
   const WGPUBindGroupLayout prepLayouts[] = {group0_.get(), empty_.get(), args_.get()};
   const OverrideConstant constants[] = {{"RT_ORDERED", desc.orderedTraversal ? 1.0 : 0.0}};
-  generate_ = createComputePipeline(device, module_.get(), "rtGenerate", stageLayouts, "GENERATE", constants);
-  prep_ = createComputePipeline(device, module_.get(), "rtPrep", prepLayouts, "PREP", constants);
-  trace_ = createComputePipeline(device, module_.get(), "rtTrace", stageLayouts, "TRACE", constants);
-  shade_ = createComputePipeline(device, module_.get(), "rtShade", stageLayouts, "SHADE", constants);
+  if (mode_ == ExecutionMode::Wavefront) {
+    generate_ = createComputePipeline(device, module_.get(), "rtGenerate", stageLayouts, "GENERATE", constants);
+    prep_ = createComputePipeline(device, module_.get(), "rtPrep", prepLayouts, "PREP", constants);
+    trace_ = createComputePipeline(device, module_.get(), "rtTrace", stageLayouts, "TRACE", constants);
+    shade_ = createComputePipeline(device, module_.get(), "rtShade", stageLayouts, "SHADE", constants);
+  } else {
+    megakernel_ = createComputePipeline(device, module_.get(), "rtMegakernel", stageLayouts, "MEGAKERNEL", constants);
+  }
   resolve_ = createComputePipeline(device, module_.get(), "rtResolve", stageLayouts, "RESOLVE", constants);
 }
 
@@ -166,13 +173,16 @@ Renderer::Renderer(const gpu::Device& device, const WavefrontProgram& program, G
   const uint64_t maxBuffer = device.limits().maxBufferSize;
   const uint64_t limit = std::min(binding, maxBuffer);
   // Bytes per pixel of each binding: A/B rays, A/B payloads, the frame.
-  const uint64_t perPixel = std::max({uint64_t{2} * rpp * kRayStateBytes, uint64_t{2} * rpp * program.payloadStride(),
-                                      uint64_t{kFrameWordsPerPixel} * 4});
+  // The megakernel keeps its rays in registers: only the frame is per pixel.
+  const bool wavefront = program.mode() == ExecutionMode::Wavefront;
+  const uint64_t perPixel = wavefront ? std::max({uint64_t{2} * rpp * kRayStateBytes, uint64_t{2} * rpp * program.payloadStride(),
+                                                  uint64_t{kFrameWordsPerPixel} * 4})
+                                      : uint64_t{kFrameWordsPerPixel} * 4;
   uint64_t tile = std::min<uint64_t>(pixels, limit / perPixel);
   if (tile < pixels) tile = tile / kGroupSize * kGroupSize;
   if (tile == 0) throw Error("render target: one tile of 64 pixels needs more than the binding limit of " + std::to_string(limit) + " bytes");
   tilePixels_ = uint32_t(tile);
-  capacity_ = tilePixels_ * rpp;
+  capacity_ = wavefront ? tilePixels_ * rpp : 1;
   paramStride_ = std::max<uint32_t>(sizeof(WavefrontParams), device.limits().minUniformBufferOffsetAlignment);
 
   rays_ = Buffer::create(device, uint64_t{2} * capacity_ * kRayStateBytes, WGPUBufferUsage_Storage, "rays A/B");
@@ -181,7 +191,7 @@ Renderer::Renderer(const gpu::Device& device, const WavefrontProgram& program, G
                              "ray counters");
   indirect_ = Buffer::create(device, 16, WGPUBufferUsage_Storage | WGPUBufferUsage_Indirect, "indirect arguments");
   const uint32_t tileCount = uint32_t((pixels + tilePixels_ - 1) / tilePixels_);
-  const uint32_t entriesPerTile = program.maxDepth() + 2;  // GENERATE, each round, RESOLVE
+  const uint32_t entriesPerTile = program.maxDepth() + 2;  // GENERATE (or MEGAKERNEL), each round, RESOLVE
   params_ = Buffer::create(device, uint64_t{paramStride_} * entriesPerTile * tileCount,
                            WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst, "per-pass parameter ring");
   for (uint32_t t = 0; t < tileCount; ++t) {
@@ -204,9 +214,13 @@ Renderer::Renderer(const gpu::Device& device, const WavefrontProgram& program, G
   passNames_.push_back("TLAS build");
   for (uint32_t t = 0; t < tileCount; ++t) {
     const std::string suffix = tileCount > 1 ? " (tile " + std::to_string(t) + ")" : "";
-    passNames_.push_back("GENERATE" + suffix);
-    for (uint32_t b = 0; b < program.maxDepth(); ++b)
-      for (const char* stage : {"PREP", "TRACE", "SHADE"}) passNames_.push_back(std::string(stage) + " " + std::to_string(b) + suffix);
+    if (!wavefront) {
+      passNames_.push_back("MEGAKERNEL" + suffix);
+    } else {
+      passNames_.push_back("GENERATE" + suffix);
+      for (uint32_t b = 0; b < program.maxDepth(); ++b)
+        for (const char* stage : {"PREP", "TRACE", "SHADE"}) passNames_.push_back(std::string(stage) + " " + std::to_string(b) + suffix);
+    }
     passNames_.push_back("RESOLVE" + suffix);
   }
   timer_ = std::make_unique<PassTimer>(device, uint32_t(passNames_.size()));
@@ -286,6 +300,17 @@ void Renderer::renderFrame(const Camera& camera) {
           .bindGroup(3, userGroup_.get());
     };
     const auto pixelsGrid = grid(tile.pixels, maxX);
+    if (program_.mode() == ExecutionMode::Megakernel) {
+      {
+        ComputePass pass(encoder.get(), "MEGAKERNEL", timer_->pass(timed++));
+        bindStage(pass, program_.megakernel_.get(), 0, emptyGroup_.get());
+        pass.dispatch(pixelsGrid[0], pixelsGrid[1]);
+      }
+      ComputePass pass(encoder.get(), "RESOLVE", timer_->pass(timed++));
+      bindStage(pass, program_.resolve_.get(), entriesPerTile - 1, emptyGroup_.get());
+      pass.dispatch(pixelsGrid[0], pixelsGrid[1]);
+      continue;
+    }
     {
       ComputePass pass(encoder.get(), "GENERATE", timer_->pass(timed++));
       bindStage(pass, program_.generate_.get(), 0, emptyGroup_.get());

@@ -39,11 +39,17 @@ inline constexpr uint32_t kRayStateBytes = 64;     // struct RtRayState
 inline constexpr uint32_t kFrameWordsPerPixel = 10; // RT_FRAME_WORDS
 inline constexpr uint32_t kCounterWords = 8;
 
+// How the stages are scheduled. Wavefront is rtwave's design; Megakernel compiles the same user
+// stages into one kernel (raygen, then a loop of inline traversal and shading per thread), the design
+// it replaced, for A/B measurements.
+enum class ExecutionMode { Wavefront, Megakernel };
+
 struct ProgramDesc {
   std::string source;                 // the user's WGSL: Payload, raygen, closesthit, miss[, resolve]
   std::string file = "program.wgsl";  // the name compiler messages use
-  uint32_t maxDepth = 1;              // rounds of PREP -> TRACE -> SHADE
+  uint32_t maxDepth = 1;              // rounds of PREP -> TRACE -> SHADE (ray depth in Megakernel)
   bool orderedTraversal = true;
+  ExecutionMode mode = ExecutionMode::Wavefront;
 };
 
 // A buffer binding the user's code declares in @group(3).
@@ -61,15 +67,18 @@ class WavefrontProgram {
   [[nodiscard]] uint32_t maxDepth() const noexcept { return maxDepth_; }
   [[nodiscard]] uint32_t payloadStride() const noexcept { return payloadStride_; }
   [[nodiscard]] const std::vector<UserBinding>& userBindings() const noexcept { return userBindings_; }
+  [[nodiscard]] ExecutionMode mode() const noexcept { return mode_; }
 
  private:
   friend class Renderer;
+  ExecutionMode mode_ = ExecutionMode::Wavefront;
   uint32_t maxDepth_ = 1;
   uint32_t payloadStride_ = 0;
   std::vector<UserBinding> userBindings_;
   gpu::BindGroupLayoutHandle group0_, scene_, args_, empty_, user_;
   gpu::ShaderModuleHandle module_;
-  gpu::ComputePipelineHandle generate_, prep_, trace_, shade_, resolve_;
+  gpu::ComputePipelineHandle generate_, prep_, trace_, shade_, resolve_;  // wavefront
+  gpu::ComputePipelineHandle megakernel_;                                // megakernel (with resolve_)
 };
 
 // Rays and work done in the last frame (all tiles).

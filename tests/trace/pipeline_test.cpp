@@ -11,6 +11,7 @@
 #include "gpu/test_device.h"
 #include "rtwave/error.h"
 #include "rtwave/loaders.h"
+#include "programs/builtin_programs.h"
 #include "trace/wavefront.h"
 
 namespace rtwave {
@@ -303,6 +304,49 @@ fn miss(p: Payload, ray: RtRayDesc) { rtAccumulate(vec3f(0.0)); }
     EXPECT_EQ(image[0], 0.0f) << "the corner misses it";
     device.throwIfError();
   }
+}
+
+}  // namespace
+}  // namespace rtwave
+
+namespace rtwave {
+namespace {
+
+std::vector<float> renderInMode(Fixture& f, const std::string& source, uint32_t maxDepth, ExecutionMode mode,
+                                FrameStats* stats) {
+  ProgramDesc desc{source, "test.wgsl", maxDepth, true, mode};
+  WavefrontProgram program(f.device, desc);
+  Renderer renderer(f.device, program, *f.gpuScene, {128, 72});
+  renderer.renderFrame(f.scene.camera);
+  *stats = renderer.readStats();
+  return renderer.readImage();
+}
+
+// The megakernel runs the same user stages: with exact, order-independent accumulation a
+// deterministic program gives the same bits in both modes.
+TEST(Megakernel, TriangleRendersBitIdenticallyInBothModes) {
+  Fixture f("triangle");
+  const std::string source(findBuiltinProgram("triangle")->source);
+  FrameStats a, b;
+  const auto wave = renderInMode(f, source, 1, ExecutionMode::Wavefront, &a);
+  const auto mega = renderInMode(f, source, 1, ExecutionMode::Megakernel, &b);
+  EXPECT_EQ(std::memcmp(wave.data(), mega.data(), wave.size() * 4), 0);
+  EXPECT_EQ(a.traced, b.traced);
+}
+
+TEST(Megakernel, SponzaWithShadowsAndABounceMatchesTheWavefront) {
+  Fixture f("atrium");
+  const auto builtin = findBuiltinProgram("sponza");
+  const std::string source(builtin->source);
+  FrameStats a, b;
+  const auto wave = renderInMode(f, source, builtin->maxDepth, ExecutionMode::Wavefront, &a);
+  const auto mega = renderInMode(f, source, builtin->maxDepth, ExecutionMode::Megakernel, &b);
+  EXPECT_EQ(std::memcmp(wave.data(), mega.data(), wave.size() * 4), 0);
+  EXPECT_EQ(a.primary, b.primary);
+  EXPECT_EQ(a.secondary, b.secondary);
+  EXPECT_EQ(a.shadow, b.shadow);
+  EXPECT_EQ(a.traced, b.traced);
+  EXPECT_EQ(b.overflowed, 0u);
 }
 
 }  // namespace
