@@ -346,25 +346,47 @@ Scene atriumScene() {
   return scene;
 }
 
+
+// N copies of the atrium side by side along x, sharing its meshes: N times the instances and triangles.
+Scene atriumCopies(int copies) {
+  Scene one = atriumScene();
+  Scene scene = one;
+  scene.name = "atrium:" + std::to_string(copies);
+  scene.instances.clear();
+  const float pitch = 2 * (AtriumLayout::courtX + AtriumLayout::aisle) + 1.0f;
+  uint32_t custom = 0;
+  for (int c = 0; c < copies; ++c)
+    for (Instance i : one.instances) {
+      i.objectToWorld = Mat3x4::translation({float(c) * pitch, 0, 0}) * i.objectToWorld;
+      i.customIndex = custom++;
+      scene.instances.push_back(i);
+    }
+  return scene;
+}
+
+int parseCount(std::string_view name, std::string_view prefix, int max) {
+  const std::string_view digits = name.substr(prefix.size());
+  int n = 0;
+  auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), n);
+  if (ec != std::errc() || end != digits.data() + digits.size() || n < 1 || n > max)
+    throw SceneError("scene \"" + std::string(name) + "\": " + std::string(prefix) + "N needs a whole number N from 1 to " +
+                     std::to_string(max));
+  return n;
+}
+
 }  // namespace
 
 bool isProceduralScene(std::string_view name) {
-  return name == "triangle" || name == "atrium" || name.rfind("cubes:", 0) == 0;
+  return name == "triangle" || name == "atrium" || name.rfind("cubes:", 0) == 0 || name.rfind("atrium:", 0) == 0;
 }
 
 Scene makeProceduralScene(std::string_view name) {
   if (name == "triangle") return triangleScene();
   if (name == "atrium") return atriumScene();
-  if (name.rfind("cubes:", 0) == 0) {
-    const std::string_view digits = name.substr(6);
-    int n = 0;
-    auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), n);
-    if (ec != std::errc() || end != digits.data() + digits.size() || n < 1 || n > 64)
-      throw SceneError("scene \"" + std::string(name) + "\": cubes:N needs a whole number N from 1 to 64");
-    return cubesScene(n);
-  }
+  if (name.rfind("cubes:", 0) == 0) return cubesScene(parseCount(name, "cubes:", 64));
+  if (name.rfind("atrium:", 0) == 0) return atriumCopies(parseCount(name, "atrium:", 64));
   throw SceneError("unknown scene \"" + std::string(name) +
-                   "\": built-in scenes are triangle, cubes:N (1 <= N <= 64) and atrium; or give a .gltf, .glb "
+                   "\": built-in scenes are triangle, cubes:N (1 <= N <= 64), atrium and atrium:N (N copies); or give a .gltf, .glb "
                    "or .obj file");
 }
 

@@ -185,7 +185,7 @@ Renderer::Renderer(const gpu::Device& device, const WavefrontProgram& program, G
   capacity_ = wavefront ? tilePixels_ * rpp : 1;
   paramStride_ = std::max<uint32_t>(sizeof(WavefrontParams), device.limits().minUniformBufferOffsetAlignment);
 
-  rays_ = Buffer::create(device, uint64_t{2} * capacity_ * kRayStateBytes, WGPUBufferUsage_Storage, "rays A/B");
+  rays_ = Buffer::create(device, uint64_t{2} * capacity_ * kRayStateBytes, WGPUBufferUsage_Storage | WGPUBufferUsage_CopySrc, "rays A/B");
   payloads_ = Buffer::create(device, uint64_t{2} * capacity_ * program.payloadStride(), WGPUBufferUsage_Storage, "payloads A/B");
   counters_ = Buffer::create(device, kCounterWords * 4, WGPUBufferUsage_Storage | WGPUBufferUsage_CopyDst | WGPUBufferUsage_CopySrc,
                              "ray counters");
@@ -356,6 +356,26 @@ std::vector<float> Renderer::readImage() const {
       std::memcpy(&image[(size_t(tile.first) + i) * 4], &words[size_t(i) * kFrameWordsPerPixel + 6], 16);
   }
   return image;
+}
+
+std::vector<Ray> Renderer::readRays(uint32_t buffer, uint32_t count) const {
+  if (program_.mode() != ExecutionMode::Wavefront) throw Error("readRays: the megakernel keeps no ray buffers");
+  count = std::min(count, capacity_);
+  struct RayState {
+    float origin[3], tMin, direction[3], tMax;
+    uint32_t pixel, flags, mask, hitT, hitInstance, hitPrimitive, hitB1, hitB2;
+  };
+  static_assert(sizeof(RayState) == kRayStateBytes);
+  const std::vector<RayState> states =
+      gpu::readArray<RayState>(device_, rays_, count, uint64_t(buffer) * capacity_ * kRayStateBytes);
+  std::vector<Ray> out(count);
+  for (uint32_t i = 0; i < count; ++i) {
+    std::memcpy(&out[i].origin, states[i].origin, 12);
+    std::memcpy(&out[i].direction, states[i].direction, 12);
+    out[i].tMin = states[i].tMin;
+    out[i].tMax = states[i].tMax;
+  }
+  return out;
 }
 
 std::vector<Renderer::FrameTile> Renderer::frameTiles() const {

@@ -116,6 +116,9 @@ class Renderer {
   std::vector<float> readImage() const;
   // Blocks: counters of the last frame.
   FrameStats readStats() const;
+  // Blocks: the first `count` rays of ray buffer `buffer` (0 = A, 1 = B) as the last frame left them,
+  // with their hits (benchmarks feed the same rays to other tracers). Wavefront mode only.
+  std::vector<Ray> readRays(uint32_t buffer, uint32_t count) const;
 
   [[nodiscard]] uint32_t tileCount() const noexcept { return uint32_t(tiles_.size()); }
   // The frame buffers RESOLVE writes: per pixel kFrameWordsPerPixel words, the RGBA output floats at

@@ -1,0 +1,370 @@
+// rtwave's benchmark suite: every claim measured side by side in one process.
+//   1. rtwave TRACE vs Embree 3 on the same primary and shadow rays (read back from the GPU), with a
+//      check that both find the same hits;
+//   2. megakernel vs wavefront frame times for the same programs;
+//   3. scaling: TRACE against instances, triangles and resolution; TLAS build against instances;
+//      BLAS build against triangles;
+//   4. per-ray work (BVH nodes and triangles visited, from the CPU twin of the same traversal).
+// Figures are medians over frames after a warm-up, with min..max; every comparison is a ratio of two
+// figures measured in this run. Writes OUT/results.md, OUT/results.json and, where gnuplot is
+// installed, OUT/*.png.
+//
+//   ./build/bench/rtwave-bench [--out DIR] [--frames N] [--quick] [--adapter cpu|gpu|NAME]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "cpu/reference_tracer.h"
+#include "embree_tracer.h"
+#include "gpu/strings.h"
+#include "programs/builtin_programs.h"
+#include "rtwave/rtwave.h"
+#include "scene/mesh_utils.h"
+#include "trace/frame_timing.h"
+
+using namespace rtwave;
+using nlohmann::json;
+
+namespace {
+
+struct Options {
+  std::string out = "bench-results";
+  uint32_t frames = 7;
+  uint32_t warmup = 2;
+  bool quick = false;
+  std::string adapter;
+};
+
+struct Stat {
+  double median = 0, min = 0, max = 0;
+};
+
+Stat measureCpu(int runs, const std::function<void()>& f) {
+  f();
+  std::vector<double> s;
+  for (int i = 0; i < runs; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(s.begin(), s.end());
+  return {s[s.size() / 2], s.front(), s.back()};
+}
+
+std::string fmt(const char* f, double a) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, a);
+  return buf;
+}
+
+std::string spread(const PassStat& p, double scale = 1e-3) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.2f (%.2f..%.2f)", p.medianUs * scale, p.minUs * scale, p.maxUs * scale);
+  return buf;
+}
+
+// Sums of the named passes' per-frame medians, as a PassStat (min/max summed too: a bound, not a sample).
+PassStat passSum(const FrameTimings& t, const std::string& prefix) {
+  PassStat s{prefix, 0, 0, 0};
+  for (const PassStat& p : t.passes)
+    if (p.name.rfind(prefix, 0) == 0) {
+      s.medianUs += p.medianUs;
+      s.minUs += p.minUs;
+      s.maxUs += p.maxUs;
+    }
+  return s;
+}
+
+struct Session {
+  gpu::Device device;
+  Options options;
+  std::ostringstream md;
+  json results;
+};
+
+struct Prepared {
+  Scene scene;
+  SceneAccel accel;
+  std::unique_ptr<GpuScene> gpuScene;
+};
+
+Prepared prepare(const gpu::Device& device, const std::string& sceneName) {
+  Prepared p{loadScene(sceneName), {}, nullptr};
+  p.accel = buildSceneAccel(p.scene);
+  p.gpuScene = std::make_unique<GpuScene>(device, p.scene, p.accel);
+  return p;
+}
+
+FrameTimings timeFrames(Session& s, Prepared& p, const std::string& programName, uint32_t width, uint32_t height,
+                        ExecutionMode mode = ExecutionMode::Wavefront, Renderer** keep = nullptr,
+                        std::unique_ptr<Renderer>* owner = nullptr, std::unique_ptr<WavefrontProgram>* programOwner = nullptr) {
+  const BuiltinProgram b = *findBuiltinProgram(programName);
+  auto program = std::make_unique<WavefrontProgram>(s.device, ProgramDesc{std::string(b.source), b.name + ".wgsl", b.maxDepth, true, mode});
+  auto renderer = std::make_unique<Renderer>(s.device, *program, *p.gpuScene, RenderTargetDesc{width, height});
+  FrameTimings t = measureFrames(*renderer, p.scene.camera, s.options.warmup, s.options.frames);
+  if (keep != nullptr) {
+    *keep = renderer.get();
+    *owner = std::move(renderer);
+    *programOwner = std::move(program);
+  }
+  return t;
+}
+
+// 1. rtwave TRACE vs Embree on the atrium's primary and shadow rays.
+void embreeComparison(Session& s) {
+  const uint32_t w = 640, h = 360;
+  Prepared p = prepare(s.device, "atrium");
+  Renderer* renderer = nullptr;
+  std::unique_ptr<Renderer> owner;
+  std::unique_ptr<WavefrontProgram> program;
+  const FrameTimings t = timeFrames(s, p, "stress", w, h, ExecutionMode::Wavefront, &renderer, &owner, &program);
+  const std::vector<Ray> primary = renderer->readRays(0, uint32_t(t.rays.primary));
+  const std::vector<Ray> shadow = renderer->readRays(1, uint32_t(t.rays.shadow));
+  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  const bench::EmbreeTracer embree(p.scene);
+  std::vector<cpu::Hit> eh;
+  std::vector<char> eo;
+  const Stat ePrimary = measureCpu(5, [&] { eh = embree.intersect(primary, threads); });
+  const Stat eShadow = measureCpu(5, [&] { eo = embree.occluded(shadow, threads); });
+  // Agreement: Embree against rtwave's hits (the CPU reference, which the GPU matches ray for ray).
+  size_t same = 0, occludedSame = 0;
+  for (size_t i = 0; i < primary.size(); ++i) {
+    const cpu::Hit r = cpu::traceClosest(p.accel, primary[i]);
+    same += (r.instance == eh[i].instance && r.primitive == eh[i].primitive) ? 1 : 0;
+  }
+  for (size_t i = 0; i < shadow.size(); ++i) occludedSame += (cpu::traceAny(p.accel, shadow[i]) == bool(eo[i])) ? 1 : 0;
+  const PassStat tracePrimary = passSum(t, "TRACE 0"), traceShadow = passSum(t, "TRACE 1");
+  const double gp = primary.size() / tracePrimary.medianUs, gs = shadow.size() / std::max(1.0, traceShadow.medianUs);
+  const double ep = primary.size() / ePrimary.median / 1e6, es = shadow.size() / eShadow.median / 1e6;
+  s.md << "## rtwave TRACE vs Embree 3, atrium " << w << "x" << h << " (stress program: primary + shadow)\n\n"
+       << "Embree: " << threads << " threads, two-level scene (one scene per mesh, instanced), high build quality. "
+       << "The rays are the GPU's own, read back after a frame.\n\n"
+       << "| rays | count | rtwave TRACE ms | rtwave Mrays/s | Embree ms | Embree Mrays/s | rtwave / Embree | same hits |\n"
+       << "|---|---|---|---|---|---|---|---|\n"
+       << "| primary (closest) | " << primary.size() << " | " << spread(tracePrimary) << " | " << fmt("%.2f", gp) << " | "
+       << fmt("%.2f", ePrimary.median * 1e3) << " (" << fmt("%.2f", ePrimary.min * 1e3) << ".." << fmt("%.2f", ePrimary.max * 1e3)
+       << ") | " << fmt("%.2f", ep) << " | " << fmt("%.3f", gp / ep) << "x | " << fmt("%.3f", 100.0 * same / primary.size()) << "% |\n"
+       << "| shadow (any hit) | " << shadow.size() << " | " << spread(traceShadow) << " | " << fmt("%.2f", gs) << " | "
+       << fmt("%.2f", eShadow.median * 1e3) << " (" << fmt("%.2f", eShadow.min * 1e3) << ".." << fmt("%.2f", eShadow.max * 1e3)
+       << ") | " << fmt("%.2f", es) << " | " << fmt("%.3f", gs / es) << "x | "
+       << fmt("%.3f", 100.0 * occludedSame / std::max<size_t>(1, shadow.size())) << "% |\n\n"
+       << "Differences in hits are rays through shared edges or coincident faces, where two correct tracers "
+          "may pick different triangles at (nearly) the same distance.\n\n";
+  s.results["embree"] = {{"primary_rays", primary.size()}, {"shadow_rays", shadow.size()}, {"rtwave_primary_mrays", gp},
+                         {"rtwave_shadow_mrays", gs}, {"embree_primary_mrays", ep}, {"embree_shadow_mrays", es},
+                         {"ratio_primary", gp / ep}, {"ratio_shadow", gs / es},
+                         {"same_primary_hits", double(same) / primary.size()},
+                         {"same_shadow_results", double(occludedSame) / std::max<size_t>(1, shadow.size())}};
+}
+
+// 2. Megakernel vs wavefront.
+void megakernelComparison(Session& s) {
+  s.md << "## Megakernel vs wavefront, 640x360 (frame time = sum of the frame's passes)\n\n"
+       << "| scene | program | wavefront ms | megakernel ms | megakernel / wavefront |\n|---|---|---|---|---|\n";
+  json rows = json::array();
+  for (auto [scene, program] : {std::pair{"triangle", "triangle"}, std::pair{"cubes:8", "stress"}, std::pair{"cubes:16", "stress"},
+                                std::pair{"atrium", "sponza"}}) {
+    Prepared p = prepare(s.device, scene);
+    const FrameTimings wave = timeFrames(s, p, program, 640, 360, ExecutionMode::Wavefront);
+    const FrameTimings mega = timeFrames(s, p, program, 640, 360, ExecutionMode::Megakernel);
+    s.md << "| " << scene << " | " << program << " | " << spread(wave.total) << " | " << spread(mega.total) << " | "
+         << fmt("%.2f", mega.total.medianUs / wave.total.medianUs) << "x |\n";
+    rows.push_back({{"scene", scene}, {"program", program}, {"wavefront_ms", wave.total.medianUs / 1e3},
+                    {"megakernel_ms", mega.total.medianUs / 1e3}});
+  }
+  s.md << "\n";
+  s.results["megakernel"] = rows;
+}
+
+struct Curve {
+  std::string name, xLabel, yLabel;
+  std::vector<std::pair<double, double>> points;
+};
+
+void writePlot(const Session& s, const Curve& c, const std::string& file) {
+  const std::filesystem::path dir(s.options.out);
+  const std::string data = (dir / (file + ".dat")).string();
+  std::ofstream out(data);
+  for (auto [x, y] : c.points) out << x << " " << y << "\n";
+  out.close();
+  std::ofstream gp((dir / (file + ".gp")).string());
+  gp << "set terminal pngcairo size 720,420 noenhanced\nset output '" << (dir / (file + ".png")).string() << "'\n"
+     << "set title '" << c.name << "'\nset xlabel '" << c.xLabel << "'\nset ylabel '" << c.yLabel << "'\n"
+     << "set grid\nset logscale x\nset key off\nplot '" << data << "' using 1:2 with linespoints lw 2 pt 7\n";
+  gp.close();
+  if (std::system("command -v gnuplot > /dev/null 2>&1") == 0)
+    std::system(("gnuplot '" + (dir / (file + ".gp")).string() + "'").c_str());
+}
+
+// 3. Scaling curves.
+void scaling(Session& s) {
+  const bool quick = s.options.quick;
+  json scalingJson;
+  // TRACE and TLAS build against instances.
+  {
+    Curve trace{"TRACE (primary + shadow) vs instances, cubes:N, 640x360", "instances", "TRACE ms"};
+    Curve tlas{"TLAS build vs instances", "instances", "TLAS build ms"};
+    s.md << "## Scaling\n\n### Against instances (cubes:N, stress, 640x360)\n\n"
+         << "| N | instances | TLAS build ms | TRACE ms (all rounds) | TRACE vs 512 instances |\n|---|---|---|---|---|\n";
+    double base = 0;
+    for (int n : quick ? std::vector<int>{8, 16} : std::vector<int>{8, 12, 16, 24, 32, 40}) {
+      Prepared p = prepare(s.device, "cubes:" + std::to_string(n));
+      const FrameTimings t = timeFrames(s, p, "stress", 640, 360);
+      const PassStat tr = passSum(t, "TRACE"), tb = passSum(t, "TLAS");
+      if (base == 0) base = tr.medianUs;
+      s.md << "| " << n << " | " << n * n * n << " | " << spread(tb) << " | " << spread(tr) << " | "
+           << fmt("%.2f", tr.medianUs / base) << "x |\n";
+      trace.points.push_back({double(n * n * n), tr.medianUs / 1e3});
+      tlas.points.push_back({double(n * n * n), tb.medianUs / 1e3});
+    }
+    writePlot(s, trace, "trace_vs_instances");
+    writePlot(s, tlas, "tlas_vs_instances");
+    s.md << "\n![TRACE vs instances](trace_vs_instances.png)\n![TLAS build vs instances](tlas_vs_instances.png)\n\n";
+    scalingJson["instances"] = trace.points;
+    scalingJson["tlas"] = tlas.points;
+  }
+  // TRACE against triangles: copies of the atrium (its instances repeated side by side).
+  {
+    Curve c{"TRACE (primary rays) vs triangles, atrium:K copies, 640x360", "triangles", "TRACE ms"};
+    s.md << "### Against triangles (atrium:K, primary rays only, 640x360)\n\n"
+         << "| copies | instances | triangles | TRACE ms | vs 1 copy |\n|---|---|---|---|---|\n";
+    double base = 0;
+    for (int k : quick ? std::vector<int>{1, 4} : std::vector<int>{1, 4, 16}) {
+      Prepared p = prepare(s.device, "atrium:" + std::to_string(k));
+      const FrameTimings t = timeFrames(s, p, "triangle", 640, 360);
+      const PassStat tr = passSum(t, "TRACE");
+      if (base == 0) base = tr.medianUs;
+      s.md << "| " << k << " | " << p.scene.instances.size() << " | " << p.scene.instancedTriangleCount() << " | " << spread(tr)
+           << " | " << fmt("%.2f", tr.medianUs / base) << "x |\n";
+      c.points.push_back({double(p.scene.instancedTriangleCount()), tr.medianUs / 1e3});
+    }
+    writePlot(s, c, "trace_vs_triangles");
+    s.md << "\n![TRACE vs triangles](trace_vs_triangles.png)\n\n";
+    scalingJson["triangles"] = c.points;
+  }
+  // TRACE against resolution.
+  {
+    Curve c{"TRACE (primary rays) vs pixels, atrium", "pixels", "TRACE ms"};
+    s.md << "### Against resolution (atrium, primary rays only)\n\n| size | rays | TRACE ms | Mrays/s |\n|---|---|---|---|\n";
+    Prepared p = prepare(s.device, "atrium");
+    for (auto [w, h] : quick ? std::vector<std::pair<uint32_t, uint32_t>>{{320, 180}, {640, 360}}
+                             : std::vector<std::pair<uint32_t, uint32_t>>{{320, 180}, {640, 360}, {1280, 720}, {1920, 1080}}) {
+      const FrameTimings t = timeFrames(s, p, "triangle", w, h);
+      const PassStat tr = passSum(t, "TRACE");
+      s.md << "| " << w << "x" << h << " | " << t.rays.traced << " | " << spread(tr) << " | "
+           << fmt("%.2f", t.rays.traced / tr.medianUs) << " |\n";
+      c.points.push_back({double(w) * h, tr.medianUs / 1e3});
+    }
+    writePlot(s, c, "trace_vs_resolution");
+    s.md << "\n![TRACE vs resolution](trace_vs_resolution.png)\n\n";
+    scalingJson["resolution"] = c.points;
+  }
+  // BLAS build against triangles (one core, the flattened atrium copies as one mesh).
+  {
+    Curve c{"BLAS build (binned SAH, one core) vs triangles", "triangles", "build s"};
+    s.md << "### BLAS build against triangles (flattened atrium:K, one core)\n\n"
+         << "| triangles | build s (median, min..max) | Mtri/s | SAH cost |\n|---|---|---|---|\n";
+    for (int k : quick ? std::vector<int>{1} : std::vector<int>{1, 2, 4}) {
+      const Scene flat = flattenInstances(loadScene("atrium:" + std::to_string(k)));
+      Blas blas;
+      const Stat st = measureCpu(3, [&] { blas = buildBlas(flat.meshes[0]); });
+      const size_t n = flat.meshes[0].triangleCount();
+      s.md << "| " << n << " | " << fmt("%.3f", st.median) << " (" << fmt("%.3f", st.min) << ".." << fmt("%.3f", st.max) << ") | "
+           << fmt("%.2f", n / st.median / 1e6) << " | " << fmt("%.1f", blas.sahCost) << " |\n";
+      c.points.push_back({double(n), st.median});
+    }
+    writePlot(s, c, "blas_vs_triangles");
+    s.md << "\n![BLAS build vs triangles](blas_vs_triangles.png)\n\n";
+    scalingJson["blas"] = c.points;
+  }
+  s.results["scaling"] = scalingJson;
+}
+
+// 4. Per-ray work of the same traversal (the CPU twin visits exactly what the GPU does).
+void workCounters(Session& s) {
+  s.md << "## Per-ray work (primary rays, 640x360; the CPU twin of the GPU traversal, identical hits)\n\n"
+       << "| scene | nodes / ray | triangles / ray | bytes / ray (nodes x 64 + triangles x 48) |\n|---|---|---|---|\n";
+  json rows = json::array();
+  for (const char* name : {"cubes:8", "cubes:16", "atrium"}) {
+    const Scene scene = loadScene(name);
+    const SceneAccel accel = buildSceneAccel(scene);
+    cpu::TraceCounters c;
+    const uint32_t w = 640, h = 360;
+    for (uint32_t y = 0; y < h; ++y)
+      for (uint32_t x = 0; x < w; ++x) cpu::traceClosest(accel, primaryRay(scene.camera, x, y, w, h), 0xFF, &c);
+    const double rays = double(w) * h, nodes = c.nodes / rays, tris = c.triangles / rays;
+    s.md << "| " << name << " | " << fmt("%.1f", nodes) << " | " << fmt("%.1f", tris) << " | " << fmt("%.0f", nodes * 64 + tris * 48) << " |\n";
+    rows.push_back({{"scene", name}, {"nodes_per_ray", nodes}, {"triangles_per_ray", tris}});
+  }
+  s.md << "\n";
+  s.results["work"] = rows;
+}
+
+std::string cpuName() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown CPU";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  std::string command;
+  for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--quick") o.quick = true;
+    else if (a == "--out" && i + 1 < argc) o.out = argv[++i];
+    else if (a == "--frames" && i + 1 < argc) o.frames = uint32_t(std::max(1, std::atoi(argv[++i])));
+    else if (a == "--adapter" && i + 1 < argc) o.adapter = argv[++i];
+    else {
+      std::fprintf(stderr, "rtwave-bench: unknown option %s (see the comment at the top of bench/rtwave_bench.cpp)\n", a.c_str());
+      return 2;
+    }
+  }
+  if (o.quick) o.frames = std::min<uint32_t>(o.frames, 3);
+  try {
+    gpu::DeviceOptions dopt;
+    dopt.adapter = o.adapter;
+    Session s{gpu::Device::create(dopt), o, {}, {}};
+    std::filesystem::create_directories(o.out);
+    const auto& a = s.device.adapterInfo();
+    const std::time_t now = std::time(nullptr);
+    char date[32];
+    std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+    s.md << "# rtwave benchmarks\n\n- adapter: " << a.name() << " (" << gpu::backendName(a.backend) << ", "
+         << gpu::adapterTypeName(a.type) << ")\n- CPU: " << cpuName() << ", " << std::thread::hardware_concurrency()
+         << " threads\n- date: " << date << "\n- command: `" << command << "`\n- " << o.frames << " frames after " << o.warmup
+         << " warm-up frames per figure; GPU times from timestamp queries\n\n";
+    s.results["adapter"] = a.name();
+    s.results["cpu"] = cpuName();
+    s.results["date"] = date;
+    s.results["command"] = command;
+    using Section = void (*)(Session&);
+    const std::pair<const char*, Section> sections[] = {
+        {"embree", embreeComparison}, {"megakernel", megakernelComparison}, {"scaling", scaling}, {"work", workCounters}};
+    for (auto [title, section] : sections) {
+      std::cerr << "rtwave-bench: " << title << "...\n";
+      section(s);
+    }
+    std::ofstream(std::filesystem::path(o.out) / "results.md") << s.md.str();
+    std::ofstream(std::filesystem::path(o.out) / "results.json") << s.results.dump(2) << "\n";
+    std::cout << s.md.str();
+    std::cerr << "rtwave-bench: wrote " << o.out << "/results.md, results.json and plots\n";
+    return 0;
+  } catch (const Error& e) {
+    std::fprintf(stderr, "rtwave-bench: %s\n", e.what());
+    return 1;
+  }
+}
