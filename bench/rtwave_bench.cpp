@@ -9,7 +9,7 @@
 // figures measured in this run. Writes OUT/results.md, OUT/results.json and, where gnuplot is
 // installed, OUT/*.png.
 //
-//   ./build/bench/rtwave-bench [--out DIR] [--frames N] [--quick] [--adapter cpu|gpu|NAME]
+//   ./build/bench/rtwave-bench [--out DIR] [--frames N] [--quick] [--only SECTION] [--adapter cpu|gpu|NAME]
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -42,6 +42,7 @@ struct Options {
   uint32_t warmup = 2;
   bool quick = false;
   std::string adapter;
+  std::string only;  // one section: embree, megakernel, scaling or work
 };
 
 struct Stat {
@@ -136,10 +137,13 @@ void embreeComparison(Session& s) {
   const Stat ePrimary = measureCpu(5, [&] { eh = embree.intersect(primary, threads); });
   const Stat eShadow = measureCpu(5, [&] { eo = embree.occluded(shadow, threads); });
   // Agreement: Embree against rtwave's hits (the CPU reference, which the GPU matches ray for ray).
-  size_t same = 0, occludedSame = 0;
+  // A tie: both hit, at distances within 1e-4 relative: coincident or touching surfaces, where
+  // either answer is right.
+  size_t same = 0, ties = 0, occludedSame = 0;
   for (size_t i = 0; i < primary.size(); ++i) {
     const cpu::Hit r = cpu::traceClosest(p.accel, primary[i]);
-    same += (r.instance == eh[i].instance && r.primitive == eh[i].primitive) ? 1 : 0;
+    if (r.instance == eh[i].instance && r.primitive == eh[i].primitive) ++same;
+    else if (r.hit() && eh[i].hit() && std::abs(double(r.t) - eh[i].t) <= 1e-4 * std::max(1e-3, double(r.t))) ++ties;
   }
   for (size_t i = 0; i < shadow.size(); ++i) occludedSame += (cpu::traceAny(p.accel, shadow[i]) == bool(eo[i])) ? 1 : 0;
   const PassStat tracePrimary = passSum(t, "TRACE 0"), traceShadow = passSum(t, "TRACE 1");
@@ -157,12 +161,15 @@ void embreeComparison(Session& s) {
        << fmt("%.2f", eShadow.median * 1e3) << " (" << fmt("%.2f", eShadow.min * 1e3) << ".." << fmt("%.2f", eShadow.max * 1e3)
        << ") | " << fmt("%.2f", es) << " | " << fmt("%.3f", gs / es) << "x | "
        << fmt("%.3f", 100.0 * occludedSame / std::max<size_t>(1, shadow.size())) << "% |\n\n"
-       << "Differences in hits are rays through shared edges or coincident faces, where two correct tracers "
-          "may pick different triangles at (nearly) the same distance.\n\n";
+       << "Of the primary rays with different hits, " << ties << " of " << (primary.size() - same)
+       << " are ties (both tracers hit at distances within 1e-4 relative: coincident or touching faces, or a shared "
+          "edge, where either triangle is right); same hit or tie: "
+       << fmt("%.3f", 100.0 * (same + ties) / primary.size()) << "%.\n\n";
   s.results["embree"] = {{"primary_rays", primary.size()}, {"shadow_rays", shadow.size()}, {"rtwave_primary_mrays", gp},
                          {"rtwave_shadow_mrays", gs}, {"embree_primary_mrays", ep}, {"embree_shadow_mrays", es},
                          {"ratio_primary", gp / ep}, {"ratio_shadow", gs / es},
                          {"same_primary_hits", double(same) / primary.size()},
+                         {"same_or_tied_primary_hits", double(same + ties) / primary.size()},
                          {"same_shadow_results", double(occludedSame) / std::max<size_t>(1, shadow.size())}};
 }
 
@@ -328,6 +335,7 @@ int main(int argc, char** argv) {
     else if (a == "--out" && i + 1 < argc) o.out = argv[++i];
     else if (a == "--frames" && i + 1 < argc) o.frames = uint32_t(std::max(1, std::atoi(argv[++i])));
     else if (a == "--adapter" && i + 1 < argc) o.adapter = argv[++i];
+    else if (a == "--only" && i + 1 < argc) o.only = argv[++i];
     else {
       std::fprintf(stderr, "rtwave-bench: unknown option %s (see the comment at the top of bench/rtwave_bench.cpp)\n", a.c_str());
       return 2;
@@ -355,6 +363,7 @@ int main(int argc, char** argv) {
     const std::pair<const char*, Section> sections[] = {
         {"embree", embreeComparison}, {"megakernel", megakernelComparison}, {"scaling", scaling}, {"work", workCounters}};
     for (auto [title, section] : sections) {
+      if (!o.only.empty() && o.only != title) continue;
       std::cerr << "rtwave-bench: " << title << "...\n";
       section(s);
     }
