@@ -3,7 +3,9 @@
 //   tlasReset   1 thread        centroid bounds to "empty"
 //   tlasBounds  n threads       padded world bounds of every instance; centroid bounds by atomics
 //   tlasMorton  nPadded threads 30-bit codes; padding slots get the sentinel (which sorts last)
-//   tlasSort    nPadded/2       one (k, j) pass of a bitonic sort of (code, instance)
+//   tlasSortLocal  one workgroup per 512 keys: the bitonic passes whose pairs lie inside a block, in
+//                  workgroup memory (all of them for k <= 512; the j < 512 tail of each larger k)
+//   tlasSort    nPadded/2       one (k, j) pass with j >= 512, in global memory
 //   tlasRefit   2^level threads one level of the complete tree, bottom up
 //   tlasLeaves  nPadded/4       the sorted instance of every leaf, four to a row
 
@@ -184,6 +186,62 @@ fn tlasSort(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) 
     work[keysAt() + b] = ka;
     work[valuesAt() + a] = vb;
     work[valuesAt() + b] = va;
+  }
+}
+
+const SORT_BLOCK: u32 = 512u;  // keys per workgroup in tlasSortLocal (4 KiB of workgroup memory)
+
+var<workgroup> blockKeys: array<u32, SORT_BLOCK>;
+var<workgroup> blockValues: array<u32, SORT_BLOCK>;
+
+// Pass `k` of the merge for every j < SORT_BLOCK, or (k == 0) the whole sort of each block.
+@compute @workgroup_size(GROUP_SIZE)
+fn tlasSortLocal(@builtin(local_invocation_id) lid: vec3u, @builtin(workgroup_id) wid: vec3u,
+                 @builtin(num_workgroups) groups: vec3u) {
+  let base = (wid.x + wid.y * groups.x) * SORT_BLOCK;
+  if (base >= build.paddedCount) {
+    return;
+  }
+  let size = min(SORT_BLOCK, build.paddedCount);
+  let t = lid.x;
+  for (var e = t; e < size; e += GROUP_SIZE) {
+    blockKeys[e] = work[keysAt() + base + e];
+    blockValues[e] = work[valuesAt() + base + e];
+  }
+  workgroupBarrier();
+  var kFirst = build.k;
+  var kLast = build.k;
+  var jFirst = SORT_BLOCK >> 1u;
+  if (build.k == 0u) {
+    kFirst = 2u;
+    kLast = size;
+  }
+  for (var k = kFirst; k <= kLast; k <<= 1u) {
+    var j = select(jFirst, k >> 1u, build.k == 0u);
+    for (; j > 0u; j >>= 1u) {
+      if (t < size / 2u) {
+        let a = ((t & ~(j - 1u)) << 1u) | (t & (j - 1u));
+        let b = a | j;
+        // The direction comes from the global position, as in tlasSort.
+        let ascending = ((base + a) & k) == 0u;
+        let ka = blockKeys[a];
+        let kb = blockKeys[b];
+        let va = blockValues[a];
+        let vb = blockValues[b];
+        let aAfterB = ka > kb || (ka == kb && va > vb);
+        if (aAfterB == ascending) {
+          blockKeys[a] = kb;
+          blockKeys[b] = ka;
+          blockValues[a] = vb;
+          blockValues[b] = va;
+        }
+      }
+      workgroupBarrier();
+    }
+  }
+  for (var e = t; e < size; e += GROUP_SIZE) {
+    work[keysAt() + base + e] = blockKeys[e];
+    work[valuesAt() + base + e] = blockValues[e];
   }
 }
 

@@ -15,6 +15,7 @@ namespace rtwave {
 namespace {
 
 constexpr uint32_t kGroupSize = 256;  // GROUP_SIZE in tlas_build.wgsl
+constexpr uint32_t kSortBlock = 512;  // SORT_BLOCK in tlas_build.wgsl
 constexpr uint32_t kInstanceRows = 7;
 constexpr uint32_t kNodeRows = 4;
 
@@ -224,6 +225,7 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   bounds_ = createComputePipeline(device, buildModule_.get(), "tlasBounds", layouts, "tlasBounds");
   morton_ = createComputePipeline(device, buildModule_.get(), "tlasMorton", layouts, "tlasMorton");
   sort_ = createComputePipeline(device, buildModule_.get(), "tlasSort", layouts, "tlasSort");
+  sortLocal_ = createComputePipeline(device, buildModule_.get(), "tlasSortLocal", layouts, "tlasSortLocal");
   refit_ = createComputePipeline(device, buildModule_.get(), "tlasRefit", layouts, "tlasRefit");
   leaves_ = createComputePipeline(device, buildModule_.get(), "tlasLeaves", layouts, "tlasLeaves");
 
@@ -231,14 +233,23 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   params.push_back(base);
   steps_.push_back({bounds_.get(), n, kGroupSize, 0});
   steps_.push_back({morton_.get(), padded, kGroupSize, 0});
-  for (uint32_t k = 2; k <= padded; k <<= 1)
-    for (uint32_t j = k >> 1; j > 0; j >>= 1) {
+  // Bitonic sort: every pass whose pairs lie within a block of kSortBlock keys runs in workgroup memory
+  // (one dispatch sorts all blocks; one finishes each larger merge), the rest one dispatch per pass.
+  const uint32_t blocks = (padded + kSortBlock - 1) / kSortBlock;
+  steps_.push_back({sortLocal_.get(), blocks * kGroupSize, kGroupSize, 0});
+  for (uint32_t k = kSortBlock * 2; k <= padded; k <<= 1) {
+    for (uint32_t j = k >> 1; j >= kSortBlock; j >>= 1) {
       BuildPassParams p = base;
       p.k = k;
       p.j = j;
       steps_.push_back({sort_.get(), padded / 2, kGroupSize, uint32_t(params.size())});
       params.push_back(p);
     }
+    BuildPassParams p = base;
+    p.k = k;
+    steps_.push_back({sortLocal_.get(), blocks * kGroupSize, kGroupSize, uint32_t(params.size())});
+    params.push_back(p);
+  }
   for (int level = int(tlas.depth) - 1; level >= 0; --level) {
     BuildPassParams p = base;
     p.level = uint32_t(level);

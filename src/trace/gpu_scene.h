@@ -87,7 +87,7 @@ class GpuScene {
   gpu::BindGroupLayoutHandle layout_, buildLayout_;
   gpu::BindGroupHandle group_, buildGroup_;
   gpu::ShaderModuleHandle buildModule_;
-  gpu::ComputePipelineHandle reset_, bounds_, morton_, sort_, refit_, leaves_;
+  gpu::ComputePipelineHandle reset_, bounds_, morton_, sort_, sortLocal_, refit_, leaves_;
   std::vector<Step> steps_;
   std::vector<uint32_t> meshRoots_;  // BLAS root node per mesh
   uint32_t paramStride_ = 256;
