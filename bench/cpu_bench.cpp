@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "accel/scene_accel.h"
+#include "cpu_timing.h"
 #include "cpu/reference_tracer.h"
 #include "rtwave/loaders.h"
 #include "scene/mesh_utils.h"
@@ -21,21 +22,8 @@ using namespace rtwave;
 
 namespace {
 
-struct Stat {
-  double median, min, max;
-};
-
-Stat measure(int runs, const std::function<void()>& f) {
-  f();  // warm-up
-  std::vector<double> s;
-  for (int i = 0; i < runs; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
-  std::sort(s.begin(), s.end());
-  return {s[s.size() / 2], s.front(), s.back()};
-}
+using bench::measureCpu;
+using bench::Stat;
 
 void blasBuild(int runs) {
   std::printf("## BLAS build (one core): the flattened scene as one mesh\n\n");
@@ -49,7 +37,7 @@ void blasBuild(int runs) {
       BlasBuildSettings settings;
       settings.bins = bins;
       Blas blas;
-      const Stat s = measure(runs, [&] { blas = buildBlas(mesh, settings); });
+      const Stat s = measureCpu(runs, [&] { blas = buildBlas(mesh, settings); });
       if (bins == 16) {
         baseTime = s.median;
         baseSah = blas.sahCost;
@@ -78,7 +66,7 @@ void traversal(int runs) {
   for (auto [accel, form] : {std::pair{&twoLevel, "two-level (instances)"}, std::pair{&oneMesh, "one mesh"}}) {
     for (unsigned threads : {1u, 2u}) {
       std::vector<cpu::Hit> hits(rays.size());
-      const Stat s = measure(runs, [&] {
+      const Stat s = measureCpu(runs, [&] {
         std::vector<std::thread> pool;
         for (unsigned t = 0; t < threads; ++t)
           pool.emplace_back([&, t] {

@@ -24,6 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cpu/reference_tracer.h"
+#include "cpu_timing.h"
 #include "embree_tracer.h"
 #include "gpu/strings.h"
 #include "programs/builtin_programs.h"
@@ -45,21 +46,8 @@ struct Options {
   std::string only;  // one section: embree, megakernel, scaling or work
 };
 
-struct Stat {
-  double median = 0, min = 0, max = 0;
-};
-
-Stat measureCpu(int runs, const std::function<void()>& f) {
-  f();
-  std::vector<double> s;
-  for (int i = 0; i < runs; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
-  std::sort(s.begin(), s.end());
-  return {s[s.size() / 2], s.front(), s.back()};
-}
+using bench::measureCpu;
+using bench::Stat;
 
 std::string fmt(const char* f, double a) {
   char buf[64];
