@@ -33,6 +33,10 @@ set(CMAKE_INSTALL_RPATH "${RTWAVE_WEBGPU_DIR}")
 # ---- warnings ----
 add_library(rtwave_warnings INTERFACE)
 target_compile_options(rtwave_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 warns about std::string concatenation in its own headers (GCC bug 105329).
+  target_compile_options(rtwave_warnings INTERFACE -Wno-restrict)
+endif()
 
 # ---- third-party libraries (Debian packages) ----
 find_package(tinyobjloader REQUIRED)
