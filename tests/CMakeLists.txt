@@ -44,6 +44,7 @@ add_executable(rtwave_trace_tests
   trace/tlas_gpu_test.cpp
   trace/trace_gpu_test.cpp
   trace/pipeline_test.cpp
+  trace/gpu_scene_test.cpp
 )
 rtwave_embed_wgsl(rtwave_trace_tests NAMESPACE rtwave::test_wgsl FILES
   trace/kernels/trace_rays.wgsl

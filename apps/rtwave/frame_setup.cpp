@@ -59,17 +59,23 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
       return std::string(e.what());
     }
   });
-  cmd->add_option("--camera", o.camera,
-                  "ex,ey,ez,tx,ty,tz,fov or ex,ey,ez,tx,ty,tz,ux,uy,uz,fov: eye, target, [up,] vertical fov in degrees "
-                  "(default: the scene's camera)")
-      ->check([](const std::string& s) {
-        try {
-          parseCamera(s, Camera{});
-          return std::string();
-        } catch (const CLI::ValidationError& e) {
-          return std::string(e.what());
-        }
-      });
+  // Accepts "--camera 0,1,5,0,0,0,60" as well as space-separated numbers.
+  cmd->add_option_function<std::vector<std::string>>(
+         "--camera",
+         [&o](const std::vector<std::string>& parts) {
+           std::string joined;
+           for (const std::string& p : parts) joined += (joined.empty() ? "" : ",") + p;
+           try {
+             parseCamera(joined, Camera{});
+           } catch (const CLI::ValidationError& e) {
+             throw CLI::ValidationError("--camera", e.what());  // a parse error: exit code 2
+           }
+           o.camera = joined;
+         },
+         "ex,ey,ez,tx,ty,tz,fov or ex,ey,ez,tx,ty,tz,ux,uy,uz,fov: eye, target, [up,] vertical fov in degrees "
+         "(default: the scene's camera)")
+      ->expected(1, 10)
+      ->delimiter(',');
   cmd->add_option("--max-depth", o.maxDepth, "rounds of TRACE + SHADE (default: the program's; 0 keeps it)")
       ->capture_default_str()
       ->check(CLI::Range(0, 64));

@@ -113,6 +113,8 @@ std::vector<uint32_t> packSceneData(const Scene& scene, GpuSceneInfo& info, uint
     levels.push_back(std::move(mips));
   }
   const uint64_t fixedBytes = (uint64_t(words.size()) + scene.textures.size() * kTextureRecordWords) * 4;
+  std::vector<bool> shrunk(levels.size(), false);
+  size_t droppedLevels = 0;
   while (fixedBytes + texels * 4 > limit) {
     auto largest = std::max_element(levels.begin(), levels.end(), [](const auto& a, const auto& b) {
       return a.empty() || (!b.empty() && uint64_t(a[0].width) * a[0].height < uint64_t(b[0].width) * b[0].height);
@@ -121,12 +123,14 @@ std::vector<uint32_t> packSceneData(const Scene& scene, GpuSceneInfo& info, uint
       throw Error("the scene's geometry and materials need " + std::to_string(fixedBytes) +
                   " bytes of scene data, over the device's maxStorageBufferBindingSize of " + std::to_string(limit));
     texels -= uint64_t((*largest)[0].width) * (*largest)[0].height;
-    notes.push_back("texture " + std::to_string(largest - levels.begin()) + " (" +
-                    scene.textures[size_t(largest - levels.begin())].name + "): dropped its " +
-                    std::to_string((*largest)[0].width) + "x" + std::to_string((*largest)[0].height) +
-                    " level to fit the storage binding limit");
+    shrunk[size_t(largest - levels.begin())] = true;
+    ++droppedLevels;
     largest->erase(largest->begin());
   }
+  if (droppedLevels > 0)
+    notes.push_back("textures: dropped the " + std::to_string(droppedLevels) + " largest mip levels (of " +
+                    std::to_string(std::count(shrunk.begin(), shrunk.end(), true)) + " textures) to fit the device's " +
+                    "maxStorageBufferBindingSize of " + std::to_string(limit) + " bytes");
   info.textureWord = at();
   info.textureCount = uint32_t(scene.textures.size());
   words.resize(words.size() + scene.textures.size() * kTextureRecordWords);
