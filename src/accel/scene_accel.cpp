@@ -48,6 +48,9 @@ SceneAccel buildSceneAccel(const Scene& scene, const BlasBuildSettings& settings
       throw Error("scene \"" + scene.name + "\": an instance of mesh " + std::to_string(i.mesh) + " has a singular transform");
     used[i.mesh] = true;
   }
+  if (settings.maxLeafSize > kMaxLeafTriangles)
+    throw Error("BlasBuildSettings::maxLeafSize " + std::to_string(settings.maxLeafSize) + " is over the traversal's limit of " +
+                std::to_string(kMaxLeafTriangles));
   const auto start = std::chrono::steady_clock::now();
   accel.blas.resize(scene.meshes.size());
   accel.meshNodeOffset.resize(scene.meshes.size(), kEmptyChild);
@@ -70,6 +73,9 @@ SceneAccel buildSceneAccel(const Scene& scene, const BlasBuildSettings& settings
     }
     accel.triangles.insert(accel.triangles.end(), blas.triangles.begin(), blas.triangles.end());
   }
+  if (accel.nodes.size() >= kMaxBlasRefs || accel.triangles.size() >= kMaxBlasRefs)
+    throw Error("scene \"" + scene.name + "\": " + std::to_string(accel.triangles.size()) + " BLAS triangles and " +
+                std::to_string(accel.nodes.size()) + " nodes, over the traversal's limit of 2^28 each");
   accel.blasBuildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   accel.instances.resize(scene.instances.size());
   for (size_t i = 0; i < scene.instances.size(); ++i)

@@ -224,8 +224,8 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
   let d = rtTransformVector(w2o, ray.direction);
   let inv = rtSafeInverse(d);
   let triRay = rtPrepareTriangleRay(o, d);
-  var stackRef: array<u32, RT_BLAS_STACK>;
-  var stackCount: array<u32, RT_BLAS_STACK>;
+  // A child as (node or first triangle) << 4 | triangle count: leaves hold at most 15 triangles.
+  var stackChild: array<u32, RT_BLAS_STACK>;
   var stackT: array<f32, RT_BLAS_STACK>;
   var sp = 0u;
   var cur = info.x;
@@ -257,8 +257,7 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
         let leftFirst = select(tl < RT_FAR, tl <= tr, RT_ORDERED);
         let tFar = select(tl, tr, leftFirst);  // the child not taken
         if (tFar < RT_FAR && sp < RT_BLAS_STACK) {
-          stackRef[sp] = select(r0.w, r2.w, leftFirst);
-          stackCount[sp] = select(r1.w, r3.w, leftFirst);
+          stackChild[sp] = select((r0.w << 4u) | r1.w, (r2.w << 4u) | r3.w, leftFirst);
           stackT[sp] = tFar;
           sp++;
         }
@@ -274,8 +273,8 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
     while (sp > 0u) {
       sp--;
       if (stackT[sp] <= (*best).t) {
-        cur = stackRef[sp];
-        curCount = stackCount[sp];
+        cur = stackChild[sp] >> 4u;
+        curCount = stackChild[sp] & 15u;
         popped = true;
         break;
       }

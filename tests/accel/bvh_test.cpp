@@ -146,3 +146,15 @@ TEST(Tlas, OverTheInstanceLimitIsAnError) {
 
 }  // namespace
 }  // namespace rtwave
+
+namespace rtwave {
+namespace {
+
+TEST(SceneAccel, LeavesLargerThanTheGpuStackPacksAreRejected) {
+  BlasBuildSettings settings;
+  settings.maxLeafSize = kMaxLeafTriangles + 1;
+  EXPECT_THROW(buildSceneAccel(loadScene("triangle"), settings), Error);
+}
+
+}  // namespace
+}  // namespace rtwave
