@@ -393,6 +393,9 @@ FrameStats Renderer::readStats() const {
   s.shadow = c[5];
   s.pastMaxDepth = c[6];
   s.traced = c[7];
+  // The wavefront counts primary and traced rays per round in PREP; the rest of what was traced after
+  // round 0 and is not a shadow ray is secondary. The megakernel counts every kind as it emits.
+  if (program_.mode() == ExecutionMode::Wavefront) s.secondary = s.traced - s.primary - s.shadow;
   return s;
 }
 

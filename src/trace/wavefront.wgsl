@@ -20,7 +20,10 @@ fn rtCanEmit() -> bool {
   return rtParams.bounce + 1u < rtParams.maxDepth;
 }
 
-fn rtStoreRay(buffer: u32, ray: RtRayDesc, payload: Payload, kindCounter: u32) {
+// Stores a ray and its payload in `buffer`. Only shadow rays are counted here: primary and traced rays
+// are counted once per round by PREP (an atomic per ray on one word cost a quarter of GENERATE), and
+// the host derives secondary = traced - primary - shadow.
+fn rtStoreRay(buffer: u32, ray: RtRayDesc, payload: Payload, shadow: bool) {
   let slot = atomicAdd(&rtCounters[buffer], 1u);
   if (slot >= rtParams.rayCapacity) {
     atomicAdd(&rtCounters[RT_OVERFLOWED], 1u);
@@ -30,12 +33,14 @@ fn rtStoreRay(buffer: u32, ray: RtRayDesc, payload: Payload, kindCounter: u32) {
   rtRays[index] = RtRayState(ray.origin, ray.tMin, ray.direction, min(ray.tMax, RT_FAR), rtPixel, ray.flags,
                              ray.mask, 0.0, RT_NO_HIT, RT_NO_HIT, 0.0, 0.0);
   rtPayloads[index] = payload;
-  atomicAdd(&rtCounters[kindCounter], 1u);
+  if (shadow) {
+    atomicAdd(&rtCounters[RT_EMITTED_SHADOW], 1u);
+  }
 }
 
 // From raygen: a primary ray for the current pixel.
 fn rtEmitPrimaryRay(ray: RtRayDesc, payload: Payload) {
-  rtStoreRay(RT_COUNT_A, ray, payload, RT_EMITTED_PRIMARY);
+  rtStoreRay(RT_COUNT_A, ray, payload, false);
 }
 
 // From closesthit / miss: a ray for the current ray's pixel, traced in the next round. Rays with
@@ -45,8 +50,7 @@ fn rtEmitRay(ray: RtRayDesc, payload: Payload) {
     atomicAdd(&rtCounters[RT_PAST_MAX_DEPTH], 1u);
     return;
   }
-  let shadow = (ray.flags & RT_FLAG_TERMINATE_ON_FIRST_HIT) != 0u;
-  rtStoreRay(1u - rtParams.current, ray, payload, select(RT_EMITTED_SECONDARY, RT_EMITTED_SHADOW, shadow));
+  rtStoreRay(1u - rtParams.current, ray, payload, (ray.flags & RT_FLAG_TERMINATE_ON_FIRST_HIT) != 0u);
 }
 
 fn rtLiveRays() -> u32 {
@@ -73,6 +77,9 @@ fn rtPrep() {
   rtIndirect[2] = 1u;
   atomicStore(&rtCounters[1u - rtParams.current], 0u);
   atomicAdd(&rtCounters[RT_TRACED], live);
+  if (rtParams.bounce == 0u) {
+    atomicAdd(&rtCounters[RT_EMITTED_PRIMARY], live);
+  }
 }
 
 @compute @workgroup_size(RT_GROUP_SIZE)
