@@ -77,7 +77,6 @@ WindowSurface::WindowSurface(const gpu::Device& device, uint32_t width, uint32_t
   });
 
   rows_ = Buffer::create(device, uint64_t(rowWords_) * 4 * height, WGPUBufferUsage_Storage | WGPUBufferUsage_CopySrc, "present rows");
-  params_ = Buffer::create(device, 256, WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst, "present params");
   const BufferSlot slots[] = {{0, WGPUBufferBindingType_Uniform, true, sizeof(PresentParams)},
                               {1, WGPUBufferBindingType_ReadOnlyStorage},
                               {2, WGPUBufferBindingType_Storage}};
@@ -117,23 +116,28 @@ void WindowSurface::present(const Renderer& renderer) {
     return;  // minimised or being resized: skip this frame
   }
   const auto tiles = renderer.frameTiles();
-  const uint32_t stride = std::max<uint32_t>(sizeof(PresentParams), device_.limits().minUniformBufferOffsetAlignment);
-  if (params_.size() < uint64_t(stride) * tiles.size())
-    params_ = Buffer::create(device_, uint64_t(stride) * tiles.size(), WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst, "present params");
-  std::vector<std::byte> ring(params_.size());
-  for (size_t t = 0; t < tiles.size(); ++t) {
-    const PresentParams p{width_, tiles[t].first, tiles[t].pixels, rowWords_, format_ == WGPUTextureFormat_BGRA8Unorm ? 1u : 0u, {}};
-    std::memcpy(ring.data() + t * stride, &p, sizeof p);
+  std::vector<WGPUBuffer> frames;
+  for (const auto& t : tiles) frames.push_back(t.frame);
+  if (frames != tileFrames_) {
+    tileFrames_ = frames;
+    groups_.clear();
+    paramStride_ = std::max<uint32_t>(sizeof(PresentParams), device_.limits().minUniformBufferOffsetAlignment);
+    params_ = Buffer::create(device_, uint64_t(paramStride_) * tiles.size(), WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst,
+                             "present params");
+    std::vector<std::byte> ring(params_.size());
+    for (size_t t = 0; t < tiles.size(); ++t) {
+      const PresentParams p{width_, tiles[t].first, tiles[t].pixels, rowWords_, format_ == WGPUTextureFormat_BGRA8Unorm ? 1u : 0u, {}};
+      std::memcpy(ring.data() + t * paramStride_, &p, sizeof p);
+      const BufferBinding bindings[] = {{0, params_.get(), 0, sizeof(PresentParams)}, {1, tiles[t].frame}, {2, rows_.get()}};
+      groups_.push_back(createBindGroup(device_, layout_.get(), bindings, "present"));
+    }
+    upload(device_, params_, ring);
   }
-  upload(device_, params_, ring);
   CommandEncoder encoder(device_, "present");
-  std::vector<BindGroupHandle> groups;
   for (size_t t = 0; t < tiles.size(); ++t) {
-    const BufferBinding bindings[] = {{0, params_.get(), 0, sizeof(PresentParams)}, {1, tiles[t].frame}, {2, rows_.get()}};
-    groups.push_back(createBindGroup(device_, layout_.get(), bindings, "present"));
     ComputePass pass(encoder.get(), "present");
     const uint32_t g = groupsFor(tiles[t].pixels, 64), gx = std::min(g, device_.limits().maxComputeWorkgroupsPerDimension);
-    pass.pipeline(pipeline_.get()).bindGroup(0, groups.back().get(), {uint32_t(t * stride)}).dispatch(gx, groupsFor(g, gx));
+    pass.pipeline(pipeline_.get()).bindGroup(0, groups_[t].get(), {uint32_t(t * paramStride_)}).dispatch(gx, groupsFor(g, gx));
   }
   WGPUTexelCopyBufferInfo src{};
   src.buffer = rows_.get();

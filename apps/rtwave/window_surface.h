@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "gpu/buffer.h"
 #include "gpu/device.h"
@@ -37,6 +38,10 @@ class WindowSurface {
   gpu::BindGroupLayoutHandle layout_;
   gpu::ShaderModuleHandle module_;
   gpu::ComputePipelineHandle pipeline_;
+  // Bind groups and parameters for the frame tiles last presented; rebuilt when the tiles change.
+  std::vector<WGPUBuffer> tileFrames_;
+  std::vector<gpu::BindGroupHandle> groups_;
+  uint32_t paramStride_ = 256;
 };
 
 }  // namespace rtwave::cli
