@@ -50,7 +50,8 @@ struct DeviceOptions {
   std::optional<uint64_t> maxBufferSize;
   // Default 1 GiB: lets one binding cover a 4K ray batch; lavapipe offers 128 MiB (the WebGPU default).
   std::optional<uint64_t> maxStorageBufferBindingSize;
-  // Default 10: the wavefront layout needs 9 without packing (lavapipe offers 10, WebGPU's default is 8).
+  // Default 10: the pipeline itself needs 7 per stage, so this leaves the user 3 (lavapipe offers 10,
+  // WebGPU's default of 8 leaves 1).
   std::optional<uint32_t> maxStorageBuffersPerShaderStage;
   // Default 65535 (WebGPU's default): one-dimensional dispatches of up to 16M threads at 256 a group.
   std::optional<uint32_t> maxComputeWorkgroupsPerDimension;
