@@ -4,10 +4,6 @@ add_executable(rtwave_cpu_bench cpu_bench.cpp)
 set_target_properties(rtwave_cpu_bench PROPERTIES OUTPUT_NAME rtwave-cpu-bench)
 target_link_libraries(rtwave_cpu_bench PRIVATE rtwave rtwave_warnings)
 
-add_executable(rtwave_wavefront_bench wavefront_bench.cpp)
-set_target_properties(rtwave_wavefront_bench PROPERTIES OUTPUT_NAME rtwave-wavefront-bench)
-target_link_libraries(rtwave_wavefront_bench PRIVATE rtwave rtwave_warnings)
-
 find_package(embree 3 REQUIRED)
 add_executable(rtwave_bench rtwave_bench.cpp embree_tracer.cpp)
 set_target_properties(rtwave_bench PROPERTIES OUTPUT_NAME rtwave-bench)
