@@ -32,6 +32,7 @@ set_tests_properties(cli.missing_vulkan_driver_names_the_package PROPERTIES
 add_executable(rtwave_scene_tests
   scene/loader_test.cpp
   scene/procedural_test.cpp
+  scene/hostile_input_test.cpp
   accel/bvh_test.cpp
   cpu/reference_test.cpp
 )

@@ -37,6 +37,7 @@ constexpr Vec3 cross(Vec3 a, Vec3 b) {
 }
 inline float length(Vec3 a) { return std::sqrt(dot(a, a)); }
 inline Vec3 normalize(Vec3 a) { return a / length(a); }
+inline bool isFinite(Vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 constexpr Vec3 min(Vec3 a, Vec3 b) { return {std::min(a.x, b.x), std::min(a.y, b.y), std::min(a.z, b.z)}; }
 constexpr Vec3 max(Vec3 a, Vec3 b) { return {std::max(a.x, b.x), std::max(a.y, b.y), std::max(a.z, b.z)}; }
 
@@ -76,6 +77,13 @@ struct Mat3x4 {
   [[nodiscard]] Mat3x4 inverse() const;
   // Determinant of the 3x3 part (0: singular).
   [[nodiscard]] double determinant() const;
+  // Every element is finite (no NaN, no infinity).
+  [[nodiscard]] bool finite() const {
+    for (const auto& row : m)
+      for (float v : row)
+        if (!std::isfinite(v)) return false;
+    return true;
+  }
 };
 
 // this * other: apply `other` first.
@@ -97,6 +105,9 @@ struct Aabb {
     hi = max(hi, b.hi);
   }
   [[nodiscard]] bool empty() const { return lo.x > hi.x || lo.y > hi.y || lo.z > hi.z; }
+  // Non-empty, with every coordinate and the centre finite: a box the acceleration structures can
+  // quantise (lo + hi overflows for coordinates near the float range, so the centre is checked too).
+  [[nodiscard]] bool finite() const { return !empty() && isFinite(lo) && isFinite(hi) && isFinite(center()); }
   [[nodiscard]] Vec3 center() const { return (lo + hi) * 0.5f; }
   [[nodiscard]] Vec3 extent() const { return hi - lo; }
   [[nodiscard]] float area() const {

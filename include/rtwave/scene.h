@@ -10,6 +10,11 @@
 
 namespace rtwave {
 
+// The most instances one scene holds: 2^20. The bounds are the TLAS buffers (112-byte instance records,
+// 64-byte nodes) staying under WebGPU's default 128 MiB binding, and its sort's dispatch count. The
+// loaders stop at it (a glTF node graph whose nodes share children can place far more).
+inline constexpr uint32_t kMaxInstances = 1u << 20;
+
 // Triangles with per-vertex attributes. `normals` and `uvs` are empty or one per position.
 struct Mesh {
   std::string name;

@@ -19,6 +19,13 @@ struct Bin {
   uint32_t count = 0;
 };
 
+// The bin of a centroid at `scaled` = (centroid - lo) * scale. NaN (an infinite offset times a zero
+// scale, when an extent overflows float) goes to bin 0: converting it to an integer is undefined.
+uint32_t binOf(float scaled, uint32_t bins) {
+  if (!(scaled >= 0.0f)) return 0;
+  return scaled < float(bins - 1) ? uint32_t(scaled) : bins - 1;
+}
+
 class Builder {
  public:
   Builder(const Mesh& mesh, const BlasBuildSettings& s) : mesh_(mesh), s_(s) {
@@ -116,7 +123,7 @@ class Builder {
     for (uint32_t i = begin; i < end; ++i) {
       const uint32_t t = order_[i];
       for (int a = 0; a < 3; ++a) {
-        const uint32_t b = std::min(bins - 1, uint32_t((centroids_[t][a] - centroidBounds.lo[a]) * scale[a]));
+        const uint32_t b = binOf((centroids_[t][a] - centroidBounds.lo[a]) * scale[a], bins);
         bin[a][b].count++;
         bin[a][b].bounds.grow(boxes_[t]);
       }
@@ -156,7 +163,7 @@ class Builder {
     if (bestAxis >= 0 && (bestCost < leafCost || count > s_.maxLeafSize)) {
       for (uint32_t b = 0; b < bins; ++b) (b < bestCut ? result.leftBounds : result.rightBounds).grow(bin[bestAxis][b].bounds);
       const float lo = centroidBounds.lo[bestAxis], sc = scale[bestAxis];
-      auto goesLeft = [&](uint32_t t) { return std::min(bins - 1, uint32_t((centroids_[t][bestAxis] - lo) * sc)) < bestCut; };
+      auto goesLeft = [&](uint32_t t) { return binOf((centroids_[t][bestAxis] - lo) * sc, bins) < bestCut; };
       // Hoare partition that also gathers each side's centroid bounds.
       uint32_t i = begin, j = end;
       while (true) {

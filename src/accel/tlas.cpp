@@ -22,7 +22,7 @@ uint32_t expandBits(uint32_t v) {
 }  // namespace
 
 float mortonScale(float extent) {
-  if (!(extent > 0)) return 0.0f;
+  if (!(extent > 0) || !std::isfinite(extent)) return 0.0f;
   int exponent = 0;
   std::frexp(extent, &exponent);  // extent = m * 2^exponent, m in [0.5, 1)
   return std::ldexp(1.0f, 10 - exponent);
@@ -31,7 +31,8 @@ float mortonScale(float extent) {
 uint32_t mortonCode(Vec3 centre, Vec3 lo, Vec3 scale) {
   uint32_t q[3];
   for (int a = 0; a < 3; ++a) {
-    const float cell = std::max((centre[a] - lo[a]) * scale[a], 0.0f);
+    // A flat (or overflowing) axis has scale 0 and is not multiplied: centre - lo may be infinite there.
+    const float cell = scale[a] == 0.0f ? 0.0f : std::max((centre[a] - lo[a]) * scale[a], 0.0f);
     q[a] = std::min(1023u, uint32_t(cell));
   }
   return (expandBits(q[0]) << 2) | (expandBits(q[1]) << 1) | expandBits(q[2]);
@@ -58,6 +59,8 @@ TlasBuild buildTlas(std::span<const Mat3x4> objectToWorld, std::span<const Aabb>
   Aabb centroids;
   for (size_t i = 0; i < n; ++i) {
     t.worldBounds[i] = padBounds(transformAabb(objectToWorld[i], objectBounds[i]));
+    // An instance whose bounds overflow float (or hold a NaN) cannot be placed: it counts as empty.
+    if (!t.worldBounds[i].finite()) t.worldBounds[i] = Aabb{};
     if (!t.worldBounds[i].empty()) centroids.grow(t.worldBounds[i].center());
   }
   if (centroids.empty()) centroids = {{0, 0, 0}, {0, 0, 0}};

@@ -13,12 +13,10 @@
 
 #include "accel/bvh_layout.h"
 #include "rtwave/math.h"
+#include "rtwave/scene.h"  // kMaxInstances
 
 namespace rtwave {
 
-// The most instances one TLAS holds: 2^20. The bounds are the buffers (112-byte instance records,
-// 64-byte nodes) staying under WebGPU's default 128 MiB binding, and the sort's dispatch count.
-inline constexpr uint32_t kMaxInstances = 1u << 20;
 inline constexpr uint32_t kSentinel = 0xFFFFFFFFu;  // sort key and instance of a padding leaf
 inline constexpr uint32_t kMortonBitsPerAxis = 10;
 
@@ -29,7 +27,7 @@ struct TlasBuild {
   // Quantisation: q[a] = min(1023, u32(max((centre[a] - centroidLo[a]) * centroidScale[a], 0))).
   Vec3 centroidLo;
   Vec3 centroidScale;
-  std::vector<Aabb> worldBounds;         // per instance, padded (padBounds)
+  std::vector<Aabb> worldBounds;         // per instance, padded (padBounds); empty unless Aabb::finite()
   std::vector<uint32_t> mortonCodes;     // per instance
   std::vector<uint32_t> sortedCodes;     // paddedCount; kSentinel past instanceCount
   std::vector<uint32_t> sortedInstances; // paddedCount; kSentinel past instanceCount
@@ -39,7 +37,8 @@ struct TlasBuild {
 // Scale that maps a centroid extent into the 1024 Morton cells of an axis: the power of two
 // 2^(10 - e) for extent = m * 2^e, m in [0.5, 1), so (centre - lo) * scale < 1024 and every product is
 // exact: the GPU computes the same codes bit for bit, without a division (whose WGSL precision is
-// 2.5 ulp). It uses between 512 and 1024 of the cells. 0 for a flat axis.
+// 2.5 ulp). It uses between 512 and 1024 of the cells. 0 for a flat axis or an extent that overflows
+// float (whose cells are then all 0).
 float mortonScale(float extent);
 uint32_t mortonCode(Vec3 centre, Vec3 centroidLo, Vec3 centroidScale);
 uint32_t nextPowerOfTwo(uint32_t n);

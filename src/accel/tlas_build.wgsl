@@ -48,6 +48,10 @@ fn fromOrderable(u: u32) -> f32 {
   return bitcast<f32>(select(~u, u & 0x7FFFFFFFu, (u & 0x80000000u) != 0u));
 }
 
+// Infinity or NaN, from the bits: compilers may assume floats are never NaN and fold a comparison.
+fn notFinite(x: f32) -> bool { return (bitcast<u32>(x) & 0x7F800000u) == 0x7F800000u; }
+fn anyNotFinite(v: vec3f) -> bool { return notFinite(v.x) || notFinite(v.y) || notFinite(v.z); }
+
 fn padLow(x: f32) -> f32 { return x - max(abs(x) * 0x1p-20f, 0x1p-100f); }
 fn padHigh(x: f32) -> f32 { return x + max(abs(x) * 0x1p-20f, 0x1p-100f); }
 
@@ -104,9 +108,15 @@ fn tlasBounds(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups
       hi[r] = padHigh(h);
     }
     let centre = (lo + hi) * 0.5;
-    for (var a = 0u; a < 3u; a++) {
-      atomicMin(&centroidBounds[a], orderable(centre[a]));
-      atomicMax(&centroidBounds[3u + a], orderable(centre[a]));
+    if (anyNotFinite(lo) || anyNotFinite(hi) || anyNotFinite(centre)) {
+      // Bounds that overflow float (or hold a NaN): the instance counts as empty (Aabb::finite).
+      lo = vec3f(EMPTY_LO);
+      hi = vec3f(EMPTY_HI);
+    } else {
+      for (var a = 0u; a < 3u; a++) {
+        atomicMin(&centroidBounds[a], orderable(centre[a]));
+        atomicMax(&centroidBounds[3u + a], orderable(centre[a]));
+      }
     }
   }
   storeVec3(instanceBoundsAt(i), lo);
@@ -123,7 +133,7 @@ fn expandBits(v: u32) -> u32 {
 
 // 2^(10 - e) for extent = m * 2^e, m in [0.5, 1): exact, no division (see mortonScale in tlas.h).
 fn mortonScale(extent: f32) -> f32 {
-  if (!(extent > 0.0)) {
+  if (!(extent > 0.0) || notFinite(extent)) {
     return 0.0;
   }
   return ldexp(1.0, 10 - frexp(extent).exp);
@@ -157,7 +167,7 @@ fn tlasMorton(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups
     let centre = (bLo + bHi) * 0.5;
     var q: vec3u;
     for (var a = 0u; a < 3u; a++) {
-      let cell = max((centre[a] - lo[a]) * scale[a], 0.0);
+      let cell = select(max((centre[a] - lo[a]) * scale[a], 0.0), 0.0, scale[a] == 0.0);
       q[a] = min(1023u, u32(cell));
     }
     code = (expandBits(q.x) << 2u) | (expandBits(q.y) << 1u) | expandBits(q.z);

@@ -5,13 +5,15 @@
 #define TINYGLTF_USE_CPP14
 #include <tiny_gltf.h>
 
+#include <climits>
 #include <cmath>
 #include <cstring>
-#include <functional>
+#include <fstream>
 #include <map>
 
 #include "rtwave/error.h"
 #include "rtwave/loaders.h"
+#include "scene/checked_size.h"
 #include "scene/mesh_utils.h"
 
 namespace rtwave {
@@ -20,11 +22,12 @@ namespace {
 
 class GltfReader {
  public:
-  GltfReader(const std::filesystem::path& file, const tinygltf::Model& model, Scene& scene, LoadWarnings* warnings)
-      : file_(file.string()), model_(model), scene_(scene), warnings_(warnings) {}
+  GltfReader(const std::string& file, const tinygltf::Model& model, Scene& scene, LoadWarnings* warnings)
+      : file_(file), model_(model), scene_(scene), warnings_(warnings) {}
 
   void read() {
     readMaterials();
+    std::vector<int> roots;
     if (model_.scenes.empty()) {
       // No scene: every node without a parent is a root.
       std::vector<bool> isChild(model_.nodes.size(), false);
@@ -32,19 +35,37 @@ class GltfReader {
         for (int child : node.children)
           if (child >= 0 && size_t(child) < isChild.size()) isChild[child] = true;
       for (size_t i = 0; i < model_.nodes.size(); ++i)
-        if (!isChild[i]) visitNode(int(i), Mat3x4::identity(), 0);
+        if (!isChild[i]) roots.push_back(int(i));
     } else {
       const int sceneIndex = model_.defaultScene >= 0 ? model_.defaultScene : 0;
       if (size_t(sceneIndex) >= model_.scenes.size()) fail("default scene " + std::to_string(sceneIndex) + " does not exist");
-      for (int root : model_.scenes[sceneIndex].nodes) visitNode(root, Mat3x4::identity(), 0);
+      roots = model_.scenes[sceneIndex].nodes;
     }
+    // Nodes may share children (a DAG), so a small file can place 2^40 instances: count them first,
+    // in time linear in the file, and refuse before building any.
+    instancesUnder_.assign(model_.nodes.size(), kUncounted);
+    uint64_t total = 0;
+    for (int root : roots) total = std::min<uint64_t>(total + instancesUnder(root, 0), kMaxInstances + 1);
+    if (total > kMaxInstances)
+      fail("the node graph places more than " + std::to_string(kMaxInstances) +
+           " mesh instances (rtwave's instance limit; nodes sharing children multiply)");
+    for (int root : roots) visitNode(root, Mat3x4::identity());
     if (scene_.instances.empty()) fail("no triangle meshes reachable from the scene's nodes");
+    if (suppressedWarnings_ > 0 && warnings_ != nullptr)
+      warnings_->messages.push_back(file_ + ": " + std::to_string(suppressedWarnings_) + " more warnings like these");
   }
 
  private:
   [[noreturn]] void fail(const std::string& what) const { throw SceneError(file_ + ": " + what); }
-  void warn(const std::string& what) const {
-    if (warnings_ != nullptr) warnings_->messages.push_back(file_ + ": " + what);
+  // At most kMaxWarnings messages: a hostile file could otherwise repeat one a million times.
+  void warn(const std::string& what) {
+    if (warnings_ == nullptr) return;
+    if (warned_ >= kMaxWarnings) {
+      ++suppressedWarnings_;
+      return;
+    }
+    ++warned_;
+    warnings_->messages.push_back(file_ + ": " + what);
   }
 
   void readMaterials() {
@@ -121,51 +142,91 @@ class GltfReader {
     return index;
   }
 
-  static Mat3x4 nodeTransform(const tinygltf::Node& node) {
+  // The node's local transform; nullopt when it is not finite (a zero quaternion, an infinite or NaN
+  // value, or a product that overflows float).
+  static std::optional<Mat3x4> nodeTransform(const tinygltf::Node& node) {
+    Mat3x4 local;
     if (node.matrix.size() == 16) {
-      Mat3x4 m;  // glTF matrices are column-major 4x4
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 4; ++c) m.m[r][c] = float(node.matrix[c * 4 + r]);
-      return m;
+      for (int r = 0; r < 3; ++r)  // glTF matrices are column-major 4x4
+        for (int c = 0; c < 4; ++c) local.m[r][c] = float(node.matrix[c * 4 + r]);
+    } else {
+      Mat3x4 t = Mat3x4::identity(), r = Mat3x4::identity(), s = Mat3x4::identity();
+      if (node.translation.size() == 3)
+        t = Mat3x4::translation({float(node.translation[0]), float(node.translation[1]), float(node.translation[2])});
+      if (node.rotation.size() == 4) {
+        const double x = node.rotation[0], y = node.rotation[1], z = node.rotation[2], w = node.rotation[3];
+        const double n = std::sqrt(x * x + y * y + z * z + w * w);
+        if (!(n > 0) || !std::isfinite(n)) return std::nullopt;
+        const double qx = x / n, qy = y / n, qz = z / n, qw = w / n;
+        r.m[0][0] = float(1 - 2 * (qy * qy + qz * qz));
+        r.m[0][1] = float(2 * (qx * qy - qz * qw));
+        r.m[0][2] = float(2 * (qx * qz + qy * qw));
+        r.m[1][0] = float(2 * (qx * qy + qz * qw));
+        r.m[1][1] = float(1 - 2 * (qx * qx + qz * qz));
+        r.m[1][2] = float(2 * (qy * qz - qx * qw));
+        r.m[2][0] = float(2 * (qx * qz - qy * qw));
+        r.m[2][1] = float(2 * (qy * qz + qx * qw));
+        r.m[2][2] = float(1 - 2 * (qx * qx + qy * qy));
+      }
+      if (node.scale.size() == 3) s = Mat3x4::scale({float(node.scale[0]), float(node.scale[1]), float(node.scale[2])});
+      if (!t.finite() || !s.finite()) return std::nullopt;
+      local = t * r * s;
     }
-    Mat3x4 t = Mat3x4::identity(), r = Mat3x4::identity(), s = Mat3x4::identity();
-    if (node.translation.size() == 3)
-      t = Mat3x4::translation({float(node.translation[0]), float(node.translation[1]), float(node.translation[2])});
-    if (node.rotation.size() == 4) {
-      const double x = node.rotation[0], y = node.rotation[1], z = node.rotation[2], w = node.rotation[3];
-      const double n = std::sqrt(x * x + y * y + z * z + w * w);
-      const double qx = x / n, qy = y / n, qz = z / n, qw = w / n;
-      r.m[0][0] = float(1 - 2 * (qy * qy + qz * qz));
-      r.m[0][1] = float(2 * (qx * qy - qz * qw));
-      r.m[0][2] = float(2 * (qx * qz + qy * qw));
-      r.m[1][0] = float(2 * (qx * qy + qz * qw));
-      r.m[1][1] = float(1 - 2 * (qx * qx + qz * qz));
-      r.m[1][2] = float(2 * (qy * qz - qx * qw));
-      r.m[2][0] = float(2 * (qx * qz - qy * qw));
-      r.m[2][1] = float(2 * (qy * qz + qx * qw));
-      r.m[2][2] = float(1 - 2 * (qx * qx + qy * qy));
-    }
-    if (node.scale.size() == 3) s = Mat3x4::scale({float(node.scale[0]), float(node.scale[1]), float(node.scale[2])});
-    return t * r * s;
+    if (!local.finite()) return std::nullopt;
+    return local;
   }
 
-  void visitNode(int index, const Mat3x4& parent, int depth) {
+  // Mesh instances in the subtree of node `index`, at most kMaxInstances + 1 (memoised: linear time
+  // even when nodes share children). Fails on a missing node or a cycle.
+  uint64_t instancesUnder(int index, int depth) {
     if (index < 0 || size_t(index) >= model_.nodes.size()) fail("node " + std::to_string(index) + " does not exist");
-    if (depth > 256) fail("the node hierarchy is deeper than 256 levels (a cycle?)");
-    const tinygltf::Node& node = model_.nodes[index];
-    const Mat3x4 world = parent * nodeTransform(node);
+    uint64_t& memo = instancesUnder_[size_t(index)];
+    if (memo == kVisiting) fail("the node hierarchy has a cycle through node " + std::to_string(index));
+    if (memo != kUncounted) return memo;
+    if (depth > kMaxNodeDepth) fail("the node hierarchy is deeper than " + std::to_string(kMaxNodeDepth) + " levels");
+    memo = kVisiting;
+    const tinygltf::Node& node = model_.nodes[size_t(index)];
+    uint64_t count = 0;
     if (node.mesh >= 0) {
       if (size_t(node.mesh) >= model_.meshes.size())
         fail("node " + std::to_string(index) + " uses mesh " + std::to_string(node.mesh) + ", which does not exist");
+      if (meshFor(node.mesh) >= 0) count = 1;
+    }
+    for (int child : node.children) count = std::min<uint64_t>(count + instancesUnder(child, depth + 1), kMaxInstances + 1);
+    instancesUnder_[size_t(index)] = count;
+    return count;
+  }
+
+  void visitNode(int index, const Mat3x4& parent) {
+    if (instancesUnder_[size_t(index)] == 0) return;  // nothing to place below
+    const tinygltf::Node& node = model_.nodes[size_t(index)];
+    const std::optional<Mat3x4> local = nodeTransform(node);
+    const Mat3x4 world = local ? parent * *local : Mat3x4{};
+    if (!local || !world.finite()) {
+      warn("node " + std::to_string(index) +
+           " has a transform that is not finite (a zero quaternion, or an infinite or NaN value); it and its children are skipped");
+      return;
+    }
+    if (node.mesh >= 0) {
       const int meshIndex = meshFor(node.mesh);
       if (meshIndex >= 0) {
-        if (std::abs(world.determinant()) < 1e-30)
+        if (std::abs(world.determinant()) < 1e-30 || !world.inverse().finite())
           warn("node " + std::to_string(index) + " has a singular transform; skipped");
+        else if (!transformAabb(world, meshBounds(meshIndex)).finite())
+          warn("node " + std::to_string(index) + " places its mesh beyond the range of float coordinates; skipped");
         else
           scene_.instances.push_back({uint32_t(meshIndex), world, uint32_t(index), 0xFF});
       }
     }
-    for (int child : node.children) visitNode(child, world, depth + 1);
+    for (int child : node.children) visitNode(child, world);
+  }
+
+  const Aabb& meshBounds(int meshIndex) {
+    if (meshBounds_.size() <= size_t(meshIndex)) meshBounds_.resize(size_t(meshIndex) + 1);
+    Aabb& box = meshBounds_[size_t(meshIndex)];
+    if (box.empty())
+      for (const Vec3& p : scene_.meshes[size_t(meshIndex)].positions) box.grow(p);
+    return box;
   }
 
   // Our mesh for glTF mesh `index` (its triangle primitives merged), or -1 when it has no triangles.
@@ -265,15 +326,22 @@ class GltfReader {
     if (view.buffer < 0 || size_t(view.buffer) >= model_.buffers.size())
       fail(what + ": buffer view " + std::to_string(a.bufferView) + " refers to missing buffer " + std::to_string(view.buffer));
     const tinygltf::Buffer& buffer = model_.buffers[view.buffer];
+    if (view.byteStride != 0 && view.byteStride < elementSize)
+      fail(what + ": buffer view " + std::to_string(a.bufferView) + " has a byteStride of " + std::to_string(view.byteStride) +
+           ", less than its " + std::to_string(elementSize) + "-byte elements");
     *stride = view.byteStride != 0 ? view.byteStride : elementSize;
     *count = a.count;
-    const size_t start = view.byteOffset + a.byteOffset;
-    const size_t needed = a.count == 0 ? 0 : (a.count - 1) * *stride + elementSize;
-    if (view.byteOffset + view.byteLength > buffer.data.size())
-      fail(what + ": buffer view " + std::to_string(a.bufferView) + " runs past the end of buffer " +
-           std::to_string(view.buffer) + " (" + std::to_string(buffer.data.size()) + " bytes; missing or truncated?)");
-    if (a.byteOffset + needed > view.byteLength)
-      fail(what + ": accessor " + std::to_string(accessorIndex) + " runs past the end of its buffer view");
+    if (!rangeFits(view.byteOffset, view.byteLength, buffer.data.size()))
+      fail(what + ": buffer view " + std::to_string(a.bufferView) + " (offset " + std::to_string(view.byteOffset) + ", " +
+           std::to_string(view.byteLength) + " bytes) runs past the end of buffer " + std::to_string(view.buffer) + " (" +
+           std::to_string(buffer.data.size()) + " bytes; missing or truncated?)");
+    // (count - 1) * stride + elementSize bytes from the accessor's offset, none of it allowed to wrap.
+    std::optional<size_t> needed = a.count == 0 ? 0 : checkedMul(a.count - 1, *stride);
+    if (needed) needed = checkedAdd(*needed, elementSize);
+    if (!needed || !rangeFits(a.byteOffset, *needed, view.byteLength))
+      fail(what + ": accessor " + std::to_string(accessorIndex) + " (" + std::to_string(a.count) + " elements from offset " +
+           std::to_string(a.byteOffset) + ") runs past the end of its buffer view (" + std::to_string(view.byteLength) + " bytes)");
+    const size_t start = view.byteOffset + a.byteOffset;  // both checked above
     return buffer.data.data() + start;
   }
 
@@ -339,11 +407,18 @@ class GltfReader {
     return out;
   }
 
+  static constexpr uint64_t kUncounted = ~uint64_t{0}, kVisiting = ~uint64_t{0} - 1;
+  static constexpr int kMaxNodeDepth = 256;
+  static constexpr size_t kMaxWarnings = 32;
+
   std::string file_;
   const tinygltf::Model& model_;
   Scene& scene_;
   LoadWarnings* warnings_;
+  size_t warned_ = 0, suppressedWarnings_ = 0;
   int defaultMaterial_ = -1;
+  std::vector<uint64_t> instancesUnder_;
+  std::vector<Aabb> meshBounds_;
   std::map<int, int> gltfToMesh_;
   std::map<int, int32_t> imageToTexture_;
   std::vector<std::vector<Vec3>> pendingNormals_;
@@ -351,9 +426,26 @@ class GltfReader {
   std::vector<size_t> pendingCounts_;
 };
 
-// tinygltf's own decoder, with the image's file named when it fails.
-bool loadImageNamingTheFile(tinygltf::Image* image, const int index, std::string* err, std::string* warn, int width,
-                            int height, const unsigned char* bytes, int size, void*) {
+// tinygltf's own decoder, with the image's file named when it fails. tinygltf hands an image stored
+// in a buffer view over without checking the view against its buffer, so that is checked here,
+// before any byte is read. `model` is the model being loaded (its buffers and views are parsed first).
+bool loadImageChecked(tinygltf::Image* image, const int index, std::string* err, std::string* warn, int width, int height,
+                      const unsigned char* bytes, int size, void* model) {
+  const auto& m = *static_cast<const tinygltf::Model*>(model);
+  if (image->bufferView >= 0) {
+    const size_t v = size_t(image->bufferView);
+    const bool fits = v < m.bufferViews.size() && m.bufferViews[v].buffer >= 0 &&
+                      size_t(m.bufferViews[v].buffer) < m.buffers.size() &&
+                      m.bufferViews[v].byteLength <= size_t(INT_MAX) &&
+                      rangeFits(m.bufferViews[v].byteOffset, m.bufferViews[v].byteLength,
+                                m.buffers[size_t(m.bufferViews[v].buffer)].data.size());
+    if (!fits) {
+      if (err != nullptr)
+        *err += "image " + std::to_string(index) + ": its buffer view " + std::to_string(v) +
+                " runs past the end of its buffer (truncated or corrupt file)";
+      return false;
+    }
+  }
   if (tinygltf::LoadImageData(image, index, err, warn, width, height, bytes, size, nullptr)) return true;
   if (err != nullptr) {
     while (!err->empty() && err->back() == '\n') err->pop_back();
@@ -362,21 +454,34 @@ bool loadImageNamingTheFile(tinygltf::Image* image, const int index, std::string
   return false;
 }
 
-}  // namespace
+// File access for a glTF given as bytes: there is no directory to resolve external files in.
+tinygltf::FsCallbacks noFileAccess() {
+  tinygltf::FsCallbacks fs{};
+  // "Exists", so that tinygltf asks ReadWholeFile, whose message says why it cannot be read.
+  fs.FileExists = [](const std::string&, void*) { return true; };
+  fs.ExpandFilePath = [](const std::string& path, void*) { return path; };
+  fs.ReadWholeFile = [](std::vector<unsigned char>*, std::string* err, const std::string& path, void*) {
+    if (err != nullptr) *err += "external file \"" + path + "\" cannot be read: the glTF was given as bytes\n";
+    return false;
+  };
+  fs.WriteWholeFile = [](std::string*, const std::string&, const std::vector<unsigned char>&, void*) { return false; };
+  return fs;
+}
 
-Scene loadGltf(const std::filesystem::path& file, LoadWarnings* warnings) {
-  const std::string name = file.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) throw SceneError(name + ": no such file");
+// `baseDir` empty: external buffers and images are refused.
+Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const std::string& baseDir, LoadWarnings* warnings) {
+  if (bytes.size() > UINT_MAX) throw SceneError(name + ": larger than 4 GiB, the most tinygltf reads");
   tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(loadImageNamingTheFile, nullptr);
   tinygltf::Model model;
+  loader.SetImageLoader(loadImageChecked, &model);
+  if (baseDir.empty()) loader.SetFsCallbacks(noFileAccess());
   std::string err, warn;
   bool ok = false;
+  const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
   try {
-    const std::string ext = file.extension().string();
-    ok = (ext == ".glb" || ext == ".GLB") ? loader.LoadBinaryFromFile(&model, &err, &warn, name)
-                                          : loader.LoadASCIIFromFile(&model, &err, &warn, name);
+    ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), baseDir)
+                : loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
+                                             unsigned(bytes.size()), baseDir);
   } catch (const std::exception& e) {
     throw SceneError(name + ": malformed glTF (" + e.what() + ")");
   }
@@ -386,10 +491,28 @@ Scene loadGltf(const std::filesystem::path& file, LoadWarnings* warnings) {
   }
   if (warnings != nullptr && !warn.empty()) warnings->messages.push_back(name + ": " + warn);
   Scene scene;
-  scene.name = file.stem().string();
-  GltfReader(file, model, scene, warnings).read();
+  scene.name = std::filesystem::path(name).stem().string();
+  GltfReader(name, model, scene, warnings).read();
   scene.camera = defaultCameraFor(scene);
   return scene;
+}
+
+}  // namespace
+
+Scene loadGltf(const std::filesystem::path& file, LoadWarnings* warnings) {
+  const std::string name = file.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) throw SceneError(name + ": no such file");
+  std::ifstream in(file, std::ios::binary);
+  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in && !in.eof()) throw SceneError(name + ": cannot be read");
+  std::string baseDir = file.parent_path().string();
+  if (baseDir.empty()) baseDir = ".";
+  return parseGltf(bytes, name, baseDir, warnings);
+}
+
+Scene loadGltfFromMemory(std::span<const uint8_t> bytes, const std::string& name, LoadWarnings* warnings) {
+  return parseGltf(bytes, name, "", warnings);
 }
 
 }  // namespace rtwave

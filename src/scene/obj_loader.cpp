@@ -2,7 +2,10 @@
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
+#include <cmath>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <tuple>
 
 #include "rtwave/error.h"
@@ -12,27 +15,71 @@
 
 namespace rtwave {
 
-Scene loadObj(const std::filesystem::path& file, LoadWarnings* warnings) {
-  const std::string name = file.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) throw SceneError(name + ": no such file");
-  tinyobj::ObjReaderConfig config;
-  config.triangulate = true;
-  config.vertex_color = false;
-  config.mtl_search_path = file.parent_path().string();
-  tinyobj::ObjReader reader;
-  if (!reader.ParseFromFile(name, config)) {
-    std::string err = reader.Error();
+namespace {
+
+// The 1-based line of the `k`-th (0-based) statement `keyword` ("v", "vn", "vt") in OBJ text.
+size_t lineOfStatement(std::string_view text, std::string_view keyword, size_t k) {
+  size_t line = 1, seen = 0;
+  for (size_t at = 0; at < text.size();) {
+    const size_t end = std::min(text.find('\n', at), text.size());
+    std::string_view row = text.substr(at, end - at);
+    row.remove_prefix(std::min(row.find_first_not_of(" \t"), row.size()));
+    if (row.size() > keyword.size() && row.compare(0, keyword.size(), keyword) == 0 &&
+        (row[keyword.size()] == ' ' || row[keyword.size()] == '\t') && seen++ == k)
+      return line;
+    at = end + 1;
+    ++line;
+  }
+  return 0;
+}
+
+// Every coordinate of `values` (groups of `width`) must be finite: a NaN or an overflowing number
+// ("v 1e40 0 0") is an error naming the line, as the glTF loader rejects non-finite attributes.
+void requireFinite(const std::vector<tinyobj::real_t>& values, size_t width, std::string_view keyword,
+                   std::string_view text, const std::string& name) {
+  for (size_t i = 0; i < values.size(); ++i) {
+    if (std::isfinite(values[i])) continue;
+    const size_t line = lineOfStatement(text, keyword, i / width);
+    throw SceneError(name + (line ? ":" + std::to_string(line) : "") + ": " + std::string(keyword) + " " +
+                     std::to_string(i / width + 1) + " has a coordinate that is not a finite float");
+  }
+}
+
+void requireFinite(const tinyobj::material_t& m, const std::string& name) {
+  const float values[] = {m.diffuse[0], m.diffuse[1], m.diffuse[2], m.emission[0], m.emission[1], m.emission[2], m.dissolve};
+  for (float v : values)
+    if (!std::isfinite(v)) throw SceneError(name + ": material \"" + m.name + "\" has a Kd, Ke or d value that is not finite");
+}
+
+// `textureDir` empty: texture maps cannot be loaded (the OBJ came as text).
+Scene buildObjScene(std::string_view text, tinyobj::MaterialReader& materialReader, const std::string& name,
+                    const std::filesystem::path& textureDir, LoadWarnings* warnings) {
+  tinyobj::attrib_t attrib;
+  std::vector<tinyobj::shape_t> shapes;
+  std::vector<tinyobj::material_t> materials;
+  std::string warn, err;
+  std::istringstream in{std::string(text)};
+  bool ok = false;
+  try {
+    ok = tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &in, &materialReader, true, false);
+  } catch (const std::exception& e) {
+    throw SceneError(name + ": malformed OBJ (" + e.what() + ")");
+  }
+  if (!ok) {
     while (!err.empty() && err.back() == '\n') err.pop_back();
     throw SceneError(name + ": " + (err.empty() ? "not a valid OBJ file" : err));
   }
-  if (warnings != nullptr && !reader.Warning().empty()) warnings->messages.push_back(name + ": " + reader.Warning());
-  const tinyobj::attrib_t& attrib = reader.GetAttrib();
+  while (!warn.empty() && warn.back() == '\n') warn.pop_back();
+  if (warnings != nullptr && !warn.empty()) warnings->messages.push_back(name + ": " + warn);
+  requireFinite(attrib.vertices, 3, "v", text, name);
+  requireFinite(attrib.normals, 3, "vn", text, name);
+  requireFinite(attrib.texcoords, 2, "vt", text, name);
 
   Scene scene;
-  scene.name = file.stem().string();
+  scene.name = std::filesystem::path(name).stem().string();
   std::map<std::string, int32_t> textureByPath;
-  for (const tinyobj::material_t& m : reader.GetMaterials()) {
+  for (const tinyobj::material_t& m : materials) {
+    requireFinite(m, name);
     Material out;
     out.name = m.name;
     out.baseColorFactor = {m.diffuse[0], m.diffuse[1], m.diffuse[2], m.dissolve};
@@ -42,14 +89,15 @@ Scene loadObj(const std::filesystem::path& file, LoadWarnings* warnings) {
       // MTL files written on Windows use backslashes; texture paths are relative to the OBJ.
       std::string relative = m.diffuse_texname;
       std::replace(relative.begin(), relative.end(), '\\', '/');
-      const std::filesystem::path texPath = file.parent_path() / relative;
+      const std::filesystem::path texPath = textureDir / relative;
       auto it = textureByPath.find(texPath.string());
       if (it == textureByPath.end()) {
         std::error_code exists;
-        if (!std::filesystem::is_regular_file(texPath, exists)) {
+        if (textureDir.empty() || !std::filesystem::is_regular_file(texPath, exists)) {
           // MTL texture paths are often not portable: a missing one leaves the material untextured.
           if (warnings != nullptr)
-            warnings->messages.push_back(name + ": material \"" + m.name + "\": texture " + texPath.string() +
+            warnings->messages.push_back(name + ": material \"" + m.name + "\": texture " +
+                                         (textureDir.empty() ? relative : texPath.string()) +
                                          " not found; using the diffuse colour");
           scene.materials.push_back(std::move(out));
           continue;
@@ -72,7 +120,7 @@ Scene loadObj(const std::filesystem::path& file, LoadWarnings* warnings) {
   const size_t uvCount = attrib.texcoords.size() / 2;
   bool hasNormals = normalCount > 0, hasUvs = uvCount > 0;
   std::map<std::tuple<int, int, int>, uint32_t> unique;
-  for (const tinyobj::shape_t& shape : reader.GetShapes()) {
+  for (const tinyobj::shape_t& shape : shapes) {
     const auto& ids = shape.mesh.indices;
     if (ids.size() % 3 != 0) throw SceneError(name + ": shape \"" + shape.name + "\" did not triangulate");
     for (size_t i = 0; i < ids.size(); ++i) {
@@ -125,6 +173,27 @@ Scene loadObj(const std::filesystem::path& file, LoadWarnings* warnings) {
   scene.instances.push_back({0, Mat3x4::identity(), 0, 0xFF});
   scene.camera = defaultCameraFor(scene);
   return scene;
+}
+
+}  // namespace
+
+Scene loadObj(const std::filesystem::path& file, LoadWarnings* warnings) {
+  const std::string name = file.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) throw SceneError(name + ": no such file");
+  std::ifstream in(file, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in && !in.eof()) throw SceneError(name + ": cannot be read");
+  std::filesystem::path dir = file.parent_path();
+  if (dir.empty()) dir = ".";
+  tinyobj::MaterialFileReader materials(dir.string() + "/");
+  return buildObjScene(text, materials, name, dir, warnings);
+}
+
+Scene loadObjFromMemory(std::string_view obj, std::string_view mtl, const std::string& name, LoadWarnings* warnings) {
+  std::istringstream mtlStream{std::string(mtl)};
+  tinyobj::MaterialStreamReader materials(mtlStream);
+  return buildObjScene(obj, materials, name, {}, warnings);
 }
 
 }  // namespace rtwave

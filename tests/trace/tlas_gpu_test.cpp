@@ -39,12 +39,10 @@ uint32_t bits(float f) {
   return u;
 }
 
-class GpuTlasBuild : public ::testing::TestWithParam<uint32_t> {};
-
-TEST_P(GpuTlasBuild, MatchesTheCpuTwinBitForBit) {
-  const uint32_t n = GetParam();
+// Builds the scene's TLAS on the GPU and compares every code, leaf and bound with the CPU twin.
+void expectGpuMatchesTwin(const Scene& scene) {
+  const size_t n = scene.instances.size();
   gpu::Device device = test::makeTestDevice();
-  const Scene scene = randomInstances(n, 99 + n);
   const SceneAccel accel = buildSceneAccel(scene);
   GpuScene gpuScene(device, scene, accel);
   gpu::CommandEncoder encoder(device, "tlas build");
@@ -72,6 +70,24 @@ TEST_P(GpuTlasBuild, MatchesTheCpuTwinBitForBit) {
     for (size_t k = 0; k < want.nodes.size(); ++k)
       ASSERT_EQ(std::memcmp(&got.nodes[k], &want.nodes[k], sizeof(BvhNode)), 0) << "node " << k;
   device.throwIfError();
+}
+
+class GpuTlasBuild : public ::testing::TestWithParam<uint32_t> {};
+
+TEST_P(GpuTlasBuild, MatchesTheCpuTwinBitForBit) { expectGpuMatchesTwin(randomInstances(GetParam(), 99 + GetParam())); }
+
+// Instances whose bounds overflow float or hold a NaN count as empty on both sides (no NaN reaches a
+// float-to-integer conversion), and an axis whose centroid extent overflows gets Morton scale 0.
+TEST(GpuTlasBuild, OverflowingInstancesAreEmptyOnBothSides) {
+  Scene scene = randomInstances(40, 7);
+  scene.instances[3].objectToWorld = Mat3x4::scale({3e38f, 3e38f, 3e38f}) * Mat3x4::translation({2, 0, 0});
+  scene.instances[9].objectToWorld.m[2][2] = std::numeric_limits<float>::quiet_NaN();
+  scene.instances[17].objectToWorld.m[0][3] = std::numeric_limits<float>::infinity();
+  expectGpuMatchesTwin(scene);
+  // Centroids at both ends of the float range: the x extent overflows.
+  scene.instances[3].objectToWorld = Mat3x4::translation({-3e38f, 0, 0});
+  scene.instances[4].objectToWorld = Mat3x4::translation({3e38f, 0, 0});
+  expectGpuMatchesTwin(scene);
 }
 
 INSTANTIATE_TEST_SUITE_P(InstanceCounts, GpuTlasBuild, ::testing::Values(1u, 2u, 3u, 512u, 4097u, 8000u, 65536u));
