@@ -53,6 +53,10 @@ int runBench(const BenchOptions& o) {
                 << p.medianUs << std::setw(12) << p.minUs << std::setw(12) << p.maxUs << "\n";
     std::cout << std::left << std::setw(22) << "total" << std::right << std::setw(12) << t.total.medianUs << std::setw(12)
               << t.total.minUs << std::setw(12) << t.total.maxUs << "\n";
+    if (t.untimedPasses > 0)
+      std::cout << "note: the last " << t.untimedPasses << " of " << t.passes.size() + t.untimedPasses
+                << " passes are not timed (a WebGPU query set holds " << gpu::kMaxTimedPasses
+                << " passes); the total covers the timed ones\n";
   }
   const FrameStats& r = t.rays;
   const double frameUs = t.timestamps ? t.total.medianUs : t.wallSecondsPerFrame * 1e6;
@@ -72,6 +76,7 @@ int runBench(const BenchOptions& o) {
     j["frames"] = o.frames;
     j["warmup"] = o.warmup;
     j["timestamps"] = t.timestamps;
+    j["untimed_passes"] = t.untimedPasses;
     nlohmann::json passes = nlohmann::json::array();
     for (const PassStat& p : t.passes) passes.push_back({{"name", p.name}, {"median_us", p.medianUs}, {"min_us", p.minUs}, {"max_us", p.maxUs}});
     j["passes"] = passes;

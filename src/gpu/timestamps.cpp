@@ -79,9 +79,10 @@ PassTimer::PassTimer(const Device& device, uint32_t maxPasses, uint32_t ringSize
     : state_(std::make_unique<State>()) {
   State& s = *state_;
   s.device = &device;
-  s.maxPasses = maxPasses;
-  s.enabled = device.hasFeature(WGPUFeatureName_TimestampQuery) && maxPasses > 0;
+  s.maxPasses = std::min(maxPasses, kMaxTimedPasses);
+  s.enabled = device.hasFeature(WGPUFeatureName_TimestampQuery) && s.maxPasses > 0;
   if (!s.enabled) return;
+  maxPasses = s.maxPasses;
   WGPUQuerySetDescriptor desc{};
   desc.label = toView("pass timestamps");
   desc.type = WGPUQueryType_Timestamp;

@@ -19,9 +19,13 @@ struct PassTimings {
   std::vector<uint64_t> nanoseconds;  // raw begin/end pairs: [2i] begin, [2i+1] end of pass i
 };
 
+// WebGPU caps a query set at 4096 queries: two per pass.
+inline constexpr uint32_t kMaxTimedPasses = 2048;
+
 class PassTimer {
  public:
-  // `maxPasses` timed passes per frame; `ringSize` frames may be in flight before one is dropped.
+  // Times up to `maxPasses` passes per frame (at most kMaxTimedPasses: passes past it go untimed);
+  // `ringSize` frames may be in flight before one is dropped.
   PassTimer(const Device& device, uint32_t maxPasses, uint32_t ringSize = 3);
   PassTimer(PassTimer&&) noexcept;
   PassTimer& operator=(PassTimer&&) noexcept;

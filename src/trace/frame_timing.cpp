@@ -26,11 +26,13 @@ FrameTimings measureFrames(Renderer& renderer, const Camera& camera, uint32_t wa
     renderer.renderFrame(camera);
     timer.flush();
   }
-  const auto& names = renderer.passNames();
+  const auto& all = renderer.passNames();
+  const std::vector<std::string> names(all.begin(), all.begin() + std::min<size_t>(all.size(), timer.maxPasses()));
   std::vector<std::vector<double>> perPass(names.size());
   std::vector<double> totals;
   FrameTimings out;
   out.timestamps = timer.enabled();
+  out.untimedPasses = out.timestamps ? uint32_t(all.size() - names.size()) : 0;
   double wall = 0;
   for (uint32_t i = 0; i < frames; ++i) {
     const auto start = std::chrono::steady_clock::now();

@@ -16,8 +16,9 @@ struct PassStat {
 };
 
 struct FrameTimings {
-  std::vector<PassStat> passes;  // in pass order
-  PassStat total;                // sum of the passes of a frame
+  std::vector<PassStat> passes;  // in pass order, the timed ones (PassTimer::maxPasses)
+  PassStat total;                // sum of the timed passes of a frame
+  uint32_t untimedPasses = 0;    // passes past what one query set holds (kMaxTimedPasses)
   FrameStats rays;               // of the last frame
   uint32_t frames = 0;
   double wallSecondsPerFrame = 0;  // CPU-side, submit to readback, for adapters without timestamps

@@ -211,6 +211,24 @@ TEST(Pipeline, TilesRenderTheSameImage) {
   EXPECT_EQ(std::memcmp(whole.data(), pieces.data(), whole.size() * 4), 0);
 }
 
+// 21 tiles x (GENERATE + 64 rounds of 3 + RESOLVE) = 4075 passes, more than a query set's 4096
+// timestamps hold: the frame still renders, timing the first kMaxTimedPasses passes.
+TEST(Pipeline, FramesWithMorePassesThanAQuerySetHoldsRender) {
+  Fixture f("atrium");
+  ProgramDesc desc{kShadingProgram, "test.wgsl", 64, true};
+  WavefrontProgram program(f.device, desc);
+  Renderer r(f.device, program, *f.gpuScene, {96, 54, 2, 64 * 1024});
+  ASSERT_GT(r.passNames().size(), gpu::kMaxTimedPasses);
+  r.renderFrame(f.scene.camera);
+  const auto image = r.readImage();
+  f.device.throwIfError();
+  if (!r.timer().enabled()) GTEST_SKIP() << "timestamp-query is not available on this adapter";
+  EXPECT_EQ(r.timer().maxPasses(), gpu::kMaxTimedPasses);
+  const std::optional<gpu::PassTimings> t = r.timer().flush();
+  ASSERT_TRUE(t.has_value());
+  EXPECT_EQ(t->microseconds.size(), gpu::kMaxTimedPasses);
+}
+
 TEST(Pipeline, SamplesAccumulateAcrossFrames) {
   Fixture f;
   const char* program = R"(
