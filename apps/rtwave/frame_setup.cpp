@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "programs/builtin_programs.h"
+#include "slow_notice.h"
 
 namespace rtwave::cli {
 
@@ -79,6 +80,11 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
   cmd->add_option("--max-depth", o.maxDepth, "rounds of TRACE + SHADE (default: the program's; 0 keeps it)")
       ->capture_default_str()
       ->check(CLI::Range(0, 64));
+  cmd->add_option("--gpu-timeout", o.gpuTimeout,
+                  "seconds a frame's GPU work may run before rtwave reports the stage that did not finish and exits "
+                  "(an endless loop in a user stage); 0: no limit")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e6));
   cmd->add_option("--adapter", o.adapter, "cpu, gpu or a substring of the adapter name (default: $RTWAVE_ADAPTER, "
                                           "else a GPU if present, else the CPU adapter)");
 }
@@ -124,6 +130,7 @@ FrameSetup prepareFrame(const FrameOptions& o, const std::string* sourceOverride
   }
   gpu::DeviceOptions deviceOptions;
   deviceOptions.adapter = o.adapter;
+  deviceOptions.gpuTimeoutSeconds = o.gpuTimeout;
   FrameSetup s{gpu::Device::create(deviceOptions), {}, {}, nullptr, nullptr, file, {}, width, height};
   LoadWarnings warnings;
   s.scene = loadScene(o.scene, &warnings);
@@ -131,7 +138,10 @@ FrameSetup prepareFrame(const FrameOptions& o, const std::string* sourceOverride
   s.accel = buildSceneAccel(s.scene);
   s.gpuScene = std::make_unique<GpuScene>(s.device, s.scene, s.accel);
   for (const std::string& note : s.gpuScene->notes()) std::cerr << "rtwave: note: " << note << "\n";
-  s.program = std::make_unique<WavefrontProgram>(s.device, ProgramDesc{source, file, maxDepth, true});
+  {
+    SlowNotice notice("compiling " + file + " (GENERATE, PREP, TRACE, SHADE, RESOLVE): large programs take a while on a CPU adapter...");
+    s.program = std::make_unique<WavefrontProgram>(s.device, ProgramDesc{source, file, maxDepth, true});
+  }
   s.camera = parseCamera(o.camera, s.scene.camera);
   return s;
 }

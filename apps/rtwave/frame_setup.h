@@ -18,9 +18,14 @@ struct FrameOptions {
   std::string camera;    // "ex,ey,ez,tx,ty,tz,fov" or "ex,ey,ez,tx,ty,tz,ux,uy,uz,fov"; empty: the scene's
   uint32_t maxDepth = 0; // 0: the program's own
   std::string adapter;
+  // The GPU watchdog (DeviceOptions::gpuTimeoutSeconds). The default leaves room for a legitimate 8K
+  // frame on lavapipe (2 cores) with several seconds of first-use shader compilation.
+  double gpuTimeout = kDefaultGpuTimeoutSeconds;
+  static constexpr double kDefaultGpuTimeoutSeconds = 300;
 };
 
-// Registers the shared options on `cmd` (SCENE positional, --program, --size, --camera, --max-depth, --adapter).
+// Registers the shared options on `cmd` (SCENE positional, --program, --size, --camera, --max-depth,
+// --adapter, --gpu-timeout).
 void addFrameOptions(CLI::App* cmd, FrameOptions& options);
 
 struct FrameSetup {

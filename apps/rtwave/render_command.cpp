@@ -89,6 +89,7 @@ int runRender(const RenderOptions& o) {
     renderer.setUserBuffer(0, params.get());
     renderer.setUserBuffer(1, out.get());
     renderer.renderFrame(s.camera);
+    renderer.waitFrame();
     const std::vector<float> values = gpu::readArray<float>(s.device, out, size_t(s.width) * s.height * 4);
     if (endsWith(o.output, ".pfm")) writePfm(o.output, s.width, s.height, values);
     else writePng(o.output, s.width, s.height, aovToPng(kind, values));
@@ -98,7 +99,7 @@ int runRender(const RenderOptions& o) {
     Progress progress(o.spp);
     for (uint32_t i = 0; i < o.spp; ++i) {
       renderer.renderFrame(s.camera);
-      s.device.waitIdle();
+      renderer.waitFrame();
       progress.update(i + 1);
     }
     const std::vector<float> image = renderer.readImage();

@@ -116,6 +116,8 @@ int runView(const ViewOptions& o) {
     }
     if (moved) renderer.resetAccumulation();  // a still view converges; a moving one starts over
     renderer.renderFrame(fly.camera());
+    // The GPU watchdog: a frame that never finishes is reported here, before presenting could block on it.
+    renderer.waitFrame();
     window.present(renderer);
     if (auto t = renderer.timer().poll(); t && std::chrono::duration<double>(now - lastHud).count() >= 1.0) {
       lastHud = now;

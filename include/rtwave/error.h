@@ -26,6 +26,15 @@ class GpuError : public Error {
   using Error::Error;
 };
 
+// GPU work did not finish within the GPU timeout (DeviceOptions::gpuTimeoutSeconds): an endless
+// loop in a user stage, typically. The device is unusable afterwards and is abandoned, not destroyed,
+// so a process that gets this should report it and exit (std::_Exit: the driver's threads may still
+// be running the loop, and exit handlers would wait for them).
+class GpuTimeoutError : public GpuError {
+ public:
+  using GpuError::GpuError;
+};
+
 // A scene file that cannot be loaded: the message starts with the file's path and names the problem
 // (missing buffer, index out of range, unreadable image, truncated file, ...).
 class SceneError : public Error {

@@ -74,11 +74,7 @@ Readback::~Readback() { settle(); }
 
 void Readback::settle() noexcept {
   if (!state_ || !state_->started || state_->done) return;
-  try {
-    state_->device->wait(state_->future);
-  } catch (...) {
-    // A destructor cannot report; the map was abandoned either way.
-  }
+  (void)state_->device->tryWait(state_->future);  // a destructor cannot report a timeout
 }
 
 void Readback::start() {

@@ -3,8 +3,10 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -27,17 +29,24 @@ std::string lower(std::string_view s) {
   return out;
 }
 
-// Polls a future to completion. WaitAny with a zero timeout needs no instance feature; the short
-// sleeps keep a waiting thread from competing with lavapipe's worker threads for the two cores.
-void waitFuture(WGPUInstance instance, WGPUFuture future) {
+// Polls a future to completion, or until `timeoutSeconds` pass (0: no limit); false on a timeout.
+// WaitAny with a zero timeout needs no instance feature; the short sleeps keep a waiting thread from
+// competing with lavapipe's worker threads for the two cores.
+bool waitFuture(WGPUInstance instance, WGPUFuture future, double timeoutSeconds = 0) {
+  const auto start = std::chrono::steady_clock::now();
   WGPUFutureWaitInfo info{future, 0};
   for (int spin = 0;; ++spin) {
     WGPUWaitStatus status = wgpuInstanceWaitAny(instance, 1, &info, 0);
-    if (info.completed) return;
+    if (info.completed) return true;
     if (status != WGPUWaitStatus_Success && status != WGPUWaitStatus_TimedOut)
       throw GpuError("wgpuInstanceWaitAny failed (status " + std::to_string(status) + ")");
     wgpuInstanceProcessEvents(instance);
-    if (spin > 64) std::this_thread::sleep_for(std::chrono::microseconds(spin > 1000 ? 500 : 50));
+    if (spin > 64) {
+      std::this_thread::sleep_for(std::chrono::microseconds(spin > 1000 ? 500 : 50));
+      if (timeoutSeconds > 0 && (spin & 63) == 0 &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > timeoutSeconds)
+        return false;
+    }
   }
 }
 
@@ -199,15 +208,28 @@ struct Device::State {
   std::vector<std::string> errors;
   std::string lostMessage;
   bool lost = false;
+
+  double gpuTimeoutSeconds = 0;     // 0: waits have no limit
+  std::atomic<bool> hung = false;   // a wait timed out: the GPU may never finish its work
 };
 
 Device::Device(std::unique_ptr<State> state) noexcept : state_(std::move(state)) {}
 Device::Device(Device&&) noexcept = default;
 Device& Device::operator=(Device&&) noexcept = default;
-Device::~Device() = default;
+Device::~Device() {
+  // Destroying a device waits for its queue to drain, which a GPU stuck in an endless loop never
+  // does: abandon it (the process is about to report the timeout and exit).
+  if (state_ && state_->hung) {
+    state_->queue.abandon();
+    state_->device.abandon();
+    state_->adapter.abandon();
+    state_->instance.abandon();
+  }
+}
 
 Device Device::create(const DeviceOptions& options) {
   auto state = std::make_unique<State>();
+  state->gpuTimeoutSeconds = std::max(0.0, options.gpuTimeoutSeconds);
   state->instance = InstanceHandle(wgpuCreateInstance(nullptr));
   if (!state->instance) throw NoAdapterError("wgpuCreateInstance failed: the Dawn library could not start");
   WGPUInstance instance = state->instance.get();
@@ -366,7 +388,38 @@ bool Device::hasFeature(WGPUFeatureName feature) const noexcept {
   return std::find(f.begin(), f.end(), feature) != f.end();
 }
 
-void Device::wait(WGPUFuture future) const { waitFuture(state_->instance.get(), future); }
+void Device::wait(WGPUFuture future) const {
+  if (!tryWait(future))
+    throw GpuTimeoutError("the GPU did not finish its work within " + formatSeconds(state_->gpuTimeoutSeconds) +
+                          " (the GPU timeout)");
+}
+
+bool Device::tryWait(WGPUFuture future) const noexcept {
+  if (state_->hung) return false;
+  try {
+    if (waitFuture(state_->instance.get(), future, state_->gpuTimeoutSeconds)) return true;
+  } catch (const GpuError&) {
+    return true;  // WaitAny itself failed: nothing left to wait for
+  }
+  state_->hung = true;
+  return false;
+}
+
+bool Device::hung() const noexcept { return state_->hung; }
+double Device::gpuTimeoutSeconds() const noexcept { return state_->gpuTimeoutSeconds; }
+
+WGPUFuture Device::submittedWorkDone() const {
+  WGPUQueueWorkDoneCallbackInfo callback{};
+  callback.mode = WGPUCallbackMode_AllowProcessEvents;
+  callback.callback = [](WGPUQueueWorkDoneStatus, void*, void*) {};
+  return wgpuQueueOnSubmittedWorkDone(state_->queue.get(), callback);
+}
+
+std::string formatSeconds(double seconds) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g s", seconds);
+  return buf;
+}
 
 void Device::processEvents() const { wgpuInstanceProcessEvents(state_->instance.get()); }
 
@@ -391,10 +444,7 @@ void Device::submit(CommandBufferHandle commands) const {
 }
 
 void Device::waitIdle() const {
-  WGPUQueueWorkDoneCallbackInfo callback{};
-  callback.mode = WGPUCallbackMode_AllowProcessEvents;
-  callback.callback = [](WGPUQueueWorkDoneStatus, void*, void*) {};
-  wait(wgpuQueueOnSubmittedWorkDone(state_->queue.get(), callback));
+  wait(submittedWorkDone());
   throwIfError();
 }
 
@@ -415,7 +465,7 @@ void Device::popScopes(std::string_view what) const {
         *static_cast<std::string*>(userdata) = std::string(errorTypeName(type)) + ": " + toString(msg);
     };
     callback.userdata1 = &message;
-    waitFuture(state_->instance.get(), wgpuDevicePopErrorScope(state_->device.get(), callback));
+    wait(wgpuDevicePopErrorScope(state_->device.get(), callback));
     if (first.empty()) first = std::move(message);
   }
   if (!first.empty()) throw GpuError(std::string(what) + ": " + first);

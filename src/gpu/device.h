@@ -64,6 +64,8 @@ struct DeviceOptions {
   bool defaultLimitsOnly = false;
   // Request timestamp-query when the adapter offers it.
   bool timestamps = true;
+  // The GPU watchdog: a wait for GPU work that takes longer throws GpuTimeoutError. 0: no limit.
+  double gpuTimeoutSeconds = 0;
 };
 
 class Device {
@@ -89,8 +91,16 @@ class Device {
   [[nodiscard]] const std::vector<std::string>& limitNotes() const noexcept;
 
   // Blocks until `future` completes, processing this instance's events meanwhile. Does not check for
-  // errors (see throwIfError), so it is safe in destructors.
+  // WebGPU errors (see throwIfError). Throws GpuTimeoutError when the GPU timeout passes first; from
+  // then on the device counts as hung: every wait returns at once, and destroying the device
+  // abandons it rather than wait for a queue that may never drain.
   void wait(WGPUFuture future) const;
+  // The same without throwing, for destructors: false on a timeout (or when already hung).
+  [[nodiscard]] bool tryWait(WGPUFuture future) const noexcept;
+  [[nodiscard]] bool hung() const noexcept;
+  [[nodiscard]] double gpuTimeoutSeconds() const noexcept;
+  // A future that completes when all work submitted so far has finished.
+  [[nodiscard]] WGPUFuture submittedWorkDone() const;
   // Processes pending callbacks without blocking.
   void processEvents() const;
   // Throws GpuError carrying every uncaptured error (or the loss) since the last call, then clears them.
@@ -117,5 +127,8 @@ class Device {
   void popScopes(std::string_view what) const;
   std::unique_ptr<State> state_;
 };
+
+// "2.5 s": seconds as messages print them.
+std::string formatSeconds(double seconds);
 
 }  // namespace rtwave::gpu

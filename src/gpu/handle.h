@@ -28,6 +28,9 @@ class Handle {
     if (raw_ != nullptr) Release(raw_);
     raw_ = nullptr;
   }
+  // Gives up ownership without releasing: for an object whose release would block forever (a device
+  // whose GPU never finishes).
+  T abandon() noexcept { return std::exchange(raw_, nullptr); }
   [[nodiscard]] T get() const noexcept { return raw_; }
   explicit operator bool() const noexcept { return raw_ != nullptr; }
 

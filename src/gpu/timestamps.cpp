@@ -38,7 +38,7 @@ struct PassTimer::State {
 
   void settle() {
     for (Slot& slot : slots)
-      if (slot.state == SlotState::Mapping) device->wait(slot.future);
+      if (slot.state == SlotState::Mapping && !device->tryWait(slot.future)) slot.state = SlotState::Failed;
   }
 
   // Reads every mapped slot into `latest` (keeping the newest frame) and frees it.

@@ -24,6 +24,7 @@ FrameTimings measureFrames(Renderer& renderer, const Camera& camera, uint32_t wa
   gpu::PassTimer& timer = renderer.timer();
   for (uint32_t i = 0; i < warmup; ++i) {
     renderer.renderFrame(camera);
+    renderer.waitFrame();
     timer.flush();
   }
   const auto& all = renderer.passNames();
@@ -37,8 +38,8 @@ FrameTimings measureFrames(Renderer& renderer, const Camera& camera, uint32_t wa
   for (uint32_t i = 0; i < frames; ++i) {
     const auto start = std::chrono::steady_clock::now();
     renderer.renderFrame(camera);
+    renderer.waitFrame();
     std::optional<gpu::PassTimings> t = timer.flush();
-    if (!out.timestamps) renderer.readStats();  // waits for the frame
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!t) continue;
     double total = 0;

@@ -65,6 +65,13 @@ std::vector<UserBinding> parseUserBindings(const std::string& code, const std::s
   return out;
 }
 
+// The 1-based line of the first match of `pattern` in `source` (1 when there is none).
+size_t lineOf(const std::string& source, const std::string& pattern) {
+  std::smatch m;
+  if (!std::regex_search(source, m, std::regex(pattern))) return 1;
+  return size_t(std::count(source.begin(), source.begin() + m.position(0), '\n')) + 1;
+}
+
 bool declaresFunction(const std::string& code, const std::string& name) {
   return std::regex_search(code, std::regex("\\bfn\\s+" + name + "\\s*\\("));
 }
@@ -84,7 +91,7 @@ std::array<uint32_t, 2> grid(uint32_t threads, uint32_t maxPerDimension) {
 }  // namespace
 
 WavefrontProgram::WavefrontProgram(const gpu::Device& device, const ProgramDesc& desc)
-    : mode_(desc.mode), maxDepth_(desc.maxDepth) {
+    : file_(desc.file), mode_(desc.mode), maxDepth_(desc.maxDepth) {
   using namespace gpu;
   if (desc.maxDepth < 1) throw Error(desc.file + ": maxDepth must be at least 1");
   const std::string code = stripComments(desc.source);
@@ -136,9 +143,15 @@ WavefrontProgram::WavefrontProgram(const gpu::Device& device, const ProgramDesc&
     }
     device.submit(encoder.finish());
     const uint32_t count = readArray<uint32_t>(device, counters, 1)[0];
-    if (count == 0 || kProbeBytes / count > 8192)
-      throw Error(desc.file + ": struct Payload is larger than 8 KiB per ray");
-    // The stride s is the multiple of 4 with floor(kProbeBytes / s) == count; unique below 8 KiB.
+    if (count == 0 || kProbeBytes / count > kMaxPayloadBytes) {
+      const uint64_t approx = count == 0 ? kProbeBytes : kProbeBytes / count;
+      throw Error(desc.file + ":" + std::to_string(lineOf(desc.source, R"(\bstruct\s+Payload\b)")) +
+                  ": struct Payload takes about " + std::to_string(approx) + " bytes per ray, over rtwave's limit of " +
+                  std::to_string(kMaxPayloadBytes) +
+                  " (larger payloads take minutes to compile on lavapipe); keep bulky per-pixel data in a @group(3) "
+                  "buffer indexed by rtLaunchId()");
+    }
+    // The stride s is the multiple of 4 with floor(kProbeBytes / s) == count; unique for s <= kMaxPayloadBytes.
     uint32_t stride = uint32_t((kProbeBytes / (count + 1) + 4) & ~uint64_t{3});
     while (kProbeBytes / stride > count) stride += 4;
     payloadStride_ = stride;
@@ -284,8 +297,22 @@ void Renderer::renderFrame(const Camera& camera) {
 
   const uint32_t maxX = device_.limits().maxComputeWorkgroupsPerDimension;
   uint32_t timed = 0;
+  // The first frame is cut into one submit per stage, each waited for before the next is recorded
+  // (see renderFrame's contract); `cut` ends one. Recording waits too: lavapipe may block an API call
+  // (creating a pipeline) while its queue runs a shader that never ends, so nothing is recorded
+  // behind a stage that has not finished.
+  const bool checked = frameIndex_ == 0;
+  waitFrame();
   CommandEncoder encoder(device_, "rtwave frame");
+  auto cut = [&](const std::string& stage) {
+    if (!checked) return;
+    device_.submit(encoder.finish());
+    pending_.push_back({stage, device_.submittedWorkDone()});
+    waitFrame();
+    encoder = CommandEncoder(device_, "rtwave frame");
+  };
   scene_.recordTlasBuild(encoder.get(), timer_->pass(timed++));
+  cut("TLAS build");
   wgpuCommandEncoderClearBuffer(encoder.get(), counters_.get(), 0, counters_.size());
   for (size_t t = 0; t < tiles_.size(); ++t) {
     const Tile& tile = tiles_[t];
@@ -300,15 +327,20 @@ void Renderer::renderFrame(const Camera& camera) {
           .bindGroup(3, userGroup_.get());
     };
     const auto pixelsGrid = grid(tile.pixels, maxX);
+    const bool lastTile = t + 1 == tiles_.size();
     if (program_.mode() == ExecutionMode::Megakernel) {
       {
         ComputePass pass(encoder.get(), "MEGAKERNEL", timer_->pass(timed++));
         bindStage(pass, program_.megakernel_.get(), 0, emptyGroup_.get());
         pass.dispatch(pixelsGrid[0], pixelsGrid[1]);
       }
-      ComputePass pass(encoder.get(), "RESOLVE", timer_->pass(timed++));
-      bindStage(pass, program_.resolve_.get(), entriesPerTile - 1, emptyGroup_.get());
-      pass.dispatch(pixelsGrid[0], pixelsGrid[1]);
+      cut(stageLabel("MEGAKERNEL", t));
+      {
+        ComputePass pass(encoder.get(), "RESOLVE", timer_->pass(timed++));
+        bindStage(pass, program_.resolve_.get(), entriesPerTile - 1, emptyGroup_.get());
+        pass.dispatch(pixelsGrid[0], pixelsGrid[1]);
+      }
+      if (!lastTile) cut(stageLabel("RESOLVE", t));
       continue;
     }
     {
@@ -316,6 +348,7 @@ void Renderer::renderFrame(const Camera& camera) {
       bindStage(pass, program_.generate_.get(), 0, emptyGroup_.get());
       pass.dispatch(pixelsGrid[0], pixelsGrid[1]);
     }
+    cut(stageLabel("GENERATE", t));
     for (uint32_t b = 0; b < program_.maxDepth(); ++b) {
       {
         ComputePass pass(encoder.get(), "PREP", timer_->pass(timed++));
@@ -330,24 +363,56 @@ void Renderer::renderFrame(const Camera& camera) {
         bindStage(pass, program_.trace_.get(), 1 + b, emptyGroup_.get());
         pass.dispatchIndirect(indirect_.get(), 0);
       }
+      cut(stageLabel("TRACE " + std::to_string(b), t));
       {
         ComputePass pass(encoder.get(), "SHADE", timer_->pass(timed++));
         bindStage(pass, program_.shade_.get(), 1 + b, emptyGroup_.get());
         pass.dispatchIndirect(indirect_.get(), 0);
       }
+      cut(stageLabel("SHADE " + std::to_string(b), t));
     }
     {
       ComputePass pass(encoder.get(), "RESOLVE", timer_->pass(timed++));
       bindStage(pass, program_.resolve_.get(), entriesPerTile - 1, emptyGroup_.get());
       pass.dispatch(pixelsGrid[0], pixelsGrid[1]);
     }
+    if (!lastTile) cut(stageLabel("RESOLVE", t));
   }
-  timer_->endFrame(encoder.get(), timed, frameIndex_++);
+  timer_->endFrame(encoder.get(), timed, frameIndex_);
   device_.submit(encoder.finish());
+  pending_.push_back({checked ? stageLabel("RESOLVE", tiles_.size() - 1)
+                              : "frame " + std::to_string(frameIndex_) + " (its raygen, closesthit, miss or resolve)",
+                      device_.submittedWorkDone()});
+  ++frameIndex_;
   timer_->submitted();
 }
 
+// "SHADE 2" -> "SHADE round 2 (closesthit or miss)", with the tile when there are several.
+std::string Renderer::stageLabel(const std::string& pass, size_t tile) const {
+  std::string label = pass;
+  if (pass.rfind("TRACE ", 0) == 0) label = "TRACE round " + pass.substr(6);
+  else if (pass.rfind("SHADE ", 0) == 0) label = "SHADE round " + pass.substr(6) + " (closesthit or miss)";
+  else if (pass == "GENERATE") label += " (raygen)";
+  else if (pass == "RESOLVE") label += " (resolve)";
+  else if (pass == "MEGAKERNEL") label += " (raygen, closesthit or miss)";
+  if (tiles_.size() > 1) label += " of tile " + std::to_string(tile) + "/" + std::to_string(tiles_.size());
+  return label;
+}
+
+void Renderer::waitFrame() const {
+  for (const PendingWork& work : pending_)
+    if (!device_.tryWait(work.done)) {
+      const std::string stage = work.stage;
+      pending_.clear();
+      throw GpuTimeoutError(program_.file() + ": " + stage + " did not finish within " +
+                            gpu::formatSeconds(device_.gpuTimeoutSeconds()) +
+                            " (the GPU timeout): an endless loop in a user stage?");
+    }
+  pending_.clear();
+}
+
 std::vector<float> Renderer::readImage() const {
+  waitFrame();
   std::vector<float> image(size_t(target_.width) * target_.height * 4);
   for (const Tile& tile : tiles_) {
     const std::vector<uint32_t> words =
@@ -360,6 +425,7 @@ std::vector<float> Renderer::readImage() const {
 
 std::vector<Ray> Renderer::readRays(uint32_t buffer, uint32_t count) const {
   if (program_.mode() != ExecutionMode::Wavefront) throw Error("readRays: the megakernel keeps no ray buffers");
+  waitFrame();
   count = std::min(count, capacity_);
   struct RayState {
     float origin[3], tMin, direction[3], tMax;
@@ -385,6 +451,7 @@ std::vector<Renderer::FrameTile> Renderer::frameTiles() const {
 }
 
 FrameStats Renderer::readStats() const {
+  waitFrame();
   const std::vector<uint32_t> c = gpu::readArray<uint32_t>(device_, counters_, kCounterWords);
   FrameStats s;
   s.overflowed = c[2];

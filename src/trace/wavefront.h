@@ -38,6 +38,10 @@ static_assert(sizeof(WavefrontParams) == 112);
 inline constexpr uint32_t kRayStateBytes = 64;     // struct RtRayState
 inline constexpr uint32_t kFrameWordsPerPixel = 10; // RT_FRAME_WORDS
 inline constexpr uint32_t kCounterWords = 8;
+// The largest struct Payload, in bytes per ray. Above it lavapipe's shader compiler slows down
+// quadratically (measured: 512 B ~6 s, 1 KiB ~16 s, 2 KiB ~65 s, 4 KiB ~4 min for a program that
+// indexes its payload array in a loop), and every byte is moved twice per bounce.
+inline constexpr uint32_t kMaxPayloadBytes = 512;
 
 // How the stages are scheduled. Wavefront is rtwave's design; Megakernel compiles the same user
 // stages into one kernel (raygen, then a loop of inline traversal and shading per thread), the design
@@ -68,9 +72,11 @@ class WavefrontProgram {
   [[nodiscard]] uint32_t payloadStride() const noexcept { return payloadStride_; }
   [[nodiscard]] const std::vector<UserBinding>& userBindings() const noexcept { return userBindings_; }
   [[nodiscard]] ExecutionMode mode() const noexcept { return mode_; }
+  [[nodiscard]] const std::string& file() const noexcept { return file_; }
 
  private:
   friend class Renderer;
+  std::string file_;
   ExecutionMode mode_ = ExecutionMode::Wavefront;
   uint32_t maxDepth_ = 1;
   uint32_t payloadStride_ = 0;
@@ -106,8 +112,14 @@ class Renderer {
   // Binds a buffer to a @group(3) binding the program declares (all must be set before rendering).
   void setUserBuffer(uint32_t binding, WGPUBuffer buffer, uint64_t offset = 0, uint64_t size = WGPU_WHOLE_SIZE);
 
-  // Records and submits one frame: one sample per pixel, added to the accumulated image.
+  // Records and submits one frame: one sample per pixel, added to the accumulated image. The first
+  // frame goes to the queue one stage at a time, so that a stage that never finishes (an endless loop
+  // in user code) can be named; later frames go in one submit.
   void renderFrame(const Camera& camera);
+  // Blocks until the last frame has finished. Throws GpuTimeoutError naming the program's file and
+  // the stage still running when the device's GPU timeout passed (the whole frame after the first).
+  // readImage, readStats and readRays call it first.
+  void waitFrame() const;
   // The next frame starts a new accumulation.
   void resetAccumulation() noexcept { samples_ = 0; }
   [[nodiscard]] uint32_t samples() const noexcept { return samples_; }
@@ -143,6 +155,12 @@ class Renderer {
     gpu::BindGroupHandle group0;
   };
   void rebuildUserGroup();
+  [[nodiscard]] std::string stageLabel(const std::string& pass, size_t tile) const;
+
+  struct PendingWork {
+    std::string stage;  // what a timeout names
+    WGPUFuture done;
+  };
 
   const gpu::Device& device_;
   const WavefrontProgram& program_;
@@ -157,6 +175,7 @@ class Renderer {
   std::vector<Tile> tiles_;
   std::unique_ptr<gpu::PassTimer> timer_;
   std::vector<std::string> passNames_;
+  mutable std::vector<PendingWork> pending_;  // submitted, not yet waited for, in queue order
 };
 
 }  // namespace rtwave

@@ -4,6 +4,7 @@
 #include <stb_image.h>
 
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -31,8 +32,9 @@ struct Result {
   std::string output;  // stdout and stderr together
 };
 
-Result run(const std::string& args) {
-  const std::string command = std::string(RTWAVE_CLI) + " " + args + " 2>&1";
+// Runs the tool with `args`; `prefix` goes before it on the command line (a `timeout`).
+Result run(const std::string& args, const std::string& prefix = "") {
+  const std::string command = prefix + std::string(RTWAVE_CLI) + " " + args + " 2>&1";
   std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
   Result r{-1, {}};
   std::array<char, 4096> buf;
@@ -194,10 +196,48 @@ TEST_F(Cli, ViewUnderXvfbSavesANonBlankScreenshot) {
   EXPECT_GT(differing, size_t(w * h / 20)) << "the screenshot is (nearly) one colour";
 }
 
+// A closesthit that loops for ever on the triangle's hits (never on a miss) when `condition` holds.
+std::string endlessProgram(const std::string& condition) {
+  return R"(struct Payload { unused: u32 }
+fn raygen() { rtEmitPrimaryRay(rtCameraRay(vec2f(0.5)), Payload(0u)); }
+fn closesthit(payload: Payload, hit: RtHit) {
+  var i = 0u;
+  loop {
+    if (!()" + condition + R"() && i > 3u) { break; }
+    i = i + 1u;
+    rtAccumulate(vec3f(f32(i & 1u) * 1e-6));
+  }
+}
+fn miss(payload: Payload, ray: RtRayDesc) { rtAccumulate(vec3f(0.1)); }
+)";
+}
+
+// The GPU watchdog: the process exits 1 soon after --gpu-timeout with one line naming the file and the
+// stage (`timeout` kills a process that hangs, failing the test instead of the suite).
+TEST_F(Cli, EndlessLoopInAUserStageIsReportedAndTheProcessExits) {
+  std::ofstream(path("loop.wgsl")) << endlessProgram("hit.t > 0.0");
+  const auto start = std::chrono::steady_clock::now();
+  const Result r = run("render triangle --size 32x32 --gpu-timeout 2 --program " + path("loop.wgsl") + " -o " + path("x.png"),
+                       "timeout -s KILL 60 ");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 30.0);
+  EXPECT_EQ(r.exitCode, 1) << r.output;
+  EXPECT_NE(r.output.find(path("loop.wgsl") + ": SHADE round 0 (closesthit or miss) did not finish within 2 s"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(ownLines(r.output), 1u) << r.output;
+}
+
+TEST_F(Cli, EndlessLoopInALaterFrameNamesTheFrame) {
+  std::ofstream(path("loop.wgsl")) << endlessProgram("hit.t > 0.0 && rtSampleIndex() == 2u");
+  const Result r = run("render triangle --size 32x32 --spp 4 --gpu-timeout 2 --program " + path("loop.wgsl") + " -o " + path("x.png"),
+                       "timeout -s KILL 60 ");
+  EXPECT_EQ(r.exitCode, 1) << r.output;
+  EXPECT_NE(r.output.find("loop.wgsl: frame 2"), std::string::npos) << r.output;
+}
+
 TEST_F(Cli, HelpListsEveryOptionWithItsDefault) {
   const Result r = run("render --help");
   EXPECT_EQ(r.exitCode, 0);
-  for (const char* option : {"--program", "--size", "--camera", "--spp", "--max-depth", "--adapter", "--output", "--aov"})
+  for (const char* option : {"--program", "--size", "--camera", "--spp", "--max-depth", "--adapter", "--output", "--aov", "--gpu-timeout"})
     EXPECT_NE(r.output.find(option), std::string::npos) << option;
   EXPECT_NE(r.output.find("640x360"), std::string::npos) << "the --size default";
 }
