@@ -18,10 +18,11 @@ struct FrameOptions {
   std::string camera;    // "ex,ey,ez,tx,ty,tz,fov" or "ex,ey,ez,tx,ty,tz,ux,uy,uz,fov"; empty: the scene's
   uint32_t maxDepth = 0; // 0: the program's own
   std::string adapter;
-  // The GPU watchdog (DeviceOptions::gpuTimeoutSeconds). The default leaves room for a legitimate 8K
-  // frame on lavapipe (2 cores) with several seconds of first-use shader compilation.
+  // The GPU watchdog (DeviceOptions::gpuTimeoutSeconds). A whole 7680x4320 atrium frame of the
+  // sponza program (depth 2) took 154 s on lavapipe with 2 busy cores: the default leaves room for
+  // deeper programs at 8K.
   double gpuTimeout = kDefaultGpuTimeoutSeconds;
-  static constexpr double kDefaultGpuTimeoutSeconds = 300;
+  static constexpr double kDefaultGpuTimeoutSeconds = 600;
 };
 
 // Registers the shared options on `cmd` (SCENE positional, --program, --size, --camera, --max-depth,

@@ -24,7 +24,8 @@ bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-// "[=====     ] 12/64 samples, 3.1 s left" on one line of stderr, once the render has taken a second.
+// "[=====     ] 12/64 samples, 3.1 s left" on one line of stderr, once the render has taken a second,
+// redrawn at most 10 times a second (and once at the end).
 class Progress {
  public:
   explicit Progress(uint32_t total) : total_(total), start_(std::chrono::steady_clock::now()) {}
@@ -32,7 +33,9 @@ class Progress {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     if (elapsed < 1.0 && done < total_) return;
     if (elapsed < 1.0 && !shown_) return;
+    if (done < total_ && shown_ && elapsed - lastDrawn_ < 0.1) return;
     shown_ = true;
+    lastDrawn_ = elapsed;
     const int width = 30, filled = int(width * double(done) / total_);
     const double left = done ? elapsed / done * (total_ - done) : 0;
     std::fprintf(stderr, "\r[%s%s] %u/%u samples, %.1f s left ", std::string(size_t(filled), '=').c_str(),
@@ -44,6 +47,7 @@ class Progress {
   uint32_t total_;
   std::chrono::steady_clock::time_point start_;
   bool shown_ = false;
+  double lastDrawn_ = 0;
 };
 
 // AOV floats to a viewable PNG: depth as grey (nearest white), normals as 0.5 n + 0.5, ids as colours.

@@ -160,6 +160,7 @@ gpu::BindGroupLayoutHandle GpuScene::createLayout(const gpu::Device& device) {
                                    {1, WGPUBufferBindingType_ReadOnlyStorage},
                                    {2, WGPUBufferBindingType_ReadOnlyStorage},
                                    {3, WGPUBufferBindingType_ReadOnlyStorage}};
+  static_assert(std::size(slots) - 1 == kStorageBindings, "kStorageBindings counts the storage slots");
   return gpu::createBindGroupLayout(device, slots, "rtwave scene (group 1)");
 }
 

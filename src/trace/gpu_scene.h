@@ -71,6 +71,8 @@ class GpuScene {
 
   // The bind group layout of group 1 (same for every scene).
   static gpu::BindGroupLayoutHandle createLayout(const gpu::Device& device);
+  // Storage buffers that layout binds (counted against maxStorageBuffersPerShaderStage).
+  static constexpr uint32_t kStorageBindings = 3;
 
  private:
   struct Step {

@@ -39,30 +39,94 @@ std::string stripComments(const std::string& src) {
   return out;
 }
 
-std::vector<UserBinding> parseUserBindings(const std::string& code, const std::string& file) {
+// A compile-time error in the user's file at byte `pos` of `code` (comments stripped, newlines kept),
+// reported like the compiler's own messages.
+[[noreturn]] void failAt(const std::string& file, const std::string& code, size_t pos, const std::string& text) {
+  gpu::ShaderMessage m;
+  m.file = file;
+  m.line = uint64_t(std::count(code.begin(), code.begin() + std::ptrdiff_t(pos), '\n')) + 1;
+  const size_t lineStart = code.rfind('\n', pos == 0 ? 0 : pos - 1);
+  const size_t begin = lineStart == std::string::npos || pos == 0 ? 0 : lineStart + 1;
+  m.column = pos - begin + 1;
+  m.sourceLine = code.substr(begin, code.find('\n', begin) - begin);
+  m.text = text;
+  throw gpu::ShaderError(gpu::formatShaderMessage(m), {m});
+}
+
+// Storage buffers rtwave's own stages bind: rays, payloads, counters, frame (group 0) and the scene.
+constexpr uint32_t kPipelineStorageBuffers = 4 + GpuScene::kStorageBindings;
+
+std::vector<UserBinding> parseUserBindings(const std::string& code, const std::string& file, const WGPULimits& limits) {
   std::vector<UserBinding> out;
   const std::regex decl(
       R"(@(group|binding)\s*\(\s*(\d+)\s*\)\s*@(group|binding)\s*\(\s*(\d+)\s*\)\s*var\s*(<\s*([a-z_]+)\s*(,\s*([a-z_]+)\s*)?>)?\s*([A-Za-z_][A-Za-z0-9_]*))");
+  const uint32_t userStorageLimit =
+      limits.maxStorageBuffersPerShaderStage > kPipelineStorageBuffers ? limits.maxStorageBuffersPerShaderStage - kPipelineStorageBuffers : 0;
+  uint32_t storage = 0;
   for (auto it = std::sregex_iterator(code.begin(), code.end(), decl); it != std::sregex_iterator(); ++it) {
     const std::smatch& m = *it;
-    const uint32_t first = uint32_t(std::stoul(m[2])), second = uint32_t(std::stoul(m[4]));
-    const uint32_t group = m[1] == "group" ? first : second, binding = m[1] == "group" ? second : first;
-    if (group != 3) {
-      if (group <= 2)
-        throw Error(file + ": @group(" + std::to_string(group) + ") is rtwave's; put your bindings in @group(3) (\"" +
-                    m[9].str() + "\")");
-      continue;
-    }
+    const size_t pos = size_t(m.position(0));
+    const std::string name = m[9];
+    const uint64_t first = std::stoull(m[2].str().substr(0, 12)), second = std::stoull(m[4].str().substr(0, 12));
+    const uint64_t group = m[1] == "group" ? first : second, binding = m[1] == "group" ? second : first;
+    if (group <= 2)
+      failAt(file, code, pos, "@group(" + std::to_string(group) + ") is rtwave's; put your bindings in @group(3) (\"" + name + "\")");
+    if (group != 3)
+      failAt(file, code, pos, "@group(" + std::to_string(group) + ") of \"" + name + "\": this device has " +
+                                  std::to_string(limits.maxBindGroups) + " bind groups (maxBindGroups); 0-2 are rtwave's, yours is @group(3)");
+    if (binding >= limits.maxBindingsPerBindGroup)
+      failAt(file, code, pos, "@binding(" + std::to_string(binding) + ") of \"" + name + "\" is over this device's limit: " +
+                                  "binding numbers go from 0 to " + std::to_string(limits.maxBindingsPerBindGroup - 1) +
+                                  " (maxBindingsPerBindGroup)");
+    for (const UserBinding& seen : out)
+      if (seen.binding == binding)
+        failAt(file, code, pos, "@group(3) @binding(" + std::to_string(binding) + ") is declared twice (\"" + seen.name +
+                                    "\" and \"" + name + "\")");
     UserBinding b;
-    b.binding = binding;
-    b.name = m[9];
+    b.binding = uint32_t(binding);
+    b.name = name;
     const std::string space = m[6], access = m[8];
     if (space == "uniform") b.type = WGPUBufferBindingType_Uniform;
     else if (space == "storage") b.type = access == "read_write" ? WGPUBufferBindingType_Storage : WGPUBufferBindingType_ReadOnlyStorage;
-    else throw Error(file + ": @group(3) binding \"" + b.name + "\": only uniform and storage buffers are supported");
+    else failAt(file, code, pos, "@group(3) binding \"" + b.name + "\": only uniform and storage buffers are supported");
+    if (b.type != WGPUBufferBindingType_Uniform && ++storage > userStorageLimit)
+      failAt(file, code, pos, "\"" + name + "\" is storage buffer " + std::to_string(storage) + " of your program; this device allows " +
+                                  std::to_string(limits.maxStorageBuffersPerShaderStage) +
+                                  " per shader stage (maxStorageBuffersPerShaderStage), rtwave's stages use " +
+                                  std::to_string(kPipelineStorageBuffers) + ", which leaves " + std::to_string(userStorageLimit));
     out.push_back(b);
   }
   return out;
+}
+
+// Module-scope names rtwave's own parts declare (functions, structs, variables, constants), all
+// starting with rt, Rt or RT_ (the stage names in its comments are the user's).
+std::vector<std::string> declaredNames(std::string_view wgslText) {
+  const std::string text = stripComments(std::string(wgslText));
+  const std::regex decl(R"((?:\bfn|\bstruct|\balias|\boverride|^const|^var(?:\s*<[^>]*>)?)\s+([A-Za-z_][A-Za-z0-9_]*))",
+                        std::regex::multiline);
+  std::vector<std::string> out;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), decl); it != std::sregex_iterator(); ++it) {
+    const std::string name = (*it)[1];
+    if (name.rfind("rt", 0) == 0 || name.rfind("Rt", 0) == 0 || name.rfind("RT_", 0) == 0) out.push_back(name);
+  }
+  return out;
+}
+
+// A user declaration of a name rtwave's module declares too would be reported by the compiler at
+// rtwave's line; report it at the user's.
+void rejectRedeclarations(const std::string& code, const std::string& file, const std::vector<ModulePart>& parts) {
+  std::vector<std::string> reserved;
+  for (const ModulePart& part : parts)
+    for (std::string& name : declaredNames(part.text)) reserved.push_back(std::move(name));
+  const std::regex decl(R"((?:\bfn|\bstruct|\balias|\boverride|^const|^var(?:\s*<[^>]*>)?)\s+([A-Za-z_][A-Za-z0-9_]*))",
+                        std::regex::multiline);
+  for (auto it = std::sregex_iterator(code.begin(), code.end(), decl); it != std::sregex_iterator(); ++it) {
+    const std::string name = (*it)[1];
+    if (std::find(reserved.begin(), reserved.end(), name) != reserved.end())
+      failAt(file, code, size_t(it->position(1)),
+             "\"" + name + "\" is declared by rtwave (names starting with rt or RT_ are reserved); rename yours");
+  }
 }
 
 // The 1-based line of the first match of `pattern` in `source` (1 when there is none).
@@ -100,11 +164,12 @@ WavefrontProgram::WavefrontProgram(const gpu::Device& device, const ProgramDesc&
       throw Error(desc.file + ": the program must declare fn " + std::string(required) + " (see README: user stages)");
   if (!std::regex_search(code, std::regex(R"(\bstruct\s+Payload\b)")))
     throw Error(desc.file + ": the program must declare struct Payload (the data each ray carries)");
-  userBindings_ = parseUserBindings(code, desc.file);
+  userBindings_ = parseUserBindings(code, desc.file, device.limits());
 
   std::vector<ModulePart> parts = {{"rtwave/rt_scene.wgsl", wgsl::rt_scene}, {"rtwave/rt_stages.wgsl", wgsl::rt_stages}};
   if (mode_ == ExecutionMode::Wavefront) parts.push_back({"rtwave/wavefront.wgsl", wgsl::wavefront});
   else parts.push_back({"rtwave/megakernel.wgsl", wgsl::megakernel});
+  rejectRedeclarations(code, desc.file, parts);
   if (!declaresFunction(code, "resolve")) parts.push_back({"rtwave/identity_resolve.wgsl", kIdentityResolve});
   const ModuleSource source(desc.source, desc.file, std::move(parts));
   module_ = createShaderModule(device, source.text(), desc.file, source.mapper());

@@ -234,6 +234,17 @@ TEST_F(Cli, EndlessLoopInALaterFrameNamesTheFrame) {
   EXPECT_NE(r.output.find("loop.wgsl: frame 2"), std::string::npos) << r.output;
 }
 
+// The progress line is redrawn at most ~10 times a second, however many samples there are.
+TEST_F(Cli, ProgressRedrawsAtMostTenTimesASecond) {
+  const auto start = std::chrono::steady_clock::now();
+  const Result r = run("render triangle --size 8x8 --spp 3000 -o " + path("x.png"));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  size_t redraws = 0;
+  for (char c : r.output) redraws += c == '\r';
+  EXPECT_LE(double(redraws), 10.0 * seconds + 2) << seconds << " s";
+}
+
 TEST_F(Cli, HelpListsEveryOptionWithItsDefault) {
   const Result r = run("render --help");
   EXPECT_EQ(r.exitCode, 0);

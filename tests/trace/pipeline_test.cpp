@@ -270,6 +270,66 @@ TEST(Pipeline, SyntaxErrorReportsTheLineInTheUsersFile) {
   }
 }
 
+// A program whose line 2 is `declaration`, the rest a valid program.
+std::string programWithLine2(const std::string& declaration) {
+  return "struct Payload { unused: u32 }\n" + declaration +
+         "\n"
+         "fn raygen() { rtEmitPrimaryRay(rtCameraRay(vec2f(0.5)), Payload(0u)); }\n"
+         "fn closesthit(p: Payload, hit: RtHit) { rtAccumulate(vec3f(1.0)); }\n"
+         "fn miss(p: Payload, ray: RtRayDesc) { rtAccumulate(vec3f(0.5)); }\n";
+}
+
+// Bindings over the device's limits and names that collide with rtwave's are compile errors located
+// in the user's file (the Dawn error would name rtwave's generated module, or no line at all).
+TEST(Pipeline, BindingsOverTheLimitsAndReservedNamesPointAtTheUsersLine) {
+  Fixture f;
+  const WGPULimits& limits = f.device.limits();
+  std::string fourStorage;  // one more than the device leaves the user
+  const uint32_t allowed = limits.maxStorageBuffersPerShaderStage - 7;
+  for (uint32_t i = 0; i <= allowed; ++i)
+    fourStorage += "@group(3) @binding(" + std::to_string(i) + ") var<storage, read> s" + std::to_string(i) + ": vec4f; ";
+  const std::pair<std::string, std::string> cases[] = {
+      {"@group(3) @binding(" + std::to_string(limits.maxBindingsPerBindGroup) + ") var<uniform> u: vec4f;",
+       "maxBindingsPerBindGroup"},
+      {"@group(4) @binding(0) var<uniform> u: vec4f;", "maxBindGroups"},
+      {"@group(1) @binding(0) var<uniform> u: vec4f;", "@group(1) is rtwave's"},
+      {"@group(3) @binding(0) var<uniform> u: vec4f; @group(3) @binding(0) var<uniform> v: vec4f;", "declared twice"},
+      {fourStorage, "maxStorageBuffersPerShaderStage"},
+      {"fn rtAccumulate(x: vec3f) {}", "\"rtAccumulate\" is declared by rtwave"},
+      {"struct RtHit { t: f32 }", "\"RtHit\" is declared by rtwave"},
+  };
+  for (const auto& [line2, expect] : cases) {
+    SCOPED_TRACE(line2);
+    try {
+      WavefrontProgram prog(f.device, ProgramDesc{programWithLine2(line2), "user.wgsl", 1, true});
+      ADD_FAILURE() << "compiled";
+    } catch (const gpu::ShaderError& e) {
+      ASSERT_EQ(e.messages().size(), 1u) << e.what();
+      EXPECT_EQ(e.messages()[0].file, "user.wgsl");
+      EXPECT_EQ(e.messages()[0].line, 2u) << e.what();
+      EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
+    }
+  }
+}
+
+// A payload over kMaxPayloadBytes is refused before the (slow) compilation of the stages.
+TEST(Pipeline, OversizedPayloadsAreRefusedNamingTheLimit) {
+  Fixture f;
+  const std::string program = "\nstruct Payload { data: array<vec4f, 40> }\n"
+                              "fn raygen() { var p: Payload; rtEmitPrimaryRay(rtCameraRay(vec2f(0.5)), p); }\n"
+                              "fn closesthit(p: Payload, hit: RtHit) { rtAccumulate(p.data[3].rgb); }\n"
+                              "fn miss(p: Payload, ray: RtRayDesc) { rtAccumulate(p.data[1].rgb); }\n";
+  try {
+    WavefrontProgram prog(f.device, ProgramDesc{program, "big.wgsl", 1, true});
+    FAIL() << "compiled";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("big.wgsl:2: struct Payload takes about 640 bytes per ray, over rtwave's limit of " +
+                                         std::to_string(kMaxPayloadBytes)),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Pipeline, MissingStagesAreNamed) {
   Fixture f;
   ProgramDesc desc{"struct Payload { x: u32 }\nfn raygen() {}\nfn miss(p: Payload, r: RtRayDesc) {}\n", "user.wgsl", 1, true};
