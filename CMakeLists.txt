@@ -14,8 +14,63 @@ set(RTWAVE_WEBGPU_LIBRARY "${CMAKE_SOURCE_DIR}/node_modules/bun-webgpu-linux-x64
     CACHE FILEPATH "The WebGPU implementation to link (default: the pinned Dawn build that npm ci installs)")
 option(RTWAVE_BUILD_TESTS "Build the tests" ON)
 option(RTWAVE_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# The CPU core alone (scenes, loaders, BVH builds, CPU reference): no WebGPU, tool, tests or benchmarks.
+option(RTWAVE_CORE_ONLY "Build only the CPU core" OFF)
+option(RTWAVE_FUZZ "Build the libFuzzer harnesses in fuzz/ (needs clang)" OFF)
+# The tests build fuzz/ with clang in a second tree (build/fuzz) and smoke-run each harness.
+option(RTWAVE_FUZZ_SMOKE "Build the fuzzers in build/fuzz and smoke-test them in CTest" ON)
+set(RTWAVE_SANITIZE "" CACHE STRING
+    "Sanitizers for every target, e.g. address,undefined (with clang, undefined includes float-cast-overflow)")
+
+if(RTWAVE_SANITIZE)
+  add_compile_options(-fsanitize=${RTWAVE_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${RTWAVE_SANITIZE})
+endif()
+if(RTWAVE_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage feedback from the code under test
+endif()
 
 include(cmake/EmbedWgsl.cmake)
+
+# ---- warnings ----
+add_library(rtwave_warnings INTERFACE)
+target_compile_options(rtwave_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 warns about std::string concatenation in its own headers (GCC bug 105329).
+  target_compile_options(rtwave_warnings INTERFACE -Wno-restrict)
+endif()
+
+# ---- third-party libraries (Debian packages) ----
+# tinygltf, tinyobjloader and stb are compiled into the core from their headers, so the sanitizer
+# and fuzzer builds instrument them too.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+# ---- the CPU core: scenes, loaders, acceleration structures, the CPU reference ----
+add_library(rtwave_core STATIC
+  src/accel/blas.cpp
+  src/accel/scene_accel.cpp
+  src/accel/tlas.cpp
+  src/cpu/reference_tracer.cpp
+  src/math/math.cpp
+  src/scene/camera.cpp
+  src/scene/gltf_loader.cpp
+  src/scene/image_io.cpp
+  src/scene/mesh_builder.cpp
+  src/scene/mesh_utils.cpp
+  src/scene/obj_loader.cpp
+  src/scene/procedural.cpp
+  src/scene/scene.cpp
+)
+target_include_directories(rtwave_core PUBLIC include src)
+target_link_libraries(rtwave_core PRIVATE PkgConfig::STB rtwave_warnings)
+
+if(RTWAVE_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+if(RTWAVE_CORE_ONLY)
+  return()
+endif()
 
 # ---- WebGPU (Dawn) ----
 if(NOT EXISTS "${RTWAVE_WEBGPU_LIBRARY}")
@@ -30,35 +85,10 @@ get_filename_component(RTWAVE_WEBGPU_DIR "${RTWAVE_WEBGPU_LIBRARY}" DIRECTORY)
 set(CMAKE_BUILD_RPATH "${RTWAVE_WEBGPU_DIR}")
 set(CMAKE_INSTALL_RPATH "${RTWAVE_WEBGPU_DIR}")
 
-# ---- warnings ----
-add_library(rtwave_warnings INTERFACE)
-target_compile_options(rtwave_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  # GCC 12 warns about std::string concatenation in its own headers (GCC bug 105329).
-  target_compile_options(rtwave_warnings INTERFACE -Wno-restrict)
-endif()
-
-# ---- third-party libraries (Debian packages) ----
-find_package(tinyobjloader REQUIRED)
 find_package(nlohmann_json REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
-# ---- the library ----
+# ---- the library: the GPU layer and the wavefront pipeline over the core ----
 add_library(rtwave STATIC
-  src/accel/blas.cpp
-  src/accel/scene_accel.cpp
-  src/accel/tlas.cpp
-  src/cpu/reference_tracer.cpp
-  src/math/math.cpp
-  src/scene/camera.cpp
-  src/scene/gltf_loader.cpp
-  src/scene/image_io.cpp
-  src/scene/mesh_builder.cpp
-  src/scene/mesh_utils.cpp
-  src/scene/obj_loader.cpp
-  src/scene/procedural.cpp
-  src/scene/scene.cpp
   src/gpu/buffer.cpp
   src/gpu/commands.cpp
   src/gpu/device.cpp
@@ -85,8 +115,7 @@ rtwave_embed_wgsl(rtwave NAMESPACE rtwave::wgsl FILES
   src/programs/aov.wgsl
 )
 target_include_directories(rtwave PUBLIC include src)
-target_link_libraries(rtwave PUBLIC rtwave_webgpu ${CMAKE_DL_LIBS}
-                      PRIVATE tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json PkgConfig::STB rtwave_warnings)
+target_link_libraries(rtwave PUBLIC rtwave_core rtwave_webgpu ${CMAKE_DL_LIBS} PRIVATE rtwave_warnings)
 if(RTWAVE_SYSTEM_WEBGPU_HEADER)
   target_compile_definitions(rtwave PUBLIC RTWAVE_SYSTEM_WEBGPU_HEADER)
 endif()

@@ -67,3 +67,46 @@ add_test(NAME examples.stress COMMAND example_stress 3 4)
 add_test(NAME examples.sponza_box COMMAND example_sponza /usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf 1
          ${CMAKE_CURRENT_BINARY_DIR}/example_sponza.png)
 set_tests_properties(examples.triangle examples.stress examples.sponza_box PROPERTIES ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+
+# ---- fuzzing: the harnesses of fuzz/, built with clang in a second tree, each run for 30 s ----
+set(RTWAVE_GLTF_MODELS /usr/share/assimp/models/glTF2)
+set(RTWAVE_OBJ_MODELS /usr/share/assimp/models/OBJ)
+if(RTWAVE_FUZZ_SMOKE)
+  find_program(RTWAVE_CLANGXX NAMES clang++-14 clang++)
+  if(RTWAVE_CLANGXX)
+    include(ExternalProject)
+    ExternalProject_Add(rtwave_fuzzers
+      SOURCE_DIR "${CMAKE_SOURCE_DIR}"
+      BINARY_DIR "${CMAKE_BINARY_DIR}/fuzz"
+      CMAKE_ARGS -DCMAKE_CXX_COMPILER=${RTWAVE_CLANGXX} -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRTWAVE_CORE_ONLY=ON
+                 -DRTWAVE_FUZZ=ON -DRTWAVE_SANITIZE=address,undefined
+      BUILD_COMMAND ${CMAKE_COMMAND} --build <BINARY_DIR> --target fuzz_gltf fuzz_obj
+      INSTALL_COMMAND ""
+      BUILD_ALWAYS ON
+      USES_TERMINAL_BUILD ON)
+    set(smoke "${CMAKE_SOURCE_DIR}/fuzz/run_smoke.sh")
+    set(fuzz_bin "${CMAKE_BINARY_DIR}/fuzz/fuzz")
+    set(artifacts "${CMAKE_BINARY_DIR}/fuzz-artifacts")
+    add_test(NAME fuzz.gltf COMMAND ${smoke} ${fuzz_bin}/fuzz_gltf 30 ${artifacts}
+             ${RTWAVE_GLTF_MODELS}/BoxTextured-glTF-Embedded/BoxTextured.gltf
+             ${RTWAVE_GLTF_MODELS}/simple_skin/simple_skin.gltf
+             ${RTWAVE_GLTF_MODELS}/RecursiveNodes/RecursiveNodes.gltf
+             ${RTWAVE_GLTF_MODELS}/IndexOutOfRange/IndexOutOfRange.gltf
+             ${CMAKE_CURRENT_SOURCE_DIR}/scene/regressions/dag_2pow40.gltf)
+    add_test(NAME fuzz.glb COMMAND ${smoke} ${fuzz_bin}/fuzz_gltf 30 ${artifacts}
+             ${RTWAVE_GLTF_MODELS}/BoxTextured-glTF-Binary/BoxTextured.glb
+             ${RTWAVE_GLTF_MODELS}/BoxBadNormals-glTF-Binary/BoxBadNormals.glb
+             ${RTWAVE_GLTF_MODELS}/BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb)
+    add_test(NAME fuzz.obj COMMAND ${smoke} ${fuzz_bin}/fuzz_obj 30 ${artifacts}
+             ${RTWAVE_OBJ_MODELS}/box.obj ${RTWAVE_OBJ_MODELS}/number_formats.obj
+             ${RTWAVE_OBJ_MODELS}/concave_polygon.obj ${RTWAVE_OBJ_MODELS}/cube_usemtl.obj
+             ${RTWAVE_OBJ_MODELS}/testmixed.obj)
+    set_tests_properties(fuzz.gltf fuzz.glb fuzz.obj PROPERTIES LABELS fuzz TIMEOUT 120)
+  else()
+    # Never a silent pass: without clang the fuzz smoke runs fail, saying what to install.
+    add_test(NAME fuzz.clang_is_installed COMMAND sh -c "echo 'clang++ not found: install clang (setup.sh does)'; exit 1")
+  endif()
+endif()
+
+# Inputs that once crashed or hung a loader (fuzzing finds, hostile files): each must load or fail cleanly.
+target_compile_definitions(rtwave_scene_tests PRIVATE RTWAVE_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/scene/regressions")

@@ -1,4 +1,5 @@
-// Wavefront OBJ/MTL loading through tinyobjloader (Debian's libtinyobjloader-dev).
+// Wavefront OBJ/MTL loading through tinyobjloader (Debian's libtinyobjloader-dev, compiled in here).
+#define TINYOBJLOADER_IMPLEMENTATION
 #include <tiny_obj_loader.h>
 
 #include <algorithm>

@@ -5,9 +5,11 @@
 
 #include <chrono>
 #include <cstring>
+#include <filesystem>
 #include <string>
 
 #include "accel/blas.h"
+#include "accel/scene_accel.h"
 #include "accel/tlas.h"
 #include "rtwave/error.h"
 #include "rtwave/loaders.h"
@@ -235,6 +237,30 @@ TEST(HostileGeometry, TlasTreatsOverflowingInstancesAsEmpty) {
   EXPECT_EQ(t.mortonCodes[1], kSentinel - 1);
   EXPECT_EQ(t.mortonCodes[2], kSentinel - 1);
   EXPECT_NE(t.mortonCodes[0], t.mortonCodes[3]);
+}
+
+#ifndef RTWAVE_REGRESSIONS
+#error "RTWAVE_REGRESSIONS (tests/scene/regressions) is set by tests/CMakeLists.txt"
+#endif
+
+// Every file under tests/scene/regressions (hostile files and fuzzing finds) loads and builds its
+// structures, or fails with an error naming it; quickly either way.
+TEST(HostileFiles, RegressionFilesLoadOrFailCleanly) {
+  size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(RTWAVE_REGRESSIONS)) {
+    const std::string file = entry.path().string();
+    SCOPED_TRACE(file);
+    ++files;
+    const auto start = std::chrono::steady_clock::now();
+    try {
+      const Scene scene = loadScene(file);
+      (void)buildSceneAccel(scene);
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
+    }
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0);
+  }
+  EXPECT_GE(files, 8u) << "the regression files are missing";
 }
 
 }  // namespace
