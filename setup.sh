@@ -87,6 +87,15 @@ cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release || fail "cmake configure
 step "cmake build"
 cmake --build build --parallel "$(nproc)" || fail "cmake build"
 
+# Every program the tests and benchmarks run: a package that installed without it (a recommends
+# left out) would otherwise show up as a failing test on a fresh machine.
+step "programs the tests run"
+missing=()
+for tool in cmake ninja clang++-14 xvfb-run xauth gnuplot timeout; do
+  command -v "$tool" >/dev/null || missing+=("$tool")
+done
+(( ${#missing[@]} == 0 )) || fail "not on PATH: ${missing[*]} (deps/apt-packages.txt lists the packages that provide them)"
+
 step "done"
 echo "Run the tests:  ctest --test-dir build --output-on-failure"
 echo "Adapter info:   ./build/rtwave info"

@@ -34,6 +34,7 @@ std::string utcNow() {
 int runBench(const BenchOptions& o) {
   FrameSetup s = prepareFrame(o.frame);
   Renderer renderer(s.device, *s.program, *s.gpuScene, {s.width, s.height});
+  renderFirstFrame(renderer, s.camera, s.programName);  // compiles the pipelines before anything is timed
   const FrameTimings t = measureFrames(renderer, s.camera, o.warmup, o.frames);
   const gpu::AdapterInfo& adapter = s.device.adapterInfo();
   std::cout << "adapter: " << adapter.name() << " (" << gpu::backendName(adapter.backend) << ", "

@@ -139,11 +139,18 @@ FrameSetup prepareFrame(const FrameOptions& o, const std::string* sourceOverride
   s.gpuScene = std::make_unique<GpuScene>(s.device, s.scene, s.accel);
   for (const std::string& note : s.gpuScene->notes()) std::cerr << "rtwave: note: " << note << "\n";
   {
-    SlowNotice notice("compiling " + file + " (GENERATE, PREP, TRACE, SHADE, RESOLVE): large programs take a while on a CPU adapter...");
+    SlowNotice notice("compiling the pipelines of " + file + "...");
     s.program = std::make_unique<WavefrontProgram>(s.device, ProgramDesc{source, file, maxDepth, true});
   }
   s.camera = parseCamera(o.camera, s.scene.camera);
   return s;
+}
+
+void renderFirstFrame(Renderer& renderer, const Camera& camera, const std::string& programFile) {
+  SlowNotice notice("the first frame of " + programFile +
+                    " is still running: a CPU adapter compiles each pipeline when it first runs...");
+  renderer.renderFrame(camera);
+  renderer.waitFrame();
 }
 
 }  // namespace rtwave::cli

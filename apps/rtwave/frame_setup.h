@@ -45,6 +45,10 @@ struct FrameSetup {
 FrameSetup prepareFrame(const FrameOptions& options, const std::string* sourceOverride = nullptr,
                         uint32_t maxDepthOverride = 0);
 
+// renderer.renderFrame + waitFrame for a renderer's first frame, with one line saying so when it takes
+// over 2 s: lavapipe compiles each pipeline when it first runs.
+void renderFirstFrame(Renderer& renderer, const Camera& camera, const std::string& programFile);
+
 // "WxH" -> (W, H); throws CLI::ValidationError.
 std::pair<uint32_t, uint32_t> parseSize(const std::string& text);
 Camera parseCamera(const std::string& text, const Camera& fallback);

@@ -92,8 +92,7 @@ int runRender(const RenderOptions& o) {
     gpu::fillWords(s.device, out, 0x7FC00000u);  // NaN: a pixel no stage wrote stays visible
     renderer.setUserBuffer(0, params.get());
     renderer.setUserBuffer(1, out.get());
-    renderer.renderFrame(s.camera);
-    renderer.waitFrame();
+    renderFirstFrame(renderer, s.camera, s.programName);
     const std::vector<float> values = gpu::readArray<float>(s.device, out, size_t(s.width) * s.height * 4);
     if (endsWith(o.output, ".pfm")) writePfm(o.output, s.width, s.height, values);
     else writePng(o.output, s.width, s.height, aovToPng(kind, values));
@@ -102,8 +101,12 @@ int runRender(const RenderOptions& o) {
     Renderer renderer(s.device, *s.program, *s.gpuScene, {s.width, s.height});
     Progress progress(o.spp);
     for (uint32_t i = 0; i < o.spp; ++i) {
-      renderer.renderFrame(s.camera);
-      renderer.waitFrame();
+      if (i == 0) {
+        renderFirstFrame(renderer, s.camera, s.programName);
+      } else {
+        renderer.renderFrame(s.camera);
+        renderer.waitFrame();
+      }
       progress.update(i + 1);
     }
     const std::vector<float> image = renderer.readImage();

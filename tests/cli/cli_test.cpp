@@ -221,9 +221,11 @@ TEST_F(Cli, EndlessLoopInAUserStageIsReportedAndTheProcessExits) {
                        "timeout -s KILL 60 ");
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 30.0);
   EXPECT_EQ(r.exitCode, 1) << r.output;
-  EXPECT_NE(r.output.find(path("loop.wgsl") + ": SHADE round 0 (closesthit or miss) did not finish within 2 s"), std::string::npos)
-      << r.output;
-  EXPECT_EQ(ownLines(r.output), 1u) << r.output;
+  const std::string expected = "rtwave: " + path("loop.wgsl") + ": SHADE round 0 (closesthit or miss) did not finish within 2 s";
+  EXPECT_NE(r.output.find(expected), std::string::npos) << r.output;
+  // At most the "first frame is still running" notice before it, and nothing after it.
+  EXPECT_LE(ownLines(r.output), 2u) << r.output;
+  EXPECT_EQ(r.output.substr(r.output.rfind("rtwave: ")).rfind(expected, 0), 0u) << r.output;
 }
 
 TEST_F(Cli, EndlessLoopInALaterFrameNamesTheFrame) {
