@@ -1,5 +1,7 @@
 #include "frame_setup.h"
 
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -131,6 +133,13 @@ FrameSetup prepareFrame(const FrameOptions& o, const std::string* sourceOverride
   gpu::DeviceOptions deviceOptions;
   deviceOptions.adapter = o.adapter;
   deviceOptions.gpuTimeoutSeconds = o.gpuTimeout;
+  // Leave at once: the driver's threads may still be running the endless loop, and destructors and
+  // exit handlers (lavapipe's among them) would wait for them.
+  deviceOptions.onGpuTimeout = [](const std::string& message) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "rtwave: %s\n", message.c_str());
+    std::_Exit(1);
+  };
   FrameSetup s{gpu::Device::create(deviceOptions), {}, {}, nullptr, nullptr, file, {}, width, height};
   LoadWarnings warnings;
   s.scene = loadScene(o.scene, &warnings);

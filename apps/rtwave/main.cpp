@@ -54,12 +54,6 @@ int main(int argc, char** argv) {
       std::cerr << "rtwave: " << rtwave::gpu::formatShaderMessage(m) << "\n";
     }
     return 1;
-  } catch (const rtwave::GpuTimeoutError& e) {
-    // The driver's threads may still be running the endless loop, and exit handlers (lavapipe's among
-    // them) would wait for them: leave at once.
-    std::cerr << "rtwave: " << e.what() << "\n";
-    std::cout.flush();
-    std::_Exit(1);
   } catch (const rtwave::Error& e) {
     std::cerr << "rtwave: " << e.what() << "\n";
     return 1;

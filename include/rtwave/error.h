@@ -27,9 +27,9 @@ class GpuError : public Error {
 };
 
 // GPU work did not finish within the GPU timeout (DeviceOptions::gpuTimeoutSeconds): an endless
-// loop in a user stage, typically. The device is unusable afterwards and is abandoned, not destroyed,
-// so a process that gets this should report it and exit (std::_Exit: the driver's threads may still
-// be running the loop, and exit handlers would wait for them).
+// loop in a user stage, typically. The device is unusable afterwards and is abandoned, not destroyed;
+// a process should report it and exit (see DeviceOptions::onGpuTimeout: the driver's threads may
+// still be running the loop, and destructors or exit handlers may wait for them).
 class GpuTimeoutError : public GpuError {
  public:
   using GpuError::GpuError;

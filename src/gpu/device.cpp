@@ -210,6 +210,7 @@ struct Device::State {
   bool lost = false;
 
   double gpuTimeoutSeconds = 0;     // 0: waits have no limit
+  std::function<void(const std::string&)> onGpuTimeout;
   std::atomic<bool> hung = false;   // a wait timed out: the GPU may never finish its work
 };
 
@@ -230,6 +231,7 @@ Device::~Device() {
 Device Device::create(const DeviceOptions& options) {
   auto state = std::make_unique<State>();
   state->gpuTimeoutSeconds = std::max(0.0, options.gpuTimeoutSeconds);
+  state->onGpuTimeout = options.onGpuTimeout;
   state->instance = InstanceHandle(wgpuCreateInstance(nullptr));
   if (!state->instance) throw NoAdapterError("wgpuCreateInstance failed: the Dawn library could not start");
   WGPUInstance instance = state->instance.get();
@@ -390,8 +392,12 @@ bool Device::hasFeature(WGPUFeatureName feature) const noexcept {
 
 void Device::wait(WGPUFuture future) const {
   if (!tryWait(future))
-    throw GpuTimeoutError("the GPU did not finish its work within " + formatSeconds(state_->gpuTimeoutSeconds) +
-                          " (the GPU timeout)");
+    failTimeout("the GPU did not finish its work within " + formatSeconds(state_->gpuTimeoutSeconds) + " (the GPU timeout)");
+}
+
+void Device::failTimeout(const std::string& message) const {
+  if (state_->onGpuTimeout) state_->onGpuTimeout(message);
+  throw GpuTimeoutError(message);
 }
 
 bool Device::tryWait(WGPUFuture future) const noexcept {

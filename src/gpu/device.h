@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -66,6 +67,10 @@ struct DeviceOptions {
   bool timestamps = true;
   // The GPU watchdog: a wait for GPU work that takes longer throws GpuTimeoutError. 0: no limit.
   double gpuTimeoutSeconds = 0;
+  // Called with the timeout's message just before GpuTimeoutError is thrown. A program that cannot
+  // go on may end the process here (the rtwave tool does): unwinding would run destructors of
+  // objects on a hung device, which may block in the driver.
+  std::function<void(const std::string& message)> onGpuTimeout;
 };
 
 class Device {
@@ -99,6 +104,8 @@ class Device {
   [[nodiscard]] bool tryWait(WGPUFuture future) const noexcept;
   [[nodiscard]] bool hung() const noexcept;
   [[nodiscard]] double gpuTimeoutSeconds() const noexcept;
+  // Reports a timeout found by a tryWait: calls DeviceOptions::onGpuTimeout, then throws GpuTimeoutError.
+  [[noreturn]] void failTimeout(const std::string& message) const;
   // A future that completes when all work submitted so far has finished.
   [[nodiscard]] WGPUFuture submittedWorkDone() const;
   // Processes pending callbacks without blocking.

@@ -469,9 +469,8 @@ void Renderer::waitFrame() const {
     if (!device_.tryWait(work.done)) {
       const std::string stage = work.stage;
       pending_.clear();
-      throw GpuTimeoutError(program_.file() + ": " + stage + " did not finish within " +
-                            gpu::formatSeconds(device_.gpuTimeoutSeconds()) +
-                            " (the GPU timeout): an endless loop in a user stage?");
+      device_.failTimeout(program_.file() + ": " + stage + " did not finish within " +
+                          gpu::formatSeconds(device_.gpuTimeoutSeconds()) + " (the GPU timeout): an endless loop in a user stage?");
     }
   pending_.clear();
 }
