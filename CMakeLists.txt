@@ -45,6 +45,7 @@ endif()
 # and fuzzer builds instrument them too.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+find_package(nlohmann_json REQUIRED)  # tinygltf's JSON parser, also used to check a file before it
 
 # ---- the CPU core: scenes, loaders, acceleration structures, the CPU reference ----
 add_library(rtwave_core STATIC
@@ -63,7 +64,7 @@ add_library(rtwave_core STATIC
   src/scene/scene.cpp
 )
 target_include_directories(rtwave_core PUBLIC include src)
-target_link_libraries(rtwave_core PRIVATE PkgConfig::STB rtwave_warnings)
+target_link_libraries(rtwave_core PRIVATE PkgConfig::STB nlohmann_json::nlohmann_json rtwave_warnings)
 
 if(RTWAVE_FUZZ)
   add_subdirectory(fuzz)
@@ -84,8 +85,6 @@ get_filename_component(RTWAVE_WEBGPU_DIR "${RTWAVE_WEBGPU_LIBRARY}" DIRECTORY)
 # Binaries find Dawn through an absolute rpath, so ./build/rtwave runs from any directory.
 set(CMAKE_BUILD_RPATH "${RTWAVE_WEBGPU_DIR}")
 set(CMAKE_INSTALL_RPATH "${RTWAVE_WEBGPU_DIR}")
-
-find_package(nlohmann_json REQUIRED)
 
 # ---- the library: the GPU layer and the wavefront pipeline over the core ----
 add_library(rtwave STATIC

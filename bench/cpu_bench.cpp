@@ -63,7 +63,8 @@ void traversal(int runs) {
   for (uint32_t y = 0; y < height; ++y)
     for (uint32_t x = 0; x < width; ++x) rays.push_back(primaryRay(scene.camera, x, y, width, height));
   double base = 0;
-  for (auto [accel, form] : {std::pair{&twoLevel, "two-level (instances)"}, std::pair{&oneMesh, "one mesh"}}) {
+  for (auto [accelOf, form] : {std::pair{&twoLevel, "two-level (instances)"}, std::pair{&oneMesh, "one mesh"}}) {
+    const SceneAccel* accel = accelOf;  // clang 14 cannot capture a structured binding
     for (unsigned threads : {1u, 2u}) {
       std::vector<cpu::Hit> hits(rays.size());
       const Stat s = measureCpu(runs, [&] {

@@ -10,6 +10,9 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <optional>
+
+#include <nlohmann/json.hpp>
 
 #include "rtwave/error.h"
 #include "rtwave/loaders.h"
@@ -426,32 +429,60 @@ class GltfReader {
   std::vector<size_t> pendingCounts_;
 };
 
-// tinygltf's own decoder, with the image's file named when it fails. tinygltf hands an image stored
-// in a buffer view over without checking the view against its buffer, so that is checked here,
-// before any byte is read. `model` is the model being loaded (its buffers and views are parsed first).
-bool loadImageChecked(tinygltf::Image* image, const int index, std::string* err, std::string* warn, int width, int height,
-                      const unsigned char* bytes, int size, void* model) {
-  const auto& m = *static_cast<const tinygltf::Model*>(model);
-  if (image->bufferView >= 0) {
-    const size_t v = size_t(image->bufferView);
-    const bool fits = v < m.bufferViews.size() && m.bufferViews[v].buffer >= 0 &&
-                      size_t(m.bufferViews[v].buffer) < m.buffers.size() &&
-                      m.bufferViews[v].byteLength <= size_t(INT_MAX) &&
-                      rangeFits(m.bufferViews[v].byteOffset, m.bufferViews[v].byteLength,
-                                m.buffers[size_t(m.bufferViews[v].buffer)].data.size());
-    if (!fits) {
-      if (err != nullptr)
-        *err += "image " + std::to_string(index) + ": its buffer view " + std::to_string(v) +
-                " runs past the end of its buffer (truncated or corrupt file)";
-      return false;
-    }
-  }
+// tinygltf's own decoder, with the image's file named when it fails.
+bool loadImageNamingTheFile(tinygltf::Image* image, const int index, std::string* err, std::string* warn, int width,
+                            int height, const unsigned char* bytes, int size, void*) {
   if (tinygltf::LoadImageData(image, index, err, warn, width, height, bytes, size, nullptr)) return true;
   if (err != nullptr) {
     while (!err->empty() && err->back() == '\n') err->pop_back();
     *err += image->uri.empty() ? " (embedded image)" : " (unreadable image \"" + image->uri + "\")";
   }
   return false;
+}
+
+// The JSON of a .gltf, or of a .glb's first chunk; empty when the header is malformed (tinygltf then
+// reports it).
+std::string_view gltfJson(std::span<const uint8_t> bytes, bool binary) {
+  const auto* chars = reinterpret_cast<const char*>(bytes.data());
+  if (!binary) return {chars, bytes.size()};
+  if (bytes.size() < 20) return {};
+  uint32_t length = 0;
+  std::memcpy(&length, bytes.data() + 12, 4);
+  if (length > bytes.size() - 20) return {};
+  return {chars + 20, length};
+}
+
+// tinygltf hands an image stored in a buffer view to the decoder as &buffer.data[view.byteOffset]
+// with view.byteLength bytes, checking neither against the buffer: a hostile offset points anywhere.
+// Every such view is checked here, before tinygltf runs, against its buffer's byteLength (which
+// tinygltf does enforce on the data it loads).
+void checkImageViews(std::string_view json, const std::string& name) {
+  const nlohmann::json doc = nlohmann::json::parse(json, nullptr, /*allow_exceptions=*/false);
+  if (!doc.is_object() || !doc.contains("images") || !doc["images"].is_array()) return;
+  auto unsignedAt = [](const nlohmann::json& object, const char* key, uint64_t fallback) -> std::optional<uint64_t> {
+    if (!object.is_object() || !object.contains(key)) return fallback;
+    const nlohmann::json& v = object[key];
+    if (v.is_number_unsigned()) return v.get<uint64_t>();
+    if (v.is_number_integer() && v.get<int64_t>() >= 0) return uint64_t(v.get<int64_t>());
+    return std::nullopt;  // a float or a negative value: tinygltf rejects it
+  };
+  const nlohmann::json& views = doc.value("bufferViews", nlohmann::json::array());
+  const nlohmann::json& buffers = doc.value("buffers", nlohmann::json::array());
+  const nlohmann::json& images = doc["images"];
+  for (size_t i = 0; i < images.size(); ++i) {
+    const std::optional<uint64_t> v = unsignedAt(images[i], "bufferView", ~uint64_t{0});
+    if (!v || *v == ~uint64_t{0} || !views.is_array() || *v >= views.size()) continue;  // tinygltf reports these
+    const nlohmann::json& view = views[size_t(*v)];
+    const std::optional<uint64_t> buffer = unsignedAt(view, "buffer", ~uint64_t{0});
+    if (!buffer || !buffers.is_array() || *buffer >= buffers.size()) continue;
+    const std::optional<uint64_t> offset = unsignedAt(view, "byteOffset", 0), length = unsignedAt(view, "byteLength", 0);
+    const std::optional<uint64_t> size = unsignedAt(buffers[size_t(*buffer)], "byteLength", 0);
+    if (!offset || !length || !size) continue;
+    if (*length > uint64_t(INT_MAX) || !rangeFits(*offset, *length, *size))
+      throw SceneError(name + ": image " + std::to_string(i) + ": its buffer view " + std::to_string(*v) + " (offset " +
+                       std::to_string(*offset) + ", " + std::to_string(*length) + " bytes) runs past the end of buffer " +
+                       std::to_string(*buffer) + " (" + std::to_string(*size) + " bytes)");
+  }
 }
 
 // File access for a glTF given as bytes: there is no directory to resolve external files in.
@@ -471,13 +502,14 @@ tinygltf::FsCallbacks noFileAccess() {
 // `baseDir` empty: external buffers and images are refused.
 Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const std::string& baseDir, LoadWarnings* warnings) {
   if (bytes.size() > UINT_MAX) throw SceneError(name + ": larger than 4 GiB, the most tinygltf reads");
+  const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+  checkImageViews(gltfJson(bytes, binary), name);
   tinygltf::TinyGLTF loader;
   tinygltf::Model model;
-  loader.SetImageLoader(loadImageChecked, &model);
+  loader.SetImageLoader(loadImageNamingTheFile, nullptr);
   if (baseDir.empty()) loader.SetFsCallbacks(noFileAccess());
   std::string err, warn;
   bool ok = false;
-  const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
   try {
     ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), baseDir)
                 : loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
