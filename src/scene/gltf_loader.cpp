@@ -112,10 +112,11 @@ class GltfReader {
       fail("image " + std::to_string(source) + " (\"" + image.uri + "\") could not be read");
     if (image.bits != 8 && image.bits != 16)
       fail("image " + std::to_string(source) + " has " + std::to_string(image.bits) + "-bit channels (8 or 16 supported)");
-    const size_t texels = size_t(image.width) * size_t(image.height);
+    const size_t texels = size_t(image.width) * size_t(image.height);  // both below 2^31
     const size_t channels = size_t(image.component);
     const size_t bytesPerChannel = size_t(image.bits / 8);
-    if (channels < 1 || channels > 4 || image.image.size() < texels * channels * bytesPerChannel)
+    const std::optional<size_t> bytes = checkedMul(texels, channels * bytesPerChannel);
+    if (channels < 1 || channels > 4 || !bytes || image.image.size() < *bytes)
       fail("image " + std::to_string(source) + " is truncated");
     Texture tex;
     tex.name = image.name.empty() ? image.uri : image.name;
