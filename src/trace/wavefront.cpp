@@ -99,12 +99,19 @@ std::vector<UserBinding> parseUserBindings(const std::string& code, const std::s
   return out;
 }
 
-// Module-scope names rtwave's own parts declare (functions, structs, variables, constants), all
-// starting with rt, Rt or RT_ (the stage names in its comments are the user's).
+// A module-scope declaration (function, struct, alias, override, or a variable or constant at the start
+// of a line); group 1 is the declared name.
+const std::regex& declarationPattern() {
+  static const std::regex decl(R"((?:\bfn|\bstruct|\balias|\boverride|^const|^var(?:\s*<[^>]*>)?)\s+([A-Za-z_][A-Za-z0-9_]*))",
+                               std::regex::multiline);
+  return decl;
+}
+
+// Module-scope names rtwave's own parts declare, all starting with rt, Rt or RT_ (the stage names in
+// its comments are the user's).
 std::vector<std::string> declaredNames(std::string_view wgslText) {
   const std::string text = stripComments(std::string(wgslText));
-  const std::regex decl(R"((?:\bfn|\bstruct|\balias|\boverride|^const|^var(?:\s*<[^>]*>)?)\s+([A-Za-z_][A-Za-z0-9_]*))",
-                        std::regex::multiline);
+  const std::regex& decl = declarationPattern();
   std::vector<std::string> out;
   for (auto it = std::sregex_iterator(text.begin(), text.end(), decl); it != std::sregex_iterator(); ++it) {
     const std::string name = (*it)[1];
@@ -119,13 +126,12 @@ void rejectRedeclarations(const std::string& code, const std::string& file, cons
   std::vector<std::string> reserved;
   for (const ModulePart& part : parts)
     for (std::string& name : declaredNames(part.text)) reserved.push_back(std::move(name));
-  const std::regex decl(R"((?:\bfn|\bstruct|\balias|\boverride|^const|^var(?:\s*<[^>]*>)?)\s+([A-Za-z_][A-Za-z0-9_]*))",
-                        std::regex::multiline);
+  const std::regex& decl = declarationPattern();
   for (auto it = std::sregex_iterator(code.begin(), code.end(), decl); it != std::sregex_iterator(); ++it) {
     const std::string name = (*it)[1];
     if (std::find(reserved.begin(), reserved.end(), name) != reserved.end())
       failAt(file, code, size_t(it->position(1)),
-             "\"" + name + "\" is declared by rtwave (names starting with rt or RT_ are reserved); rename yours");
+             "\"" + name + "\" is declared by rtwave (names starting with rt, Rt or RT_ are reserved); rename yours");
   }
 }
 
