@@ -52,6 +52,22 @@ void requireFinite(const tinyobj::material_t& m, const std::string& name) {
     if (!std::isfinite(v)) throw SceneError(name + ": material \"" + m.name + "\" has a Kd, Ke or d value that is not finite");
 }
 
+// `text` with its vertex-weight (`vw`) statements turned into comments, line numbers kept. rtwave has
+// no use for skin weights, and tinyobjloader converts a joint id to int without a range check
+// (undefined for "vw 0 3e10 1": found by fuzz_obj).
+std::string withoutVertexWeights(std::string_view text) {
+  std::string out(text);
+  for (size_t at = 0; at < out.size();) {
+    const size_t start = out.find_first_not_of(" \t", at);
+    if (start != std::string::npos && out.compare(start, 2, "vw") == 0 && start + 2 < out.size() &&
+        (out[start + 2] == ' ' || out[start + 2] == '\t'))
+      out[start] = '#';
+    const size_t end = out.find('\n', at);
+    at = end == std::string::npos ? out.size() : end + 1;
+  }
+  return out;
+}
+
 // `textureDir` empty: texture maps cannot be loaded (the OBJ came as text).
 Scene buildObjScene(std::string_view text, tinyobj::MaterialReader& materialReader, const std::string& name,
                     const std::filesystem::path& textureDir, LoadWarnings* warnings) {
@@ -59,7 +75,7 @@ Scene buildObjScene(std::string_view text, tinyobj::MaterialReader& materialRead
   std::vector<tinyobj::shape_t> shapes;
   std::vector<tinyobj::material_t> materials;
   std::string warn, err;
-  std::istringstream in{std::string(text)};
+  std::istringstream in{withoutVertexWeights(text)};
   bool ok = false;
   try {
     ok = tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &in, &materialReader, true, false);

@@ -260,7 +260,7 @@ TEST(HostileFiles, RegressionFilesLoadOrFailCleanly) {
     }
     EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0);
   }
-  EXPECT_GE(files, 8u) << "the regression files are missing";
+  EXPECT_GE(files, 9u) << "the regression files are missing";
 }
 
 }  // namespace
