@@ -391,7 +391,7 @@ bool Device::hasFeature(WGPUFeatureName feature) const noexcept {
 }
 
 void Device::wait(WGPUFuture future) const {
-  if (!tryWait(future))
+  if (!waitWithinTimeout(future))
     failTimeout("the GPU did not finish its work within " + formatSeconds(state_->gpuTimeoutSeconds) + " (the GPU timeout)");
 }
 
@@ -401,12 +401,16 @@ void Device::failTimeout(const std::string& message) const {
 }
 
 bool Device::tryWait(WGPUFuture future) const noexcept {
-  if (state_->hung) return false;
   try {
-    if (waitFuture(state_->instance.get(), future, state_->gpuTimeoutSeconds)) return true;
+    return waitWithinTimeout(future);
   } catch (const GpuError&) {
     return true;  // WaitAny itself failed: nothing left to wait for
   }
+}
+
+bool Device::waitWithinTimeout(WGPUFuture future) const {
+  if (state_->hung) return false;
+  if (waitFuture(state_->instance.get(), future, state_->gpuTimeoutSeconds)) return true;
   state_->hung = true;
   return false;
 }

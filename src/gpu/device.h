@@ -132,6 +132,8 @@ class Device {
   explicit Device(std::unique_ptr<State> state) noexcept;
   void pushScopes() const;
   void popScopes(std::string_view what) const;
+  // False on a timeout, after which the device counts as hung; throws GpuError if WaitAny fails.
+  bool waitWithinTimeout(WGPUFuture future) const;
   std::unique_ptr<State> state_;
 };
 

@@ -52,7 +52,7 @@ class GltfReader {
     if (total > kMaxInstances)
       fail("the node graph places more than " + std::to_string(kMaxInstances) +
            " mesh instances (rtwave's instance limit; nodes sharing children multiply)");
-    for (int root : roots) visitNode(root, Mat3x4::identity());
+    for (int root : roots) visitNode(root, Mat3x4::identity(), 0);
     if (scene_.instances.empty()) fail("no triangle meshes reachable from the scene's nodes");
     if (suppressedWarnings_ > 0 && warnings_ != nullptr)
       warnings_->messages.push_back(file_ + ": " + std::to_string(suppressedWarnings_) + " more warnings like these");
@@ -201,8 +201,11 @@ class GltfReader {
     return count;
   }
 
-  void visitNode(int index, const Mat3x4& parent) {
+  // `depth` is checked here too: the count memoises a node at the depth it was first reached, and a
+  // deeper path to it must not recurse past the limit.
+  void visitNode(int index, const Mat3x4& parent, int depth) {
     if (instancesUnder_[size_t(index)] == 0) return;  // nothing to place below
+    if (depth > kMaxNodeDepth) fail("the node hierarchy is deeper than " + std::to_string(kMaxNodeDepth) + " levels");
     const tinygltf::Node& node = model_.nodes[size_t(index)];
     const std::optional<Mat3x4> local = nodeTransform(node);
     const Mat3x4 world = local ? parent * *local : Mat3x4{};
@@ -222,7 +225,7 @@ class GltfReader {
           scene_.instances.push_back({uint32_t(meshIndex), world, uint32_t(index), 0xFF});
       }
     }
-    for (int child : node.children) visitNode(child, world);
+    for (int child : node.children) visitNode(child, world, depth + 1);
   }
 
   const Aabb& meshBounds(int meshIndex) {

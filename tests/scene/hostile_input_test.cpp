@@ -117,6 +117,15 @@ TEST(HostileGltf, SharedChildrenWithinTheLimitAreAllPlaced) {
   EXPECT_EQ(scene.meshes.size(), 1u);
 }
 
+// A chain of 300 nodes whose second half is first reached through a shortcut: every node is counted
+// within 256 levels, yet the path through the whole chain is 300 deep.
+TEST(HostileGltf, DeepPathsThroughSharedNodesAreRefused) {
+  std::string nodes = "[";
+  for (int i = 0; i < 299; ++i) nodes += "{\"children\": [" + std::to_string(i + 1) + "]},";
+  nodes += R"({"mesh": 0}, {"children": [150, 0]}])";
+  expectError(gltfWith(kView, kAccessor, nodes, "[300]"), "deeper than 256 levels");
+}
+
 TEST(HostileGltf, CyclesAreNamed) {
   expectError(gltfWith(kView, kAccessor, R"([{"children": [1]}, {"children": [0], "mesh": 0}])"), "cycle through node 0");
 }
