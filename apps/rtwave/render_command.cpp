@@ -80,18 +80,19 @@ int runRender(const RenderOptions& o) {
     const Aov kind = *parseAov(o.aov);
     const std::string source(aovProgramSource());
     FrameSetup s = prepareFrame(o.frame, &source, 1);
-    Renderer renderer(s.device, *s.program, *s.gpuScene, {s.width, s.height, 1, 0});
     gpu::Buffer params = gpu::Buffer::create(s.device, 16, WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst, "aov kind");
     const uint64_t bytes = uint64_t(s.width) * s.height * 16;
-    if (bytes > s.device.limits().maxStorageBufferBindingSize)
-      throw Error("--aov at " + o.frame.size + " needs " + std::to_string(bytes) + " bytes in one binding, over the device's " +
-                  std::to_string(s.device.limits().maxStorageBufferBindingSize));
+    if (bytes > s.device.limits().maxBufferSize)
+      throw Error("--aov at " + o.frame.size + " needs a buffer of " + std::to_string(bytes) + " bytes, over the device's maxBufferSize " +
+                  std::to_string(s.device.limits().maxBufferSize));
+    // Bound per tile: a tile's 16 bytes per pixel fit a binding, since its ray state (128) does.
+    Renderer renderer(s.device, *s.program, *s.gpuScene, {s.width, s.height, 1, 0});
     gpu::Buffer out = gpu::Buffer::create(s.device, bytes, WGPUBufferUsage_Storage | WGPUBufferUsage_CopySrc | WGPUBufferUsage_CopyDst, "aov");
     const uint32_t k[4] = {uint32_t(kind), 0, 0, 0};
     gpu::uploadArray<uint32_t>(s.device, params, k);
     gpu::fillWords(s.device, out, 0x7FC00000u);  // NaN: a pixel no stage wrote stays visible
     renderer.setUserBuffer(0, params.get());
-    renderer.setUserBuffer(1, out.get());
+    renderer.setUserBufferPerPixel(1, out.get(), 16);
     renderFirstFrame(renderer, s.camera, s.programName);
     const std::vector<float> values = gpu::readArray<float>(s.device, out, size_t(s.width) * s.height * 4);
     if (endsWith(o.output, ".pfm")) writePfm(o.output, s.width, s.height, values);

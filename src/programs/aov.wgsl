@@ -12,11 +12,11 @@ struct AovParams {
 }
 
 @group(3) @binding(0) var<uniform> aovParams: AovParams;
-@group(3) @binding(1) var<storage, read_write> aovOut: array<vec4u>;  // float bits, RGBA per pixel
+// Float bits, RGBA per pixel of the current tile (bound per tile: the image may exceed one binding).
+@group(3) @binding(1) var<storage, read_write> aovOut: array<vec4u>;
 
 fn aovPixel() -> u32 {
-  let id = rtLaunchId();
-  return id.y * rtLaunchSize().x + id.x;
+  return rtTilePixelIndex();
 }
 
 fn raygen() {

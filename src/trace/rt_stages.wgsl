@@ -71,6 +71,12 @@ fn rtLaunchSize() -> vec2u {
   return rtParams.launchSize;
 }
 
+// The current pixel's index within its tile: the index into a buffer bound per tile
+// (Renderer::setUserBufferPerPixel).
+fn rtTilePixelIndex() -> u32 {
+  return rtPixel - rtParams.tileFirst;
+}
+
 fn rtLaunchId() -> vec2u {
   return vec2u(rtPixel % rtParams.launchSize.x, rtPixel / rtParams.launchSize.x);
 }

@@ -293,6 +293,7 @@ Renderer::Renderer(const gpu::Device& device, const WavefrontProgram& program, G
   argsGroup_ = createBindGroup(device, program.args_.get(), args, "indirect arguments (group 2)");
   emptyGroup_ = createBindGroup(device, program.empty_.get(), {}, "empty group 2");
   userBuffers_.resize(program.userBindings().size());
+  userBytesPerPixel_.assign(program.userBindings().size(), 0);
   if (program.userBindings().empty()) rebuildUserGroup();
 
   passNames_.push_back("TLAS build");
@@ -311,24 +312,47 @@ Renderer::Renderer(const gpu::Device& device, const WavefrontProgram& program, G
 }
 
 void Renderer::setUserBuffer(uint32_t binding, WGPUBuffer buffer, uint64_t offset, uint64_t size) {
+  assignUserBuffer({binding, buffer, offset, size}, 0);
+}
+
+void Renderer::setUserBufferPerPixel(uint32_t binding, WGPUBuffer buffer, uint32_t bytesPerPixel) {
+  if (uint64_t(tilePixels_) * bytesPerPixel > device_.limits().maxStorageBufferBindingSize)
+    throw Error("setUserBufferPerPixel: " + std::to_string(bytesPerPixel) + " bytes per pixel of a " + std::to_string(tilePixels_) +
+                "-pixel tile exceed the device's maxStorageBufferBindingSize");
+  assignUserBuffer({binding, buffer, 0, WGPU_WHOLE_SIZE}, bytesPerPixel);
+}
+
+void Renderer::assignUserBuffer(const gpu::BufferBinding& b, uint32_t bytesPerPixel) {
   const auto& decls = program_.userBindings();
   for (size_t i = 0; i < decls.size(); ++i) {
-    if (decls[i].binding != binding) continue;
-    userBuffers_[i] = {binding, buffer, offset, size};
-    if (std::all_of(userBuffers_.begin(), userBuffers_.end(), [](const auto& b) { return b.buffer != nullptr; }))
+    if (decls[i].binding != b.binding) continue;
+    userBuffers_[i] = b;
+    userBytesPerPixel_[i] = bytesPerPixel;
+    if (std::all_of(userBuffers_.begin(), userBuffers_.end(), [](const auto& u) { return u.buffer != nullptr; }))
       rebuildUserGroup();
     return;
   }
-  throw Error("setUserBuffer: the program declares no @group(3) @binding(" + std::to_string(binding) + ")");
+  throw Error("setUserBuffer: the program declares no @group(3) @binding(" + std::to_string(b.binding) + ")");
 }
 
 void Renderer::rebuildUserGroup() {
-  userGroup_ = gpu::createBindGroup(device_, program_.user_.get(), userBuffers_, "user bindings (group 3)");
+  userGroups_.clear();
+  const bool perTile = std::any_of(userBytesPerPixel_.begin(), userBytesPerPixel_.end(), [](uint32_t b) { return b > 0; });
+  for (size_t t = 0; t < (perTile ? tiles_.size() : 1); ++t) {
+    std::vector<gpu::BufferBinding> bindings = userBuffers_;
+    for (size_t i = 0; i < bindings.size(); ++i)
+      if (userBytesPerPixel_[i] > 0) {
+        // Tiles start at multiples of 64 pixels: offsets keep minStorageBufferOffsetAlignment (<= 256).
+        bindings[i].offset = uint64_t(tiles_[t].first) * userBytesPerPixel_[i];
+        bindings[i].size = uint64_t(tiles_[t].pixels) * userBytesPerPixel_[i];
+      }
+    userGroups_.push_back(gpu::createBindGroup(device_, program_.user_.get(), bindings, "user bindings (group 3)"));
+  }
 }
 
 void Renderer::renderFrame(const Camera& camera) {
   using namespace gpu;
-  if (!userGroup_) {
+  if (userGroups_.empty()) {
     std::string missing;
     for (size_t i = 0; i < userBuffers_.size(); ++i)
       if (userBuffers_[i].buffer == nullptr) missing += " " + program_.userBindings()[i].name;
@@ -395,7 +419,7 @@ void Renderer::renderFrame(const Camera& camera) {
           .bindGroup(0, tile.group0.get(), {offset(entry)})
           .bindGroup(1, scene_.bindGroup())
           .bindGroup(2, group2)
-          .bindGroup(3, userGroup_.get());
+          .bindGroup(3, userGroups_[std::min(t, userGroups_.size() - 1)].get());
     };
     const auto pixelsGrid = grid(tile.pixels, maxX);
     const bool lastTile = t + 1 == tiles_.size();

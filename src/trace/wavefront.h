@@ -111,6 +111,10 @@ class Renderer {
 
   // Binds a buffer to a @group(3) binding the program declares (all must be set before rendering).
   void setUserBuffer(uint32_t binding, WGPUBuffer buffer, uint64_t offset = 0, uint64_t size = WGPU_WHOLE_SIZE);
+  // Binds `bytesPerPixel` bytes per pixel of `buffer` (the whole image, row-major) so that each tile
+  // sees only its own pixels: the shader indexes it by rtTilePixelIndex(). For per-pixel outputs
+  // larger than one binding may be (an 8K AOV on a 128 MiB binding limit).
+  void setUserBufferPerPixel(uint32_t binding, WGPUBuffer buffer, uint32_t bytesPerPixel);
 
   // Records and submits one frame: one sample per pixel, added to the accumulated image. The first
   // frame goes to the queue one stage at a time, so that a stage that never finishes (an endless loop
@@ -154,6 +158,7 @@ class Renderer {
     gpu::Buffer frame;
     gpu::BindGroupHandle group0;
   };
+  void assignUserBuffer(const gpu::BufferBinding& binding, uint32_t bytesPerPixel);
   void rebuildUserGroup();
   [[nodiscard]] std::string stageLabel(const std::string& pass, size_t tile) const;
 
@@ -170,8 +175,10 @@ class Renderer {
   uint32_t samples_ = 0;
   uint64_t frameIndex_ = 0;
   gpu::Buffer params_, rays_, payloads_, counters_, indirect_;
-  gpu::BindGroupHandle argsGroup_, emptyGroup_, userGroup_;
+  gpu::BindGroupHandle argsGroup_, emptyGroup_;
+  std::vector<gpu::BindGroupHandle> userGroups_;  // one per tile, or one for all
   std::vector<gpu::BufferBinding> userBuffers_;
+  std::vector<uint32_t> userBytesPerPixel_;       // per binding: 0, or bound per tile
   std::vector<Tile> tiles_;
   std::unique_ptr<gpu::PassTimer> timer_;
   std::vector<std::string> passNames_;

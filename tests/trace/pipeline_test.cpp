@@ -229,6 +229,40 @@ TEST(Pipeline, FramesWithMorePassesThanAQuerySetHoldsRender) {
   EXPECT_EQ(t->microseconds.size(), gpu::kMaxTimedPasses);
 }
 
+// A buffer bound per pixel is sliced per tile: every pixel writes its own row-major index through
+// rtTilePixelIndex(), into a poisoned buffer, across 21 tiles.
+TEST(Pipeline, PerPixelUserBuffersAreSlicedPerTile) {
+  Fixture f;
+  const char* program = R"(
+struct Payload { unused: u32 }
+@group(3) @binding(0) var<storage, read_write> perPixel: array<vec4u>;
+fn mark() {
+  let id = rtLaunchId();
+  perPixel[rtTilePixelIndex()] = vec4u(id.y * rtLaunchSize().x + id.x, id.x, id.y, 7u);
+}
+fn raygen() { rtEmitPrimaryRay(rtCameraRay(vec2f(0.5)), Payload(0u)); }
+fn closesthit(p: Payload, hit: RtHit) { mark(); }
+fn miss(p: Payload, ray: RtRayDesc) { mark(); }
+)";
+  WavefrontProgram prog(f.device, ProgramDesc{program, "test.wgsl", 1, true});
+  const uint32_t w = 96, h = 54;
+  Renderer r(f.device, prog, *f.gpuScene, {w, h, 2, 64 * 1024});
+  ASSERT_GT(r.tileCount(), 1u);
+  gpu::Buffer out = gpu::Buffer::create(f.device, uint64_t(w) * h * 16, WGPUBufferUsage_Storage | WGPUBufferUsage_CopySrc | WGPUBufferUsage_CopyDst,
+                                        "per pixel");
+  gpu::fillWords(f.device, out, 0xDEADBEEFu);
+  r.setUserBufferPerPixel(0, out.get(), 16);
+  r.renderFrame(f.scene.camera);
+  r.waitFrame();
+  const std::vector<uint32_t> words = gpu::readArray<uint32_t>(f.device, out, size_t(w) * h * 4);
+  f.device.throwIfError();
+  for (uint32_t i = 0; i < w * h; ++i) {
+    ASSERT_EQ(words[4 * i], i) << "pixel " << i;
+    ASSERT_EQ(words[4 * i + 1], i % w) << "pixel " << i;
+    ASSERT_EQ(words[4 * i + 3], 7u) << "pixel " << i;
+  }
+}
+
 TEST(Pipeline, SamplesAccumulateAcrossFrames) {
   Fixture f;
   const char* program = R"(
