@@ -18,20 +18,34 @@ namespace rtwave {
 
 namespace {
 
-// The 1-based line of the `k`-th (0-based) statement `keyword` ("v", "vn", "vt") in OBJ text.
-size_t lineOfStatement(std::string_view text, std::string_view keyword, size_t k) {
-  size_t line = 1, seen = 0;
-  for (size_t at = 0; at < text.size();) {
-    const size_t end = std::min(text.find('\n', at), text.size());
-    std::string_view row = text.substr(at, end - at);
-    row.remove_prefix(std::min(row.find_first_not_of(" \t"), row.size()));
-    if (row.size() > keyword.size() && row.compare(0, keyword.size(), keyword) == 0 &&
-        (row[keyword.size()] == ' ' || row[keyword.size()] == '\t') && seen++ == k)
-      return line;
-    at = end + 1;
-    ++line;
+// Calls `visit(offset, row, line)` for each line of OBJ text, split as tinyobjloader splits it (at
+// "\n", "\r\n" and a lone "\r"): `row` is the line from its first character that is not a space or a
+// tab, at byte `offset` of `text`; `line` counts from 1. Stops when `visit` returns true.
+template <typename Visit>
+void forEachLine(std::string_view text, Visit&& visit) {
+  size_t line = 1;
+  for (size_t at = 0; at < text.size(); ++line) {
+    const size_t end = std::min(text.find_first_of("\r\n", at), text.size());
+    const size_t start = std::min(text.find_first_not_of(" \t", at), end);
+    if (visit(start, text.substr(start, end - start), line)) return;
+    at = end + (text.compare(end, 2, "\r\n") == 0 ? 2 : 1);
   }
-  return 0;
+}
+
+// True when `row` is a statement `keyword` (followed by a space or a tab).
+bool isStatement(std::string_view row, std::string_view keyword) {
+  return row.size() > keyword.size() && row.compare(0, keyword.size(), keyword) == 0 &&
+         (row[keyword.size()] == ' ' || row[keyword.size()] == '\t');
+}
+
+// The line of the `k`-th (0-based) statement `keyword` ("v", "vn", "vt") in OBJ text; 0 if none.
+size_t lineOfStatement(std::string_view text, std::string_view keyword, size_t k) {
+  size_t seen = 0, found = 0;
+  forEachLine(text, [&](size_t, std::string_view row, size_t line) {
+    if (isStatement(row, keyword) && seen++ == k) found = line;
+    return found != 0;
+  });
+  return found;
 }
 
 // Every coordinate of `values` (groups of `width`) must be finite: a NaN or an overflowing number
@@ -57,14 +71,10 @@ void requireFinite(const tinyobj::material_t& m, const std::string& name) {
 // (undefined for "vw 0 3e10 1": found by fuzz_obj).
 std::string withoutVertexWeights(std::string_view text) {
   std::string out(text);
-  for (size_t at = 0; at < out.size();) {
-    const size_t start = out.find_first_not_of(" \t", at);
-    if (start != std::string::npos && out.compare(start, 2, "vw") == 0 && start + 2 < out.size() &&
-        (out[start + 2] == ' ' || out[start + 2] == '\t'))
-      out[start] = '#';
-    const size_t end = out.find('\n', at);
-    at = end == std::string::npos ? out.size() : end + 1;
-  }
+  forEachLine(text, [&](size_t offset, std::string_view row, size_t) {
+    if (isStatement(row, "vw")) out[offset] = '#';
+    return false;
+  });
   return out;
 }
 

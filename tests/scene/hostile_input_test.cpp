@@ -195,6 +195,8 @@ TEST(HostileObj, NonFiniteNumbersAreErrorsNamingTheLine) {
   expectObjError("v 0 0 0\nv 1 0 0\n# a comment\nv 1e40 0 0\nf 1 2 3\n", "hostile.obj:4: v 3 has a coordinate that is not a finite float");
   expectObjError("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1e39\nf 1//1 2//1 3//1\n", "hostile.obj:4: vn 1");
   expectObjError("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\n  vt -1e39 0\nf 1/1 2/2 3/1\n", "hostile.obj:5: vt 2");
+  // Old Mac line ends count as lines, as tinyobjloader reads them; CRLF counts once.
+  expectObjError("v 0 0 0\rv 1 0 0\r\nv 1e40 0 0\nf 1 2 3\n", "hostile.obj:3: v 3");
 }
 
 TEST(HostileObj, NonFiniteMaterialValuesAreErrors) {
@@ -269,7 +271,7 @@ TEST(HostileFiles, RegressionFilesLoadOrFailCleanly) {
     }
     EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0);
   }
-  EXPECT_GE(files, 9u) << "the regression files are missing";
+  EXPECT_GE(files, 10u) << "the regression files are missing";
 }
 
 }  // namespace
