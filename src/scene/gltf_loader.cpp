@@ -8,7 +8,6 @@
 #include <climits>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <map>
 #include <optional>
 
@@ -536,15 +535,10 @@ Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const s
 }  // namespace
 
 Scene loadGltf(const std::filesystem::path& file, LoadWarnings* warnings) {
-  const std::string name = file.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) throw SceneError(name + ": no such file");
-  std::ifstream in(file, std::ios::binary);
-  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in && !in.eof()) throw SceneError(name + ": cannot be read");
+  const std::string bytes = readSceneFile(file);
   std::string baseDir = file.parent_path().string();
   if (baseDir.empty()) baseDir = ".";
-  return parseGltf(bytes, name, baseDir, warnings);
+  return parseGltf({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()}, file.string(), baseDir, warnings);
 }
 
 Scene loadGltfFromMemory(std::span<const uint8_t> bytes, const std::string& name, LoadWarnings* warnings) {

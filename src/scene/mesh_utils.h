@@ -1,11 +1,16 @@
 // Helpers the loaders and procedural scenes share.
 #pragma once
 
+#include <filesystem>
+#include <string>
 #include <vector>
 
 #include "rtwave/scene.h"
 
 namespace rtwave {
+
+// The whole of a scene file. Throws SceneError("<file>: no such file" / "cannot be read").
+std::string readSceneFile(const std::filesystem::path& file);
 
 // Area-weighted vertex normals from the mesh's triangles (degenerate triangles contribute nothing;
 // a vertex no triangle touches gets +Y).

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <sstream>
 #include <tuple>
@@ -205,16 +204,11 @@ Scene buildObjScene(std::string_view text, tinyobj::MaterialReader& materialRead
 }  // namespace
 
 Scene loadObj(const std::filesystem::path& file, LoadWarnings* warnings) {
-  const std::string name = file.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) throw SceneError(name + ": no such file");
-  std::ifstream in(file, std::ios::binary);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in && !in.eof()) throw SceneError(name + ": cannot be read");
+  const std::string text = readSceneFile(file);
   std::filesystem::path dir = file.parent_path();
   if (dir.empty()) dir = ".";
   tinyobj::MaterialFileReader materials(dir.string() + "/");
-  return buildObjScene(text, materials, name, dir, warnings);
+  return buildObjScene(text, materials, file.string(), dir, warnings);
 }
 
 Scene loadObjFromMemory(std::string_view obj, std::string_view mtl, const std::string& name, LoadWarnings* warnings) {
