@@ -415,7 +415,6 @@ bool Device::waitWithinTimeout(WGPUFuture future) const {
   return false;
 }
 
-bool Device::hung() const noexcept { return state_->hung; }
 double Device::gpuTimeoutSeconds() const noexcept { return state_->gpuTimeoutSeconds; }
 
 WGPUFuture Device::submittedWorkDone() const {

@@ -102,7 +102,6 @@ class Device {
   void wait(WGPUFuture future) const;
   // The same without throwing, for destructors: false on a timeout (or when already hung).
   [[nodiscard]] bool tryWait(WGPUFuture future) const noexcept;
-  [[nodiscard]] bool hung() const noexcept;
   [[nodiscard]] double gpuTimeoutSeconds() const noexcept;
   // Reports a timeout found by a tryWait: calls DeviceOptions::onGpuTimeout, then throws GpuTimeoutError.
   [[noreturn]] void failTimeout(const std::string& message) const;

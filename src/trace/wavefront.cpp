@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <utility>
 #include <regex>
 
 #include "gpu/commands.h"
@@ -316,9 +317,14 @@ void Renderer::setUserBuffer(uint32_t binding, WGPUBuffer buffer, uint64_t offse
 }
 
 void Renderer::setUserBufferPerPixel(uint32_t binding, WGPUBuffer buffer, uint32_t bytesPerPixel) {
+  const std::string what = "setUserBufferPerPixel: " + std::to_string(bytesPerPixel) + " bytes per pixel";
+  if (bytesPerPixel == 0 || bytesPerPixel % 4 != 0) throw Error(what + ": storage bindings come in multiples of 4 bytes");
   if (uint64_t(tilePixels_) * bytesPerPixel > device_.limits().maxStorageBufferBindingSize)
-    throw Error("setUserBufferPerPixel: " + std::to_string(bytesPerPixel) + " bytes per pixel of a " + std::to_string(tilePixels_) +
-                "-pixel tile exceed the device's maxStorageBufferBindingSize");
+    throw Error(what + " of a " + std::to_string(tilePixels_) + "-pixel tile exceed the device's maxStorageBufferBindingSize");
+  // Tile t starts at byte t * tilePixels * bytesPerPixel, which must be a legal binding offset.
+  if (tiles_.size() > 1 && uint64_t(tilePixels_) * bytesPerPixel % device_.limits().minStorageBufferOffsetAlignment != 0)
+    throw Error(what + " of " + std::to_string(tilePixels_) + "-pixel tiles do not start at multiples of the device's "
+                "minStorageBufferOffsetAlignment (" + std::to_string(device_.limits().minStorageBufferOffsetAlignment) + ")");
   assignUserBuffer({binding, buffer, 0, WGPU_WHOLE_SIZE}, bytesPerPixel);
 }
 
@@ -341,8 +347,7 @@ void Renderer::rebuildUserGroup() {
   for (size_t t = 0; t < (perTile ? tiles_.size() : 1); ++t) {
     std::vector<gpu::BufferBinding> bindings = userBuffers_;
     for (size_t i = 0; i < bindings.size(); ++i)
-      if (userBytesPerPixel_[i] > 0) {
-        // Tiles start at multiples of 64 pixels: offsets keep minStorageBufferOffsetAlignment (<= 256).
+      if (userBytesPerPixel_[i] > 0) {  // aligned: setUserBufferPerPixel checked it
         bindings[i].offset = uint64_t(tiles_[t].first) * userBytesPerPixel_[i];
         bindings[i].size = uint64_t(tiles_[t].pixels) * userBytesPerPixel_[i];
       }
@@ -402,7 +407,7 @@ void Renderer::renderFrame(const Camera& camera) {
   auto cut = [&](const std::string& stage) {
     if (!checked) return;
     device_.submit(encoder.finish());
-    pending_.push_back({stage, device_.submittedWorkDone()});
+    pending_ = PendingWork{stage, device_.submittedWorkDone()};
     waitFrame();
     encoder = CommandEncoder(device_, "rtwave frame");
   };
@@ -429,13 +434,13 @@ void Renderer::renderFrame(const Camera& camera) {
         bindStage(pass, program_.megakernel_.get(), 0, emptyGroup_.get());
         pass.dispatch(pixelsGrid[0], pixelsGrid[1]);
       }
-      cut(stageLabel("MEGAKERNEL", t));
+      cut(stageLabel("MEGAKERNEL", {}, t));
       {
         ComputePass pass(encoder.get(), "RESOLVE", timer_->pass(timed++));
         bindStage(pass, program_.resolve_.get(), entriesPerTile - 1, emptyGroup_.get());
         pass.dispatch(pixelsGrid[0], pixelsGrid[1]);
       }
-      if (!lastTile) cut(stageLabel("RESOLVE", t));
+      if (!lastTile) cut(stageLabel("RESOLVE", {}, t));
       continue;
     }
     {
@@ -443,7 +448,7 @@ void Renderer::renderFrame(const Camera& camera) {
       bindStage(pass, program_.generate_.get(), 0, emptyGroup_.get());
       pass.dispatch(pixelsGrid[0], pixelsGrid[1]);
     }
-    cut(stageLabel("GENERATE", t));
+    cut(stageLabel("GENERATE", {}, t));
     for (uint32_t b = 0; b < program_.maxDepth(); ++b) {
       {
         ComputePass pass(encoder.get(), "PREP", timer_->pass(timed++));
@@ -458,36 +463,35 @@ void Renderer::renderFrame(const Camera& camera) {
         bindStage(pass, program_.trace_.get(), 1 + b, emptyGroup_.get());
         pass.dispatchIndirect(indirect_.get(), 0);
       }
-      cut(stageLabel("TRACE " + std::to_string(b), t));
+      cut(stageLabel("TRACE", b, t));
       {
         ComputePass pass(encoder.get(), "SHADE", timer_->pass(timed++));
         bindStage(pass, program_.shade_.get(), 1 + b, emptyGroup_.get());
         pass.dispatchIndirect(indirect_.get(), 0);
       }
-      cut(stageLabel("SHADE " + std::to_string(b), t));
+      cut(stageLabel("SHADE", b, t));
     }
     {
       ComputePass pass(encoder.get(), "RESOLVE", timer_->pass(timed++));
       bindStage(pass, program_.resolve_.get(), entriesPerTile - 1, emptyGroup_.get());
       pass.dispatch(pixelsGrid[0], pixelsGrid[1]);
     }
-    if (!lastTile) cut(stageLabel("RESOLVE", t));
+    if (!lastTile) cut(stageLabel("RESOLVE", {}, t));
   }
   timer_->endFrame(encoder.get(), timed, frameIndex_);
   device_.submit(encoder.finish());
-  pending_.push_back({checked ? stageLabel("RESOLVE", tiles_.size() - 1)
-                              : "frame " + std::to_string(frameIndex_) + " (its raygen, closesthit, miss or resolve)",
-                      device_.submittedWorkDone()});
+  pending_ = PendingWork{checked ? stageLabel("RESOLVE", {}, tiles_.size() - 1)
+                                  : "frame " + std::to_string(frameIndex_) + " (its raygen, closesthit, miss or resolve)",
+                         device_.submittedWorkDone()};
   ++frameIndex_;
   timer_->submitted();
 }
 
-// "SHADE 2" -> "SHADE round 2 (closesthit or miss)", with the tile when there are several.
-std::string Renderer::stageLabel(const std::string& pass, size_t tile) const {
-  std::string label = pass;
-  if (pass.rfind("TRACE ", 0) == 0) label = "TRACE round " + pass.substr(6);
-  else if (pass.rfind("SHADE ", 0) == 0) label = "SHADE round " + pass.substr(6) + " (closesthit or miss)";
-  else if (pass == "GENERATE") label += " (raygen)";
+std::string Renderer::stageLabel(std::string_view pass, std::optional<uint32_t> round, size_t tile) const {
+  std::string label(pass);
+  if (round) label += " round " + std::to_string(*round);
+  if (pass == "GENERATE") label += " (raygen)";
+  else if (pass == "SHADE") label += " (closesthit or miss)";
   else if (pass == "RESOLVE") label += " (resolve)";
   else if (pass == "MEGAKERNEL") label += " (raygen, closesthit or miss)";
   if (tiles_.size() > 1) label += " of tile " + std::to_string(tile) + "/" + std::to_string(tiles_.size());
@@ -495,14 +499,11 @@ std::string Renderer::stageLabel(const std::string& pass, size_t tile) const {
 }
 
 void Renderer::waitFrame() const {
-  for (const PendingWork& work : pending_)
-    if (!device_.tryWait(work.done)) {
-      const std::string stage = work.stage;
-      pending_.clear();
-      device_.failTimeout(program_.file() + ": " + stage + " did not finish within " +
-                          gpu::formatSeconds(device_.gpuTimeoutSeconds()) + " (the GPU timeout): an endless loop in a user stage?");
-    }
-  pending_.clear();
+  if (!pending_) return;
+  const PendingWork work = *std::exchange(pending_, std::nullopt);
+  if (!device_.tryWait(work.done))
+    device_.failTimeout(program_.file() + ": " + work.stage + " did not finish within " +
+                        gpu::formatSeconds(device_.gpuTimeoutSeconds()) + " (the GPU timeout): an endless loop in a user stage?");
 }
 
 std::vector<float> Renderer::readImage() const {

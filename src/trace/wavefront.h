@@ -10,7 +10,9 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "gpu/buffer.h"
@@ -160,7 +162,8 @@ class Renderer {
   };
   void assignUserBuffer(const gpu::BufferBinding& binding, uint32_t bytesPerPixel);
   void rebuildUserGroup();
-  [[nodiscard]] std::string stageLabel(const std::string& pass, size_t tile) const;
+  // "SHADE round 2 (closesthit or miss) of tile 3/21": what a timeout names.
+  [[nodiscard]] std::string stageLabel(std::string_view pass, std::optional<uint32_t> round, size_t tile) const;
 
   struct PendingWork {
     std::string stage;  // what a timeout names
@@ -182,7 +185,8 @@ class Renderer {
   std::vector<Tile> tiles_;
   std::unique_ptr<gpu::PassTimer> timer_;
   std::vector<std::string> passNames_;
-  mutable std::vector<PendingWork> pending_;  // submitted, not yet waited for, in queue order
+  // The last submission not yet waited for: renderFrame waits before recording, so there is at most one.
+  mutable std::optional<PendingWork> pending_;
 };
 
 }  // namespace rtwave
