@@ -46,6 +46,7 @@ endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(nlohmann_json REQUIRED)  # tinygltf's JSON parser, also used to check a file before it
+find_package(OpenEXR 3 REQUIRED)      # .exr output
 
 # ---- the CPU core: scenes, loaders, acceleration structures, the CPU reference ----
 add_library(rtwave_core STATIC
@@ -53,10 +54,11 @@ add_library(rtwave_core STATIC
   src/accel/scene_accel.cpp
   src/accel/tlas.cpp
   src/cpu/reference_tracer.cpp
+  src/image/display.cpp
+  src/image/image_io.cpp
   src/math/math.cpp
   src/scene/camera.cpp
   src/scene/gltf_loader.cpp
-  src/scene/image_io.cpp
   src/scene/mesh_builder.cpp
   src/scene/mesh_utils.cpp
   src/scene/obj_loader.cpp
@@ -64,7 +66,7 @@ add_library(rtwave_core STATIC
   src/scene/scene.cpp
 )
 target_include_directories(rtwave_core PUBLIC include src)
-target_link_libraries(rtwave_core PRIVATE PkgConfig::STB nlohmann_json::nlohmann_json rtwave_warnings)
+target_link_libraries(rtwave_core PRIVATE PkgConfig::STB nlohmann_json::nlohmann_json OpenEXR::OpenEXR rtwave_warnings)
 
 if(RTWAVE_FUZZ)
   add_subdirectory(fuzz)
@@ -105,12 +107,15 @@ add_library(rtwave STATIC
 rtwave_embed_wgsl(rtwave NAMESPACE rtwave::wgsl FILES
   src/accel/tlas_build.wgsl
   src/trace/rt_scene.wgsl
+  src/trace/rt_materials.wgsl
   src/trace/rt_stages.wgsl
+  src/trace/rt_lights.wgsl
   src/trace/wavefront.wgsl
   src/trace/megakernel.wgsl
   examples/triangle/triangle.wgsl
   examples/stress/stress.wgsl
   examples/sponza/sponza.wgsl
+  examples/pathtracer/pathtracer.wgsl
   src/programs/aov.wgsl
 )
 target_include_directories(rtwave PUBLIC include src)

@@ -1,6 +1,8 @@
 #include "frame_setup.h"
 
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -10,6 +12,30 @@
 #include "slow_notice.h"
 
 namespace rtwave::cli {
+
+namespace {
+
+// "a,b,c,..." -> floats; throws CLI::ValidationError naming the item that is not a number.
+std::vector<float> parseNumbers(const std::string& text) {
+  std::vector<float> v;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    try {
+      size_t used = 0;
+      v.push_back(std::stof(item, &used));
+      if (used != item.size() || !std::isfinite(v.back())) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw CLI::ValidationError("\"" + item + "\" is not a finite number");
+    }
+  }
+  return v;
+}
+
+bool looksNumeric(const std::string& text) {
+  return !text.empty() && text.find_first_not_of("0123456789+-.,eE ") == std::string::npos;
+}
+
+}  // namespace
 
 std::pair<uint32_t, uint32_t> parseSize(const std::string& text) {
   unsigned w = 0, h = 0;
@@ -22,17 +48,7 @@ std::pair<uint32_t, uint32_t> parseSize(const std::string& text) {
 
 Camera parseCamera(const std::string& text, const Camera& fallback) {
   if (text.empty()) return fallback;
-  std::vector<float> v;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');) {
-    try {
-      size_t used = 0;
-      v.push_back(std::stof(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw CLI::ValidationError("\"" + item + "\" is not a number");
-    }
-  }
+  const std::vector<float> v = parseNumbers(text);
   Camera c = fallback;
   if (v.size() == 7) {
     c = {{v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {0, 1, 0}, v[6]};
@@ -47,13 +63,74 @@ Camera parseCamera(const std::string& text, const Camera& fallback) {
   return c;
 }
 
+ImageKind imageKind(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".png") return ImageKind::Png;
+  if (ext == ".pfm") return ImageKind::Pfm;
+  if (ext == ".exr") return ImageKind::Exr;
+  throw CLI::ValidationError("\"" + path + "\": the output's extension must be .png (tone-mapped, sRGB), .pfm or .exr " +
+                             "(linear radiance)");
+}
+
+std::vector<uint8_t> displayPixels(const WavefrontProgram& program, const std::vector<float>& rgba,
+                                   const DisplayTransform& display) {
+  return program.hasResolve() ? toRgba8(rgba) : toDisplayRgba8(rgba, display);
+}
+
+void addDisplayOptions(CLI::App* cmd, DisplayTransform& display) {
+  cmd->add_option_function<std::string>(
+         "--tonemap", [&display](const std::string& name) { display.tonemap = *parseTonemap(name); },
+         "tone curve for PNG output and the window, before sRGB encoding: none (clamp), reinhard, aces, agx "
+         "(default: none). .pfm/.exr hold linear radiance, untouched; programs with their own resolve are not "
+         "tone-mapped")
+      ->check(CLI::IsMember({"none", "reinhard", "aces", "agx"}));
+  cmd->add_option("--exposure", display.exposureEv, "exposure in stops (EV) for PNG output and the window: radiance x 2^EV")
+      ->capture_default_str()
+      ->check(CLI::Range(-64.0f, 64.0f));
+}
+
+void applyLighting(const FrameOptions& o, Scene& scene) {
+  if (!o.env.empty()) {
+    Environment env;
+    if (looksNumeric(o.env)) {
+      const std::vector<float> c = parseNumbers(o.env);
+      if (c.size() != 3 || c[0] < 0 || c[1] < 0 || c[2] < 0)
+        throw Error("--env " + o.env + ": needs R,G,B (three non-negative numbers, linear radiance) or an .hdr file");
+      env.color = {c[0], c[1], c[2]};
+    } else {
+      env.map = loadEnvironmentMap(o.env);
+      env.color = {1, 1, 1};
+    }
+    scene.environment = std::move(env);
+  }
+  scene.environment.intensity *= o.envIntensity;
+  if (!o.sun.empty()) {
+    if (o.sun == "off") {
+      scene.sun.enabled = false;
+    } else {
+      const std::vector<float> v = parseNumbers(o.sun);
+      if (v.size() != 3 && v.size() != 6)
+        throw Error("--sun " + o.sun + ": needs off, x,y,z (the direction towards the sun) or x,y,z,r,g,b (and its irradiance)");
+      const Vec3 d{v[0], v[1], v[2]};
+      if (length(d) == 0) throw Error("--sun " + o.sun + ": the direction is zero");
+      scene.sun.enabled = true;
+      scene.sun.direction = normalize(d);
+      if (v.size() == 6) {
+        if (v[3] < 0 || v[4] < 0 || v[5] < 0) throw Error("--sun " + o.sun + ": the colour must not be negative");
+        scene.sun.color = {v[3], v[4], v[5]};
+      }
+    }
+  }
+}
+
 void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
   cmd->add_option("scene", o.scene, "triangle, cubes:N (1..64), atrium, or a .gltf/.glb/.obj file")->required();
   std::string programs;
   for (const BuiltinProgram& p : builtinPrograms()) programs += (programs.empty() ? "" : ", ") + p.name;
   cmd->add_option("--program", o.program,
                   "built-in program (" + programs + ") or a .wgsl file (default: triangle for the triangle scene, "
-                  "stress for cubes:N, sponza otherwise)");
+                  "stress for cubes:N, pathtracer otherwise)");
   cmd->add_option("--size", o.size, "image size WIDTHxHEIGHT")->capture_default_str()->check([](const std::string& s) {
     try {
       parseSize(s);
@@ -82,6 +159,18 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
   cmd->add_option("--max-depth", o.maxDepth, "rounds of TRACE + SHADE (default: the program's; 0 keeps it)")
       ->capture_default_str()
       ->check(CLI::Range(0, 64));
+  cmd->add_option("--mode", o.mode, "how the stages are scheduled: wavefront (kernels handing rays on through buffers) or "
+                                    "megakernel (one kernel per pixel, for A/B comparisons)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"wavefront", "megakernel"}));
+  cmd->add_option("--env", o.env,
+                  "environment: R,G,B (uniform radiance, linear) or an equirectangular Radiance .hdr file (importance-"
+                  "sampled); replaces the scene's sky and ambient (default: the scene's)");
+  cmd->add_option("--env-intensity", o.envIntensity, "multiplies the environment's radiance")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0f, 1e30f));
+  cmd->add_option("--sun", o.sun, "off, or x,y,z[,r,g,b]: the direction towards the sun and its irradiance, linear "
+                                  "(default: the scene's)");
   cmd->add_option("--gpu-timeout", o.gpuTimeout,
                   "seconds a frame's GPU work may run before rtwave reports the stage that did not finish and exits "
                   "(an endless loop in a user stage); 0: no limit")
@@ -96,7 +185,7 @@ namespace {
 std::string defaultProgramFor(const std::string& scene) {
   if (scene == "triangle") return "triangle";
   if (scene.rfind("cubes:", 0) == 0) return "stress";
-  return "sponza";
+  return "pathtracer";
 }
 
 }  // namespace
@@ -144,12 +233,14 @@ FrameSetup prepareFrame(const FrameOptions& o, const std::string* sourceOverride
   LoadWarnings warnings;
   s.scene = loadScene(o.scene, &warnings);
   for (const std::string& w : warnings.messages) std::cerr << "rtwave: warning: " << w << "\n";
+  applyLighting(o, s.scene);
   s.accel = buildSceneAccel(s.scene);
   s.gpuScene = std::make_unique<GpuScene>(s.device, s.scene, s.accel);
   for (const std::string& note : s.gpuScene->notes()) std::cerr << "rtwave: note: " << note << "\n";
   {
     SlowNotice notice("compiling the pipelines of " + file + "...");
-    s.program = std::make_unique<WavefrontProgram>(s.device, ProgramDesc{source, file, maxDepth, true});
+    const ExecutionMode mode = o.mode == "megakernel" ? ExecutionMode::Megakernel : ExecutionMode::Wavefront;
+    s.program = std::make_unique<WavefrontProgram>(s.device, ProgramDesc{source, file, maxDepth, true, mode});
   }
   s.camera = parseCamera(o.camera, s.scene.camera);
   return s;

@@ -18,6 +18,11 @@ struct FrameOptions {
   std::string camera;    // "ex,ey,ez,tx,ty,tz,fov" or "ex,ey,ez,tx,ty,tz,ux,uy,uz,fov"; empty: the scene's
   uint32_t maxDepth = 0; // 0: the program's own
   std::string adapter;
+  std::string mode = "wavefront";  // or "megakernel" (ExecutionMode)
+  // Lighting (SPEC §7). Empty: the scene's own.
+  std::string env;                 // "R,G,B" (uniform radiance, linear) or an equirectangular .hdr file
+  float envIntensity = 1.0f;       // multiplies the environment, the scene's or --env's
+  std::string sun;                 // "off", or "x,y,z[,r,g,b]" (towards the sun; irradiance)
   // The GPU watchdog (DeviceOptions::gpuTimeoutSeconds). A whole 7680x4320 atrium frame of the
   // sponza program (depth 2) took 154 s on lavapipe with 2 busy cores: the default leaves room for
   // deeper programs at 8K.
@@ -26,8 +31,14 @@ struct FrameOptions {
 };
 
 // Registers the shared options on `cmd` (SCENE positional, --program, --size, --camera, --max-depth,
-// --adapter, --gpu-timeout).
+// --mode, --env, --env-intensity, --sun, --adapter, --gpu-timeout).
 void addFrameOptions(CLI::App* cmd, FrameOptions& options);
+
+// --tonemap and --exposure: how linear radiance becomes a PNG or a window's pixels.
+void addDisplayOptions(CLI::App* cmd, DisplayTransform& display);
+
+// The scene's lights as --env, --env-intensity and --sun change them. Throws rtwave::Error.
+void applyLighting(const FrameOptions& options, Scene& scene);
 
 struct FrameSetup {
   gpu::Device device;
@@ -48,6 +59,16 @@ FrameSetup prepareFrame(const FrameOptions& options, const std::string* sourceOv
 // renderer.renderFrame + waitFrame for a renderer's first frame, with one line saying so when it takes
 // over 2 s: lavapipe compiles each pipeline when it first runs.
 void renderFirstFrame(Renderer& renderer, const Camera& camera, const std::string& programFile);
+
+// The 8-bit image shown or written as PNG: a program without a resolve stage outputs linear radiance,
+// which goes through `display` (tone curve, exposure, sRGB); a program with one already wrote
+// display values.
+std::vector<uint8_t> displayPixels(const WavefrontProgram& program, const std::vector<float>& rgba,
+                                   const DisplayTransform& display);
+
+// Output files by extension: .png (8-bit, display-referred), .pfm and .exr (linear floats).
+enum class ImageKind { Png, Pfm, Exr };
+ImageKind imageKind(const std::string& path);  // throws CLI::ValidationError for anything else
 
 // "WxH" -> (W, H); throws CLI::ValidationError.
 std::pair<uint32_t, uint32_t> parseSize(const std::string& text);

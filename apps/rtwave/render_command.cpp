@@ -1,4 +1,4 @@
-// rtwave render SCENE: renders to PNG (or PFM), or writes a first-hit AOV.
+// rtwave render SCENE: renders to PNG, PFM or OpenEXR, or writes a first-hit AOV.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,14 +15,11 @@ namespace {
 
 struct RenderOptions {
   FrameOptions frame;
+  DisplayTransform display;
   uint32_t spp = 1;
   std::string output = "render.png";
   std::string aov;
 };
-
-bool endsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
 
 // "[=====     ] 12/64 samples, 3.1 s left" on one line of stderr, once the render has taken a second,
 // redrawn at most 10 times a second (and once at the end).
@@ -95,8 +92,11 @@ int runRender(const RenderOptions& o) {
     renderer.setUserBufferPerPixel(1, out.get(), 16);
     renderFirstFrame(renderer, s.camera, s.programName);
     const std::vector<float> values = gpu::readArray<float>(s.device, out, size_t(s.width) * s.height * 4);
-    if (endsWith(o.output, ".pfm")) writePfm(o.output, s.width, s.height, values);
-    else writePng(o.output, s.width, s.height, aovToPng(kind, values));
+    switch (imageKind(o.output)) {
+      case ImageKind::Pfm: writePfm(o.output, s.width, s.height, values); break;
+      case ImageKind::Exr: writeExr(o.output, s.width, s.height, values); break;
+      case ImageKind::Png: writePng(o.output, s.width, s.height, aovToPng(kind, values)); break;
+    }
   } else {
     FrameSetup s = prepareFrame(o.frame);
     Renderer renderer(s.device, *s.program, *s.gpuScene, {s.width, s.height});
@@ -114,8 +114,11 @@ int runRender(const RenderOptions& o) {
     const FrameStats stats = renderer.readStats();
     if (stats.overflowed > 0)
       std::cerr << "rtwave: warning: " << stats.overflowed << " rays of the last frame found the ray buffer full and were not traced\n";
-    if (endsWith(o.output, ".pfm")) writePfm(o.output, s.width, s.height, image);
-    else writePng(o.output, s.width, s.height, toRgba8(image));
+    switch (imageKind(o.output)) {
+      case ImageKind::Pfm: writePfm(o.output, s.width, s.height, image); break;
+      case ImageKind::Exr: writeExr(o.output, s.width, s.height, image); break;
+      case ImageKind::Png: writePng(o.output, s.width, s.height, displayPixels(*s.program, image, o.display)); break;
+    }
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << "wrote " << o.output << " (" << o.frame.size << ", " << (o.aov.empty() ? std::to_string(o.spp) + " spp" : "aov " + o.aov)
@@ -126,11 +129,23 @@ int runRender(const RenderOptions& o) {
 }  // namespace
 
 Command addRenderCommand(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand("render", "Render a scene to a PNG (or PFM) image");
+  CLI::App* cmd = app.add_subcommand("render", "Render a scene to a PNG, PFM or OpenEXR image");
   auto o = std::make_shared<RenderOptions>();
   addFrameOptions(cmd, o->frame);
+  addDisplayOptions(cmd, o->display);
   cmd->add_option("--spp", o->spp, "samples per pixel, accumulated")->capture_default_str()->check(CLI::Range(1, 1 << 16));
-  cmd->add_option("-o,--output", o->output, "output file: .png, or .pfm for floats")->capture_default_str();
+  cmd->add_option("-o,--output", o->output,
+                  ".png (tone-mapped with --tonemap/--exposure, sRGB-encoded), or .pfm / .exr (linear radiance: the mean "
+                  "over samples, no tone mapping, exposure or sRGB)")
+      ->capture_default_str()
+      ->check([](const std::string& path) {
+        try {
+          imageKind(path);
+          return std::string();
+        } catch (const CLI::ValidationError& e) {
+          return std::string(e.what());
+        }
+      });
   cmd->add_option("--aov", o->aov,
                   "write a first-hit quantity instead: depth (hit distance along the normalized ray; +inf for a miss), "
                   "normal (world shading normal; 0 for a miss), instance or primitive (index; -1 for a miss)")

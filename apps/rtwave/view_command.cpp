@@ -22,6 +22,7 @@ namespace {
 
 struct ViewOptions {
   FrameOptions frame;
+  DisplayTransform display;
   uint32_t frames = 0;  // 0: until the window closes
   std::string screenshot;
   bool animate = false;
@@ -118,7 +119,7 @@ int runView(const ViewOptions& o) {
     renderer.renderFrame(fly.camera());
     // The GPU watchdog: a frame that never finishes is reported here, before presenting could block on it.
     renderer.waitFrame();
-    window.present(renderer);
+    window.present(renderer, s.program->hasResolve() ? std::nullopt : std::optional<DisplayTransform>(o.display));
     if (auto t = renderer.timer().poll(); t && std::chrono::duration<double>(now - lastHud).count() >= 1.0) {
       lastHud = now;
       rays = renderer.readStats().traced;
@@ -129,7 +130,7 @@ int runView(const ViewOptions& o) {
   }
   s.device.waitIdle();
   if (!o.screenshot.empty()) {
-    writePng(o.screenshot, s.width, s.height, toRgba8(renderer.readImage()));
+    writePng(o.screenshot, s.width, s.height, displayPixels(*s.program, renderer.readImage(), o.display));
     std::cout << "wrote " << o.screenshot << "\n";
   }
   return 0;
@@ -141,6 +142,7 @@ Command addViewCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("view", "Open an interactive window (mouse drag looks, WASD/QE move, Esc quits)");
   auto o = std::make_shared<ViewOptions>();
   addFrameOptions(cmd, o->frame);
+  addDisplayOptions(cmd, o->display);
   cmd->add_option("--frames", o->frames, "render this many frames, then close (0: until closed)")->capture_default_str();
   cmd->add_option("--screenshot", o->screenshot, "save the last frame to this PNG file");
   cmd->add_flag("--animate", o->animate, "turn every instance each frame (the TLAS is rebuilt on the GPU every frame anyway)");

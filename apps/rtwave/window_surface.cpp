@@ -10,6 +10,7 @@ extern "C" unsigned long glfwGetX11Window(GLFWwindow* window);
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
 
 #include "gpu/commands.h"
@@ -23,9 +24,14 @@ namespace rtwave::cli {
 
 namespace {
 
+// Mirrors struct PresentParams in present.wgsl.
 struct PresentParams {
-  uint32_t width, tileFirst, tilePixels, rowWords, swapRedBlue, pad[3];
+  uint32_t width, tileFirst, tilePixels, rowWords;
+  uint32_t swapRedBlue, frameWords, outputWord, tonemap;
+  float exposureScale;
+  uint32_t encode, pad[2];
 };
+static_assert(sizeof(PresentParams) == 48);
 
 }  // namespace
 
@@ -106,7 +112,7 @@ bool WindowSurface::shouldClose() const { return glfwWindowShouldClose(window_) 
 
 void WindowSurface::setTitle(const std::string& title) { glfwSetWindowTitle(window_, title.c_str()); }
 
-void WindowSurface::present(const Renderer& renderer) {
+void WindowSurface::present(const Renderer& renderer, const std::optional<DisplayTransform>& display) {
   using namespace gpu;
   WGPUSurfaceTexture texture{};
   wgpuSurfaceGetCurrentTexture(surface_.get(), &texture);
@@ -118,15 +124,28 @@ void WindowSurface::present(const Renderer& renderer) {
   const auto tiles = renderer.frameTiles();
   std::vector<WGPUBuffer> frames;
   for (const auto& t : tiles) frames.push_back(t.frame);
-  if (frames != tileFrames_) {
+  const bool displayChanged = display.has_value() != display_.has_value() ||
+                              (display && (display->tonemap != display_->tonemap || display->exposureEv != display_->exposureEv));
+  if (frames != tileFrames_ || displayChanged) {
     tileFrames_ = frames;
+    display_ = display;
     groups_.clear();
     paramStride_ = std::max<uint32_t>(sizeof(PresentParams), device_.limits().minUniformBufferOffsetAlignment);
     params_ = Buffer::create(device_, uint64_t(paramStride_) * tiles.size(), WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst,
                              "present params");
     std::vector<std::byte> ring(params_.size());
     for (size_t t = 0; t < tiles.size(); ++t) {
-      const PresentParams p{width_, tiles[t].first, tiles[t].pixels, rowWords_, format_ == WGPUTextureFormat_BGRA8Unorm ? 1u : 0u, {}};
+      const PresentParams p{width_,
+                            tiles[t].first,
+                            tiles[t].pixels,
+                            rowWords_,
+                            format_ == WGPUTextureFormat_BGRA8Unorm ? 1u : 0u,
+                            kFrameWordsPerPixel,
+                            kFrameOutputWord,
+                            display ? uint32_t(display->tonemap) : 0u,
+                            display ? std::exp2(display->exposureEv) : 1.0f,
+                            display ? 1u : 0u,
+                            {}};
       std::memcpy(ring.data() + t * paramStride_, &p, sizeof p);
       const BufferBinding bindings[] = {{0, params_.get(), 0, sizeof(PresentParams)}, {1, tiles[t].frame}, {2, rows_.get()}};
       groups_.push_back(createBindGroup(device_, layout_.get(), bindings, "present"));

@@ -2,12 +2,14 @@
 // renderer's resolved frame into it.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "gpu/buffer.h"
 #include "gpu/device.h"
 #include "gpu/handle.h"
+#include "image/display.h"
 #include "trace/wavefront.h"
 
 struct GLFWwindow;
@@ -25,8 +27,9 @@ class WindowSurface {
   [[nodiscard]] GLFWwindow* window() const noexcept { return window_; }
   [[nodiscard]] bool shouldClose() const;
   void setTitle(const std::string& title);
-  // Copies the renderer's last resolved frame into the surface and presents it.
-  void present(const Renderer& renderer);
+  // Copies the renderer's last resolved frame into the surface and presents it: through `display`
+  // (tone curve, exposure, sRGB) when given, for linear radiance; as it is otherwise.
+  void present(const Renderer& renderer, const std::optional<DisplayTransform>& display);
 
  private:
   const gpu::Device& device_;
@@ -38,6 +41,7 @@ class WindowSurface {
   gpu::BindGroupLayoutHandle layout_;
   gpu::ShaderModuleHandle module_;
   gpu::ComputePipelineHandle pipeline_;
+  std::optional<DisplayTransform> display_;
   // Bind groups and parameters for the frame tiles last presented; rebuilt when the tiles change.
   std::vector<WGPUBuffer> tileFrames_;
   std::vector<gpu::BindGroupHandle> groups_;

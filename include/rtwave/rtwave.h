@@ -22,7 +22,8 @@
 #include "rtwave/error.h"         // IWYU pragma: export
 #include "rtwave/loaders.h"       // IWYU pragma: export
 #include "rtwave/scene.h"         // IWYU pragma: export
-#include "scene/image_io.h"       // IWYU pragma: export
+#include "image/display.h"        // IWYU pragma: export
+#include "image/image_io.h"       // IWYU pragma: export
 #include "trace/gpu_scene.h"      // IWYU pragma: export
 #include "trace/ray_query.h"      // IWYU pragma: export
 #include "trace/wavefront.h"      // IWYU pragma: export

@@ -15,12 +15,13 @@ namespace rtwave {
 // loaders stop at it (a glTF node graph whose nodes share children can place far more).
 inline constexpr uint32_t kMaxInstances = 1u << 20;
 
-// Triangles with per-vertex attributes. `normals` and `uvs` are empty or one per position.
+// Triangles with per-vertex attributes. `normals`, `uvs` and `colors` are empty or one per position.
 struct Mesh {
   std::string name;
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;
   std::vector<Vec2> uvs;
+  std::vector<Vec4> colors;               // empty or one linear RGBA per position (glTF COLOR_0)
   std::vector<uint32_t> indices;          // 3 per triangle, each < positions.size()
   std::vector<uint32_t> triangleMaterial; // one per triangle: an index into Scene::materials
 
@@ -29,14 +30,25 @@ struct Mesh {
 
 enum class AlphaMode : uint32_t { Opaque = 0, Mask = 1, Blend = 2 };
 
+// glTF 2.0 metallic-roughness. The BSDF (examples/pathtracer) is a Lambertian diffuse of albedo
+// baseColor * (1 - metallic) under a GGX (Trowbridge-Reitz) specular layer with Smith shadowing,
+// Schlick Fresnel from F0 = mix(0.04 * specular, baseColor, metallic). The default material, and any
+// with metallic 0 and specular 0, is a Lambertian diffuse of albedo = base colour.
 struct Material {
   std::string name;
-  Vec4 baseColorFactor{1, 1, 1, 1};  // linear RGBA
+  Vec4 baseColorFactor{1, 1, 1, 1};  // linear RGBA; times the texture and the vertex colour
   int32_t baseColorTexture = -1;     // index into Scene::textures, -1: none
-  Vec3 emissive{0, 0, 0};            // linear RGB radiance
-  bool twoSided = false;
+  float metallic = 0.0f;
+  float roughness = 1.0f;            // perceptual; GGX alpha = roughness^2
+  int32_t metallicRoughnessTexture = -1;  // glTF: G scales roughness, B scales metallic
+  float specular = 0.0f;             // weight of the dielectric specular layer (0: none, 1: glTF's)
+  Vec3 emissive{0, 0, 0};            // linear RGB radiance (glTF factor x KHR_materials_emissive_strength)
+  int32_t emissiveTexture = -1;      // multiplies `emissive`
+  bool twoSided = false;             // also emits from the back, when emissive
   AlphaMode alphaMode = AlphaMode::Opaque;
   float alphaCutoff = 0.5f;          // AlphaMode::Mask only
+
+  [[nodiscard]] bool emits() const { return emissive.x > 0 || emissive.y > 0 || emissive.z > 0; }
 };
 
 // An RGBA8 image with its mip chain: mips[0] is the full image, each next level half the size
@@ -61,10 +73,30 @@ struct Instance {
   uint32_t mask = 0xFF;        // visibility mask, tested against a ray's mask
 };
 
-// Light from a direction at infinity.
+// Light from a direction at infinity: a disc of the given angular diameter (0: a point).
 struct Sun {
+  bool enabled = true;
   Vec3 direction{0.3f, 1.0f, 0.2f};  // towards the sun, normalized when used
-  Vec3 color{3.0f, 2.9f, 2.7f};      // linear RGB irradiance
+  Vec3 color{3.0f, 2.9f, 2.7f};      // linear RGB irradiance on a surface facing it
+  float angularDiameterDegrees = 0.53f;
+};
+
+// An equirectangular (latitude-longitude) RGB float image: pixel (0, 0) is the top-left, +Y up; a
+// direction d maps to u = 0.5 + atan2(d.z, d.x) / 2pi, v = acos(d.y) / pi.
+struct EnvironmentMap {
+  uint32_t width = 0, height = 0;
+  std::vector<Vec3> texels;  // linear radiance, rows top to bottom
+  [[nodiscard]] bool empty() const { return texels.empty(); }
+};
+
+// Radiance arriving from infinitely far in every direction: `map` (when not empty) or the constant
+// `color`, times `intensity`. Rays that miss every surface see it.
+struct Environment {
+  Vec3 color{0.25f, 0.3f, 0.4f};
+  EnvironmentMap map;
+  float intensity = 1.0f;
+  // The mean radiance over all directions (the constant ambient of simpler programs).
+  [[nodiscard]] Vec3 mean() const;
 };
 
 struct Scene {
@@ -74,7 +106,7 @@ struct Scene {
   std::vector<Texture> textures;
   std::vector<Instance> instances;
   Sun sun;
-  Vec3 ambient{0.25f, 0.3f, 0.4f};  // sky / ambient radiance for rays that miss
+  Environment environment;
   Camera camera;                    // the scene's default view
 
   // Triangles in the meshes (each mesh once).

@@ -9,6 +9,8 @@ const std::vector<BuiltinProgram>& builtinPrograms() {
       {"triangle", wgsl::triangle, 1, "flat base colour, one ray per pixel (maxDepth 1)"},
       {"stress", wgsl::stress, 2, "primary + shadow rays, sun + ambient, colour per instance"},
       {"sponza", wgsl::sponza, 2, "textures, two-sided, sun + ambient, shadows, one bounce, Reinhard + gamma"},
+      {"pathtracer", wgsl::pathtracer, 8,
+       "path tracing: glTF PBR materials, sun, environment and emissive triangles, NEE + MIS (linear output)"},
   };
   return programs;
 }

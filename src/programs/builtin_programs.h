@@ -16,7 +16,7 @@ struct BuiltinProgram {
   std::string description;
 };
 
-// "triangle", "stress", "sponza".
+// "triangle", "stress", "sponza", "pathtracer".
 [[nodiscard]] const std::vector<BuiltinProgram>& builtinPrograms();
 [[nodiscard]] std::optional<BuiltinProgram> findBuiltinProgram(std::string_view name);
 

@@ -5,10 +5,12 @@
 #define TINYGLTF_USE_CPP14
 #include <tiny_gltf.h>
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <set>
 #include <optional>
 
 #include <nlohmann/json.hpp>
@@ -70,22 +72,51 @@ class GltfReader {
     warnings_->messages.push_back(file_ + ": " + what);
   }
 
+  // Material extensions the loader reads; others are named once in a warning.
+  static bool supportedMaterialExtension(const std::string& name) {
+    return name == "KHR_materials_emissive_strength";
+  }
+
   void readMaterials() {
+    std::set<std::string> ignored;
     for (const auto& m : model_.materials) {
       Material out;
       out.name = m.name;
-      const auto& f = m.pbrMetallicRoughness.baseColorFactor;
+      const auto& pbr = m.pbrMetallicRoughness;
+      const auto& f = pbr.baseColorFactor;
       if (f.size() == 4) out.baseColorFactor = {float(f[0]), float(f[1]), float(f[2]), float(f[3])};
-      if (m.pbrMetallicRoughness.baseColorTexture.index >= 0)
-        out.baseColorTexture = textureFor(m.pbrMetallicRoughness.baseColorTexture.index, m.name);
+      if (pbr.baseColorTexture.index >= 0) out.baseColorTexture = textureFor(pbr.baseColorTexture.index, m.name, true);
+      out.metallic = std::clamp(float(pbr.metallicFactor), 0.0f, 1.0f);
+      out.roughness = std::clamp(float(pbr.roughnessFactor), 0.0f, 1.0f);
+      if (pbr.metallicRoughnessTexture.index >= 0)
+        out.metallicRoughnessTexture = textureFor(pbr.metallicRoughnessTexture.index, m.name, false);
+      // glTF cannot say "no specular": metallic 0 with roughness 1 (and no texture to change them) is
+      // taken as the Lambertian diffuse it is closest to (SPEC §7).
+      const bool lambertian = out.metallic == 0 && out.roughness == 1 && out.metallicRoughnessTexture < 0;
+      out.specular = lambertian ? 0.0f : 1.0f;
       if (m.emissiveFactor.size() == 3)
         out.emissive = {float(m.emissiveFactor[0]), float(m.emissiveFactor[1]), float(m.emissiveFactor[2])};
+      if (auto it = m.extensions.find("KHR_materials_emissive_strength"); it != m.extensions.end() &&
+                                                                          it->second.Has("emissiveStrength")) {
+        const double strength = it->second.Get("emissiveStrength").GetNumberAsDouble();
+        if (std::isfinite(strength) && strength >= 0) out.emissive = out.emissive * float(strength);
+      }
+      if (m.emissiveTexture.index >= 0) out.emissiveTexture = textureFor(m.emissiveTexture.index, m.name, true);
+      if (!isFinite(out.emissive)) fail("material \"" + m.name + "\" has a non-finite emissive factor");
       out.twoSided = m.doubleSided;
       if (m.alphaMode == "MASK") out.alphaMode = AlphaMode::Mask;
       else if (m.alphaMode == "BLEND") out.alphaMode = AlphaMode::Blend;
       out.alphaCutoff = float(m.alphaCutoff);
+      for (const auto& [name, value] : m.extensions)
+        if (!supportedMaterialExtension(name)) ignored.insert(name);
+      if (m.normalTexture.index >= 0) ignored.insert("normalTexture (normal maps)");
+      for (const tinygltf::ExtensionMap* e : {&pbr.baseColorTexture.extensions, &pbr.metallicRoughnessTexture.extensions,
+                                              &m.emissiveTexture.extensions})
+        if (e->count("KHR_texture_transform")) ignored.insert("KHR_texture_transform");
+      if (m.occlusionTexture.index >= 0) ignored.insert("occlusionTexture (a path tracer computes occlusion)");
       scene_.materials.push_back(std::move(out));
     }
+    for (const std::string& name : ignored) warn("material feature not supported, ignored: " + name);
   }
 
   uint32_t defaultMaterial() {
@@ -99,13 +130,14 @@ class GltfReader {
     return uint32_t(defaultMaterial_);
   }
 
-  int32_t textureFor(int textureIndex, const std::string& materialName) {
+  // `srgb`: colour data (base colour, emission); false for data (metallic-roughness).
+  int32_t textureFor(int textureIndex, const std::string& materialName, bool srgb) {
     if (size_t(textureIndex) >= model_.textures.size())
       fail("material \"" + materialName + "\" uses texture " + std::to_string(textureIndex) + ", which does not exist");
     const int source = model_.textures[textureIndex].source;
     if (source < 0 || size_t(source) >= model_.images.size())
       fail("texture " + std::to_string(textureIndex) + " has no valid image source");
-    if (auto it = imageToTexture_.find(source); it != imageToTexture_.end()) return it->second;
+    if (auto it = imageToTexture_.find({source, srgb}); it != imageToTexture_.end()) return it->second;
     const tinygltf::Image& image = model_.images[source];
     if (image.width <= 0 || image.height <= 0 || image.image.empty())
       fail("image " + std::to_string(source) + " (\"" + image.uri + "\") could not be read");
@@ -119,6 +151,7 @@ class GltfReader {
       fail("image " + std::to_string(source) + " is truncated");
     Texture tex;
     tex.name = image.name.empty() ? image.uri : image.name;
+    tex.srgb = srgb;
     Texture::Level level;
     level.width = uint32_t(image.width);
     level.height = uint32_t(image.height);
@@ -141,7 +174,7 @@ class GltfReader {
     tex.generateMips();
     const int32_t index = int32_t(scene_.textures.size());
     scene_.textures.push_back(std::move(tex));
-    imageToTexture_[source] = index;
+    imageToTexture_[{source, srgb}] = index;
     return index;
   }
 
@@ -241,7 +274,7 @@ class GltfReader {
     const tinygltf::Mesh& in = model_.meshes[index];
     Mesh out;
     out.name = in.name.empty() ? "mesh" + std::to_string(index) : in.name;
-    bool anyNormals = false, anyUvs = false, missingNormals = false;
+    bool anyNormals = false, anyUvs = false, anyColors = false, missingNormals = false;
     for (size_t p = 0; p < in.primitives.size(); ++p) {
       const tinygltf::Primitive& prim = in.primitives[p];
       const std::string where = "mesh " + std::to_string(index) + " (\"" + in.name + "\") primitive " + std::to_string(p);
@@ -270,9 +303,16 @@ class GltfReader {
         if (uvs.size() != vertexCount) fail(where + ": TEXCOORD_0 count differs from POSITION count");
         anyUvs = true;
       }
+      std::vector<Vec4> colors;
+      if (auto it = prim.attributes.find("COLOR_0"); it != prim.attributes.end()) {
+        colors = readColors(it->second, where + " COLOR_0");
+        if (colors.size() != vertexCount) fail(where + ": COLOR_0 count differs from POSITION count");
+        anyColors = true;
+      }
       // Attributes are kept per vertex for all primitives; gaps are filled below.
       pendingNormals_.push_back(std::move(normals));
       pendingUvs_.push_back(std::move(uvs));
+      pendingColors_.push_back(std::move(colors));
 
       std::vector<uint32_t> indices;
       if (prim.indices >= 0) {
@@ -307,8 +347,14 @@ class GltfReader {
         for (size_t i = 0; i < pendingCounts_[p]; ++i)
           out.uvs.push_back(pendingUvs_[p].empty() ? Vec2{} : pendingUvs_[p][i]);
     }
+    if (anyColors) {
+      for (size_t p = 0; p < pendingCounts_.size(); ++p)
+        for (size_t i = 0; i < pendingCounts_[p]; ++i)
+          out.colors.push_back(pendingColors_[p].empty() ? Vec4{1, 1, 1, 1} : pendingColors_[p][i]);
+    }
     pendingNormals_.clear();
     pendingUvs_.clear();
+    pendingColors_.clear();
     pendingCounts_.clear();
     int result = -1;
     if (!out.indices.empty()) {
@@ -351,13 +397,9 @@ class GltfReader {
     return buffer.data.data() + start;
   }
 
-  template <typename V, int N>
-  std::vector<V> readVec(int accessorIndex, const std::string& what) const {
-    if (accessorIndex < 0 || size_t(accessorIndex) >= model_.accessors.size())
-      fail(what + ": accessor " + std::to_string(accessorIndex) + " does not exist");
-    const tinygltf::Accessor& a = model_.accessors[accessorIndex];
-    const int expectedType = N == 3 ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC2;
-    if (a.type != expectedType) fail(what + ": expected a VEC" + std::to_string(N) + " accessor");
+  // An accessor's `n` components per element as floats (normalized integers mapped to [0, 1] or [-1, 1]).
+  std::vector<float> readFloats(int accessorIndex, const std::string& what, int n) const {
+    const tinygltf::Accessor& a = model_.accessors[size_t(accessorIndex)];
     size_t componentSize = 0;
     switch (a.componentType) {
       case TINYGLTF_COMPONENT_TYPE_FLOAT: componentSize = 4; break;
@@ -367,24 +409,53 @@ class GltfReader {
     }
     if (componentSize != 4 && !a.normalized) fail(what + ": integer components must be normalized");
     size_t stride = 0, count = 0;
-    const unsigned char* data = accessorData(accessorIndex, what, componentSize * N, &stride, &count);
-    std::vector<V> out(count);
+    const unsigned char* data = accessorData(accessorIndex, what, componentSize * size_t(n), &stride, &count);
+    std::vector<float> out(count * size_t(n));
     for (size_t i = 0; i < count; ++i) {
-      float c[3] = {0, 0, 0};
-      for (int k = 0; k < N; ++k) {
-        const unsigned char* p = data + i * stride + k * componentSize;
+      for (int k = 0; k < n; ++k) {
+        const unsigned char* p = data + i * stride + size_t(k) * componentSize;
+        float& c = out[i * size_t(n) + size_t(k)];
         switch (a.componentType) {
-          case TINYGLTF_COMPONENT_TYPE_FLOAT: std::memcpy(&c[k], p, 4); break;
-          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t v; std::memcpy(&v, p, 2); c[k] = v / 65535.0f; break; }
-          case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t v; std::memcpy(&v, p, 2); c[k] = std::max(v / 32767.0f, -1.0f); break; }
-          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: c[k] = *p / 255.0f; break;
-          default: c[k] = std::max(int8_t(*p) / 127.0f, -1.0f); break;
+          case TINYGLTF_COMPONENT_TYPE_FLOAT: std::memcpy(&c, p, 4); break;
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t v; std::memcpy(&v, p, 2); c = v / 65535.0f; break; }
+          case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t v; std::memcpy(&v, p, 2); c = std::max(v / 32767.0f, -1.0f); break; }
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: c = *p / 255.0f; break;
+          default: c = std::max(int8_t(*p) / 127.0f, -1.0f); break;
         }
-        if (!std::isfinite(c[k])) fail(what + ": element " + std::to_string(i) + " is not finite");
+        if (!std::isfinite(c)) fail(what + ": element " + std::to_string(i) + " is not finite");
       }
-      if constexpr (N == 3) out[i] = V{c[0], c[1], c[2]};
-      else out[i] = V{c[0], c[1]};
     }
+    return out;
+  }
+
+  const tinygltf::Accessor& accessor(int accessorIndex, const std::string& what) const {
+    if (accessorIndex < 0 || size_t(accessorIndex) >= model_.accessors.size())
+      fail(what + ": accessor " + std::to_string(accessorIndex) + " does not exist");
+    return model_.accessors[size_t(accessorIndex)];
+  }
+
+  template <typename V, int N>
+  std::vector<V> readVec(int accessorIndex, const std::string& what) const {
+    const int expectedType = N == 3 ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC2;
+    if (accessor(accessorIndex, what).type != expectedType) fail(what + ": expected a VEC" + std::to_string(N) + " accessor");
+    const std::vector<float> f = readFloats(accessorIndex, what, N);
+    std::vector<V> out(f.size() / N);
+    for (size_t i = 0; i < out.size(); ++i) {
+      if constexpr (N == 3) out[i] = V{f[3 * i], f[3 * i + 1], f[3 * i + 2]};
+      else out[i] = V{f[2 * i], f[2 * i + 1]};
+    }
+    return out;
+  }
+
+  // COLOR_0: VEC3 or VEC4 (alpha 1 when absent), linear.
+  std::vector<Vec4> readColors(int accessorIndex, const std::string& what) const {
+    const int type = accessor(accessorIndex, what).type;
+    if (type != TINYGLTF_TYPE_VEC3 && type != TINYGLTF_TYPE_VEC4) fail(what + ": expected a VEC3 or VEC4 accessor");
+    const int n = type == TINYGLTF_TYPE_VEC3 ? 3 : 4;
+    const std::vector<float> f = readFloats(accessorIndex, what, n);
+    std::vector<Vec4> out(f.size() / size_t(n));
+    for (size_t i = 0; i < out.size(); ++i)
+      out[i] = {f[i * n], f[i * n + 1], f[i * n + 2], n == 4 ? f[i * n + 3] : 1.0f};
     return out;
   }
 
@@ -426,9 +497,10 @@ class GltfReader {
   std::vector<uint64_t> instancesUnder_;
   std::vector<Aabb> meshBounds_;
   std::map<int, int> gltfToMesh_;
-  std::map<int, int32_t> imageToTexture_;
+  std::map<std::pair<int, bool>, int32_t> imageToTexture_;  // (image, sRGB) -> texture
   std::vector<std::vector<Vec3>> pendingNormals_;
   std::vector<std::vector<Vec2>> pendingUvs_;
+  std::vector<std::vector<Vec4>> pendingColors_;
   std::vector<size_t> pendingCounts_;
 };
 

@@ -56,10 +56,12 @@ Scene flattenInstances(const Scene& scene) {
   out.materials = scene.materials;
   out.textures = scene.textures;
   out.sun = scene.sun;
-  out.ambient = scene.ambient;
+  out.environment = scene.environment;
   out.camera = scene.camera;
   Mesh mesh;
   mesh.name = out.name;
+  bool anyColors = false;
+  for (const Instance& inst : scene.instances) anyColors = anyColors || !scene.meshes[inst.mesh].colors.empty();
   for (const Instance& inst : scene.instances) {
     const Mesh& m = scene.meshes[inst.mesh];
     const uint32_t base = uint32_t(mesh.positions.size());
@@ -75,6 +77,7 @@ Scene flattenInstances(const Scene& scene) {
         mesh.normals.push_back(normalize(w));
       }
       mesh.uvs.push_back(m.uvs.empty() ? Vec2{} : m.uvs[v]);
+      if (anyColors) mesh.colors.push_back(m.colors.empty() ? Vec4{1, 1, 1, 1} : m.colors[v]);
     }
     for (uint32_t i : m.indices) mesh.indices.push_back(base + i);
     mesh.triangleMaterial.insert(mesh.triangleMaterial.end(), m.triangleMaterial.begin(), m.triangleMaterial.end());

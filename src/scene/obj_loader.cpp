@@ -10,7 +10,7 @@
 
 #include "rtwave/error.h"
 #include "rtwave/loaders.h"
-#include "scene/image_io.h"
+#include "image/image_io.h"
 #include "scene/mesh_utils.h"
 
 namespace rtwave {
@@ -60,9 +60,10 @@ void requireFinite(const std::vector<tinyobj::real_t>& values, size_t width, std
 }
 
 void requireFinite(const tinyobj::material_t& m, const std::string& name) {
-  const float values[] = {m.diffuse[0], m.diffuse[1], m.diffuse[2], m.emission[0], m.emission[1], m.emission[2], m.dissolve};
+  const float values[] = {m.diffuse[0],  m.diffuse[1],  m.diffuse[2],  m.emission[0], m.emission[1],
+                          m.emission[2], m.specular[0], m.specular[1], m.specular[2], m.dissolve};
   for (float v : values)
-    if (!std::isfinite(v)) throw SceneError(name + ": material \"" + m.name + "\" has a Kd, Ke or d value that is not finite");
+    if (!std::isfinite(v)) throw SceneError(name + ": material \"" + m.name + "\" has a Kd, Ke, Ks or d value that is not finite");
 }
 
 // `text` with its vertex-weight (`vw`) statements turned into comments, line numbers kept. rtwave has
@@ -110,6 +111,11 @@ Scene buildObjScene(std::string_view text, tinyobj::MaterialReader& materialRead
     out.name = m.name;
     out.baseColorFactor = {m.diffuse[0], m.diffuse[1], m.diffuse[2], m.dissolve};
     out.emissive = {m.emission[0], m.emission[1], m.emission[2]};
+    // Ks -> the specular layer's weight (its mean), Ns (Phong exponent) -> GGX roughness through the
+    // usual match of Beckmann/Phong lobes: alpha = sqrt(2 / (Ns + 2)), roughness = sqrt(alpha).
+    out.specular = std::clamp((m.specular[0] + m.specular[1] + m.specular[2]) / 3.0f, 0.0f, 1.0f);
+    const float ns = std::isfinite(m.shininess) ? std::max(m.shininess, 0.0f) : 0.0f;
+    out.roughness = std::sqrt(std::sqrt(2.0f / (ns + 2.0f)));
     if (m.dissolve < 1.0f) out.alphaMode = AlphaMode::Blend;
     if (!m.diffuse_texname.empty()) {
       // MTL files written on Windows use backslashes; texture paths are relative to the OBJ.

@@ -341,7 +341,7 @@ Scene atriumScene() {
 
   scene.sun.direction = normalize(Vec3{0.35f, 1.0f, 0.22f});
   scene.sun.color = {3.2f, 3.0f, 2.7f};
-  scene.ambient = {0.22f, 0.26f, 0.34f};
+  scene.environment.color = {0.22f, 0.26f, 0.34f};
   scene.camera = {{-12.0f, 1.7f, 0.4f}, {8.0f, 4.4f, -0.6f}, {0, 1, 0}, 65.0f};
   return scene;
 }

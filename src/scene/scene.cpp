@@ -1,6 +1,26 @@
 #include "rtwave/scene.h"
 
+#include <cmath>
+
 namespace rtwave {
+
+Vec3 Environment::mean() const {
+  if (map.empty()) return color * intensity;
+  // Rows weighted by the solid angle they cover: sin(theta) at their centre.
+  double sum[3] = {0, 0, 0}, weight = 0;
+  for (uint32_t y = 0; y < map.height; ++y) {
+    const double w = std::sin(3.14159265358979 * (y + 0.5) / map.height);
+    for (uint32_t x = 0; x < map.width; ++x) {
+      const Vec3 t = map.texels[size_t(y) * map.width + x];
+      sum[0] += w * t.x;
+      sum[1] += w * t.y;
+      sum[2] += w * t.z;
+    }
+    weight += w * map.width;
+  }
+  if (weight <= 0) return {0, 0, 0};
+  return Vec3{float(sum[0] / weight), float(sum[1] / weight), float(sum[2] / weight)} * intensity;
+}
 
 void Texture::generateMips() {
   if (mips.empty()) return;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
 
 #include "gpu/commands.h"
@@ -47,6 +48,80 @@ void checkBinding(const gpu::Device& device, uint64_t bytes, const std::string& 
                 device.adapterInfo().name() + ")");
 }
 
+float luminance(Vec3 c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
+
+// A running sum of `weights`, normalized to end at 1, as count + 1 float words (0 first); uniform
+// when every weight is 0. Returns the sum.
+double appendCdf(std::vector<uint32_t>& words, const std::vector<double>& weights) {
+  double total = 0;
+  for (double w : weights) total += w;
+  words.push_back(floatBits(0.0f));
+  double run = 0;
+  for (size_t i = 0; i < weights.size(); ++i) {
+    run += total > 0 ? weights[i] : 1.0;
+    const double denominator = total > 0 ? total : double(weights.size());
+    words.push_back(floatBits(i + 1 == weights.size() ? 1.0f : float(run / denominator)));
+  }
+  return total;
+}
+
+// Every triangle with an emissive material, in every instance, as (instance, primitive), and a CDF by
+// power (luminance of the emission x world area x pi, twice for two-sided): lights sampled by power.
+// The powers use the instances as loaded; GpuScene::setInstances does not update them.
+void packEmissiveTriangles(const Scene& scene, GpuSceneInfo& info, std::vector<uint32_t>& words) {
+  std::vector<uint32_t> pairs;
+  std::vector<double> power;
+  for (size_t i = 0; i < scene.instances.size(); ++i) {
+    const Instance& inst = scene.instances[i];
+    const Mesh& mesh = scene.meshes[inst.mesh];
+    for (size_t t = 0; t < mesh.triangleCount(); ++t) {
+      const uint32_t m = t < mesh.triangleMaterial.size() ? mesh.triangleMaterial[t] : 0;
+      if (m >= scene.materials.size() || !scene.materials[m].emits()) continue;
+      const Material& mat = scene.materials[m];
+      const Vec3 p0 = inst.objectToWorld.transformPoint(mesh.positions[mesh.indices[3 * t]]);
+      const Vec3 p1 = inst.objectToWorld.transformPoint(mesh.positions[mesh.indices[3 * t + 1]]);
+      const Vec3 p2 = inst.objectToWorld.transformPoint(mesh.positions[mesh.indices[3 * t + 2]]);
+      const double area = 0.5 * double(length(cross(p1 - p0, p2 - p0)));
+      const double p = double(luminance(mat.emissive)) * area * 3.14159265358979 * (mat.twoSided ? 2 : 1);
+      if (!(p > 0) || !std::isfinite(p)) continue;
+      pairs.insert(pairs.end(), {uint32_t(i), uint32_t(t)});
+      power.push_back(p);
+    }
+  }
+  info.lightCount = uint32_t(power.size());
+  info.lightWord = uint32_t(words.size());
+  words.insert(words.end(), pairs.begin(), pairs.end());
+  info.lightCdfWord = uint32_t(words.size());
+  info.lightTotalPower = float(appendCdf(words, power));
+}
+
+// The environment map's texels (RGB floats) and the CDFs that importance-sample it by luminance x
+// sin(theta) (pbrt's piecewise-constant 2D distribution): a marginal over rows, a conditional per row.
+void packEnvironment(const Environment& env, GpuSceneInfo& info, std::vector<uint32_t>& words) {
+  info.envIntensity = env.intensity;
+  std::memcpy(info.envColor, &env.color, 12);
+  const Vec3 mean = env.mean();
+  std::memcpy(info.ambient, &mean, 12);
+  const EnvironmentMap& map = env.map;
+  info.envWidth = map.empty() ? 0 : map.width;
+  info.envHeight = map.empty() ? 0 : map.height;
+  info.envTexelWord = uint32_t(words.size());
+  if (map.empty()) return;
+  for (const Vec3& t : map.texels) words.insert(words.end(), {floatBits(t.x), floatBits(t.y), floatBits(t.z)});
+  std::vector<double> rows(map.height);
+  std::vector<uint32_t> conditional;
+  for (uint32_t y = 0; y < map.height; ++y) {
+    const double sinTheta = std::sin(3.14159265358979 * (y + 0.5) / map.height);
+    std::vector<double> row(map.width);
+    for (uint32_t x = 0; x < map.width; ++x) row[x] = double(luminance(map.texels[size_t(y) * map.width + x])) * sinTheta;
+    rows[y] = appendCdf(conditional, row);
+  }
+  info.envMarginalWord = uint32_t(words.size());
+  appendCdf(words, rows);
+  info.envConditionalWord = uint32_t(words.size());
+  words.insert(words.end(), conditional.begin(), conditional.end());
+}
+
 // Scene data words; textures are shrunk (largest first, one mip level at a time) to fit `limit`.
 std::vector<uint32_t> packSceneData(const Scene& scene, GpuSceneInfo& info, uint64_t limit,
                                     std::vector<std::string>& notes) {
@@ -56,7 +131,7 @@ std::vector<uint32_t> packSceneData(const Scene& scene, GpuSceneInfo& info, uint
   words.resize(words.size() + scene.meshes.size() * kMeshRecordWords);
   uint32_t indexBase = 0, vertexBase = 0, triangleBase = 0;
   // Indices, normals, uvs and triangle materials each in one section; a mesh record points into them.
-  std::vector<uint32_t> indices, positions, normals, uvs, materials;
+  std::vector<uint32_t> indices, positions, normals, uvs, colors, materials;
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
     const Mesh& mesh = scene.meshes[m];
     uint32_t* rec = &words[info.meshWord + m * kMeshRecordWords];
@@ -67,7 +142,7 @@ std::vector<uint32_t> packSceneData(const Scene& scene, GpuSceneInfo& info, uint
     rec[4] = triangleBase;
     rec[5] = uint32_t(mesh.triangleCount());
     rec[6] = uint32_t(mesh.positions.size());
-    rec[7] = 0;
+    rec[7] = mesh.colors.empty() ? 0 : 1;
     indices.insert(indices.end(), mesh.indices.begin(), mesh.indices.end());
     for (size_t v = 0; v < mesh.positions.size(); ++v) {
       const Vec3 p = mesh.positions[v];
@@ -76,6 +151,8 @@ std::vector<uint32_t> packSceneData(const Scene& scene, GpuSceneInfo& info, uint
       normals.insert(normals.end(), {floatBits(n.x), floatBits(n.y), floatBits(n.z)});
       const Vec2 uv = mesh.uvs.empty() ? Vec2{} : mesh.uvs[v];
       uvs.insert(uvs.end(), {floatBits(uv.x), floatBits(uv.y)});
+      const Vec4 c = mesh.colors.empty() ? Vec4{1, 1, 1, 1} : mesh.colors[v];
+      colors.insert(colors.end(), {floatBits(c.x), floatBits(c.y), floatBits(c.z), floatBits(c.w)});
     }
     for (size_t t = 0; t < mesh.triangleCount(); ++t)
       materials.push_back(t < mesh.triangleMaterial.size() ? mesh.triangleMaterial[t] : 0);
@@ -91,6 +168,8 @@ std::vector<uint32_t> packSceneData(const Scene& scene, GpuSceneInfo& info, uint
   words.insert(words.end(), normals.begin(), normals.end());
   info.uvWord = at();
   words.insert(words.end(), uvs.begin(), uvs.end());
+  info.colorWord = at();
+  words.insert(words.end(), colors.begin(), colors.end());
   info.triangleMaterialWord = at();
   words.insert(words.end(), materials.begin(), materials.end());
 
@@ -101,8 +180,13 @@ std::vector<uint32_t> packSceneData(const Scene& scene, GpuSceneInfo& info, uint
     words.insert(words.end(), {floatBits(mat.baseColorFactor.x), floatBits(mat.baseColorFactor.y),
                                floatBits(mat.baseColorFactor.z), floatBits(mat.baseColorFactor.w),
                                floatBits(mat.emissive.x), floatBits(mat.emissive.y), floatBits(mat.emissive.z),
-                               uint32_t(mat.baseColorTexture), flags, floatBits(mat.alphaCutoff), 0u, 0u});
+                               uint32_t(mat.baseColorTexture), flags, floatBits(mat.alphaCutoff),
+                               floatBits(mat.metallic), floatBits(mat.roughness), uint32_t(mat.metallicRoughnessTexture),
+                               uint32_t(mat.emissiveTexture), floatBits(mat.specular), 0u, 0u, 0u, 0u, 0u});
   }
+  static_assert(kMaterialRecordWords == 20);
+  packEmissiveTriangles(scene, info, words);
+  packEnvironment(scene.environment, info, words);
 
   // Textures: drop top mip levels of the largest texture until everything fits the binding.
   std::vector<std::vector<Texture::Level>> levels;
@@ -180,7 +264,9 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   const float sunDir[3] = {sun.x, sun.y, sun.z};
   std::memcpy(info_.sunDirection, sunDir, 12);
   std::memcpy(info_.sunColor, &scene.sun.color, 12);
-  std::memcpy(info_.ambient, &scene.ambient, 12);
+  info_.sunEnabled = scene.sun.enabled && isFinite(sun) ? 1 : 0;
+  info_.sunCosHalfAngle = float(std::cos(std::clamp(double(scene.sun.angularDiameterDegrees), 0.0, 180.0) * 0.5 *
+                                         3.14159265358979 / 180.0));
 
   // accel rows: TLAS nodes are written by the build; the rest is uploaded now.
   const uint64_t accelRows = uint64_t(info_.blasRow) + accel.nodes.size() * kNodeRows;

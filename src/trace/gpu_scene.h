@@ -5,8 +5,9 @@
 //   accel:     TLAS inner nodes (4 rows each, heap order) | leaf instance ids (4 per row) |
 //              instance records (7 rows each, InstanceRecord) | BLAS nodes (4 rows each, BvhNode)
 //   triangles: BvhTriangle, 3 rows each
-//   sceneData: u32 words: mesh records | indices | positions | normals | uvs | triangle materials | materials |
-//              texture records | texels (RGBA8)
+//   sceneData: u32 words: mesh records | indices | positions | normals | uvs | colours | triangle materials |
+//              materials | emissive triangles (instance, primitive) and their power CDF | environment texels
+//              (RGB floats) and CDFs | texture records | texels (RGBA8)
 #pragma once
 
 #include <cstdint>
@@ -28,16 +29,22 @@ struct GpuSceneInfo {
   uint32_t instanceRow, blasRow, meshWord, indexWord;
   uint32_t normalWord, uvWord, triangleMaterialWord, materialWord;
   uint32_t textureWord, texelWord, materialCount, textureCount;
-  uint32_t positionWord, padWords[3];
-  float sunDirection[3], pad0;
-  float sunColor[3], pad1;
-  float ambient[3], pad2;
+  uint32_t positionWord, colorWord, envWidth, envHeight;        // envWidth 0: a uniform environment
+  uint32_t envTexelWord, envMarginalWord, envConditionalWord, lightCount;
+  uint32_t lightWord, lightCdfWord;
+  float lightTotalPower;  // sum of the emissive triangles' powers (luminance x area x pi x sides)
+  float sunCosHalfAngle;  // cosine of the sun disc's angular radius (1: a point)
+  float sunDirection[3];
+  uint32_t sunEnabled;
+  float sunColor[3], envIntensity;
+  float ambient[3], pad0;   // Environment::mean()
+  float envColor[3], pad1;  // the uniform environment (without intensity)
 };
-static_assert(sizeof(GpuSceneInfo) == 128);
+static_assert(sizeof(GpuSceneInfo) == 176);
 
-// Words per record in sceneData (mirrored in rt_scene.wgsl).
+// Words per record in sceneData (mirrored in rt_scene.wgsl and rt_materials.wgsl).
 inline constexpr uint32_t kMeshRecordWords = 8;
-inline constexpr uint32_t kMaterialRecordWords = 12;
+inline constexpr uint32_t kMaterialRecordWords = 20;
 inline constexpr uint32_t kTextureRecordWords = 20;  // width, height, mips, srgb, 16 mip offsets
 inline constexpr uint32_t kMaxTextureMips = 16;
 

@@ -15,7 +15,7 @@ const RT_TLAS_STACK: u32 = 32u;
 const RT_BLAS_STACK: u32 = 64u;       // kMaxBlasDepth
 const RT_INSTANCE_ROWS: u32 = 7u;
 const RT_MESH_WORDS: u32 = 8u;
-const RT_MATERIAL_WORDS: u32 = 12u;
+const RT_MATERIAL_WORDS: u32 = 20u;
 const RT_TEXTURE_WORDS: u32 = 20u;
 
 // Mirrors GpuSceneInfo in src/trace/gpu_scene.h.
@@ -37,12 +37,23 @@ struct RtSceneInfo {
   materialCount: u32,
   textureCount: u32,
   positionWord: u32,
-  _pad0: u32,
-  _pad1: u32,
-  _pad2: u32,
-  sunDirection: vec3f,  // towards the sun, normalized
-  sunColor: vec3f,
-  ambient: vec3f,
+  colorWord: u32,
+  envWidth: u32,            // 0: a uniform environment (envColor)
+  envHeight: u32,
+  envTexelWord: u32,
+  envMarginalWord: u32,
+  envConditionalWord: u32,
+  lightCount: u32,          // emissive triangles
+  lightWord: u32,
+  lightCdfWord: u32,
+  lightTotalPower: f32,
+  sunCosHalfAngle: f32,
+  sunDirection: vec3f,      // towards the sun, normalized
+  sunEnabled: u32,
+  sunColor: vec3f,          // irradiance on a surface facing the sun
+  envIntensity: f32,
+  ambient: vec3f,           // the environment's mean radiance
+  envColor: vec3f,
 }
 
 @group(1) @binding(0) var<uniform> rtScene: RtSceneInfo;

@@ -4,9 +4,13 @@
 // (the wavefront pipeline) or megakernel.wgsl (the single-kernel comparison).
 
 const RT_GROUP_SIZE: u32 = 64u;
-const RT_FIXED_SCALE: f32 = 65536.0;       // radiance is accumulated in 48.16 fixed point
-const RT_FRAME_WORDS: u32 = 10u;           // per pixel: R, G, B as (lo, hi) pairs, then RGBA output
-const RT_MAX_ACCUMULATE: f32 = 32767.0;    // largest |radiance| one rtAccumulate adds per channel
+// Radiance is accumulated per channel in 96-bit two's-complement fixed point with 24 fraction bits:
+// steps of 2^-24, sums up to 2^71 in magnitude. One rtAccumulate adds at most RT_MAX_ACCUMULATE
+// (2^40 - 2^16, the largest f32 below 2^40) per channel, so its magnitude fits the low 64 bits.
+const RT_FIXED_SCALE: f32 = 16777216.0;        // 2^24
+const RT_FRAME_WORDS: u32 = 13u;               // per pixel: R, G, B as 3 words each, then RGBA output
+const RT_FRAME_OUTPUT_WORD: u32 = 9u;
+const RT_MAX_ACCUMULATE: f32 = 1099511562240.0;
 
 // Counter words (rtCounters).
 const RT_COUNT_A: u32 = 0u;
@@ -98,29 +102,84 @@ fn rtCameraRay(jitter: vec2f) -> RtRayDesc {
   return rtRay(rtParams.cameraEye, d);
 }
 
-// Adds a 64-bit two's-complement value to the (lo, hi) word pair at `word`; each add carries its own
-// overflow into hi, so concurrent adds sum exactly.
-fn rtAtomicAdd64(word: u32, value: i32) {
-  let lo = bitcast<u32>(value);
-  let old = atomicAdd(&rtFrame[word], lo);
-  let carry = select(0u, 1u, old > 0xFFFFFFFFu - lo);
-  let hi = select(0u, 0xFFFFFFFFu, value < 0) + carry;
-  if (hi != 0u) {
-    atomicAdd(&rtFrame[word + 1u], hi);
+// Adds a 96-bit two's-complement value (w.x lowest) to the three words at `word`. Each add carries its
+// own overflow into the next word, so concurrent adds sum exactly (mod 2^96) in any order.
+fn rtAtomicAdd96(word: u32, w: vec3u) {
+  let old0 = atomicAdd(&rtFrame[word], w.x);
+  let carry0 = select(0u, 1u, old0 > 0xFFFFFFFFu - w.x);
+  let add1 = w.y + carry0;
+  var add2 = w.z + select(0u, 1u, carry0 == 1u && add1 == 0u);  // w.y + carry wrapped around
+  if (add1 != 0u) {
+    let old1 = atomicAdd(&rtFrame[word + 1u], add1);
+    add2 += select(0u, 1u, old1 > 0xFFFFFFFFu - add1);
+  }
+  if (add2 != 0u) {
+    atomicAdd(&rtFrame[word + 2u], add2);
   }
 }
 
-// Adds radiance to the current pixel. Integer atomics in fixed point (2^-16 steps, |value| <= 32767
-// per call and channel): WGSL has no float atomics, and integer sums are exact and independent of the
-// order in which rays of one pixel arrive, so frames are bit-identical run to run.
+// v (finite, |v| <= RT_MAX_ACCUMULATE) as 96-bit fixed point, rounded to the nearest 2^-24.
+fn rtToFixed(v: f32) -> vec3u {
+  let x = round(abs(v) * RT_FIXED_SCALE);         // an integer below 2^64, exactly
+  let hiF = floor(x / 4294967296.0);
+  let lo = u32(x - hiF * 4294967296.0);            // exact: x's low bits, fewer than 24 significant
+  let hi = u32(hiF);
+  if (v >= 0.0) {
+    return vec3u(lo, hi, 0u);
+  }
+  let nlo = ~lo + 1u;
+  let nhi = ~hi + select(0u, 1u, lo == 0u);
+  let ntop = 0xFFFFFFFFu + select(0u, 1u, lo == 0u && hi == 0u);
+  return vec3u(nlo, nhi, ntop);
+}
+
+// `hi` shifted left by `s` (0..31) with the top bits of `lo` filling in.
+fn rtFunnelShift(hi: u32, lo: u32, s: u32) -> u32 {
+  return select((hi << s) | (lo >> (32u - s)), hi, s == 0u);
+}
+
+// A 96-bit fixed-point value as the nearest f32: the top 32 significant bits, with a sticky bit for
+// the rest so that the conversion rounds once.
+fn rtFixedToF32(w: vec3u) -> f32 {
+  let negative = (w.z >> 31u) != 0u;
+  var a = w;
+  if (negative) {
+    a = ~a;
+    a.x += 1u;
+    if (a.x == 0u) {
+      a.y += 1u;
+      if (a.y == 0u) {
+        a.z += 1u;
+      }
+    }
+  }
+  var m = a.x;
+  var e = -24;
+  if (a.z != 0u) {
+    let s = countLeadingZeros(a.z);
+    let rest = (a.y << s) | a.x;  // the bits below the 32 taken
+    m = rtFunnelShift(a.z, a.y, s) | select(0u, 1u, rest != 0u);
+    e = 40 - i32(s);
+  } else if (a.y != 0u) {
+    let s = countLeadingZeros(a.y);
+    m = rtFunnelShift(a.y, a.x, s) | select(0u, 1u, (a.x << s) != 0u);
+    e = 8 - i32(s);
+  }
+  let f = ldexp(f32(m), e);
+  return select(f, -f, negative);
+}
+
+// Adds radiance to the current pixel, exactly: integer atomics in 96-bit fixed point (steps of 2^-24,
+// |value| <= RT_MAX_ACCUMULATE = 2^40 - 2^16 per call and channel, NaN counted as 0; a pixel holds
+// sums up to 2^71). WGSL has no float atomics, and integer sums do not depend on the order in which
+// a pixel's rays arrive, so frames are bit-identical run to run.
 fn rtAccumulate(radiance: vec3f) {
   let base = (rtPixel - rtParams.tileFirst) * RT_FRAME_WORDS;
   for (var c = 0u; c < 3u; c++) {
     let v = radiance[c];
-    let finite = select(0.0, v, v == v);
-    let fixed = i32(round(clamp(finite, -RT_MAX_ACCUMULATE, RT_MAX_ACCUMULATE) * RT_FIXED_SCALE));
-    if (fixed != 0) {
-      rtAtomicAdd64(base + 2u * c, fixed);
+    let finite = clamp(select(0.0, v, v == v), -RT_MAX_ACCUMULATE, RT_MAX_ACCUMULATE);
+    if (finite != 0.0) {
+      rtAtomicAdd96(base + 3u * c, rtToFixed(finite));
     }
   }
 }
@@ -144,30 +203,11 @@ struct RtHit {
   rayOrigin: vec3f,
   rayDirection: vec3f,
   rayFlags: u32,
-}
-
-struct RtMaterial {
-  baseColorFactor: vec4f,
-  emissive: vec3f,
-  baseColorTexture: i32,  // -1: none
-  twoSided: bool,
-  alphaMode: u32,         // 0 opaque, 1 mask, 2 blend
-  alphaCutoff: f32,
-}
-
-fn rtWordF(word: u32) -> f32 {
-  return bitcast<f32>(rtSceneData[word]);
-}
-
-fn rtWordVec3(word: u32) -> vec3f {
-  return vec3f(rtWordF(word), rtWordF(word + 1u), rtWordF(word + 2u));
-}
-
-fn rtMaterial(id: u32) -> RtMaterial {
-  let w = rtScene.materialWord + min(id, rtScene.materialCount - 1u) * RT_MATERIAL_WORDS;
-  let flags = rtSceneData[w + 8u];
-  return RtMaterial(vec4f(rtWordF(w), rtWordF(w + 1u), rtWordF(w + 2u), rtWordF(w + 3u)), rtWordVec3(w + 4u),
-                    bitcast<i32>(rtSceneData[w + 7u]), (flags & 1u) != 0u, flags >> 1u, rtWordF(w + 9u));
+  color: vec4f,           // interpolated COLOR_0 (white without vertex colours)
+  // The hit moved onto the smooth surface the vertex normals describe (Hanika 2021, "Hacking the
+  // shadow terminator"): the origin for secondary rays, so that coarse smooth meshes do not shadow
+  // themselves in steps. `position` without vertex normals.
+  smoothPosition: vec3f,
 }
 
 // Normal transform: the transpose of world-to-object's 3x3 part.
@@ -197,9 +237,22 @@ fn rtMakeHit(ray: RtRayState) -> RtHit {
   let w2o = rtWorldToObject(ray.hitInstance);
   let ng = rtNormalToWorld(w2o, cross(p1 - p0, p2 - p0));
   var n = ng;
+  let pObject = w.x * p0 + w.y * p1 + w.z * p2;
+  var smoothObject = pObject;
   if (hasNormals) {
-    n = rtNormalToWorld(w2o, w.x * rtWordVec3(rtScene.normalWord + 3u * i.x) + w.y * rtWordVec3(rtScene.normalWord + 3u * i.y) +
-                                 w.z * rtWordVec3(rtScene.normalWord + 3u * i.z));
+    let n0 = rtWordVec3(rtScene.normalWord + 3u * i.x);
+    let n1 = rtWordVec3(rtScene.normalWord + 3u * i.y);
+    let n2 = rtWordVec3(rtScene.normalWord + 3u * i.z);
+    let nObject = w.x * n0 + w.y * n1 + w.z * n2;
+    n = rtNormalToWorld(w2o, nObject);
+    // Vertex normals turned towards the side the ray arrives from; each pulls the point out of the
+    // tangent plane at its vertex by as much as the point lies below it.
+    let side = select(-1.0, 1.0, dot(n, ray.direction) < 0.0);
+    let s0 = normalize(n0) * side;
+    let s1 = normalize(n1) * side;
+    let s2 = normalize(n2) * side;
+    smoothObject = pObject - w.x * min(0.0, dot(pObject - p0, s0)) * s0 - w.y * min(0.0, dot(pObject - p1, s1)) * s1 -
+                   w.z * min(0.0, dot(pObject - p2, s2)) * s2;
   }
   var uv = vec2f(ray.hitB1, ray.hitB2);
   if (hasUvs) {
@@ -208,54 +261,41 @@ fn rtMakeHit(ray: RtRayState) -> RtHit {
     let uv2 = vec2f(rtWordF(rtScene.uvWord + 2u * i.z), rtWordF(rtScene.uvWord + 2u * i.z + 1u));
     uv = w.x * uv0 + w.y * uv1 + w.z * uv2;
   }
+  var color = vec4f(1.0);
+  if (rtSceneData[m + 7u] != 0u) {
+    let c = rtScene.colorWord;
+    color = w.x * bitcast<vec4f>(vec4u(rtSceneData[c + 4u * i.x], rtSceneData[c + 4u * i.x + 1u], rtSceneData[c + 4u * i.x + 2u],
+                                       rtSceneData[c + 4u * i.x + 3u])) +
+            w.y * bitcast<vec4f>(vec4u(rtSceneData[c + 4u * i.y], rtSceneData[c + 4u * i.y + 1u], rtSceneData[c + 4u * i.y + 2u],
+                                       rtSceneData[c + 4u * i.y + 3u])) +
+            w.z * bitcast<vec4f>(vec4u(rtSceneData[c + 4u * i.z], rtSceneData[c + 4u * i.z + 1u], rtSceneData[c + 4u * i.z + 2u],
+                                       rtSceneData[c + 4u * i.z + 3u]));
+  }
   let material = rtSceneData[rtScene.triangleMaterialWord + triangleBase + tri];
-  return RtHit(ray.hitT, ray.hitInstance, tri, info.z, mesh, material, vec2f(ray.hitB1, ray.hitB2),
-               ray.origin + ray.direction * ray.hitT, dot(ng, ray.direction) < 0.0, ng, n, uv, ray.origin,
-               ray.direction, ray.flags);
-}
-
-fn rtSrgbToLinear(c: vec3f) -> vec3f {
-  return select(pow((c + 0.055) / 1.055, vec3f(2.4)), c / 12.92, c <= vec3f(0.04045));
-}
-
-fn rtTexel(texelWord: u32, width: u32, x: u32, y: u32) -> vec4f {
-  return unpack4x8unorm(rtSceneData[rtScene.texelWord + texelWord + y * width + x]);
-}
-
-// Bilinear sample of mip level `level` (clamped) of texture `texture`, repeating; sRGB textures are
-// decoded to linear. Returns white for a missing texture.
-fn rtSampleTexture(texture: i32, uv: vec2f, level: u32) -> vec4f {
-  if (texture < 0 || u32(texture) >= rtScene.textureCount) {
-    return vec4f(1.0);
+  let position = ray.origin + ray.direction * ray.hitT;
+  var smoothPosition = position;
+  if (hasNormals) {
+    // The offset in world space added to the traced position (exact on the surface up to rounding).
+    smoothPosition = position + rtTransformVector(rtObjectToWorld(ray.hitInstance), smoothObject - pObject);
   }
-  let rec = rtScene.textureWord + u32(texture) * RT_TEXTURE_WORDS;
-  let mips = rtSceneData[rec + 2u];
-  if (mips == 0u) {
-    return vec4f(1.0);
-  }
-  let mip = min(level, mips - 1u);
-  let width = max(rtSceneData[rec] >> mip, 1u);
-  let height = max(rtSceneData[rec + 1u] >> mip, 1u);
-  let texels = rtSceneData[rec + 4u + mip];
-  let p = fract(uv) * vec2f(f32(width), f32(height)) - 0.5;
-  let f = fract(p);
-  let x0 = (i32(floor(p.x)) + i32(width)) % i32(width);
-  let y0 = (i32(floor(p.y)) + i32(height)) % i32(height);
-  let x1 = (x0 + 1) % i32(width);
-  let y1 = (y0 + 1) % i32(height);
-  let a = mix(rtTexel(texels, width, u32(x0), u32(y0)), rtTexel(texels, width, u32(x1), u32(y0)), f.x);
-  let b = mix(rtTexel(texels, width, u32(x0), u32(y1)), rtTexel(texels, width, u32(x1), u32(y1)), f.x);
-  var c = mix(a, b, f.y);
-  if (rtSceneData[rec + 3u] != 0u) {
-    c = vec4f(rtSrgbToLinear(c.rgb), c.a);
-  }
-  return c;
+  return RtHit(ray.hitT, ray.hitInstance, tri, info.z, mesh, material, vec2f(ray.hitB1, ray.hitB2), position,
+               dot(ng, ray.direction) < 0.0, ng, n, uv, ray.origin, ray.direction, ray.flags, color, smoothPosition);
 }
 
-// The material's base colour at the hit: factor times texture (mip 0).
+// The material's base colour at the hit: factor x texture (mip 0) x vertex colour.
 fn rtBaseColor(hit: RtHit) -> vec4f {
   let m = rtMaterial(hit.material);
-  return m.baseColorFactor * rtSampleTexture(m.baseColorTexture, hit.uv, 0u);
+  return m.baseColorFactor * rtSampleTexture(m.baseColorTexture, hit.uv, 0u) * hit.color;
+}
+
+// A ray origin just off the surface at `p`, on the side `n` (the geometric normal, turned to the side
+// the new ray leaves by) points to: a few float ulps away, in integer steps far from the origin and a
+// fixed step near it (Waechter and Binder, "A Fast and Robust Method for Avoiding Self-Intersection",
+// Ray Tracing Gems, 2019). No acne, and thin walls are not crossed.
+fn rtOffsetRayOrigin(p: vec3f, n: vec3f) -> vec3f {
+  let steps = vec3i(256.0 * n);
+  let moved = bitcast<vec3f>(bitcast<vec3i>(p) + select(steps, -steps, p < vec3f(0.0)));
+  return select(moved, p + n * (1.0 / 65536.0), abs(p) < vec3f(1.0 / 32.0));
 }
 
 fn rtSunDirection() -> vec3f {
@@ -290,16 +330,12 @@ fn rtResolve(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups)
   let base = i * RT_FRAME_WORDS;
   var sum: vec3f;
   for (var c = 0u; c < 3u; c++) {
-    // (hi * 2^32 + lo) / 2^16 = (hi * 2^16 + lo / 2^16) + (lo % 2^16) / 2^16: the whole part in
-    // integers, so the sum is rounded to f32 once (exact while |sum| < 2^24 and below 2^31 in all).
-    let lo = atomicLoad(&rtFrame[base + 2u * c]);
-    let hi = bitcast<i32>(atomicLoad(&rtFrame[base + 2u * c + 1u]));
-    let whole = hi * 65536 + i32(lo >> 16u);
-    sum[c] = f32(whole) + f32(lo & 0xFFFFu) / RT_FIXED_SCALE;
+    let w = base + 3u * c;
+    sum[c] = rtFixedToF32(vec3u(atomicLoad(&rtFrame[w]), atomicLoad(&rtFrame[w + 1u]), atomicLoad(&rtFrame[w + 2u])));
   }
   let out = resolve(sum / f32(max(rtParams.samples, 1u)), rtLaunchId());
   for (var c = 0u; c < 4u; c++) {
-    atomicStore(&rtFrame[base + 6u + c], bitcast<u32>(out[c]));
+    atomicStore(&rtFrame[base + RT_FRAME_OUTPUT_WORD + c], bitcast<u32>(out[c]));
   }
 }
 

@@ -173,11 +173,15 @@ WavefrontProgram::WavefrontProgram(const gpu::Device& device, const ProgramDesc&
     throw Error(desc.file + ": the program must declare struct Payload (the data each ray carries)");
   userBindings_ = parseUserBindings(code, desc.file, device.limits());
 
-  std::vector<ModulePart> parts = {{"rtwave/rt_scene.wgsl", wgsl::rt_scene}, {"rtwave/rt_stages.wgsl", wgsl::rt_stages}};
+  std::vector<ModulePart> parts = {{"rtwave/rt_scene.wgsl", wgsl::rt_scene},
+                                   {"rtwave/rt_materials.wgsl", wgsl::rt_materials},
+                                   {"rtwave/rt_stages.wgsl", wgsl::rt_stages},
+                                   {"rtwave/rt_lights.wgsl", wgsl::rt_lights}};
   if (mode_ == ExecutionMode::Wavefront) parts.push_back({"rtwave/wavefront.wgsl", wgsl::wavefront});
   else parts.push_back({"rtwave/megakernel.wgsl", wgsl::megakernel});
   rejectRedeclarations(code, desc.file, parts);
-  if (!declaresFunction(code, "resolve")) parts.push_back({"rtwave/identity_resolve.wgsl", kIdentityResolve});
+  hasResolve_ = declaresFunction(code, "resolve");
+  if (!hasResolve_) parts.push_back({"rtwave/identity_resolve.wgsl", kIdentityResolve});
   const ModuleSource source(desc.source, desc.file, std::move(parts));
   module_ = createShaderModule(device, source.text(), desc.file, source.mapper());
 
@@ -513,7 +517,7 @@ std::vector<float> Renderer::readImage() const {
     const std::vector<uint32_t> words =
         gpu::readArray<uint32_t>(device_, tile.frame, size_t(tile.pixels) * kFrameWordsPerPixel);
     for (uint32_t i = 0; i < tile.pixels; ++i)
-      std::memcpy(&image[(size_t(tile.first) + i) * 4], &words[size_t(i) * kFrameWordsPerPixel + 6], 16);
+      std::memcpy(&image[(size_t(tile.first) + i) * 4], &words[size_t(i) * kFrameWordsPerPixel + kFrameOutputWord], 16);
   }
   return image;
 }

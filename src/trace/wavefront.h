@@ -38,7 +38,8 @@ struct WavefrontParams {
 static_assert(sizeof(WavefrontParams) == 112);
 
 inline constexpr uint32_t kRayStateBytes = 64;     // struct RtRayState
-inline constexpr uint32_t kFrameWordsPerPixel = 10; // RT_FRAME_WORDS
+inline constexpr uint32_t kFrameWordsPerPixel = 13; // RT_FRAME_WORDS
+inline constexpr uint32_t kFrameOutputWord = 9;     // RT_FRAME_OUTPUT_WORD: the RGBA output floats
 inline constexpr uint32_t kCounterWords = 8;
 // The largest struct Payload, in bytes per ray. Above it lavapipe's shader compiler slows down
 // quadratically (measured: 512 B ~6 s, 1 KiB ~16 s, 2 KiB ~65 s, 4 KiB ~4 min for a program that
@@ -75,6 +76,9 @@ class WavefrontProgram {
   [[nodiscard]] const std::vector<UserBinding>& userBindings() const noexcept { return userBindings_; }
   [[nodiscard]] ExecutionMode mode() const noexcept { return mode_; }
   [[nodiscard]] const std::string& file() const noexcept { return file_; }
+  // Whether the program declares its own resolve stage. Without one its output is linear radiance,
+  // which the tool tone-maps and sRGB-encodes for display; with one, the program does that itself.
+  [[nodiscard]] bool hasResolve() const noexcept { return hasResolve_; }
 
  private:
   friend class Renderer;
@@ -82,6 +86,7 @@ class WavefrontProgram {
   ExecutionMode mode_ = ExecutionMode::Wavefront;
   uint32_t maxDepth_ = 1;
   uint32_t payloadStride_ = 0;
+  bool hasResolve_ = false;
   std::vector<UserBinding> userBindings_;
   gpu::BindGroupLayoutHandle group0_, scene_, args_, empty_, user_;
   gpu::ShaderModuleHandle module_;
@@ -140,7 +145,7 @@ class Renderer {
 
   [[nodiscard]] uint32_t tileCount() const noexcept { return uint32_t(tiles_.size()); }
   // The frame buffers RESOLVE writes: per pixel kFrameWordsPerPixel words, the RGBA output floats at
-  // word 6 (for presenting without a readback).
+  // word kFrameOutputWord (for presenting without a readback).
   struct FrameTile {
     uint32_t first, pixels;
     WGPUBuffer frame;

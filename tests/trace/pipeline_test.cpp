@@ -44,8 +44,8 @@ struct Fixture {
   }
 };
 
-// Quantisation of one rtAccumulate (RT_FIXED_SCALE).
-float fixedPoint(float v) { return std::round(v * 65536.0f) / 65536.0f; }
+// Quantisation of one rtAccumulate (RT_FIXED_SCALE = 2^24).
+double fixedPoint(float v) { return std::nearbyint(double(v) * 16777216.0) / 16777216.0; }
 
 TEST(Pipeline, RaysThatWouldOverflowAreCounted) {
   Fixture f;
@@ -87,9 +87,41 @@ fn miss(p: Payload, ray: RtRayDesc) { rtAccumulate(vec3f(0.1, 1.0 / 3.0, -0.7) *
   const float base[3] = {0.1f, 1.0f / 3.0f, -0.7f};
   for (int c = 0; c < 3; ++c) {
     double want = 0;  // the exact sum of the eight quantised contributions
-    for (int k = 1; k <= 8; ++k) want += double(fixedPoint(base[c] * float(k)));
+    for (int k = 1; k <= 8; ++k) want += fixedPoint(base[c] * float(k));
     for (size_t i = 0; i < size_t(w) * h; ++i)
       ASSERT_EQ(double(image[i * 4 + c]), double(float(want))) << "pixel " << i << " channel " << c;
+  }
+}
+
+TEST(Pipeline, AccumulationIsExactOverAWideRange) {
+  Fixture f;
+  // Per pixel, eight rays in any order: red 2^39 + 3 - (2^39 - 2^20) (a float sum in that order loses
+  // the 3),
+  // green eight steps below the old 2^-16 resolution, blue eight values beyond the per-call limit.
+  const char* program = R"(
+struct Payload { k: u32 }
+fn raygen() {
+  for (var i = 0u; i < 8u; i++) { rtEmitPrimaryRay(rtCameraRay(vec2f(0.5)), Payload(i)); }
+}
+fn value(k: u32) -> vec3f {
+  var r = 0.0;
+  if (k == 0u) { r = 549755813888.0; }
+  if (k == 1u) { r = 3.0; }
+  if (k == 2u) { r = -549754765312.0; }  // -(2^39 - 2^20)
+  return vec3f(r, 1e-6, 1e30);
+}
+fn closesthit(p: Payload, hit: RtHit) { rtAccumulate(value(p.k)); }
+fn miss(p: Payload, ray: RtRayDesc) { rtAccumulate(value(p.k)); }
+)";
+  const uint32_t w = 16, h = 16;
+  FrameStats stats;
+  const auto image = f.render(program, 1, {w, h, 8, 0}, &stats);
+  ASSERT_EQ(stats.overflowed, 0u);
+  const double perCallLimit = 1099511627776.0 - 65536.0;  // 2^40 - 2^16
+  for (size_t i = 0; i < size_t(w) * h; ++i) {
+    ASSERT_EQ(image[i * 4 + 0], 1048579.0f) << "pixel " << i;  // 2^20 + 3
+    ASSERT_EQ(double(image[i * 4 + 1]), double(float(8 * fixedPoint(1e-6f)))) << "pixel " << i;
+    ASSERT_EQ(double(image[i * 4 + 2]), 8 * perCallLimit) << "pixel " << i;
   }
 }
 

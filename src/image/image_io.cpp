@@ -1,4 +1,4 @@
-#include "scene/image_io.h"
+#include "image/image_io.h"
 
 #include <stb_image.h>
 
@@ -24,6 +24,26 @@ Texture loadTextureFile(const std::filesystem::path& file, const std::string& us
   tex.mips.push_back(std::move(level));
   tex.generateMips();
   return tex;
+}
+
+EnvironmentMap loadEnvironmentMap(const std::filesystem::path& file) {
+  if (!stbi_is_hdr(file.string().c_str())) {
+    if (!std::filesystem::exists(file)) throw Error("--env " + file.string() + ": no such file");
+    throw Error("--env " + file.string() + ": not a Radiance HDR (.hdr) image");
+  }
+  int w = 0, h = 0, channels = 0;
+  float* pixels = stbi_loadf(file.string().c_str(), &w, &h, &channels, 3);
+  if (pixels == nullptr) throw Error("--env " + file.string() + ": unreadable HDR image: " + stbi_failure_reason());
+  EnvironmentMap map;
+  map.width = uint32_t(w);
+  map.height = uint32_t(h);
+  map.texels.resize(size_t(w) * size_t(h));
+  for (size_t i = 0; i < map.texels.size(); ++i) map.texels[i] = {pixels[3 * i], pixels[3 * i + 1], pixels[3 * i + 2]};
+  stbi_image_free(pixels);
+  for (Vec3& t : map.texels)
+    if (!isFinite(t) || t.x < 0 || t.y < 0 || t.z < 0)
+      throw Error("--env " + file.string() + ": holds negative or non-finite radiance");
+  return map;
 }
 
 }  // namespace rtwave
@@ -65,6 +85,36 @@ void writePfm(const std::filesystem::path& file, uint32_t width, uint32_t height
     out.write(reinterpret_cast<const char*>(row.data()), std::streamsize(row.size() * sizeof(float)));
   }
   if (!out) throw Error(file.string() + ": writing the PFM file failed");
+}
+
+}  // namespace rtwave
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfOutputFile.h>
+
+namespace rtwave {
+
+void writeExr(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<float>& rgba) {
+  if (rgba.size() != size_t(width) * height * 4) throw Error(file.string() + ": image data does not match its size");
+  try {
+    Imf::Header header(static_cast<int>(width), static_cast<int>(height));
+    header.compression() = Imf::ZIP_COMPRESSION;
+    const char* names[3] = {"R", "G", "B"};
+    Imf::FrameBuffer frame;
+    for (int c = 0; c < 3; ++c) {
+      header.channels().insert(names[c], Imf::Channel(Imf::FLOAT));
+      // Read in place from the RGBA floats: x stride 16 bytes, y stride one row.
+      frame.insert(names[c], Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(const_cast<float*>(rgba.data() + c)),
+                                        4 * sizeof(float), size_t(width) * 4 * sizeof(float)));
+    }
+    Imf::OutputFile out(file.string().c_str(), header);
+    out.setFrameBuffer(frame);
+    out.writePixels(int(height));
+  } catch (const std::exception& e) {
+    throw Error(file.string() + ": cannot write the OpenEXR file: " + e.what());
+  }
 }
 
 }  // namespace rtwave

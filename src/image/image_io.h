@@ -1,4 +1,5 @@
-// Reading texture images (PNG, JPEG, ... through stb_image) and writing PNG.
+// Reading images (textures through stb_image, Radiance HDR environments) and writing them (PNG,
+// PFM, OpenEXR).
 #pragma once
 
 #include <filesystem>
@@ -15,6 +16,10 @@ namespace rtwave {
 // when the file is missing or cannot be decoded.
 Texture loadTextureFile(const std::filesystem::path& file, const std::string& usedBy);
 
+// Decodes an equirectangular environment: a Radiance .hdr file (linear RGB). Throws rtwave::Error
+// naming the file when it is missing, not an .hdr image, or not finite.
+EnvironmentMap loadEnvironmentMap(const std::filesystem::path& file);
+
 }  // namespace rtwave
 
 namespace rtwave {
@@ -22,8 +27,8 @@ namespace rtwave {
 // Writes an RGBA8 image (rows top to bottom) as PNG. Throws rtwave::Error naming the file on failure.
 void writePng(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<uint8_t>& rgba);
 
-// Linear float RGBA (as Renderer::readImage returns) to RGBA8: clamped to [0, 1], no tone mapping or
-// gamma (the program's resolve stage does those).
+// Float RGBA (as Renderer::readImage returns) to RGBA8, clamped to [0, 1], unencoded: for programs
+// whose resolve stage writes display values. Linear radiance goes through toDisplayRgba8 (display.h).
 std::vector<uint8_t> toRgba8(const std::vector<float>& rgba);
 
 }  // namespace rtwave
@@ -33,5 +38,9 @@ namespace rtwave {
 // Writes RGB floats (from RGBA, rows top to bottom) as a little-endian PFM (which stores the bottom
 // row first). Infinities are kept.
 void writePfm(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<float>& rgba);
+
+// Writes RGB floats (from RGBA, rows top to bottom) as an OpenEXR file: 32-bit float R, G, B
+// channels, ZIP-compressed scanlines, linear (no transfer function).
+void writeExr(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<float>& rgba);
 
 }  // namespace rtwave

@@ -1,0 +1,43 @@
+// pathtracer: renders the atrium (or any glTF/OBJ file) with pathtracer.wgsl, accumulating samples,
+// and writes linear radiance (.exr, .pfm) or a tone-mapped, sRGB-encoded PNG.
+//
+//   ./build/examples/pathtracer [scene or file] [samples] [out.png|out.exr|out.pfm]
+//                                               (defaults: atrium, 64, pathtracer.png)
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "rtwave/rtwave.h"
+
+int main(int argc, char** argv) {
+  const std::string sceneName = argc > 1 ? argv[1] : "atrium";
+  const int samples = argc > 2 ? std::atoi(argv[2]) : 64;
+  const std::string output = argc > 3 ? argv[3] : "pathtracer.png";
+  try {
+    std::ifstream file(EXAMPLE_DIR "/pathtracer.wgsl");
+    std::stringstream source;
+    source << file.rdbuf();
+
+    rtwave::gpu::Device device = rtwave::gpu::Device::create();
+    rtwave::LoadWarnings warnings;
+    const rtwave::Scene scene = rtwave::loadScene(sceneName, &warnings);
+    for (const std::string& w : warnings.messages) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    const rtwave::SceneAccel accel = rtwave::buildSceneAccel(scene);
+    rtwave::GpuScene gpuScene(device, scene, accel);
+    const rtwave::WavefrontProgram program(device, {source.str(), "pathtracer.wgsl", 8, true});
+    const uint32_t width = 640, height = 360;
+    rtwave::Renderer renderer(device, program, gpuScene, {width, height});
+    for (int s = 0; s < samples; ++s) renderer.renderFrame(scene.camera);  // jittered, accumulated
+    const std::vector<float> radiance = renderer.readImage();  // the mean over samples, linear
+    if (output.ends_with(".exr")) rtwave::writeExr(output, width, height, radiance);
+    else if (output.ends_with(".pfm")) rtwave::writePfm(output, width, height, radiance);
+    else rtwave::writePng(output, width, height, rtwave::toDisplayRgba8(radiance, {rtwave::Tonemap::Agx, 0.0f}));
+    std::printf("%s: %d samples, %zu triangles; wrote %s\n", sceneName.c_str(), samples, scene.instancedTriangleCount(),
+                output.c_str());
+    return 0;
+  } catch (const rtwave::Error& e) {
+    std::fprintf(stderr, "pathtracer: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,74 @@
+// Materials and textures in the scene data (bind group 1): what closest-hit shaders read, and what
+// TRACE itself reads to alpha-test hits. Part of every module that traces (wavefront, megakernel and
+// ray queries). Mirrors the records written by src/trace/gpu_scene.cpp.
+
+// glTF 2.0 metallic-roughness, as include/rtwave/scene.h's Material.
+struct RtMaterial {
+  baseColorFactor: vec4f,
+  emissive: vec3f,
+  baseColorTexture: i32,         // -1: none
+  twoSided: bool,
+  alphaMode: u32,                // 0 opaque, 1 mask, 2 blend
+  alphaCutoff: f32,
+  metallic: f32,
+  roughness: f32,                // perceptual: GGX alpha = roughness^2
+  metallicRoughnessTexture: i32, // G scales roughness, B metallic
+  emissiveTexture: i32,
+  specular: f32,                 // weight of the dielectric specular layer
+}
+
+fn rtWordF(word: u32) -> f32 {
+  return bitcast<f32>(rtSceneData[word]);
+}
+
+fn rtWordVec3(word: u32) -> vec3f {
+  return vec3f(rtWordF(word), rtWordF(word + 1u), rtWordF(word + 2u));
+}
+
+fn rtMaterial(id: u32) -> RtMaterial {
+  let w = rtScene.materialWord + min(id, rtScene.materialCount - 1u) * RT_MATERIAL_WORDS;
+  let flags = rtSceneData[w + 8u];
+  return RtMaterial(vec4f(rtWordF(w), rtWordF(w + 1u), rtWordF(w + 2u), rtWordF(w + 3u)), rtWordVec3(w + 4u),
+                    bitcast<i32>(rtSceneData[w + 7u]), (flags & 1u) != 0u, flags >> 1u, rtWordF(w + 9u),
+                    rtWordF(w + 10u), rtWordF(w + 11u), bitcast<i32>(rtSceneData[w + 12u]),
+                    bitcast<i32>(rtSceneData[w + 13u]), rtWordF(w + 14u));
+}
+
+fn rtSrgbToLinear(c: vec3f) -> vec3f {
+  return select(pow((c + 0.055) / 1.055, vec3f(2.4)), c / 12.92, c <= vec3f(0.04045));
+}
+
+fn rtTexel(texelWord: u32, width: u32, x: u32, y: u32) -> vec4f {
+  return unpack4x8unorm(rtSceneData[rtScene.texelWord + texelWord + y * width + x]);
+}
+
+// Bilinear sample of mip level `level` (clamped) of texture `texture`, repeating; sRGB textures are
+// decoded to linear. Returns white for a missing texture.
+fn rtSampleTexture(texture: i32, uv: vec2f, level: u32) -> vec4f {
+  if (texture < 0 || u32(texture) >= rtScene.textureCount) {
+    return vec4f(1.0);
+  }
+  let rec = rtScene.textureWord + u32(texture) * RT_TEXTURE_WORDS;
+  let mips = rtSceneData[rec + 2u];
+  if (mips == 0u) {
+    return vec4f(1.0);
+  }
+  let mip = min(level, mips - 1u);
+  let width = max(rtSceneData[rec] >> mip, 1u);
+  let height = max(rtSceneData[rec + 1u] >> mip, 1u);
+  let texels = rtSceneData[rec + 4u + mip];
+  let p = fract(uv) * vec2f(f32(width), f32(height)) - 0.5;
+  let f = fract(p);
+  let x0 = (i32(floor(p.x)) + i32(width)) % i32(width);
+  let y0 = (i32(floor(p.y)) + i32(height)) % i32(height);
+  let x1 = (x0 + 1) % i32(width);
+  let y1 = (y0 + 1) % i32(height);
+  let a = mix(rtTexel(texels, width, u32(x0), u32(y0)), rtTexel(texels, width, u32(x1), u32(y0)), f.x);
+  let b = mix(rtTexel(texels, width, u32(x0), u32(y1)), rtTexel(texels, width, u32(x1), u32(y1)), f.x);
+  var c = mix(a, b, f.y);
+  if (rtSceneData[rec + 3u] != 0u) {
+    c = vec4f(rtSrgbToLinear(c.rgb), c.a);
+  }
+  return c;
+}
+
