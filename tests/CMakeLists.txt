@@ -54,10 +54,17 @@ target_include_directories(rtwave_trace_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(rtwave_trace_tests PRIVATE rtwave GTest::gtest GTest::gtest_main rtwave_warnings)
 gtest_discover_tests(rtwave_trace_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
+# Rendering: the pathtracer program against closed-form answers (lavapipe).
+add_executable(rtwave_render_tests render/pathtracer_test.cpp)
+target_include_directories(rtwave_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rtwave_render_tests PRIVATE rtwave GTest::gtest GTest::gtest_main rtwave_warnings)
+gtest_discover_tests(rtwave_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
+
 # The command-line tool, run as a process.
 add_executable(rtwave_cli_tests cli/cli_test.cpp)
 target_compile_definitions(rtwave_cli_tests PRIVATE RTWAVE_CLI="$<TARGET_FILE:rtwave_cli>")
-target_link_libraries(rtwave_cli_tests PRIVATE rtwave GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json PkgConfig::STB rtwave_warnings)
+target_link_libraries(rtwave_cli_tests PRIVATE rtwave GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json PkgConfig::STB
+                      OpenEXR::OpenEXR rtwave_warnings)
 add_dependencies(rtwave_cli_tests rtwave_cli)
 gtest_discover_tests(rtwave_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <memory>
 
+#include <ImfRgbaFile.h>
 #include <nlohmann/json.hpp>
 
 #include "rtwave/camera.h"
@@ -250,9 +251,84 @@ TEST_F(Cli, ProgressRedrawsAtMostTenTimesASecond) {
 TEST_F(Cli, HelpListsEveryOptionWithItsDefault) {
   const Result r = run("render --help");
   EXPECT_EQ(r.exitCode, 0);
-  for (const char* option : {"--program", "--size", "--camera", "--spp", "--max-depth", "--adapter", "--output", "--aov", "--gpu-timeout"})
+  for (const char* option : {"--program", "--size", "--camera", "--spp", "--max-depth", "--adapter", "--output", "--aov",
+                             "--gpu-timeout", "--mode", "--env", "--env-intensity", "--sun", "--tonemap", "--exposure"})
     EXPECT_NE(r.output.find(option), std::string::npos) << option;
   EXPECT_NE(r.output.find("640x360"), std::string::npos) << "the --size default";
+}
+
+// The top-left pixel of the triangle scene misses the triangle: it shows the environment.
+const char* kMissPixelScene = "render triangle --program pathtracer --sun off --env 0.5,0.25,0.125 --size 24x16 --spp 2 ";
+
+TEST_F(Cli, PngIsToneMappedAndSrgbEncoded) {
+  auto corner = [&](const std::string& options) {
+    const Result r = run(std::string(kMissPixelScene) + options + " -o " + path("x.png"));
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    int w = 0, h = 0, c = 0;
+    unsigned char* px = stbi_load(path("x.png").c_str(), &w, &h, &c, 4);
+    std::array<int, 3> out{-1, -1, -1};
+    if (px != nullptr) out = {px[0], px[1], px[2]};
+    stbi_image_free(px);
+    return out;
+  };
+  auto srgb8 = [](double v) {
+    v = std::min(1.0, v);
+    return int(std::lround(255 * (v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055)));
+  };
+  EXPECT_EQ(corner("--tonemap none"), (std::array<int, 3>{srgb8(0.5), srgb8(0.25), srgb8(0.125)}));
+  EXPECT_EQ(corner(""), (std::array<int, 3>{srgb8(0.5), srgb8(0.25), srgb8(0.125)})) << "the default is none";
+  EXPECT_EQ(corner("--exposure 1"), (std::array<int, 3>{srgb8(1.0), srgb8(0.5), srgb8(0.25)}));
+  EXPECT_EQ(corner("--tonemap reinhard"), (std::array<int, 3>{srgb8(0.5 / 1.5), srgb8(0.25 / 1.25), srgb8(0.125 / 1.125)}));
+}
+
+TEST_F(Cli, PfmAndExrHoldLinearRadianceUntouchedByTheDisplayOptions) {
+  const std::string options = std::string(kMissPixelScene) + "--tonemap agx --exposure 3 -o ";
+  ASSERT_EQ(run(options + path("x.pfm")).exitCode, 0);
+  const Result r = run(options + path("x.exr"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  int w = 0, h = 0;
+  const std::vector<float> pfm = readPfm(path("x.pfm"), w, h);
+  ASSERT_EQ(pfm.size(), size_t(24 * 16 * 3));
+  EXPECT_EQ(pfm[0], 0.5f);
+  EXPECT_EQ(pfm[1], 0.25f);
+  EXPECT_EQ(pfm[2], 0.125f);
+  Imf::RgbaInputFile exr(path("x.exr").c_str());
+  const Imath::Box2i window = exr.dataWindow();
+  ASSERT_EQ(window.max.x - window.min.x + 1, 24);
+  ASSERT_EQ(window.max.y - window.min.y + 1, 16);
+  std::vector<Imf::Rgba> pixels(24 * 16);
+  exr.setFrameBuffer(pixels.data() - window.min.x - window.min.y * 24, 1, 24);
+  exr.readPixels(window.min.y, window.max.y);
+  EXPECT_EQ(float(pixels[0].r), 0.5f);
+  EXPECT_EQ(float(pixels[0].g), 0.25f);
+  EXPECT_EQ(float(pixels[0].b), 0.125f);
+  // The whole image agrees with the PFM (half precision aside: RgbaInputFile reads halves).
+  for (size_t i = 0; i < pixels.size(); ++i)
+    ASSERT_NEAR(float(pixels[i].g), pfm[i * 3 + 1], 1e-3f * std::max(1.0f, pfm[i * 3 + 1])) << "pixel " << i;
+}
+
+TEST_F(Cli, OutputExtensionMustBeAnImageFormat) {
+  const Result r = run("render triangle --size 8x8 -o " + path("x.jpg"));
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find(".png"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(path("x.jpg")));
+}
+
+TEST_F(Cli, WavefrontAndMegakernelModesRenderTheSamePathTracedImage) {
+  const std::string options = "render atrium --size 32x18 --spp 2 --max-depth 4 ";
+  const Result a = run(options + "--mode wavefront -o " + path("w.pfm"));
+  ASSERT_EQ(a.exitCode, 0) << a.output;
+  const Result b = run(options + "--mode megakernel -o " + path("m.pfm"));
+  ASSERT_EQ(b.exitCode, 0) << b.output;
+  EXPECT_EQ(readAll(path("w.pfm")), readAll(path("m.pfm")));
+}
+
+TEST_F(Cli, LightingOptionsAreChecked) {
+  for (const char* bad : {"--env 1,2", "--env " "/nonexistent.hdr", "--sun 0,0,0", "--sun 1,1", "--env -1,0,0"}) {
+    const Result r = run(std::string("render triangle --size 8x8 ") + bad + " -o " + path("x.png"));
+    EXPECT_NE(r.exitCode, 0) << bad;
+    EXPECT_EQ(ownLines(r.output), 1u) << bad << ": " << r.output;
+  }
 }
 
 }  // namespace

@@ -1,0 +1,246 @@
+// The pathtracer program against closed-form answers: white furnaces (diffuse and GGX), the
+// irradiance under an emissive square, and a floor under an importance-sampled HDR environment.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "gpu/test_device.h"
+#include "programs/builtin_programs.h"
+#include "rtwave/rtwave.h"
+#include "scene/mesh_builder.h"
+
+namespace rtwave {
+namespace {
+
+constexpr float kPi = 3.14159265358979f;
+
+// One material's sphere of radius 1 at the origin, smooth normals, under `environment`, no sun.
+Scene sphereScene(const Material& material, const Environment& environment) {
+  Scene scene;
+  scene.name = "sphere";
+  MeshBuilder b("sphere");
+  b.surface(96, 48, [](float u, float v) {
+    const float theta = kPi * v, phi = 2 * kPi * u;
+    return Vec3{std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi)};
+  }, 0);
+  Mesh mesh = b.take();
+  // The seam's and poles' duplicated vertices get the exact sphere normal: it is the position.
+  mesh.normals = mesh.positions;
+  scene.meshes.push_back(std::move(mesh));
+  scene.materials.push_back(material);
+  scene.instances.push_back({0, Mat3x4::identity(), 0, 0xFF});
+  scene.environment = environment;
+  scene.sun.enabled = false;
+  scene.camera = {{0, 0, 4}, {0, 0, 0}, {0, 1, 0}, 40.0f};
+  return scene;
+}
+
+struct Rendered {
+  uint32_t width, height;
+  std::vector<float> rgba;
+  Vec3 at(uint32_t x, uint32_t y) const {
+    const float* p = &rgba[(size_t(y) * width + x) * 4];
+    return {p[0], p[1], p[2]};
+  }
+  Vec3 mean() const {
+    double sum[3] = {0, 0, 0};
+    for (size_t i = 0; i < size_t(width) * height; ++i)
+      for (int k = 0; k < 3; ++k) sum[k] += rgba[i * 4 + size_t(k)];
+    const double n = double(width) * height;
+    return {float(sum[0] / n), float(sum[1] / n), float(sum[2] / n)};
+  }
+};
+
+Rendered renderPathTraced(const Scene& scene, uint32_t width, uint32_t height, uint32_t spp) {
+  gpu::Device device = test::makeTestDevice();
+  const SceneAccel accel = buildSceneAccel(scene);
+  GpuScene gpuScene(device, scene, accel);
+  const BuiltinProgram pt = *findBuiltinProgram("pathtracer");
+  const WavefrontProgram program(device, {std::string(pt.source), "pathtracer.wgsl", pt.maxDepth, true});
+  Renderer renderer(device, program, gpuScene, {width, height});
+  for (uint32_t s = 0; s < spp; ++s) renderer.renderFrame(scene.camera);
+  Rendered out{width, height, renderer.readImage()};
+  device.throwIfError();
+  return out;
+}
+
+// Mean of the pixels whose centre ray meets the unit sphere well inside its outline, and of those
+// that miss it by a margin.
+struct SphereMeans {
+  Vec3 inside, outside;
+  float maxInside = 0;  // largest channel of any inside pixel
+};
+
+SphereMeans sphereMeans(const Rendered& r, const Camera& camera) {
+  double in[3] = {0, 0, 0}, out[3] = {0, 0, 0};
+  size_t nIn = 0, nOut = 0;
+  SphereMeans m;
+  for (uint32_t y = 0; y < r.height; ++y)
+    for (uint32_t x = 0; x < r.width; ++x) {
+      const Ray ray = primaryRay(camera, x, y, r.width, r.height);
+      // Distance of the ray's line from the centre.
+      const Vec3 d = normalize(ray.direction), oc = -ray.origin;
+      const float miss = length(oc - d * dot(oc, d));
+      const Vec3 c = r.at(x, y);
+      if (miss < 0.9f) {
+        for (int k = 0; k < 3; ++k) in[k] += (&c.x)[k];
+        m.maxInside = std::max({m.maxInside, c.x, c.y, c.z});
+        ++nIn;
+      } else if (miss > 1.1f) {
+        for (int k = 0; k < 3; ++k) out[k] += (&c.x)[k];
+        ++nOut;
+      }
+    }
+  m.inside = Vec3{float(in[0] / nIn), float(in[1] / nIn), float(in[2] / nIn)};
+  m.outside = Vec3{float(out[0] / nOut), float(out[1] / nOut), float(out[2] / nOut)};
+  return m;
+}
+
+void expectNear(Vec3 got, Vec3 want, float relative, const std::string& what) {
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR((&got.x)[k], (&want.x)[k], relative * (&want.x)[k]) << what << " channel " << k;
+}
+
+TEST(PathTracer, DiffuseWhiteFurnaceRendersAlbedoTimesEnvironment) {
+  Material m;
+  m.baseColorFactor = {0.2f, 0.5f, 0.8f, 1};  // Lambertian: metallic 0, specular 0
+  Environment env;
+  env.color = {0.7f, 1.0f, 1.3f};
+  const Scene scene = sphereScene(m, env);
+  const Rendered r = renderPathTraced(scene, 64, 64, 64);
+  const SphereMeans means = sphereMeans(r, scene.camera);
+  expectNear(means.inside, Vec3{0.2f * 0.7f, 0.5f * 1.0f, 0.8f * 1.3f}, 0.02f, "sphere");
+  expectNear(means.outside, env.color, 1e-6f, "background");
+}
+
+// The directional albedo of a white GGX metal (Fresnel 1) with the height-correlated Smith term,
+// by quadrature over the hemisphere of l: E(mu) = integral of D G2 / (4 mu cos_l) cos_l.
+double ggxAlbedo(double alpha, double mu) {
+  auto lambda = [&](double c) { return 0.5 * (std::sqrt(1 + alpha * alpha * (1 - c * c) / (c * c)) - 1); };
+  const double a2 = alpha * alpha, sinV = std::sqrt(1 - mu * mu);
+  const int nz = 1024, nphi = 512;
+  double sum = 0;
+  for (int i = 0; i < nz; ++i) {
+    const double z = (i + 0.5) / nz, r = std::sqrt(1 - z * z);
+    for (int j = 0; j < nphi; ++j) {
+      const double phi = 2 * kPi * (j + 0.5) / nphi;
+      const double hx = sinV + r * std::cos(phi), hy = r * std::sin(phi), hz = mu + z;
+      const double ch = hz / std::sqrt(hx * hx + hy * hy + hz * hz);
+      const double d = ch * ch * (a2 - 1) + 1, D = a2 / (kPi * d * d);
+      sum += D / (1 + lambda(mu) + lambda(z)) / (4 * mu);  // f cos_l, with dw = dz dphi
+    }
+  }
+  return sum * (1.0 / nz) * (2 * kPi / nphi);
+}
+
+TEST(PathTracer, GgxMetalFurnaceMatchesTheSingleScatteringAlbedo) {
+  Environment env;
+  env.color = {1, 1, 1};
+  for (float roughness : {0.3f, 1.0f}) {
+    Material m;
+    m.metallic = 1;
+    m.roughness = roughness;
+    m.specular = 1;
+    const Scene scene = sphereScene(m, env);
+    const uint32_t size = 48;
+    const Rendered r = renderPathTraced(scene, size, size, 64);
+    // The expected image: each inside pixel sees E(n.v) of its centre ray's hit on the sphere.
+    const double alpha = double(roughness) * roughness;
+    std::vector<double> table(65);
+    for (size_t i = 0; i < table.size(); ++i) table[i] = ggxAlbedo(alpha, std::max(0.01, double(i) / 64));
+    double want = 0, got = 0;
+    size_t n = 0;
+    for (uint32_t y = 0; y < size; ++y)
+      for (uint32_t x = 0; x < size; ++x) {
+        const Ray ray = primaryRay(scene.camera, x, y, size, size);
+        const Vec3 d = normalize(ray.direction), oc = -ray.origin;
+        const float along = dot(oc, d), miss = length(oc - d * along);
+        if (miss >= 0.9f) continue;
+        const Vec3 hit = ray.origin + d * (along - std::sqrt(1 - miss * miss));
+        const double mu = std::clamp(double(dot(normalize(hit), -d)), 0.0, 1.0) * 64;
+        const size_t i = std::min<size_t>(size_t(mu), 63);
+        want += table[i] + (table[i + 1] - table[i]) * (mu - double(i));
+        got += r.at(x, y).y;
+        ++n;
+      }
+    want /= double(n);
+    got /= double(n);
+    // Single scattering keeps at most the energy that arrives; what it loses (light that would
+    // bounce between microfacets) grows with roughness: E ~ 0.99 at roughness 0.3, ~ 0.37 at 1.
+    EXPECT_NEAR(got, want, 0.02 * want) << "roughness " << roughness;
+    EXPECT_LE(want, 1.0);
+  }
+}
+
+// A dark diffuse floor under an emissive square facing down: the radiance of the floor point under
+// the square's centre is albedo / pi x irradiance, E = 4 L A / sqrt(1 + A^2) atan(A / sqrt(1 + A^2))
+// for a square of half-side a at height h, A = a / h.
+TEST(PathTracer, FloorUnderAnEmissiveSquareMatchesItsIrradiance) {
+  Scene scene;
+  scene.name = "emissive square";
+  const float a = 0.5f, h = 1.0f, albedo = 0.5f;
+  const Vec3 emission{5.0f, 4.0f, 3.0f};
+  MeshBuilder floor("floor");
+  floor.quad({-50, 0, 50}, {50, 0, 50}, {50, 0, -50}, {-50, 0, -50}, 0);
+  MeshBuilder light("light");
+  light.quad({-a, h, -a}, {a, h, -a}, {a, h, a}, {-a, h, a}, 1);  // faces down
+  scene.meshes.push_back(floor.take());
+  scene.meshes.push_back(light.take());
+  Material floorMaterial;
+  floorMaterial.baseColorFactor = {albedo, albedo, albedo, 1};
+  Material lightMaterial;
+  lightMaterial.baseColorFactor = {0, 0, 0, 1};
+  lightMaterial.emissive = emission;
+  scene.materials = {floorMaterial, lightMaterial};
+  scene.instances = {{0, Mat3x4::identity(), 0, 0xFF}, {1, Mat3x4::identity(), 1, 0xFF}};
+  scene.environment.color = {0, 0, 0};
+  scene.sun.enabled = false;
+  scene.camera = {{0, 0.6f, 1.2f}, {0, 0, 0}, {0, 1, 0}, 2.0f};  // a narrow view of the spot
+  const Rendered r = renderPathTraced(scene, 16, 16, 256);
+  const float A = a / h, s = A / std::sqrt(1 + A * A);
+  const Vec3 irradiance = emission * (4 * s * std::atan(s));
+  expectNear(r.mean(), irradiance * (albedo / kPi), 0.02f, "floor");
+}
+
+// An upward-facing diffuse floor under an HDR environment with a small bright spot: albedo / pi x the
+// irradiance, integrated exactly over the map's texels (nearest lookup: piecewise constant).
+TEST(PathTracer, FloorUnderAnHdrEnvironmentMatchesItsIrradiance) {
+  EnvironmentMap map;
+  map.width = 64;
+  map.height = 32;
+  map.texels.resize(size_t(map.width) * map.height);
+  for (uint32_t y = 0; y < map.height; ++y)
+    for (uint32_t x = 0; x < map.width; ++x) {
+      Vec3 c{0.3f + 0.01f * float(x % 8), 0.4f, 0.5f - 0.01f * float(y)};
+      if (x >= 20 && x < 22 && y >= 8 && y < 10) c = {400.0f, 300.0f, 200.0f};  // a sun-like spot
+      map.texels[size_t(y) * map.width + x] = c;
+    }
+  double irradiance[3] = {0, 0, 0};
+  for (uint32_t y = 0; y < map.height / 2; ++y) {  // the upper hemisphere
+    const double t0 = kPi * y / map.height, t1 = kPi * (y + 1) / map.height;
+    const double cosWeight = (std::sin(t1) * std::sin(t1) - std::sin(t0) * std::sin(t0)) / 2 * (2 * kPi / map.width);
+    for (uint32_t x = 0; x < map.width; ++x)
+      for (int k = 0; k < 3; ++k) irradiance[k] += (&map.texels[size_t(y) * map.width + x].x)[k] * cosWeight;
+  }
+  Scene scene;
+  scene.name = "hdr floor";
+  MeshBuilder floor("floor");
+  floor.quad({-50, 0, 50}, {50, 0, 50}, {50, 0, -50}, {-50, 0, -50}, 0);
+  scene.meshes.push_back(floor.take());
+  Material m;
+  m.baseColorFactor = {0.5f, 0.5f, 0.5f, 1};
+  scene.materials.push_back(m);
+  scene.instances.push_back({0, Mat3x4::identity(), 0, 0xFF});
+  scene.environment.map = map;
+  scene.environment.color = {1, 1, 1};
+  scene.environment.intensity = 0.5f;
+  scene.sun.enabled = false;
+  scene.camera = {{0, 1, 1}, {0, 0, 0}, {0, 1, 0}, 20.0f};
+  const Rendered r = renderPathTraced(scene, 16, 16, 256);
+  const float scale = 0.5f * 0.5f / kPi;  // intensity x albedo / pi
+  expectNear(r.mean(), Vec3{float(irradiance[0]), float(irradiance[1]), float(irradiance[2])} * scale, 0.02f, "floor");
+}
+
+}  // namespace
+}  // namespace rtwave
