@@ -50,6 +50,7 @@ find_package(OpenEXR 3 REQUIRED)      # .exr output
 
 # ---- the CPU core: scenes, loaders, acceleration structures, the CPU reference ----
 add_library(rtwave_core STATIC
+  src/accel/alpha_coverage.cpp
   src/accel/blas.cpp
   src/accel/scene_accel.cpp
   src/accel/tlas.cpp

@@ -24,7 +24,7 @@ void rebuildTlas(SceneAccel& accel, const std::vector<Instance>& instances) {
 
 }  // namespace
 
-InstanceRecord makeInstanceRecord(const Instance& instance, uint32_t blasRoot) {
+InstanceRecord makeInstanceRecord(const Instance& instance, uint32_t blasRoot, bool alphaTested) {
   InstanceRecord r;
   const Mat3x4 inverse = instance.objectToWorld.inverse();
   std::memcpy(r.objectToWorld, instance.objectToWorld.m, sizeof r.objectToWorld);
@@ -32,7 +32,7 @@ InstanceRecord makeInstanceRecord(const Instance& instance, uint32_t blasRoot) {
   r.blasRoot = blasRoot;
   r.mesh = instance.mesh;
   r.customIndex = instance.customIndex;
-  r.mask = instance.mask;
+  r.mask = (instance.mask & 0xFFu) | (alphaTested ? kInstanceAlphaTested : 0u);
   return r;
 }
 
@@ -77,17 +77,16 @@ SceneAccel buildSceneAccel(const Scene& scene, const BlasBuildSettings& settings
     throw Error("scene \"" + scene.name + "\": " + std::to_string(accel.triangles.size()) + " BLAS triangles and " +
                 std::to_string(accel.nodes.size()) + " nodes, over the traversal's limit of 2^28 each");
   accel.blasBuildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  accel.instances.resize(scene.instances.size());
-  for (size_t i = 0; i < scene.instances.size(); ++i)
-    accel.instances[i] = makeInstanceRecord(scene.instances[i], accel.meshNodeOffset[scene.instances[i].mesh]);
-  rebuildTlas(accel, scene.instances);
+  accel.alpha = AlphaCoverage(scene);
+  updateInstances(accel, scene.instances);
   return accel;
 }
 
 void updateInstances(SceneAccel& accel, const std::vector<Instance>& instances) {
   accel.instances.resize(instances.size());
   for (size_t i = 0; i < instances.size(); ++i)
-    accel.instances[i] = makeInstanceRecord(instances[i], accel.meshNodeOffset[instances[i].mesh]);
+    accel.instances[i] = makeInstanceRecord(instances[i], accel.meshNodeOffset[instances[i].mesh],
+                                            accel.alpha.meshTested(instances[i].mesh));
   rebuildTlas(accel, instances);
 }
 

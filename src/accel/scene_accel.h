@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "accel/alpha_coverage.h"
 #include "accel/blas.h"
 #include "accel/tlas.h"
 #include "rtwave/scene.h"
@@ -24,12 +25,13 @@ struct InstanceRecord {
   uint32_t blasRoot;       // index of the mesh's root in SceneAccel::nodes
   uint32_t mesh;
   uint32_t customIndex;
-  uint32_t mask;
+  uint32_t mask;           // Instance::mask in bits 0..7, kInstanceAlphaTested
 };
 static_assert(sizeof(InstanceRecord) == 112);
 
-// The record of `instance` whose mesh's BLAS root is node `blasRoot`.
-InstanceRecord makeInstanceRecord(const Instance& instance, uint32_t blasRoot);
+// The record of `instance` whose mesh's BLAS root is node `blasRoot`; `alphaTested`: its mesh has
+// triangles with MASK or BLEND materials.
+InstanceRecord makeInstanceRecord(const Instance& instance, uint32_t blasRoot, bool alphaTested);
 
 struct SceneAccel {
   std::vector<Blas> blas;              // per mesh (node refs local to that mesh)
@@ -38,6 +40,7 @@ struct SceneAccel {
   std::vector<uint32_t> meshNodeOffset, meshTriangleOffset;
   std::vector<InstanceRecord> instances;
   TlasBuild tlas;
+  AlphaCoverage alpha;                 // what traversal needs to alpha-test hits
   double blasBuildSeconds = 0;
 };
 

@@ -71,7 +71,8 @@ class Traversal {
   // Returns true when an any-hit query can stop.
   bool traceInstance(uint32_t instance) {
     const InstanceRecord& rec = a_.instances[instance];
-    if ((rec.mask & mask_) == 0) return false;
+    if ((rec.mask & mask_ & 0xFFu) == 0) return false;
+    const bool alphaTested = (rec.mask & kInstanceAlphaTested) != 0;
     Vec3 o, d;
     toObjectSpace(rec.worldToObject, ray_, o, d);
     const BoxRay boxRay = prepareBoxRay(o, d, ray_.tMin);
@@ -87,7 +88,8 @@ class Traversal {
           float t, b1, b2;
           const BvhTriangle& tri = a_.triangles[i];
           if (intersectTriangle(triRay, tri, ray_.tMin, best_.t, t, b1, b2) &&
-              beats(t, instance, tri.primitive, best_)) {
+              beats(t, instance, tri.primitive, best_) &&
+              (!alphaTested || a_.alpha.accepts(rec.mesh, tri.primitive, b1, b2, ray_, instance))) {
             best_ = {t, instance, tri.primitive, b1, b2};
             if constexpr (AnyHit) return true;
           }
@@ -162,7 +164,7 @@ Hit BruteForceTracer::traceClosest(const Ray& ray, uint32_t rayMask) const {
   best.t = ray.tMax;
   for (uint32_t instance = 0; instance < accel_.instances.size(); ++instance) {
     const InstanceRecord& rec = accel_.instances[instance];
-    if ((rec.mask & rayMask) == 0) continue;
+    if ((rec.mask & rayMask & 0xFFu) == 0) continue;
     const Box& box = instanceBounds_[instance];
     double tNear = ray.tMin, tFar = std::isinf(ray.tMax) ? 1e300 : double(ray.tMax);
     for (int a = 0; a < 3 && tNear <= tFar; ++a) {
@@ -185,7 +187,8 @@ Hit BruteForceTracer::traceClosest(const Ray& ray, uint32_t rayMask) const {
     for (uint32_t i = first; i < first + count; ++i) {
       float t, b1, b2;
       const BvhTriangle& tri = accel_.triangles[i];
-      if (intersectTriangle(triRay, tri, ray.tMin, best.t, t, b1, b2) && beats(t, instance, tri.primitive, best))
+      if (intersectTriangle(triRay, tri, ray.tMin, best.t, t, b1, b2) && beats(t, instance, tri.primitive, best) &&
+          ((rec.mask & kInstanceAlphaTested) == 0 || accel_.alpha.accepts(rec.mesh, tri.primitive, b1, b2, ray, instance)))
         best = {t, instance, tri.primitive, b1, b2};
     }
   }

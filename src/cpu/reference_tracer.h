@@ -13,7 +13,8 @@ struct TraceCounters {
   uint64_t triangles = 0;  // triangle tests
 };
 
-// Hits count in (ray.tMin, ray.tMax]. Instances whose mask shares no bit with `rayMask` are skipped.
+// Hits count in (ray.tMin, ray.tMax]; hits on alpha-tested triangles count where accel.alpha accepts
+// them (accel/alpha_coverage.h). Instances whose mask shares no bit with `rayMask` are skipped.
 Hit traceClosest(const SceneAccel& accel, const Ray& ray, uint32_t rayMask = 0xFF, TraceCounters* counters = nullptr);
 // Terminates at the first hit found (shadow rays): true when anything lies in (tMin, tMax).
 bool traceAny(const SceneAccel& accel, const Ray& ray, uint32_t rayMask = 0xFF, TraceCounters* counters = nullptr);

@@ -301,6 +301,7 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   centroidBounds_ = Buffer::create(device, 32, WGPUBufferUsage_Storage, "tlas centroid bounds");
 
   meshRoots_ = accel.meshNodeOffset;
+  for (uint32_t m = 0; m < meshCount_; ++m) meshAlphaTested_.push_back(accel.alpha.meshTested(m));
   std::vector<BuildPassParams> params;
   const BuildPassParams base{n, padded, 0, 0, 0, info_.leafRow, info_.instanceRow, 0};
   paramStride_ = std::max<uint32_t>(sizeof(BuildPassParams), device.limits().minUniformBufferOffsetAlignment);
@@ -368,7 +369,7 @@ void GpuScene::setInstances(const std::vector<Instance>& instances) {
   for (size_t i = 0; i < instances.size(); ++i) {
     if (instances[i].mesh >= meshCount_ || meshRoots_[instances[i].mesh] == kEmptyChild)
       throw Error("setInstances: instance " + std::to_string(i) + " uses a mesh without a BLAS");
-    records[i] = makeInstanceRecord(instances[i], meshRoots_[instances[i].mesh]);
+    records[i] = makeInstanceRecord(instances[i], meshRoots_[instances[i].mesh], meshAlphaTested_[instances[i].mesh]);
   }
   gpu::upload(*device_, accel_, std::as_bytes(std::span(records)), uint64_t(info_.instanceRow) * 16);
 }

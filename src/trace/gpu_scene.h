@@ -99,6 +99,7 @@ class GpuScene {
   gpu::ComputePipelineHandle reset_, bounds_, morton_, sort_, sortLocal_, refit_, leaves_;
   std::vector<Step> steps_;
   std::vector<uint32_t> meshRoots_;  // BLAS root node per mesh
+  std::vector<bool> meshAlphaTested_;
   uint32_t paramStride_ = 256;
   std::vector<std::string> notes_;
 };

@@ -72,3 +72,60 @@ fn rtSampleTexture(texture: i32, uv: vec2f, level: u32) -> vec4f {
   return c;
 }
 
+
+// ---- alpha testing, inside the traversal (src/accel/alpha_coverage.h states the rule) ----
+
+const RT_INSTANCE_ALPHA_TESTED: u32 = 256u;  // kInstanceAlphaTested, in the instance's mask word
+
+fn rtHash(x: u32) -> u32 {
+  var h = x;
+  h ^= h >> 16u;
+  h *= 0x7FEB352Du;
+  h ^= h >> 15u;
+  h *= 0x846CA68Bu;
+  h ^= h >> 16u;
+  return h;
+}
+
+// BLEND's threshold in [0, 1): a hash of the ray, the instance and the triangle (alphaThreshold).
+fn rtAlphaThreshold(ray: RtRayDesc, instance: u32, primitive: u32) -> f32 {
+  var h = rtHash((instance * 0x9E3779B9u) ^ primitive);
+  h = rtHash(h ^ bitcast<u32>(ray.origin.x));
+  h = rtHash(h ^ bitcast<u32>(ray.origin.y));
+  h = rtHash(h ^ bitcast<u32>(ray.origin.z));
+  h = rtHash(h ^ bitcast<u32>(ray.direction.x));
+  h = rtHash(h ^ bitcast<u32>(ray.direction.y));
+  h = rtHash(h ^ bitcast<u32>(ray.direction.z));
+  return f32(h >> 8u) / 16777216.0;
+}
+
+// Whether a hit at barycentrics (b1, b2) on `primitive` of `mesh` counts: always for opaque materials;
+// for MASK when the coverage reaches the cutoff; for BLEND when it exceeds rtAlphaThreshold.
+fn rtAlphaAccepts(ray: RtRayDesc, instance: u32, mesh: u32, primitive: u32, b1: f32, b2: f32) -> bool {
+  let m = rtScene.meshWord + mesh * RT_MESH_WORDS;
+  let material = rtSceneData[rtScene.triangleMaterialWord + rtSceneData[m + 4u] + primitive];
+  let w = rtScene.materialWord + min(material, rtScene.materialCount - 1u) * RT_MATERIAL_WORDS;
+  let mode = rtSceneData[w + 8u] >> 1u;
+  if (mode == 0u) {
+    return true;
+  }
+  let k = rtScene.indexWord + rtSceneData[m] + 3u * primitive;
+  let i = vec3u(rtSceneData[k], rtSceneData[k + 1u], rtSceneData[k + 2u]) + vec3u(rtSceneData[m + 1u]);
+  let b0 = 1.0 - b1 - b2;
+  var uv = vec2f(b1, b2);
+  if (rtSceneData[m + 3u] != 0u) {
+    let uv0 = vec2f(rtWordF(rtScene.uvWord + 2u * i.x), rtWordF(rtScene.uvWord + 2u * i.x + 1u));
+    let uv1 = vec2f(rtWordF(rtScene.uvWord + 2u * i.y), rtWordF(rtScene.uvWord + 2u * i.y + 1u));
+    let uv2 = vec2f(rtWordF(rtScene.uvWord + 2u * i.z), rtWordF(rtScene.uvWord + 2u * i.z + 1u));
+    uv = b0 * uv0 + b1 * uv1 + b2 * uv2;
+  }
+  var alpha = rtWordF(w + 3u) * rtSampleTexture(bitcast<i32>(rtSceneData[w + 7u]), uv, 0u).a;
+  if (rtSceneData[m + 7u] != 0u) {
+    let c = rtScene.colorWord + 3u;
+    alpha *= b0 * rtWordF(c + 4u * i.x) + b1 * rtWordF(c + 4u * i.y) + b2 * rtWordF(c + 4u * i.z);
+  }
+  if (mode == 1u) {
+    return alpha >= rtWordF(w + 9u);
+  }
+  return alpha > rtAlphaThreshold(ray, instance, primitive);
+}

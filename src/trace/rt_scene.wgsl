@@ -1,6 +1,7 @@
 // rtwave's scene (bind group 1) and its traversal: TLAS -> BLAS, ordered nearest child first, with
-// the watertight triangle test. The same expressions, in the same order, as src/cpu/intersect.h and
-// src/cpu/reference_tracer.cpp, so GPU and CPU agree up to the rounding the tests state.
+// the watertight triangle test and alpha testing (rt_materials.wgsl). The same expressions, in the
+// same order, as src/cpu/intersect.h and src/cpu/reference_tracer.cpp, so GPU and CPU agree up to the
+// rounding the tests state.
 // Names starting with "rt" are rtwave's; user code must not declare them.
 
 // Set to false for the unordered traversal (left child first): the same hits, more work.
@@ -207,7 +208,8 @@ fn rtObjectToWorld(instance: u32) -> mat3x4f {
   return mat3x4f(bitcast<vec4f>(rtAccel[row]), bitcast<vec4f>(rtAccel[row + 1u]), bitcast<vec4f>(rtAccel[row + 2u]));
 }
 
-// (blasRoot, mesh, customIndex, mask) of an instance.
+// (blasRoot, mesh, customIndex, mask) of an instance; mask holds Instance::mask in bits 0..7 and
+// RT_INSTANCE_ALPHA_TESTED.
 fn rtInstanceInfo(instance: u32) -> vec4u {
   return rtAccel[rtScene.instanceRow + instance * RT_INSTANCE_ROWS + 6u];
 }
@@ -227,9 +229,10 @@ fn rtTransformVector(m: mat3x4f, v: vec3f) -> vec3f {
 // Traverses one instance's BLAS, tightening `best`. Returns true when an any-hit query may stop.
 fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<function, RtHitRecord>) -> bool {
   let info = rtInstanceInfo(instance);
-  if ((info.w & ray.mask) == 0u) {
+  if ((info.w & ray.mask & 0xFFu) == 0u) {
     return false;
   }
+  let alphaTested = (info.w & RT_INSTANCE_ALPHA_TESTED) != 0u;
   let w2o = rtWorldToObject(instance);
   let o = rtTransformPoint(w2o, ray.origin);
   let d = rtTransformVector(w2o, ray.direction);
@@ -248,7 +251,8 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
         let h = rtIntersectTriangle(triRay, i * 3u, ray.tMin, (*best).t);
         if (h.hit) {
           let primitive = rtTriangles[i * 3u].w;
-          if (rtBeats(h.t, instance, primitive, *best)) {
+          if (rtBeats(h.t, instance, primitive, *best) &&
+              (!alphaTested || rtAlphaAccepts(ray, instance, info.y, primitive, h.b1, h.b2))) {
             *best = RtHitRecord(h.t, instance, primitive, h.b1, h.b2);
             if (anyHit) {
               return true;

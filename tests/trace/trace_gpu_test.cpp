@@ -11,6 +11,7 @@
 #include "gpu/pipeline.h"
 #include "gpu/test_device.h"
 #include "rtwave_trace_tests_wgsl.h"
+#include "support/alpha_scene.h"
 #include "support/random_rays.h"
 #include "support/scenes.h"
 #include "trace/ray_query.h"
@@ -154,6 +155,60 @@ TEST(GpuTraversal, OrderedAndUnorderedGiveTheSameHits) {
     }
   // Both find the closest hit with the same arithmetic and tie rule; only re-culling of ties could differ.
   EXPECT_LE(differ, rays.size() / 10000);
+}
+
+}  // namespace
+}  // namespace rtwave
+
+namespace rtwave {
+namespace {
+
+// Alpha-tested cards: the GPU's TRACE and the CPU reference apply the same coverage rule. A ray may
+// differ only where the coverage it met lies within rounding (1e-3) of its cutoff or threshold, or
+// near a triangle edge; and alpha must matter (many rays pass through cut-out parts of the cards).
+TEST(GpuAlphaTest, MaskAndBlendAgreeWithTheReference) {
+  gpu::Device device = test::makeTestDevice();
+  const Scene scene = test::alphaCardsScene();
+  const SceneAccel accel = buildSceneAccel(scene);
+  Scene opaque = scene;
+  for (Material& m : opaque.materials) m.alphaMode = AlphaMode::Opaque;
+  const SceneAccel opaqueAccel = buildSceneAccel(opaque);
+  GpuTracer tracer(device, scene, accel);
+  const std::vector<Ray> rays = test::randomRays(scene, 100000, 77);
+  const std::vector<GpuHit> closest = tracer.trace(rays, false);
+  const std::vector<GpuHit> any = tracer.trace(rays, true);
+  auto nearThreshold = [&](uint32_t instance, uint32_t primitive, float b1, float b2, const Ray& ray) {
+    if (instance >= accel.instances.size()) return false;
+    const auto c = accel.alpha.coverage(accel.instances[instance].mesh, primitive, b1, b2, ray, instance);
+    return c && std::abs(c->alpha - c->threshold) < 1e-3f;
+  };
+  size_t same = 0, explained = 0, unexplained = 0, cutAway = 0, anyWrong = 0;
+  for (size_t i = 0; i < rays.size(); ++i) {
+    const cpu::Hit want = cpu::traceClosest(accel, rays[i]);
+    const GpuHit& got = closest[i];
+    if (cpu::traceClosest(opaqueAccel, rays[i]).instance != want.instance) ++cutAway;
+    if (got.instance == want.instance && (!want.hit() || got.primitive == want.primitive)) {
+      ++same;
+    } else {
+      // The nearer of the two hits was rejected by one side and accepted by the other.
+      const bool explainedHere = nearThreshold(want.instance, want.primitive, want.b1, want.b2, rays[i]) ||
+                                 nearThreshold(got.instance, got.primitive, got.b1, got.b2, rays[i]) ||
+                                 (want.hit() && minBarycentric(want.b1, want.b2) < 1e-4f) ||
+                                 (got.instance < accel.instances.size() && minBarycentric(got.b1, got.b2) < 1e-4f);
+      (explainedHere ? explained : unexplained)++;
+      if (!explainedHere)
+        std::cout << "ray " << i << ": GPU instance " << got.instance << " primitive " << got.primitive << " t " << got.t
+                  << ", CPU instance " << want.instance << " primitive " << want.primitive << " t " << want.t << "\n";
+    }
+    if ((any[i].instance != cpu::kNoHit) != cpu::traceAny(accel, rays[i])) ++anyWrong;
+  }
+  std::cout << same << " identical, " << explained << " within rounding of a cutoff or an edge, " << unexplained
+            << " unexplained; " << cutAway << " rays see something else than with opaque cards\n";
+  EXPECT_EQ(unexplained, 0u);
+  EXPECT_GE(double(same) / rays.size(), 0.999);
+  EXPECT_LE(anyWrong, rays.size() / 1000) << "shadow rays differing from the CPU";
+  EXPECT_GE(cutAway, rays.size() / 50) << "the cards' alpha must change what rays hit";
+  device.throwIfError();
 }
 
 }  // namespace
