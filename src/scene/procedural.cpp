@@ -116,9 +116,13 @@ Scene cubesScene(int n) {
 // ---- atrium ----
 // A Sponza-sized interior: a court 28 m x 10 m open to the sky, surrounded on two floors by colonnades
 // of round columns carrying semicircular arches, a balustrade along the gallery, hanging cloth
-// banners, a tiled floor, and the outer walls. About 250k triangles, in a few hundred instances.
+// banners, potted plants with alpha-masked leaves, a tiled floor on a slab, and the outer walls; closed
+// and outward-wound (one-sided surfaces are seen from their front). About 250k triangles, in a few
+// hundred instances.
 
-enum AtriumMaterial : uint32_t { kTiles, kStone, kPlaster, kBannerRed, kBannerGreen, kBannerBlue, kMaterialCount };
+enum AtriumMaterial : uint32_t {
+  kTiles, kStone, kPlaster, kBannerRed, kBannerGreen, kBannerBlue, kTerracotta, kLeaves, kMaterialCount
+};
 
 struct AtriumLayout {
   static constexpr float courtX = 14.0f, courtZ = 5.0f;  // half-extents of the open court
@@ -149,9 +153,9 @@ Mesh archMesh(const std::string& name, float span, float halfWidth, float pierBo
   MeshBuilder b(name);
   const float r = 0.5f * span, hz = 0.5f * depth;
   const int n = 48;
-  // Intrados: the half-cylinder underside, facing down and inwards.
+  // Intrados: the half-cylinder underside, facing down and inwards (towards the opening's axis).
   b.surface(n, 4, [&](float u, float v) {
-    const float a = kPi * u;
+    const float a = kPi * (1.0f - u);
     return Vec3{r * std::cos(a), r * std::sin(a), -hz + depth * v};
   }, kStone, {4, 1});
   // Front and back faces: each intrados point joined to the point straight above it on y = top.
@@ -163,17 +167,24 @@ Mesh archMesh(const std::string& name, float span, float halfWidth, float pierBo
       return Vec3{x, y + (top - y) * v, z};
     }, kStone, {4, 1});
   }
-  b.box({{-halfWidth, top - 0.15f, -hz}, {halfWidth, top - 0.01f, hz}}, kStone, 0.5f);
+  b.box({{-halfWidth, top - 0.15f, -hz}, {halfWidth, top, hz}}, kStone, 0.5f);
   b.box({{r, pierBottom, -hz}, {halfWidth, top, hz}}, kStone, 0.5f);
   b.box({{-halfWidth, pierBottom, -hz}, {-r, top, hz}}, kStone, 0.5f);
+  // Below the piers the intrados reaches down past the capitals: close the masonry's flanks there.
+  b.quad({r, 0, hz}, {r, 0, -hz}, {r, pierBottom, -hz}, {r, pierBottom, hz}, kStone);
+  b.quad({-r, 0, -hz}, {-r, 0, hz}, {-r, pierBottom, hz}, {-r, pierBottom, -hz}, kStone);
   return b.take();
 }
 
 Mesh balusterMesh() {
   MeshBuilder b("baluster");
-  b.lathe({0, 0, 0}, 16, 14, [](float v) {
-    const float r = 0.05f + 0.035f * std::sin(v * kPi * 1.5f + 0.3f) * std::sin(v * kPi);
-    return Vec2{r, 0.9f * v};
+  // The turned body, capped at both ends (the first and last ring run to the axis): a closed solid.
+  constexpr int kBodyRings = 14;
+  b.lathe({0, 0, 0}, 16, kBodyRings + 2, [](float v) {
+    const float t = std::clamp((v * float(kBodyRings + 2) - 1.0f) / float(kBodyRings), 0.0f, 1.0f);
+    const float r = 0.05f + 0.035f * std::sin(t * kPi * 1.5f + 0.3f) * std::sin(t * kPi);
+    const bool cap = v <= 0.0f || v >= 1.0f;
+    return Vec2{cap ? 0.0f : r, 0.9f * t};
   }, kStone);
   return b.take();
 }
@@ -200,6 +211,8 @@ Mesh wallsMesh() {
   using L = AtriumLayout;
   MeshBuilder b("walls");
   const float ox = L::courtX + L::aisle, oz = L::courtZ + L::aisle, t = 0.4f;
+  // The slab the floor tiles lie on: the joints between tiles show it, and nothing falls through.
+  b.box({{-ox - t, -0.4f, -oz - t}, {ox + t, -0.04f, oz + t}}, kStone, 0.5f);
   b.box({{-ox - t, -0.05f, -oz - t}, {ox + t, L::roofY, -oz}}, kPlaster, 0.5f);
   b.box({{-ox - t, -0.05f, oz}, {ox + t, L::roofY, oz + t}}, kPlaster, 0.5f);
   b.box({{-ox - t, -0.05f, -oz}, {-ox, L::roofY, oz}}, kPlaster, 0.5f);
@@ -217,6 +230,64 @@ Mesh wallsMesh() {
   b.box({{-cx, rail, -cz - 0.1f}, {cx, rail + 0.1f, -cz + 0.1f}}, kStone);
   b.box({{cx - 0.1f, rail, -cz}, {cx + 0.1f, rail + 0.1f, cz}}, kStone);
   b.box({{-cx - 0.1f, rail, -cz}, {-cx + 0.1f, rail + 0.1f, cz}}, kStone);
+  return b.take();
+}
+
+// Leaves on a transparent card: pointed ellipses along a rib, opaque inside (alpha 1), clear outside
+// (alpha 0), so an alpha-masked card shows only the leaves.
+Texture leafTexture() {
+  Texture tex;
+  tex.name = "leaves";
+  const uint32_t size = 256;
+  Texture::Level level{size, size, std::vector<uint8_t>(size_t(size) * size * 4)};
+  for (uint32_t y = 0; y < size; ++y)
+    for (uint32_t x = 0; x < size; ++x) {
+      const float u = (float(x) + 0.5f) / float(size), v = (float(y) + 0.5f) / float(size);
+      // Five leaves side by side across u, each from v = 0.05 to 0.95, widest in the middle.
+      const float cell = u * 5.0f, across = (cell - std::floor(cell) - 0.5f) * 2.0f;
+      const float along = (v - 0.05f) / 0.9f;
+      const float halfWidth = along > 0 && along < 1 ? 0.9f * std::sin(kPi * along) * (1.0f - 0.3f * along) : 0.0f;
+      const bool inside = std::abs(across) < halfWidth;
+      const float shade = 0.75f + 0.25f * fbm(u, v, 16, 71) - (std::abs(across) < 0.06f ? 0.2f : 0.0f);  // the rib
+      const Vec3 c = mix(Vec3{0.12f, 0.32f, 0.08f}, Vec3{0.3f, 0.5f, 0.12f}, float(int(cell) % 3) / 2.0f) * shade;
+      uint8_t* p = &level.rgba[(size_t(y) * size + x) * 4];
+      p[0] = uint8_t(std::clamp(c.x, 0.0f, 1.0f) * 255.0f + 0.5f);
+      p[1] = uint8_t(std::clamp(c.y, 0.0f, 1.0f) * 255.0f + 0.5f);
+      p[2] = uint8_t(std::clamp(c.z, 0.0f, 1.0f) * 255.0f + 0.5f);
+      p[3] = inside ? 255 : 0;
+    }
+  tex.mips.push_back(std::move(level));
+  tex.generateMips();
+  return tex;
+}
+
+// A potted plant: a closed terracotta pot (bottom, wall, rim, inner wall, soil) and a fan of curved
+// leaf cards rising from it, alpha-masked.
+Mesh plantMesh(uint32_t seed) {
+  MeshBuilder b("plant");
+  // The pot's profile (radius, height), traversed so that every face points out of the clay.
+  const Vec2 corners[] = {{0.0f, 0.0f}, {0.28f, 0.0f}, {0.4f, 0.6f}, {0.34f, 0.6f}, {0.3f, 0.5f}, {0.0f, 0.5f}};
+  constexpr int kSegments = 5, kRingsPerSegment = 3;
+  b.lathe({0, 0, 0}, 32, kSegments * kRingsPerSegment, [&](float v) {
+    const float at = std::min(v * float(kSegments), float(kSegments) - 1e-4f);
+    const int k = int(at);
+    const float f = at - float(k);
+    return Vec2{corners[k].x + (corners[k + 1].x - corners[k].x) * f, corners[k].y + (corners[k + 1].y - corners[k].y) * f};
+  }, kTerracotta);
+  // Leaf cards: each from the soil outwards and up, arching over, turned about the stem.
+  const int cards = 12;
+  for (int c = 0; c < cards; ++c) {
+    const float turn = 2.0f * kPi * (float(c) + 0.3f * float(hash2(c, 1, seed) % 100) / 100.0f) / float(cards);
+    const float lean = 0.35f + 0.5f * float(hash2(c, 2, seed) % 100) / 100.0f;  // radians from vertical
+    const float length = 0.9f + 0.5f * float(hash2(c, 3, seed) % 100) / 100.0f, width = 0.45f;
+    const Vec3 out{std::cos(turn), 0, std::sin(turn)}, side{-std::sin(turn), 0, std::cos(turn)};
+    b.surface(2, 6, [&](float u, float v) {
+      // v along the card from the stem; the arch bends it down as it goes out.
+      const float bend = lean + 1.1f * v * v;
+      const Vec3 spine = out * (std::sin(bend) * length * v) + Vec3{0, 0.5f + std::cos(bend) * length * v, 0};
+      return spine + side * ((u - 0.5f) * width);
+    }, kLeaves, {1, 1});
+  }
   return b.take();
 }
 
@@ -265,12 +336,22 @@ Scene atriumScene() {
       const Vec3 gold{0.75f, 0.6f, 0.2f};
       return (stripe ? gold : cloth[i]) * (0.85f + 0.15f * fbm(u, v, 16, 51 + uint32_t(i)));
     }));
-  const char* names[kMaterialCount] = {"tiles", "stone", "plaster", "banner red", "banner green", "banner blue"};
+  scene.textures.push_back(makeTexture("terracotta", 128, [](float u, float v) {
+    return mix(Vec3{0.55f, 0.25f, 0.14f}, Vec3{0.7f, 0.36f, 0.2f}, fbm(u, v, 8, 61));
+  }));
+  scene.textures.push_back(leafTexture());
+  const char* names[kMaterialCount] = {"tiles",       "stone",      "plaster",   "banner red",
+                                       "banner green", "banner blue", "terracotta", "leaves"};
   for (uint32_t i = 0; i < kMaterialCount; ++i) {
     Material m;
     m.name = names[i];
     m.baseColorTexture = int32_t(i);
-    m.twoSided = i >= kBannerRed;  // cloth is seen from both sides
+    m.twoSided = (i >= kBannerRed && i <= kBannerBlue) || i == kLeaves;  // cloth and leaves: seen from both sides
+    if (i == kLeaves) m.alphaMode = AlphaMode::Mask;  // cut out of their cards by the texture's alpha
+    if (i == kTiles) {
+      m.roughness = 0.35f;  // polished marble
+      m.specular = 1.0f;
+    }
     scene.materials.push_back(m);
   }
 
@@ -289,6 +370,8 @@ Scene atriumScene() {
   scene.meshes.push_back(balusterMesh());
   scene.meshes.push_back(wallsMesh());
   for (uint32_t i = 0; i < 6; ++i) scene.meshes.push_back(bannerMesh(kBannerRed + i % 3, 1.6f, 3.6f, 17 * i + 3));
+  const uint32_t kPlant0 = uint32_t(scene.meshes.size());
+  for (uint32_t i = 0; i < 3; ++i) scene.meshes.push_back(plantMesh(101 + 7 * i));
 
   uint32_t custom = 0;
   auto place = [&](uint32_t mesh, const Mat3x4& xf) { scene.instances.push_back({mesh, xf, custom++, 0xFF}); };
@@ -338,6 +421,14 @@ Scene atriumScene() {
       const Mat3x4 facing = z > 0 ? Mat3x4::rotation({0, 1, 0}, kPi) : Mat3x4::identity();
       place(kBanner0 + uint32_t(banner % 6), Mat3x4::translation({x, L::galleryY + 1.0f, z}) * facing);
     }
+
+  // Potted plants in the court, in front of alternate bays, and at its two ends.
+  int plant = 0;
+  for (float z : {L::courtZ - 1.0f, -L::courtZ + 1.0f})
+    for (int bay = 0; bay < 10; bay += 2, ++plant)
+      place(kPlant0 + uint32_t(plant % 3),
+            Mat3x4::translation({-L::courtX + (float(bay) + 0.5f) * step, 0, z}) * Mat3x4::rotation({0, 1, 0}, float(plant)));
+  for (float x : {L::courtX - 1.2f, -L::courtX + 1.2f}) place(kPlant0 + uint32_t(plant++ % 3), Mat3x4::translation({x, 0, 0}));
 
   scene.sun.direction = normalize(Vec3{0.35f, 1.0f, 0.22f});
   scene.sun.color = {3.2f, 3.0f, 2.7f};
