@@ -116,8 +116,8 @@ void embreeComparison(Session& s) {
   std::unique_ptr<Renderer> owner;
   std::unique_ptr<WavefrontProgram> program;
   const FrameTimings t = timeFrames(s, p, "stress", w, h, ExecutionMode::Wavefront, &renderer, &owner, &program);
-  const std::vector<Ray> primary = renderer->readRays(0, uint32_t(t.rays.primary));
-  const std::vector<Ray> shadow = renderer->readRays(1, uint32_t(t.rays.shadow));
+  const std::vector<Ray> primary = renderer->readRays(0, uint32_t(t.rays.primary), Renderer::RayKind::Path);
+  const std::vector<Ray> shadow = renderer->readRays(1, uint32_t(t.rays.shadow), Renderer::RayKind::Shadow);
   const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
   const bench::EmbreeTracer embree(p.scene);
   std::vector<cpu::Hit> eh;

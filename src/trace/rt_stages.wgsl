@@ -12,15 +12,20 @@ const RT_FRAME_WORDS: u32 = 13u;               // per pixel: R, G, B as 3 words 
 const RT_FRAME_OUTPUT_WORD: u32 = 9u;
 const RT_MAX_ACCUMULATE: f32 = 1099511562240.0;
 
-// Counter words (rtCounters).
-const RT_COUNT_A: u32 = 0u;
+// Counter words (rtCounters). The first six are per tile (cleared before each): for ray buffers A and
+// B, path rays are stored upwards from slot 0 and shadow rays downwards from the top, so that TRACE
+// and SHADE see each kind in runs rather than interleaved; TOTAL bounds both against the capacity.
+const RT_COUNT_A: u32 = 0u;        // path rays in A (then B at 1)
 const RT_COUNT_B: u32 = 1u;
-const RT_OVERFLOWED: u32 = 2u;     // rays that found their buffer full: counted, not traced
-const RT_EMITTED_PRIMARY: u32 = 3u;
-const RT_EMITTED_SECONDARY: u32 = 4u;
-const RT_EMITTED_SHADOW: u32 = 5u;
-const RT_PAST_MAX_DEPTH: u32 = 6u; // rays emitted in the last round, which no round traces
-const RT_TRACED: u32 = 7u;
+const RT_SHADOW_COUNT_A: u32 = 2u; // shadow rays in A (then B at 3)
+const RT_TOTAL_A: u32 = 4u;        // rays stored in A by SHADE (then B at 5)
+const RT_TILE_COUNTERS: u32 = 6u;
+const RT_OVERFLOWED: u32 = 6u;     // rays that found their buffer full: counted, not traced
+const RT_EMITTED_PRIMARY: u32 = 7u;
+const RT_EMITTED_SECONDARY: u32 = 8u;
+const RT_EMITTED_SHADOW: u32 = 9u;
+const RT_PAST_MAX_DEPTH: u32 = 10u; // rays emitted in the last round, which no round traces
+const RT_TRACED: u32 = 11u;
 
 // Mirrors WavefrontParams in src/trace/wavefront.h.
 struct RtParams {

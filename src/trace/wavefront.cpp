@@ -422,7 +422,7 @@ void Renderer::renderFrame(const Camera& camera) {
     const Tile& tile = tiles_[t];
     auto offset = [&](uint32_t entry) { return uint32_t((t * entriesPerTile + entry) * paramStride_); };
     if (reset) wgpuCommandEncoderClearBuffer(encoder.get(), tile.frame.get(), 0, tile.frame.size());
-    if (t > 0) wgpuCommandEncoderClearBuffer(encoder.get(), counters_.get(), 0, 8);  // the A/B live counts
+    if (t > 0) wgpuCommandEncoderClearBuffer(encoder.get(), counters_.get(), 0, kTileCounterWords * 4);
     auto bindStage = [&](ComputePass& pass, WGPUComputePipeline pipeline, uint32_t entry, WGPUBindGroup group2) {
       pass.pipeline(pipeline)
           .bindGroup(0, tile.group0.get(), {offset(entry)})
@@ -522,17 +522,18 @@ std::vector<float> Renderer::readImage() const {
   return image;
 }
 
-std::vector<Ray> Renderer::readRays(uint32_t buffer, uint32_t count) const {
+std::vector<Ray> Renderer::readRays(uint32_t buffer, uint32_t count, RayKind kind) const {
   if (program_.mode() != ExecutionMode::Wavefront) throw Error("readRays: the megakernel keeps no ray buffers");
   waitFrame();
   count = std::min(count, capacity_);
+  const uint64_t first = uint64_t(buffer) * capacity_ + (kind == RayKind::Shadow ? capacity_ - count : 0);
   struct RayState {
     float origin[3], tMin, direction[3], tMax;
     uint32_t pixel, flags, mask, hitT, hitInstance, hitPrimitive, hitB1, hitB2;
   };
   static_assert(sizeof(RayState) == kRayStateBytes);
   const std::vector<RayState> states =
-      gpu::readArray<RayState>(device_, rays_, count, uint64_t(buffer) * capacity_ * kRayStateBytes);
+      gpu::readArray<RayState>(device_, rays_, count, first * kRayStateBytes);
   std::vector<Ray> out(count);
   for (uint32_t i = 0; i < count; ++i) {
     std::memcpy(&out[i].origin, states[i].origin, 12);
@@ -553,12 +554,12 @@ FrameStats Renderer::readStats() const {
   waitFrame();
   const std::vector<uint32_t> c = gpu::readArray<uint32_t>(device_, counters_, kCounterWords);
   FrameStats s;
-  s.overflowed = c[2];
-  s.primary = c[3];
-  s.secondary = c[4];
-  s.shadow = c[5];
-  s.pastMaxDepth = c[6];
-  s.traced = c[7];
+  s.overflowed = c[6];
+  s.primary = c[7];
+  s.secondary = c[8];
+  s.shadow = c[9];
+  s.pastMaxDepth = c[10];
+  s.traced = c[11];
   // The wavefront counts primary and traced rays per round in PREP; the rest of what was traced after
   // round 0 and is not a shadow ray is secondary. The megakernel counts every kind as it emits.
   if (program_.mode() == ExecutionMode::Wavefront) s.secondary = s.traced - s.primary - s.shadow;

@@ -40,7 +40,8 @@ static_assert(sizeof(WavefrontParams) == 112);
 inline constexpr uint32_t kRayStateBytes = 64;     // struct RtRayState
 inline constexpr uint32_t kFrameWordsPerPixel = 13; // RT_FRAME_WORDS
 inline constexpr uint32_t kFrameOutputWord = 9;     // RT_FRAME_OUTPUT_WORD: the RGBA output floats
-inline constexpr uint32_t kCounterWords = 8;
+inline constexpr uint32_t kCounterWords = 12;     // rtCounters (rt_stages.wgsl)
+inline constexpr uint32_t kTileCounterWords = 6;  // RT_TILE_COUNTERS: cleared before each tile
 // The largest struct Payload, in bytes per ray. Above it lavapipe's shader compiler slows down
 // quadratically (measured: 512 B ~6 s, 1 KiB ~16 s, 2 KiB ~65 s, 4 KiB ~4 min for a program that
 // indexes its payload array in a loop), and every byte is moved twice per bounce.
@@ -139,9 +140,11 @@ class Renderer {
   std::vector<float> readImage() const;
   // Blocks: counters of the last frame.
   FrameStats readStats() const;
-  // Blocks: the first `count` rays of ray buffer `buffer` (0 = A, 1 = B) as the last frame left them,
-  // with their hits (benchmarks feed the same rays to other tracers). Wavefront mode only.
-  std::vector<Ray> readRays(uint32_t buffer, uint32_t count) const;
+  // Blocks: `count` rays of ray buffer `buffer` (0 = A, 1 = B) as the last frame left them (benchmarks
+  // feed the same rays to other tracers): path rays from the bottom of the buffer, or shadow rays
+  // from its top. Wavefront mode only.
+  enum class RayKind { Path, Shadow };
+  std::vector<Ray> readRays(uint32_t buffer, uint32_t count, RayKind kind) const;
 
   [[nodiscard]] uint32_t tileCount() const noexcept { return uint32_t(tiles_.size()); }
   // The frame buffers RESOLVE writes: per pixel kFrameWordsPerPixel words, the RGBA output floats at

@@ -4,7 +4,7 @@
 // optionally `fn resolve(radiance: vec3f, pixel: vec2u) -> vec4f`.
 //
 //   rtGenerate  one thread per pixel of the tile: raygen()
-//   rtPrep      one thread: indirect arguments from the live ray count; zeroes the next count
+//   rtPrep      one thread: indirect arguments from the live ray count; zeroes the next counts
 //   rtTrace     one thread per live ray (indirect): traversal only, no user code
 //   rtShade     one thread per live ray (indirect): closesthit() or miss()
 //   rtResolve   (rt_stages.wgsl) one thread per pixel of the tile: resolve()
@@ -20,41 +20,61 @@ fn rtCanEmit() -> bool {
   return rtParams.bounce + 1u < rtParams.maxDepth;
 }
 
-// Stores a ray and its payload in `buffer`. Only shadow rays are counted here: primary and traced rays
-// are counted once per round by PREP (an atomic per ray on one word cost a quarter of GENERATE), and
-// the host derives secondary = traced - primary - shadow.
-fn rtStoreRay(buffer: u32, ray: RtRayDesc, payload: Payload, shadow: bool) {
-  let slot = atomicAdd(&rtCounters[buffer], 1u);
+fn rtWriteRay(index: u32, ray: RtRayDesc, payload: Payload) {
+  rtRays[index] = RtRayState(ray.origin, ray.tMin, ray.direction, min(ray.tMax, RT_FAR), rtPixel, ray.flags,
+                             ray.mask, 0.0, RT_NO_HIT, RT_NO_HIT, 0.0, 0.0);
+  rtPayloads[index] = payload;
+}
+
+// From raygen: a primary ray for the current pixel, into buffer A (which holds only these, so their
+// count bounds them). No ray is counted by kind as it is stored (an atomic per ray on one word cost a
+// quarter of GENERATE): PREP adds each round's counts, and the host derives secondary = traced -
+// primary - shadow.
+fn rtEmitPrimaryRay(ray: RtRayDesc, payload: Payload) {
+  let slot = atomicAdd(&rtCounters[RT_COUNT_A], 1u);
   if (slot >= rtParams.rayCapacity) {
     atomicAdd(&rtCounters[RT_OVERFLOWED], 1u);
     return;
   }
-  let index = buffer * rtParams.rayCapacity + slot;
-  rtRays[index] = RtRayState(ray.origin, ray.tMin, ray.direction, min(ray.tMax, RT_FAR), rtPixel, ray.flags,
-                             ray.mask, 0.0, RT_NO_HIT, RT_NO_HIT, 0.0, 0.0);
-  rtPayloads[index] = payload;
-  if (shadow) {
-    atomicAdd(&rtCounters[RT_EMITTED_SHADOW], 1u);
-  }
-}
-
-// From raygen: a primary ray for the current pixel.
-fn rtEmitPrimaryRay(ray: RtRayDesc, payload: Payload) {
-  rtStoreRay(RT_COUNT_A, ray, payload, false);
+  rtWriteRay(slot, ray, payload);
 }
 
 // From closesthit / miss: a ray for the current ray's pixel, traced in the next round. Rays with
-// RT_FLAG_TERMINATE_ON_FIRST_HIT count as shadow rays.
+// RT_FLAG_TERMINATE_ON_FIRST_HIT are shadow rays: stored from the top of the next buffer, the others
+// from the bottom.
 fn rtEmitRay(ray: RtRayDesc, payload: Payload) {
   if (!rtCanEmit()) {
     atomicAdd(&rtCounters[RT_PAST_MAX_DEPTH], 1u);
     return;
   }
-  rtStoreRay(1u - rtParams.current, ray, payload, (ray.flags & RT_FLAG_TERMINATE_ON_FIRST_HIT) != 0u);
+  let buffer = 1u - rtParams.current;
+  if (atomicAdd(&rtCounters[RT_TOTAL_A + buffer], 1u) >= rtParams.rayCapacity) {
+    atomicAdd(&rtCounters[RT_OVERFLOWED], 1u);
+    return;
+  }
+  // The two ends never meet: every ray that got here holds one of the rayCapacity places.
+  var slot: u32;
+  if ((ray.flags & RT_FLAG_TERMINATE_ON_FIRST_HIT) != 0u) {
+    slot = rtParams.rayCapacity - 1u - atomicAdd(&rtCounters[RT_SHADOW_COUNT_A + buffer], 1u);
+  } else {
+    slot = atomicAdd(&rtCounters[buffer], 1u);
+  }
+  rtWriteRay(buffer * rtParams.rayCapacity + slot, ray, payload);
+}
+
+fn rtPathRays() -> u32 {
+  return min(atomicLoad(&rtCounters[rtParams.current]), rtParams.rayCapacity);
 }
 
 fn rtLiveRays() -> u32 {
-  return min(atomicLoad(&rtCounters[rtParams.current]), rtParams.rayCapacity);
+  let shadow = atomicLoad(&rtCounters[RT_SHADOW_COUNT_A + rtParams.current]);
+  return min(rtPathRays() + min(shadow, rtParams.rayCapacity), rtParams.rayCapacity);
+}
+
+// The slot of the current buffer that live ray i is in: path rays first, then shadow rays.
+fn rtRaySlot(i: u32) -> u32 {
+  let path = rtPathRays();
+  return rtParams.current * rtParams.rayCapacity + select(rtParams.rayCapacity - 1u - (i - path), i, i < path);
 }
 
 @compute @workgroup_size(RT_GROUP_SIZE)
@@ -75,8 +95,12 @@ fn rtPrep() {
   rtIndirect[0] = x;
   rtIndirect[1] = select(1u, (groups + x - 1u) / x, x > 0u);
   rtIndirect[2] = 1u;
-  atomicStore(&rtCounters[1u - rtParams.current], 0u);
+  let next = 1u - rtParams.current;
+  atomicStore(&rtCounters[next], 0u);
+  atomicStore(&rtCounters[RT_SHADOW_COUNT_A + next], 0u);
+  atomicStore(&rtCounters[RT_TOTAL_A + next], 0u);
   atomicAdd(&rtCounters[RT_TRACED], live);
+  atomicAdd(&rtCounters[RT_EMITTED_SHADOW], live - rtPathRays());
   if (rtParams.bounce == 0u) {
     atomicAdd(&rtCounters[RT_EMITTED_PRIMARY], live);
   }
@@ -88,7 +112,7 @@ fn rtTrace(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) g
   if (i >= rtLiveRays()) {
     return;
   }
-  let index = rtParams.current * rtParams.rayCapacity + i;
+  let index = rtRaySlot(i);
   let ray = rtRays[index];
   let hit = rtTraverse(rtDescOf(ray), (ray.flags & RT_FLAG_TERMINATE_ON_FIRST_HIT) != 0u);
   rtRays[index].hitT = hit.t;
@@ -104,7 +128,7 @@ fn rtShade(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) g
   if (i >= rtLiveRays()) {
     return;
   }
-  let index = rtParams.current * rtParams.rayCapacity + i;
+  let index = rtRaySlot(i);
   let ray = rtRays[index];
   let payload = rtPayloads[index];
   rtPixel = ray.pixel;
