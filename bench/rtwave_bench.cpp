@@ -2,6 +2,7 @@
 //   1. rtwave TRACE vs Embree 3 on the same primary and shadow rays (read back from the GPU), with a
 //      check that both find the same hits;
 //   2. megakernel vs wavefront frame times for the same programs;
+//   2b. path tracing (atrium, depth 8): the multi-bounce workload, wavefront vs megakernel;
 //   3. scaling: TRACE against instances, triangles and resolution; TLAS build against instances;
 //      BLAS build against triangles;
 //   4. per-ray work (BVH nodes and triangles visited, from the CPU twin of the same traversal).
@@ -43,7 +44,7 @@ struct Options {
   uint32_t warmup = 2;
   bool quick = false;
   std::string adapter;
-  std::string only;  // one section: embree, megakernel, scaling or work
+  std::string only;  // one section: embree, megakernel, pathtracing, scaling or work
 };
 
 using bench::measureCpu;
@@ -178,6 +179,30 @@ void megakernelComparison(Session& s) {
   }
   s.md << "\n";
   s.results["megakernel"] = rows;
+}
+
+// 2b. Path tracing: the multi-bounce workload the wavefront is for.
+void pathTracing(Session& s) {
+  const uint32_t w = 640, h = 360;
+  Prepared p = prepare(s.device, "atrium");
+  const FrameTimings wave = timeFrames(s, p, "pathtracer", w, h, ExecutionMode::Wavefront);
+  const FrameTimings mega = timeFrames(s, p, "pathtracer", w, h, ExecutionMode::Megakernel);
+  auto mrays = [](const FrameTimings& t) { return double(t.rays.traced) / std::max(1.0, t.total.medianUs); };
+  const PassStat trace = passSum(wave, "TRACE"), shade = passSum(wave, "SHADE");
+  const double speedup = mega.total.medianUs / wave.total.medianUs;
+  s.md << "## Path tracing: atrium " << w << "x" << h << ", pathtracer program, depth 8\n\n"
+       << "Both modes trace the same rays (" << wave.rays.traced << " per frame: " << wave.rays.primary << " primary, "
+       << wave.rays.secondary << " bounce, " << wave.rays.shadow << " shadow) and render the same image.\n\n"
+       << "| mode | ms per frame | Mrays/s | TRACE ms | SHADE ms |\n|---|---|---|---|---|\n"
+       << "| wavefront | " << spread(wave.total) << " | " << fmt("%.2f", mrays(wave)) << " | " << spread(trace) << " | "
+       << spread(shade) << " |\n"
+       << "| megakernel | " << spread(mega.total) << " | " << fmt("%.2f", mrays(mega)) << " | - | - |\n\n"
+       << "Wavefront speed-up: **" << fmt("%.2f", speedup) << "x** (megakernel frame time / wavefront frame time; "
+       << "goal >= 1.25x).\n\n";
+  s.results["pathtracing"] = {{"traced_rays", wave.rays.traced}, {"wavefront_ms", wave.total.medianUs / 1e3},
+                              {"megakernel_ms", mega.total.medianUs / 1e3}, {"wavefront_mrays", mrays(wave)},
+                              {"megakernel_mrays", mrays(mega)}, {"trace_ms", trace.medianUs / 1e3},
+                              {"shade_ms", shade.medianUs / 1e3}, {"speedup", speedup}};
 }
 
 struct Curve {
@@ -349,7 +374,8 @@ int main(int argc, char** argv) {
     s.results["command"] = command;
     using Section = void (*)(Session&);
     const std::pair<const char*, Section> sections[] = {
-        {"embree", embreeComparison}, {"megakernel", megakernelComparison}, {"scaling", scaling}, {"work", workCounters}};
+        {"embree", embreeComparison}, {"megakernel", megakernelComparison}, {"pathtracing", pathTracing},
+        {"scaling", scaling}, {"work", workCounters}};
     for (auto [title, section] : sections) {
       if (!o.only.empty() && o.only != title) continue;
       std::cerr << "rtwave-bench: " << title << "...\n";

@@ -55,6 +55,9 @@ class GltfReader {
            " mesh instances (rtwave's instance limit; nodes sharing children multiply)");
     for (int root : roots) visitNode(root, Mat3x4::identity(), 0);
     if (scene_.instances.empty()) fail("no triangle meshes reachable from the scene's nodes");
+    cameraBelow_.assign(model_.nodes.size(), kUnknown);
+    for (int root : roots)
+      if (!camera_ && findCamera(root, Mat3x4::identity(), 0)) break;
     if (suppressedWarnings_ > 0 && warnings_ != nullptr)
       warnings_->messages.push_back(file_ + ": " + std::to_string(suppressedWarnings_) + " more warnings like these");
   }
@@ -235,6 +238,54 @@ class GltfReader {
 
   // `depth` is checked here too: the count memoises a node at the depth it was first reached, and a
   // deeper path to it must not recurse past the limit.
+  // The file's first perspective camera (depth first from the scene's roots), as rtwave's camera.
+ public:
+  [[nodiscard]] const std::optional<Camera>& camera() const { return camera_; }
+
+ private:
+  enum : uint8_t { kUnknown, kNo, kYes, kSearching };
+  // Whether a perspective camera hangs below node `index` (memoised, so shared children cost once).
+  bool hasCameraBelow(int index, int depth) {
+    if (index < 0 || size_t(index) >= model_.nodes.size() || depth > kMaxNodeDepth) return false;
+    uint8_t& known = cameraBelow_[size_t(index)];
+    if (known == kYes || known == kNo) return known == kYes;
+    if (known == kSearching) return false;  // a cycle (already reported by the instance count)
+    known = kSearching;
+    const tinygltf::Node& node = model_.nodes[size_t(index)];
+    bool found = node.camera >= 0 && size_t(node.camera) < model_.cameras.size() &&
+                 model_.cameras[size_t(node.camera)].type == "perspective";
+    for (int child : node.children) found = hasCameraBelow(child, depth + 1) || found;
+    known = found ? kYes : kNo;
+    return found;
+  }
+
+  bool findCamera(int index, const Mat3x4& parent, int depth) {
+    if (!hasCameraBelow(index, depth)) return false;
+    const tinygltf::Node& node = model_.nodes[size_t(index)];
+    const std::optional<Mat3x4> local = nodeTransform(node);
+    if (!local) return false;
+    const Mat3x4 world = parent * *local;
+    if (node.camera >= 0 && model_.cameras[size_t(node.camera)].type == "perspective") {
+      // glTF cameras look down their local -Z with +Y up.
+      const double yfov = model_.cameras[size_t(node.camera)].perspective.yfov;
+      Camera c;
+      c.eye = world.transformPoint({0, 0, 0});
+      const Vec3 forward = normalize(world.transformVector({0, 0, -1}));
+      c.target = c.eye + forward;
+      c.up = normalize(world.transformVector({0, 1, 0}));
+      c.fovYDegrees = float(yfov * 180.0 / 3.14159265358979);
+      if (isFinite(c.eye) && isFinite(forward) && isFinite(c.up) && c.fovYDegrees > 0 && c.fovYDegrees < 180 &&
+          length(cross(forward, c.up)) > 1e-6f) {
+        camera_ = c;
+        return true;
+      }
+      warn("camera " + std::to_string(node.camera) + " (node " + std::to_string(index) + ") is degenerate; ignored");
+    }
+    for (int child : node.children)
+      if (findCamera(child, world, depth + 1)) return true;
+    return false;
+  }
+
   void visitNode(int index, const Mat3x4& parent, int depth) {
     if (instancesUnder_[size_t(index)] == 0) return;  // nothing to place below
     if (depth > kMaxNodeDepth) fail("the node hierarchy is deeper than " + std::to_string(kMaxNodeDepth) + " levels");
@@ -497,7 +548,9 @@ class GltfReader {
   std::vector<uint64_t> instancesUnder_;
   std::vector<Aabb> meshBounds_;
   std::map<int, int> gltfToMesh_;
-  std::map<std::pair<int, bool>, int32_t> imageToTexture_;  // (image, sRGB) -> texture
+  std::map<std::pair<int, bool>, int32_t> imageToTexture_;
+  std::vector<uint8_t> cameraBelow_;
+  std::optional<Camera> camera_;  // (image, sRGB) -> texture
   std::vector<std::vector<Vec3>> pendingNormals_;
   std::vector<std::vector<Vec2>> pendingUvs_;
   std::vector<std::vector<Vec4>> pendingColors_;
@@ -599,8 +652,9 @@ Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const s
   if (warnings != nullptr && !warn.empty()) warnings->messages.push_back(name + ": " + warn);
   Scene scene;
   scene.name = std::filesystem::path(name).stem().string();
-  GltfReader(name, model, scene, warnings).read();
-  scene.camera = defaultCameraFor(scene);
+  GltfReader reader(name, model, scene, warnings);
+  reader.read();
+  scene.camera = reader.camera().value_or(defaultCameraFor(scene));
   return scene;
 }
 

@@ -170,6 +170,77 @@ TEST(GltfLoader, NonTrianglePrimitivesAreSkippedWithAWarning) {
   EXPECT_FLOAT_EQ(std::abs(scene.meshes[0].normals[0].z), 1.0f);
 }
 
+TEST(GltfLoader, TheFilesCameraIsTheScenesCamera) {
+  // Cameras.gltf: a perspective camera (yfov 0.7 rad) at (0.5, 0.5, 3) looking down -Z.
+  const Scene s = loadGltf(test::kModels / "glTF2/cameras/Cameras.gltf");
+  EXPECT_NEAR(s.camera.eye.x, 0.5f, 1e-6f);
+  EXPECT_NEAR(s.camera.eye.y, 0.5f, 1e-6f);
+  EXPECT_NEAR(s.camera.eye.z, 3.0f, 1e-6f);
+  const Vec3 forward = normalize(s.camera.target - s.camera.eye);
+  EXPECT_NEAR(forward.z, -1.0f, 1e-6f);
+  EXPECT_NEAR(s.camera.up.y, 1.0f, 1e-6f);
+  EXPECT_NEAR(s.camera.fovYDegrees, 0.7f * 180.0f / 3.14159265f, 1e-4f);
+}
+
+// A one-triangle glTF with `material` as its only material and COLOR_0, the buffer inline.
+std::string triangleGltf(const std::string& material, const std::string& extensionsUsed = "") {
+  // Positions (3 x VEC3 float), then COLOR_0 (3 x VEC4 float): 36 + 48 bytes, base64 below.
+  const float data[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 0, 0, 0.5f, 0, 1, 0, 1, 0, 0, 1, 0.25f};
+  const auto* bytes = reinterpret_cast<const unsigned char*>(data);
+  static const char* alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string b64;
+  for (size_t i = 0; i < sizeof data; i += 3) {
+    const uint32_t n = uint32_t(bytes[i]) << 16 | uint32_t(i + 1 < sizeof data ? bytes[i + 1] : 0) << 8 |
+                       uint32_t(i + 2 < sizeof data ? bytes[i + 2] : 0);
+    b64 += alphabet[n >> 18 & 63];
+    b64 += alphabet[n >> 12 & 63];
+    b64 += i + 1 < sizeof data ? alphabet[n >> 6 & 63] : '=';
+    b64 += i + 2 < sizeof data ? alphabet[n & 63] : '=';
+  }
+  return R"({"asset":{"version":"2.0"},)" + extensionsUsed + R"("scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
+"meshes":[{"primitives":[{"attributes":{"POSITION":0,"COLOR_0":1},"material":0}]}],
+"materials":[)" + material + R"(],
+"buffers":[{"byteLength":84,"uri":"data:application/octet-stream;base64,)" + b64 + R"("}],
+"bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":48}],
+"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},
+             {"bufferView":1,"componentType":5126,"count":3,"type":"VEC4"}]})";
+}
+
+Scene loadGltfText(const std::string& text, LoadWarnings* warnings = nullptr) {
+  return loadGltfFromMemory({reinterpret_cast<const uint8_t*>(text.data()), text.size()}, "test.gltf", warnings);
+}
+
+TEST(GltfLoader, MetallicRoughnessEmissionAndVertexColoursAreRead) {
+  LoadWarnings warnings;
+  const Scene s = loadGltfText(triangleGltf(R"({"pbrMetallicRoughness":{"baseColorFactor":[0.5,0.6,0.7,1],
+    "metallicFactor":0.25,"roughnessFactor":0.75},"emissiveFactor":[1,0.5,0.25],
+    "extensions":{"KHR_materials_emissive_strength":{"emissiveStrength":4},"KHR_materials_sheen":{}}})"),
+                               &warnings);
+  ASSERT_EQ(s.materials.size(), 1u);
+  const Material& m = s.materials[0];
+  EXPECT_FLOAT_EQ(m.metallic, 0.25f);
+  EXPECT_FLOAT_EQ(m.roughness, 0.75f);
+  EXPECT_FLOAT_EQ(m.specular, 1.0f) << "glTF materials have the dielectric specular layer";
+  EXPECT_FLOAT_EQ(m.emissive.x, 4.0f);
+  EXPECT_FLOAT_EQ(m.emissive.y, 2.0f);
+  EXPECT_FLOAT_EQ(m.emissive.z, 1.0f);
+  ASSERT_EQ(s.meshes[0].colors.size(), 3u);
+  EXPECT_FLOAT_EQ(s.meshes[0].colors[2].w, 0.25f);
+  EXPECT_FLOAT_EQ(s.meshes[0].colors[1].y, 1.0f);
+  size_t named = 0;
+  for (const std::string& w : warnings.messages) named += w.find("KHR_materials_sheen") != std::string::npos;
+  EXPECT_EQ(named, 1u) << "an unsupported material extension is named once";
+}
+
+TEST(GltfLoader, MetallicZeroRoughnessOneIsLambertian) {
+  const Scene s = loadGltfText(triangleGltf(R"({"pbrMetallicRoughness":{"metallicFactor":0,"roughnessFactor":1}})"));
+  EXPECT_FLOAT_EQ(s.materials[0].specular, 0.0f);
+  // glTF's defaults are metallic 1, roughness 1: a rough metal, with its specular layer.
+  const Scene d = loadGltfText(triangleGltf("{}"));
+  EXPECT_FLOAT_EQ(d.materials[0].metallic, 1.0f);
+  EXPECT_FLOAT_EQ(d.materials[0].specular, 1.0f);
+}
+
 TEST(ObjLoader, SpiderLoadsWithItsTextures) {
   LoadWarnings warnings;
   const Scene scene = loadObj(test::kSpiderObj, &warnings);
