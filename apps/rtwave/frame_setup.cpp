@@ -156,6 +156,14 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
          "(default: the scene's camera)")
       ->expected(1, 10)
       ->delimiter(',');
+  cmd->add_option("--aperture", o.aperture,
+                  "thin-lens diameter for depth of field, in scene units (0: a pinhole; programs that call "
+                  "rtCameraRayLens, such as pathtracer)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0f, 1e6f));
+  cmd->add_option("--focus-distance", o.focusDistance,
+                  "distance from the eye to the plane in focus (default: to the camera's target)")
+      ->check(CLI::Range(0.0f, 1e9f));
   cmd->add_option("--max-depth", o.maxDepth, "rounds of TRACE + SHADE (default: the program's; 0 keeps it)")
       ->capture_default_str()
       ->check(CLI::Range(0, 64));
@@ -243,6 +251,8 @@ FrameSetup prepareFrame(const FrameOptions& o, const std::string* sourceOverride
     s.program = std::make_unique<WavefrontProgram>(s.device, ProgramDesc{source, file, maxDepth, true, mode});
   }
   s.camera = parseCamera(o.camera, s.scene.camera);
+  s.camera.aperture = o.aperture;
+  s.camera.focusDistance = o.focusDistance;
   return s;
 }
 

@@ -17,6 +17,8 @@ struct FrameOptions {
   std::string size = "640x360";
   std::string camera;    // "ex,ey,ez,tx,ty,tz,fov" or "ex,ey,ez,tx,ty,tz,ux,uy,uz,fov"; empty: the scene's
   uint32_t maxDepth = 0; // 0: the program's own
+  float aperture = 0;       // thin-lens diameter (Camera::aperture)
+  float focusDistance = 0;  // 0: the distance from the eye to the camera's target
   std::string adapter;
   std::string mode = "wavefront";  // or "megakernel" (ExecutionMode)
   // Lighting (SPEC §7). Empty: the scene's own.

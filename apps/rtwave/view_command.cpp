@@ -42,7 +42,11 @@ struct FlyCamera {
   [[nodiscard]] Vec3 forward() const {
     return {std::cos(pitch) * std::sin(yaw), std::sin(pitch), -std::cos(pitch) * std::cos(yaw)};
   }
-  [[nodiscard]] Camera camera() const { return {eye, eye + forward(), base.up, base.fovYDegrees}; }
+  // The lens keeps the starting view's plane of focus.
+  [[nodiscard]] Camera camera() const {
+    const float focus = base.focusDistance > 0 ? base.focusDistance : length(base.target - base.eye);
+    return {eye, eye + forward(), base.up, base.fovYDegrees, base.aperture, focus};
+  }
 };
 
 // The HUD line from the newest timings: GENERATE, TRACE (all rounds), SHADE (all rounds), total, rays/s.

@@ -47,8 +47,8 @@ fn random2(seed: u32, dimension: u32) -> vec2f {
 }
 
 fn raygen() {
-  let jitter = random2(pathSeed(), 0u);
-  rtEmitPrimaryRay(rtCameraRay(jitter), Payload(vec3f(1.0), KIND_PATH, 0.0));
+  let seed = pathSeed();
+  rtEmitPrimaryRay(rtCameraRayLens(random2(seed, 0u), random2(seed, 10u)), Payload(vec3f(1.0), KIND_PATH, 0.0));
 }
 
 // ---- the BSDF ----
@@ -237,7 +237,7 @@ fn closesthit(payload: Payload, hit: RtHit) {
   }
 
   if ((hit.frontFace || material.twoSided) && any(material.emissive > vec3f(0.0))) {
-    let emitted = rtEmission(material, hit.uv);
+    let emitted = rtEmission(hit.material, hit.uv);
     var w = 1.0;
     if (payload.pdf > 0.0) {
       w = powerHeuristic(payload.pdf, rtEmissivePdf(hit) / f32(lightKinds()));
@@ -249,7 +249,7 @@ fn closesthit(payload: Payload, hit: RtHit) {
   }
 
   let base = rtBaseColor(hit);
-  let mr = rtSampleTexture(material.metallicRoughnessTexture, hit.uv, 0u);
+  let mr = rtMaterialTexture(hit.material, RT_METALLIC_ROUGHNESS_TEXTURE, hit.uv);
   let roughness = clamp(material.roughness * mr.g, 0.0, 1.0);
   let surface = Surface(base.rgb, clamp(material.metallic * mr.b, 0.0, 1.0), max(roughness * roughness, MIN_ALPHA),
                         material.specular);

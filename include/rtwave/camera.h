@@ -10,6 +10,11 @@
 // so the aspect ratio widens the horizontal field and the vertical one stays `fovYDegrees`.
 // A sub-pixel jitter (jx, jy) in [0, 1) replaces the 0.5 offsets. The depth AOV is the hit distance t
 // along that normalized direction.
+//
+// A thin lens (aperture > 0) moves each ray's origin to a point of the lens disc, eye + the disc's
+// offset along right and up', and aims it at the point where the pinhole ray meets the plane of focus
+// (perpendicular to forward, focusDistance from the eye), so that plane stays sharp. Programs get this
+// ray from rtCameraRayLens; rtCameraRay and the AOVs keep the pinhole.
 #pragma once
 
 #include "rtwave/math.h"
@@ -21,6 +26,8 @@ struct Camera {
   Vec3 target{0, 0, 0};
   Vec3 up{0, 1, 0};
   float fovYDegrees = 60.0f;
+  float aperture = 0.0f;       // lens diameter, in scene units; 0: a pinhole (everything sharp)
+  float focusDistance = 0.0f;  // distance of the plane of focus from the eye; 0: |target - eye|
 };
 
 struct Ray {

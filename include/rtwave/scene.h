@@ -1,6 +1,7 @@
 // The scene model: meshes, materials, textures, instances, lights and a camera.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -30,6 +31,18 @@ struct Mesh {
 
 enum class AlphaMode : uint32_t { Opaque = 0, Mask = 1, Blend = 2 };
 
+// KHR_texture_transform: uv' = offset + rotate(rotation) (scale * uv), rotation in radians,
+// counter-clockwise in UV space as the extension defines it.
+struct TextureTransform {
+  Vec2 offset{0, 0};
+  float rotation = 0.0f;
+  Vec2 scale{1, 1};
+  // The transform as the rows of a 2x3 affine matrix {a0, a1, a2, b0, b1, b2}:
+  // uv' = (a0 u + a1 v + a2, b0 u + b1 v + b2), evaluated in that order (the GPU does the same).
+  [[nodiscard]] std::array<float, 6> matrix() const;
+  [[nodiscard]] Vec2 apply(Vec2 uv) const;
+};
+
 // glTF 2.0 metallic-roughness. The BSDF (examples/pathtracer) is a Lambertian diffuse of albedo
 // baseColor * (1 - metallic) under a GGX (Trowbridge-Reitz) specular layer with Smith shadowing,
 // Schlick Fresnel from F0 = mix(0.04 * specular, baseColor, metallic). The default material, and any
@@ -44,6 +57,8 @@ struct Material {
   float specular = 0.0f;             // weight of the dielectric specular layer (0: none, 1: glTF's)
   Vec3 emissive{0, 0, 0};            // linear RGB radiance (glTF factor x KHR_materials_emissive_strength)
   int32_t emissiveTexture = -1;      // multiplies `emissive`
+  // Per texture: base colour, metallic-roughness, emissive.
+  TextureTransform baseColorTransform, metallicRoughnessTransform, emissiveTransform;
   bool twoSided = false;             // also emits from the back, when emissive
   AlphaMode alphaMode = AlphaMode::Opaque;
   float alphaCutoff = 0.5f;          // AlphaMode::Mask only

@@ -42,6 +42,7 @@ AlphaCoverage::AlphaCoverage(const Scene& scene) {
     a.mode = m.alphaMode;
     a.cutoff = m.alphaCutoff;
     a.factor = m.baseColorFactor.w;
+    a.transform = m.baseColorTransform;
     if (m.alphaMode != AlphaMode::Opaque && m.baseColorTexture >= 0 && size_t(m.baseColorTexture) < scene.textures.size()) {
       int32_t& slot = textureSlot[size_t(m.baseColorTexture)];
       const Texture& tex = scene.textures[size_t(m.baseColorTexture)];
@@ -99,7 +100,7 @@ std::optional<AlphaCoverage::Coverage> AlphaCoverage::coverage(uint32_t mesh, ui
   Vec2 uv{b1, b2};
   if (!m.uvs.empty())
     uv = {b0 * m.uvs[i0].x + b1 * m.uvs[i1].x + b2 * m.uvs[i2].x, b0 * m.uvs[i0].y + b1 * m.uvs[i1].y + b2 * m.uvs[i2].y};
-  float alpha = mat.factor * sampleAlpha(mat.texture, uv);
+  float alpha = mat.factor * sampleAlpha(mat.texture, mat.transform.apply(uv));
   if (!m.vertexAlpha.empty()) alpha *= b0 * m.vertexAlpha[i0] + b1 * m.vertexAlpha[i1] + b2 * m.vertexAlpha[i2];
   const bool mask = mat.mode == AlphaMode::Mask;
   return Coverage{alpha, mask ? mat.cutoff : alphaThreshold(ray, instance, primitive), mask};

@@ -3,7 +3,8 @@
 // expression, so that the CPU reference finds the same hits.
 //
 // A candidate hit on a triangle whose material is not opaque is accepted when its coverage
-//   alpha = baseColorFactor.a x base-colour texture alpha (bilinear, mip 0, repeat) x vertex colour alpha
+//   alpha = baseColorFactor.a x base-colour texture alpha (bilinear, mip 0, repeat, at the transformed
+//           UV) x vertex colour alpha
 // reaches the material's alphaCutoff (MASK), or exceeds a hash of the ray and the triangle in [0, 1)
 // (BLEND: stochastic transparency, the same for the same ray every time). Instances of meshes with
 // such triangles carry kInstanceAlphaTested in their record's mask word, so opaque ones pay nothing.
@@ -48,6 +49,7 @@ class AlphaCoverage {
     AlphaMode mode = AlphaMode::Opaque;
     float cutoff = 0.5f, factor = 1.0f;
     int32_t texture = -1;  // into textures_
+    TextureTransform transform;
   };
   struct AlphaTexture {
     uint32_t width = 0, height = 0;

@@ -80,6 +80,30 @@ class GltfReader {
     return name == "KHR_materials_emissive_strength";
   }
 
+  // A texture reference's KHR_texture_transform (identity without one). Only TEXCOORD_0 is read.
+  static TextureTransform textureTransform(const tinygltf::ExtensionMap& extensions, int texCoord,
+                                           std::set<std::string>& ignored) {
+    TextureTransform t;
+    if (texCoord > 0) ignored.insert("texCoord " + std::to_string(texCoord) + " (only TEXCOORD_0 is read)");
+    const auto it = extensions.find("KHR_texture_transform");
+    if (it == extensions.end()) return t;
+    const tinygltf::Value& v = it->second;
+    auto number = [&](const tinygltf::Value& x, float fallback) {
+      const double d = x.IsNumber() ? x.GetNumberAsDouble() : fallback;
+      return std::isfinite(d) ? float(d) : fallback;
+    };
+    auto pair = [&](const char* key, Vec2 fallback) {
+      if (!v.Has(key) || !v.Get(key).IsArray() || v.Get(key).ArrayLen() != 2) return fallback;
+      return Vec2{number(v.Get(key).Get(0), fallback.x), number(v.Get(key).Get(1), fallback.y)};
+    };
+    t.offset = pair("offset", {0, 0});
+    t.scale = pair("scale", {1, 1});
+    if (v.Has("rotation")) t.rotation = number(v.Get("rotation"), 0.0f);
+    if (v.Has("texCoord") && v.Get("texCoord").IsNumber() && v.Get("texCoord").GetNumberAsInt() > 0)
+      ignored.insert("KHR_texture_transform texCoord (only TEXCOORD_0 is read)");
+    return t;
+  }
+
   void readMaterials() {
     std::set<std::string> ignored;
     for (const auto& m : model_.materials) {
@@ -113,9 +137,10 @@ class GltfReader {
       for (const auto& [name, value] : m.extensions)
         if (!supportedMaterialExtension(name)) ignored.insert(name);
       if (m.normalTexture.index >= 0) ignored.insert("normalTexture (normal maps)");
-      for (const tinygltf::ExtensionMap* e : {&pbr.baseColorTexture.extensions, &pbr.metallicRoughnessTexture.extensions,
-                                              &m.emissiveTexture.extensions})
-        if (e->count("KHR_texture_transform")) ignored.insert("KHR_texture_transform");
+      out.baseColorTransform = textureTransform(pbr.baseColorTexture.extensions, pbr.baseColorTexture.texCoord, ignored);
+      out.metallicRoughnessTransform =
+          textureTransform(pbr.metallicRoughnessTexture.extensions, pbr.metallicRoughnessTexture.texCoord, ignored);
+      out.emissiveTransform = textureTransform(m.emissiveTexture.extensions, m.emissiveTexture.texCoord, ignored);
       if (m.occlusionTexture.index >= 0) ignored.insert("occlusionTexture (a path tracer computes occlusion)");
       scene_.materials.push_back(std::move(out));
     }

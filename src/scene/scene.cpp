@@ -4,6 +4,16 @@
 
 namespace rtwave {
 
+std::array<float, 6> TextureTransform::matrix() const {
+  const float c = std::cos(rotation), s = std::sin(rotation);
+  return {c * scale.x, s * scale.y, offset.x, -s * scale.x, c * scale.y, offset.y};
+}
+
+Vec2 TextureTransform::apply(Vec2 uv) const {
+  const std::array<float, 6> m = matrix();
+  return {m[0] * uv.x + m[1] * uv.y + m[2], m[3] * uv.x + m[4] * uv.y + m[5]};
+}
+
 Vec3 Environment::mean() const {
   if (map.empty()) return color * intensity;
   // Rows weighted by the solid angle they cover: sin(theta) at their centre.

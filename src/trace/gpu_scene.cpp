@@ -183,8 +183,12 @@ std::vector<uint32_t> packSceneData(const Scene& scene, GpuSceneInfo& info, uint
                                uint32_t(mat.baseColorTexture), flags, floatBits(mat.alphaCutoff),
                                floatBits(mat.metallic), floatBits(mat.roughness), uint32_t(mat.metallicRoughnessTexture),
                                uint32_t(mat.emissiveTexture), floatBits(mat.specular), 0u, 0u, 0u, 0u, 0u});
+    // Texture transforms (TextureTransform::matrix).
+    for (const TextureTransform* t : {&mat.baseColorTransform, &mat.metallicRoughnessTransform, &mat.emissiveTransform})
+      for (float f : t->matrix()) words.push_back(floatBits(f));
+    words.insert(words.end(), {0u, 0u});
   }
-  static_assert(kMaterialRecordWords == 20);
+  static_assert(kMaterialRecordWords == 20 + 3 * 6 + 2);
   packEmissiveTriangles(scene, info, words);
   packEnvironment(scene.environment, info, words);
 

@@ -44,7 +44,7 @@ static_assert(sizeof(GpuSceneInfo) == 176);
 
 // Words per record in sceneData (mirrored in rt_scene.wgsl and rt_materials.wgsl).
 inline constexpr uint32_t kMeshRecordWords = 8;
-inline constexpr uint32_t kMaterialRecordWords = 20;
+inline constexpr uint32_t kMaterialRecordWords = 40;  // 20 + 3 texture transforms (2x3) + 2
 inline constexpr uint32_t kTextureRecordWords = 20;  // width, height, mips, srgb, 16 mip offsets
 inline constexpr uint32_t kMaxTextureMips = 16;
 

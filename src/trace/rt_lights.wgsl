@@ -195,9 +195,9 @@ fn rtWorldTriangle(instance: u32, primitive: u32) -> RtWorldTriangle {
   return t;
 }
 
-// The emission of a material at `uv`: factor x emissive texture.
-fn rtEmission(material: RtMaterial, uv: vec2f) -> vec3f {
-  return material.emissive * rtSampleTexture(material.emissiveTexture, uv, 0u).rgb;
+// The emission of material `id` at `uv`: factor x emissive texture.
+fn rtEmission(id: u32, uv: vec2f) -> vec3f {
+  return rtMaterial(id).emissive * rtMaterialTexture(id, RT_EMISSIVE_TEXTURE, uv).rgb;
 }
 
 // The probability that rtSampleEmissive picks this triangle (its power over the total), from the same
@@ -238,7 +238,7 @@ fn rtSampleEmissive(p: vec3f, u: vec3f) -> RtLightSample {
   }
   let pdf = rtEmissiveSelectProbability(material, area) / area * dist2 / abs(cosLight);
   let uv = b0 * tri.uv0 + b1 * tri.uv1 + b2 * tri.uv2;
-  return RtLightSample(d, dist, rtEmission(material, uv), pdf);
+  return RtLightSample(d, dist, rtEmission(tri.material, uv), pdf);
 }
 
 // The solid-angle density with which rtSampleEmissive, from the hit ray's origin, picks the point

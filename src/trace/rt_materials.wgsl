@@ -73,6 +73,24 @@ fn rtSampleTexture(texture: i32, uv: vec2f, level: u32) -> vec4f {
 }
 
 
+// The textures of a material, by slot: each sampled at its own KHR_texture_transform of the UV.
+const RT_BASE_COLOR_TEXTURE: u32 = 0u;
+const RT_METALLIC_ROUGHNESS_TEXTURE: u32 = 1u;
+const RT_EMISSIVE_TEXTURE: u32 = 2u;
+
+fn rtTransformUv(materialWord: u32, slot: u32, uv: vec2f) -> vec2f {
+  let t = materialWord + 20u + 6u * slot;
+  return vec2f(rtWordF(t) * uv.x + rtWordF(t + 1u) * uv.y + rtWordF(t + 2u),
+               rtWordF(t + 3u) * uv.x + rtWordF(t + 4u) * uv.y + rtWordF(t + 5u));
+}
+
+// Texture `slot` of material `id` at `uv` (mip 0): white when the material has none.
+fn rtMaterialTexture(id: u32, slot: u32, uv: vec2f) -> vec4f {
+  let w = rtScene.materialWord + min(id, rtScene.materialCount - 1u) * RT_MATERIAL_WORDS;
+  let texture = bitcast<i32>(rtSceneData[w + select(select(13u, 12u, slot == 1u), 7u, slot == 0u)]);
+  return rtSampleTexture(texture, rtTransformUv(w, slot, uv), 0u);
+}
+
 // ---- alpha testing, inside the traversal (src/accel/alpha_coverage.h states the rule) ----
 
 const RT_INSTANCE_ALPHA_TESTED: u32 = 256u;  // kInstanceAlphaTested, in the instance's mask word
@@ -119,7 +137,7 @@ fn rtAlphaAccepts(ray: RtRayDesc, instance: u32, mesh: u32, primitive: u32, b1: 
     let uv2 = vec2f(rtWordF(rtScene.uvWord + 2u * i.z), rtWordF(rtScene.uvWord + 2u * i.z + 1u));
     uv = b0 * uv0 + b1 * uv1 + b2 * uv2;
   }
-  var alpha = rtWordF(w + 3u) * rtSampleTexture(bitcast<i32>(rtSceneData[w + 7u]), uv, 0u).a;
+  var alpha = rtWordF(w + 3u) * rtSampleTexture(bitcast<i32>(rtSceneData[w + 7u]), rtTransformUv(w, 0u, uv), 0u).a;
   if (rtSceneData[m + 7u] != 0u) {
     let c = rtScene.colorWord + 3u;
     alpha *= b0 * rtWordF(c + 4u * i.x) + b1 * rtWordF(c + 4u * i.y) + b2 * rtWordF(c + 4u * i.z);

@@ -16,7 +16,7 @@ const RT_TLAS_STACK: u32 = 32u;
 const RT_BLAS_STACK: u32 = 64u;       // kMaxBlasDepth
 const RT_INSTANCE_ROWS: u32 = 7u;
 const RT_MESH_WORDS: u32 = 8u;
-const RT_MATERIAL_WORDS: u32 = 20u;
+const RT_MATERIAL_WORDS: u32 = 40u;
 const RT_TEXTURE_WORDS: u32 = 20u;
 
 // Mirrors GpuSceneInfo in src/trace/gpu_scene.h.

@@ -45,9 +45,9 @@ struct RtParams {
   cameraForward: vec3f,
   cameraAspect: f32,
   cameraRight: vec3f,
-  _pad2: f32,
+  cameraLensRadius: f32,    // 0: a pinhole
   cameraUp: vec3f,
-  _pad3: f32,
+  cameraFocusDistance: f32, // of the plane in focus, along forward
 }
 
 // A ray in flight and, after TRACE, what it hit (64 bytes).
@@ -105,6 +105,21 @@ fn rtCameraRay(jitter: vec2f) -> RtRayDesc {
   let d = normalize(rtParams.cameraForward + rtParams.cameraRight * (sx * t * rtParams.cameraAspect) +
                     rtParams.cameraUp * (sy * t));
   return rtRay(rtParams.cameraEye, d);
+}
+
+// The camera ray of the current pixel through a thin lens: `lens` in [0, 1)^2 picks the point of the
+// lens disc (uniform by area) the ray starts from; it still passes through the point where the pinhole
+// ray of `jitter` meets the plane of focus (include/rtwave/camera.h). The pinhole ray without aperture.
+fn rtCameraRayLens(jitter: vec2f, lens: vec2f) -> RtRayDesc {
+  let pinhole = rtCameraRay(jitter);
+  if (rtParams.cameraLensRadius <= 0.0) {
+    return pinhole;
+  }
+  let focus = pinhole.origin + pinhole.direction * (rtParams.cameraFocusDistance / dot(pinhole.direction, rtParams.cameraForward));
+  let r = rtParams.cameraLensRadius * sqrt(lens.x);
+  let phi = 6.2831853 * lens.y;
+  let origin = rtParams.cameraEye + rtParams.cameraRight * (r * cos(phi)) + rtParams.cameraUp * (r * sin(phi));
+  return rtRay(origin, normalize(focus - origin));
 }
 
 // Adds a 96-bit two's-complement value (w.x lowest) to the three words at `word`. Each add carries its
@@ -287,10 +302,10 @@ fn rtMakeHit(ray: RtRayState) -> RtHit {
                dot(ng, ray.direction) < 0.0, ng, n, uv, ray.origin, ray.direction, ray.flags, color, smoothPosition);
 }
 
-// The material's base colour at the hit: factor x texture (mip 0) x vertex colour.
+// The material's base colour at the hit: factor x texture (mip 0, transformed UV) x vertex colour.
 fn rtBaseColor(hit: RtHit) -> vec4f {
   let m = rtMaterial(hit.material);
-  return m.baseColorFactor * rtSampleTexture(m.baseColorTexture, hit.uv, 0u) * hit.color;
+  return m.baseColorFactor * rtMaterialTexture(hit.material, RT_BASE_COLOR_TEXTURE, hit.uv) * hit.color;
 }
 
 // A ray origin just off the surface at `p`, on the side `n` (the geometric normal, turned to the side

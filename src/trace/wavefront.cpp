@@ -241,7 +241,8 @@ WavefrontProgram::WavefrontProgram(const gpu::Device& device, const ProgramDesc&
   if (mode_ == ExecutionMode::Wavefront) {
     generate_ = createComputePipeline(device, module_.get(), "rtGenerate", stageLayouts, "GENERATE", constants);
     prep_ = createComputePipeline(device, module_.get(), "rtPrep", prepLayouts, "PREP", constants);
-    trace_ = createComputePipeline(device, module_.get(), "rtTrace", stageLayouts, "TRACE", constants);
+    tracePaths_ = createComputePipeline(device, module_.get(), "rtTracePaths", stageLayouts, "TRACE (path rays)", constants);
+    traceShadows_ = createComputePipeline(device, module_.get(), "rtTraceShadows", stageLayouts, "TRACE (shadow rays)", constants);
     shade_ = createComputePipeline(device, module_.get(), "rtShade", stageLayouts, "SHADE", constants);
   } else {
     megakernel_ = createComputePipeline(device, module_.get(), "rtMegakernel", stageLayouts, "MEGAKERNEL", constants);
@@ -278,7 +279,7 @@ Renderer::Renderer(const gpu::Device& device, const WavefrontProgram& program, G
   payloads_ = Buffer::create(device, uint64_t{2} * capacity_ * program.payloadStride(), WGPUBufferUsage_Storage, "payloads A/B");
   counters_ = Buffer::create(device, kCounterWords * 4, WGPUBufferUsage_Storage | WGPUBufferUsage_CopyDst | WGPUBufferUsage_CopySrc,
                              "ray counters");
-  indirect_ = Buffer::create(device, 16, WGPUBufferUsage_Storage | WGPUBufferUsage_Indirect, "indirect arguments");
+  indirect_ = Buffer::create(device, 48, WGPUBufferUsage_Storage | WGPUBufferUsage_Indirect, "indirect arguments");
   const uint32_t tileCount = uint32_t((pixels + tilePixels_ - 1) / tilePixels_);
   const uint32_t entriesPerTile = program.maxDepth() + 2;  // GENERATE (or MEGAKERNEL), each round, RESOLVE
   params_ = Buffer::create(device, uint64_t{paramStride_} * entriesPerTile * tileCount,
@@ -382,6 +383,8 @@ void Renderer::renderFrame(const Camera& camera) {
   std::memcpy(base.cameraRight, &basis.right, 12);
   std::memcpy(base.cameraUp, &basis.up, 12);
   base.cameraTanHalfFov = basis.tanHalfFov;
+  base.cameraLensRadius = std::max(0.0f, camera.aperture * 0.5f);
+  base.cameraFocusDistance = camera.focusDistance > 0 ? camera.focusDistance : length(camera.target - camera.eye);
   base.cameraAspect = float(target_.width) / float(target_.height);
 
   const uint32_t entriesPerTile = program_.maxDepth() + 2;
@@ -464,14 +467,16 @@ void Renderer::renderFrame(const Camera& camera) {
       }
       {
         ComputePass pass(encoder.get(), "TRACE", timer_->pass(timed++));
-        bindStage(pass, program_.trace_.get(), 1 + b, emptyGroup_.get());
+        bindStage(pass, program_.tracePaths_.get(), 1 + b, emptyGroup_.get());
         pass.dispatchIndirect(indirect_.get(), 0);
+        pass.pipeline(program_.traceShadows_.get());
+        pass.dispatchIndirect(indirect_.get(), 16);
       }
       cut(stageLabel("TRACE", b, t));
       {
         ComputePass pass(encoder.get(), "SHADE", timer_->pass(timed++));
         bindStage(pass, program_.shade_.get(), 1 + b, emptyGroup_.get());
-        pass.dispatchIndirect(indirect_.get(), 0);
+        pass.dispatchIndirect(indirect_.get(), 32);
       }
       cut(stageLabel("SHADE", b, t));
     }

@@ -32,8 +32,8 @@ struct WavefrontParams {
   uint32_t sampleIndex, samples, pad0, pad1;
   float cameraEye[3], cameraTanHalfFov;
   float cameraForward[3], cameraAspect;
-  float cameraRight[3], pad2;
-  float cameraUp[3], pad3;
+  float cameraRight[3], cameraLensRadius;
+  float cameraUp[3], cameraFocusDistance;
 };
 static_assert(sizeof(WavefrontParams) == 112);
 
@@ -91,7 +91,7 @@ class WavefrontProgram {
   std::vector<UserBinding> userBindings_;
   gpu::BindGroupLayoutHandle group0_, scene_, args_, empty_, user_;
   gpu::ShaderModuleHandle module_;
-  gpu::ComputePipelineHandle generate_, prep_, trace_, shade_, resolve_;  // wavefront
+  gpu::ComputePipelineHandle generate_, prep_, tracePaths_, traceShadows_, shade_, resolve_;  // wavefront
   gpu::ComputePipelineHandle megakernel_;                                // megakernel (with resolve_)
 };
 

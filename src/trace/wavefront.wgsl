@@ -5,11 +5,14 @@
 //
 //   rtGenerate  one thread per pixel of the tile: raygen()
 //   rtPrep      one thread: indirect arguments from the live ray count; zeroes the next counts
-//   rtTrace     one thread per live ray (indirect): traversal only, no user code
+//   rtTracePaths, rtTraceShadows
+//               one thread per live path / shadow ray (indirect): traversal only, no user code
 //   rtShade     one thread per live ray (indirect): closesthit() or miss()
 //   rtResolve   (rt_stages.wgsl) one thread per pixel of the tile: resolve()
 
-@group(2) @binding(0) var<storage, read_write> rtIndirect: array<u32, 4>;  // bound by rtPrep only
+// Indirect arguments, bound by rtPrep only: TRACE over path rays, TRACE over shadow rays, SHADE over
+// all live rays (x, y, z and a pad each).
+@group(2) @binding(0) var<storage, read_write> rtIndirect: array<u32, 12>;
 
 fn rtBounce() -> u32 {
   return rtParams.bounce;
@@ -87,39 +90,61 @@ fn rtGenerate(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups
   raygen();
 }
 
+// Workgroups for `rays` threads as (x, y, 1) at `word` of the indirect arguments.
+fn rtWriteGroups(word: u32, rays: u32) {
+  let groups = (rays + RT_GROUP_SIZE - 1u) / RT_GROUP_SIZE;
+  let x = min(groups, 65535u);
+  rtIndirect[word] = x;
+  rtIndirect[word + 1u] = select(1u, (groups + x - 1u) / x, x > 0u);
+  rtIndirect[word + 2u] = 1u;
+}
+
 @compute @workgroup_size(1)
 fn rtPrep() {
   let live = rtLiveRays();
-  let groups = (live + RT_GROUP_SIZE - 1u) / RT_GROUP_SIZE;
-  let x = min(groups, 65535u);
-  rtIndirect[0] = x;
-  rtIndirect[1] = select(1u, (groups + x - 1u) / x, x > 0u);
-  rtIndirect[2] = 1u;
+  let path = rtPathRays();
+  rtWriteGroups(0u, path);
+  rtWriteGroups(4u, live - path);
+  rtWriteGroups(8u, live);
   let next = 1u - rtParams.current;
   atomicStore(&rtCounters[next], 0u);
   atomicStore(&rtCounters[RT_SHADOW_COUNT_A + next], 0u);
   atomicStore(&rtCounters[RT_TOTAL_A + next], 0u);
   atomicAdd(&rtCounters[RT_TRACED], live);
-  atomicAdd(&rtCounters[RT_EMITTED_SHADOW], live - rtPathRays());
+  atomicAdd(&rtCounters[RT_EMITTED_SHADOW], live - path);
   if (rtParams.bounce == 0u) {
     atomicAdd(&rtCounters[RT_EMITTED_PRIMARY], live);
   }
 }
 
-@compute @workgroup_size(RT_GROUP_SIZE)
-fn rtTrace(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
-  let i = rtThreadIndex(gid, groups);
-  if (i >= rtLiveRays()) {
-    return;
-  }
-  let index = rtRaySlot(i);
+fn rtTraceSlot(index: u32, anyHit: bool) {
   let ray = rtRays[index];
-  let hit = rtTraverse(rtDescOf(ray), (ray.flags & RT_FLAG_TERMINATE_ON_FIRST_HIT) != 0u);
+  let hit = rtTraverse(rtDescOf(ray), anyHit);
   rtRays[index].hitT = hit.t;
   rtRays[index].hitInstance = hit.instance;
   rtRays[index].hitPrimitive = hit.primitive;
   rtRays[index].hitB1 = hit.b1;
   rtRays[index].hitB2 = hit.b2;
+}
+
+// TRACE runs as two dispatches, each with the traversal specialised for its kind: closest hits for
+// path rays (from the bottom of the buffer), any hit for shadow rays (from the top).
+@compute @workgroup_size(RT_GROUP_SIZE)
+fn rtTracePaths(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let i = rtThreadIndex(gid, groups);
+  if (i >= rtPathRays()) {
+    return;
+  }
+  rtTraceSlot(rtParams.current * rtParams.rayCapacity + i, false);
+}
+
+@compute @workgroup_size(RT_GROUP_SIZE)
+fn rtTraceShadows(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let i = rtThreadIndex(gid, groups);
+  if (i >= rtLiveRays() - rtPathRays()) {
+    return;
+  }
+  rtTraceSlot(rtParams.current * rtParams.rayCapacity + rtParams.rayCapacity - 1u - i, true);
 }
 
 @compute @workgroup_size(RT_GROUP_SIZE)
