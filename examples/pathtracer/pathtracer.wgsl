@@ -2,7 +2,8 @@
 // (power heuristic) between BSDF sampling and light sampling; Russian roulette from the fourth bounce.
 // Materials are glTF 2.0 metallic-roughness (include/rtwave/scene.h: Material): a Lambertian diffuse of
 // albedo baseColor (1 - metallic) under a GGX specular layer with the height-correlated Smith term and
-// Schlick's Fresnel. Lights: the environment (rays that miss see it), the sun and emissive triangles.
+// Schlick's Fresnel. Lights: the environment (rays that miss see it), the sun, KHR_lights_punctual
+// point, spot and directional lights, and emissive triangles.
 // Output is linear radiance (no resolve): `.png` gets the display transform, `.pfm`/`.exr` do not.
 //
 // Each vertex of a path emits at most one shadow ray (one light, chosen uniformly among the kinds the
@@ -178,12 +179,12 @@ fn sampleBsdf(s: Surface, n: vec3f, v: vec3f, u: vec3f) -> BsdfSample {
 // ---- lights ----
 
 fn lightKinds() -> u32 {
-  return u32(rtHasSun()) + u32(rtHasEnvironment()) + u32(rtHasEmissiveTriangles());
+  return u32(rtHasSun()) + u32(rtHasEnvironment()) + u32(rtHasEmissiveTriangles()) + u32(rtHasPunctualLights());
 }
 
 struct LightChoice {
   sample: RtLightSample,
-  mis: bool,  // BSDF samples can reach this light too (not the sun): weight by the power heuristic
+  mis: bool,  // BSDF samples can reach this light too (not the sun, not punctual lights): power heuristic
 }
 
 // One light sample: a kind of light chosen uniformly among those present, then a sample of it. The
@@ -204,6 +205,12 @@ fn sampleLight(p: vec3f, u: vec4f) -> LightChoice {
   if (rtHasEnvironment()) {
     if (pick == 0u) {
       choice.sample = rtSampleEnvironment(u.yz);
+    }
+    pick -= 1u;
+  }
+  if (rtHasPunctualLights()) {
+    if (pick == 0u) {
+      choice = LightChoice(rtSamplePunctual(p, u.y), false);
     }
     pick -= 1u;
   }

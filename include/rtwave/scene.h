@@ -114,6 +114,19 @@ struct Environment {
   [[nodiscard]] Vec3 mean() const;
 };
 
+// A glTF KHR_lights_punctual light, in world space. Its colour x intensity is taken radiometrically:
+// radiant intensity (W/sr) for point and spot lights, irradiance (W/m^2) for directional ones.
+struct PunctualLight {
+  enum class Type : uint32_t { Point = 0, Spot = 1, Directional = 2 };
+  Type type = Type::Point;
+  Vec3 position{0, 0, 0};
+  Vec3 direction{0, 0, -1};  // where it shines (spot, directional); unit
+  Vec3 intensity{1, 1, 1};   // colour x intensity
+  float range = 0.0f;        // 0: unlimited; else glTF's smooth window to zero at `range`
+  float innerConeAngle = 0.0f, outerConeAngle = 0.7853982f;  // spot, radians
+};
+inline constexpr size_t kMaxPunctualLights = 4096;
+
 struct Scene {
   std::string name;
   std::vector<Mesh> meshes;
@@ -122,6 +135,7 @@ struct Scene {
   std::vector<Instance> instances;
   Sun sun;
   Environment environment;
+  std::vector<PunctualLight> lights;
   Camera camera;                    // the scene's default view
 
   // Triangles in the meshes (each mesh once).

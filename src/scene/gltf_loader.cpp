@@ -55,6 +55,8 @@ class GltfReader {
            " mesh instances (rtwave's instance limit; nodes sharing children multiply)");
     for (int root : roots) visitNode(root, Mat3x4::identity(), 0);
     if (scene_.instances.empty()) fail("no triangle meshes reachable from the scene's nodes");
+    lightBelow_.assign(model_.nodes.size(), kUnknown);
+    for (int root : roots) placeLights(root, Mat3x4::identity(), 0);
     cameraBelow_.assign(model_.nodes.size(), kUnknown);
     for (int root : roots)
       if (!camera_ && findCamera(root, Mat3x4::identity(), 0)) break;
@@ -282,6 +284,69 @@ class GltfReader {
     for (int child : node.children) found = hasCameraBelow(child, depth + 1) || found;
     known = found ? kYes : kNo;
     return found;
+  }
+
+  // The KHR_lights_punctual light a node carries, or -1.
+  int nodeLight(const tinygltf::Node& node) const {
+    const auto it = node.extensions.find("KHR_lights_punctual");
+    if (it == node.extensions.end() || !it->second.Has("light") || !it->second.Get("light").IsNumber()) return -1;
+    const int light = it->second.Get("light").GetNumberAsInt();
+    return light >= 0 && size_t(light) < model_.lights.size() ? light : -1;
+  }
+
+  bool hasLightBelow(int index, int depth) {
+    if (index < 0 || size_t(index) >= model_.nodes.size() || depth > kMaxNodeDepth) return false;
+    uint8_t& known = lightBelow_[size_t(index)];
+    if (known == kYes || known == kNo) return known == kYes;
+    if (known == kSearching) return false;
+    known = kSearching;
+    const tinygltf::Node& node = model_.nodes[size_t(index)];
+    bool found = nodeLight(node) >= 0;
+    for (int child : node.children) found = hasLightBelow(child, depth + 1) || found;
+    known = found ? kYes : kNo;
+    return found;
+  }
+
+  // Every light placed by the node graph, up to kMaxPunctualLights (and a bounded walk: nodes that share
+  // children could place lights 2^40 times).
+  void placeLights(int index, const Mat3x4& parent, int depth) {
+    if (warnedLights_ || !hasLightBelow(index, depth)) return;
+    if (++lightVisits_ > kMaxLightVisits) {
+      warn("the node graph places more than " + std::to_string(kMaxPunctualLights) + " punctual lights; the rest are ignored");
+      warnedLights_ = true;
+      return;
+    }
+    const tinygltf::Node& node = model_.nodes[size_t(index)];
+    const std::optional<Mat3x4> local = nodeTransform(node);
+    if (!local) return;
+    const Mat3x4 world = parent * *local;
+    if (const int l = nodeLight(node); l >= 0) {
+      if (scene_.lights.size() >= kMaxPunctualLights) {
+        warn("the node graph places more than " + std::to_string(kMaxPunctualLights) + " punctual lights; the rest are ignored");
+        warnedLights_ = true;
+        return;
+      }
+      const tinygltf::Light& in = model_.lights[size_t(l)];
+      PunctualLight out;
+      if (in.type == "spot") out.type = PunctualLight::Type::Spot;
+      else if (in.type == "directional") out.type = PunctualLight::Type::Directional;
+      else if (in.type != "point") {
+        warn("light " + std::to_string(l) + " has the unknown type \"" + in.type + "\"; ignored");
+        return;
+      }
+      const Vec3 color = in.color.size() == 3 ? Vec3{float(in.color[0]), float(in.color[1]), float(in.color[2])} : Vec3{1, 1, 1};
+      out.intensity = color * float(in.intensity);
+      out.position = world.transformPoint({0, 0, 0});
+      out.direction = normalize(world.transformVector({0, 0, -1}));
+      out.range = float(std::max(0.0, in.range));
+      out.innerConeAngle = float(in.spot.innerConeAngle);
+      out.outerConeAngle = float(in.spot.outerConeAngle);
+      if (isFinite(out.intensity) && isFinite(out.position) && isFinite(out.direction) && std::isfinite(out.range))
+        scene_.lights.push_back(out);
+      else
+        warn("light " + std::to_string(l) + " (node " + std::to_string(index) + ") is not finite; ignored");
+    }
+    for (int child : node.children) placeLights(child, world, depth + 1);
   }
 
   bool findCamera(int index, const Mat3x4& parent, int depth) {
@@ -574,7 +639,10 @@ class GltfReader {
   std::vector<Aabb> meshBounds_;
   std::map<int, int> gltfToMesh_;
   std::map<std::pair<int, bool>, int32_t> imageToTexture_;
-  std::vector<uint8_t> cameraBelow_;
+  std::vector<uint8_t> cameraBelow_, lightBelow_;
+  bool warnedLights_ = false;
+  size_t lightVisits_ = 0;
+  static constexpr size_t kMaxLightVisits = size_t{1} << 20;
   std::optional<Camera> camera_;  // (image, sRGB) -> texture
   std::vector<std::vector<Vec3>> pendingNormals_;
   std::vector<std::vector<Vec2>> pendingUvs_;

@@ -57,6 +57,7 @@ Scene flattenInstances(const Scene& scene) {
   out.textures = scene.textures;
   out.sun = scene.sun;
   out.environment = scene.environment;
+  out.lights = scene.lights;
   out.camera = scene.camera;
   Mesh mesh;
   mesh.name = out.name;

@@ -189,6 +189,15 @@ std::vector<uint32_t> packSceneData(const Scene& scene, GpuSceneInfo& info, uint
     words.insert(words.end(), {0u, 0u});
   }
   static_assert(kMaterialRecordWords == 20 + 3 * 6 + 2);
+  info.punctualWord = at();
+  info.punctualCount = uint32_t(scene.lights.size());
+  for (const PunctualLight& l : scene.lights) {
+    words.insert(words.end(), {uint32_t(l.type), floatBits(l.position.x), floatBits(l.position.y), floatBits(l.position.z),
+                               floatBits(l.direction.x), floatBits(l.direction.y), floatBits(l.direction.z),
+                               floatBits(l.intensity.x), floatBits(l.intensity.y), floatBits(l.intensity.z), floatBits(l.range),
+                               floatBits(std::cos(l.innerConeAngle)), floatBits(std::cos(l.outerConeAngle)), 0u, 0u, 0u});
+  }
+  static_assert(kPunctualLightWords == 16);
   packEmissiveTriangles(scene, info, words);
   packEnvironment(scene.environment, info, words);
 

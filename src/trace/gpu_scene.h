@@ -6,7 +6,7 @@
 //              instance records (7 rows each, InstanceRecord) | BLAS nodes (4 rows each, BvhNode)
 //   triangles: BvhTriangle, 3 rows each
 //   sceneData: u32 words: mesh records | indices | positions | normals | uvs | colours | triangle materials |
-//              materials | emissive triangles (instance, primitive) and their power CDF | environment texels
+//              materials | punctual lights (16 words each) | emissive triangles (instance, primitive) and their power CDF | environment texels
 //              (RGB floats) and CDFs | texture records | texels (RGBA8)
 #pragma once
 
@@ -37,15 +37,18 @@ struct GpuSceneInfo {
   float sunDirection[3];
   uint32_t sunEnabled;
   float sunColor[3], envIntensity;
-  float ambient[3], pad0;   // Environment::mean()
-  float envColor[3], pad1;  // the uniform environment (without intensity)
+  float ambient[3];         // Environment::mean()
+  uint32_t punctualCount;   // KHR_lights_punctual lights
+  float envColor[3];        // the uniform environment (without intensity)
+  uint32_t punctualWord;
 };
 static_assert(sizeof(GpuSceneInfo) == 176);
 
 // Words per record in sceneData (mirrored in rt_scene.wgsl and rt_materials.wgsl).
 inline constexpr uint32_t kMeshRecordWords = 8;
 inline constexpr uint32_t kMaterialRecordWords = 40;  // 20 + 3 texture transforms (2x3) + 2
-inline constexpr uint32_t kTextureRecordWords = 20;  // width, height, mips, srgb, 16 mip offsets
+inline constexpr uint32_t kTextureRecordWords = 20;
+inline constexpr uint32_t kPunctualLightWords = 16;  // type, position, direction, intensity, range, cos inner/outer  // width, height, mips, srgb, 16 mip offsets
 inline constexpr uint32_t kMaxTextureMips = 16;
 
 // What the GPU TLAS build produced, read back (tests).

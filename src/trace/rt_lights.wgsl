@@ -155,6 +155,50 @@ fn rtBasis(n: vec3f) -> mat3x3f {
   return mat3x3f(vec3f(1.0 + s * n.x * n.x * a, s * b, -s * n.x), vec3f(b, s + n.y * n.y * a, -n.y), n);
 }
 
+// ---- punctual lights (KHR_lights_punctual) ----
+
+fn rtHasPunctualLights() -> bool {
+  return rtScene.punctualCount > 0u;
+}
+
+// One of the punctual lights, chosen uniformly by u, seen from `p`. They are points or directions
+// (delta lights): `radiance` is the irradiance arriving (intensity x falloff), `pdf` the probability
+// of the choice, and no BSDF sample can reach them.
+fn rtSamplePunctual(p: vec3f, u: f32) -> RtLightSample {
+  if (!rtHasPunctualLights()) {
+    return rtNoLightSample();
+  }
+  let n = rtScene.punctualCount;
+  let w = rtScene.punctualWord + min(u32(u * f32(n)), n - 1u) * 16u;
+  let kind = rtSceneData[w];
+  let direction = rtWordVec3(w + 4u);
+  let intensity = rtWordVec3(w + 7u);
+  let pdf = 1.0 / f32(n);
+  if (kind == 2u) {  // directional: irradiance from -direction
+    return RtLightSample(-direction, RT_FAR, intensity, pdf);
+  }
+  let toLight = rtWordVec3(w + 1u) - p;
+  let dist2 = dot(toLight, toLight);
+  if (dist2 <= 0.0) {
+    return rtNoLightSample();
+  }
+  let dist = sqrt(dist2);
+  let d = toLight / dist;
+  var falloff = 1.0 / dist2;
+  let range = rtWordF(w + 10u);
+  if (range > 0.0) {  // glTF's recommended window: reaches zero at `range`
+    let r = dist / range;
+    falloff *= clamp(1.0 - r * r * r * r, 0.0, 1.0);
+  }
+  if (kind == 1u) {  // spot: smooth between the outer and inner cones, squared
+    let cosInner = rtWordF(w + 11u);
+    let cosOuter = rtWordF(w + 12u);
+    let t = clamp((dot(-d, direction) - cosOuter) / max(cosInner - cosOuter, 1e-4), 0.0, 1.0);
+    falloff *= t * t;
+  }
+  return RtLightSample(d, dist, intensity * falloff, pdf);
+}
+
 // ---- emissive triangles ----
 
 fn rtHasEmissiveTriangles() -> bool {

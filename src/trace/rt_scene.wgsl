@@ -54,7 +54,9 @@ struct RtSceneInfo {
   sunColor: vec3f,          // irradiance on a surface facing the sun
   envIntensity: f32,
   ambient: vec3f,           // the environment's mean radiance
+  punctualCount: u32,       // KHR_lights_punctual lights
   envColor: vec3f,
+  punctualWord: u32,
 }
 
 @group(1) @binding(0) var<uniform> rtScene: RtSceneInfo;

@@ -203,6 +203,44 @@ TEST(PathTracer, FloorUnderAnEmissiveSquareMatchesItsIrradiance) {
   expectNear(r.mean(), irradiance * (albedo / kPi), 0.02f, "floor");
 }
 
+// A diffuse floor lit by one point light, one spot light (pointing at it, the floor inside its inner
+// cone) and one directional light, each alone: albedo / pi x the irradiance they give.
+TEST(PathTracer, FloorUnderPunctualLightsMatchesTheirIrradiance) {
+  const float albedo = 0.5f, h = 2.0f;
+  Scene base;
+  base.name = "punctual";
+  MeshBuilder floor("floor");
+  floor.quad({-50, 0, 50}, {50, 0, 50}, {50, 0, -50}, {-50, 0, -50}, 0);
+  base.meshes.push_back(floor.take());
+  Material m;
+  m.baseColorFactor = {albedo, albedo, albedo, 1};
+  base.materials.push_back(m);
+  base.instances.push_back({0, Mat3x4::identity(), 0, 0xFF});
+  base.environment.color = {0, 0, 0};
+  base.sun.enabled = false;
+  base.camera = {{0, 1, 1}, {0, 0, 0}, {0, 1, 0}, 1.0f};  // a narrow view of the point below the lights
+  PunctualLight point;
+  point.position = {0, h, 0};
+  point.intensity = {8, 6, 4};
+  PunctualLight spot = point;
+  spot.type = PunctualLight::Type::Spot;
+  spot.direction = {0, -1, 0};
+  spot.innerConeAngle = 0.3f;
+  spot.outerConeAngle = 0.5f;
+  PunctualLight sunlike;
+  sunlike.type = PunctualLight::Type::Directional;
+  sunlike.direction = normalize(Vec3{0.6f, -0.8f, 0});  // 36.87 degrees from the vertical
+  sunlike.intensity = {2, 3, 4};
+  const Vec3 want[3] = {point.intensity * (albedo / kPi / (h * h)), spot.intensity * (albedo / kPi / (h * h)),
+                        sunlike.intensity * (albedo / kPi * 0.8f)};
+  const PunctualLight lights[3] = {point, spot, sunlike};
+  for (int i = 0; i < 3; ++i) {
+    Scene scene = base;
+    scene.lights = {lights[i]};
+    expectNear(renderPathTraced(scene, 8, 8, 4).mean(), want[i], 0.01f, "light " + std::to_string(i));
+  }
+}
+
 // An upward-facing diffuse floor under an HDR environment with a small bright spot: albedo / pi x the
 // irradiance, integrated exactly over the map's texels (nearest lookup: piecewise constant).
 TEST(PathTracer, FloorUnderAnHdrEnvironmentMatchesItsIrradiance) {

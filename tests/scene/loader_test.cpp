@@ -232,6 +232,27 @@ TEST(GltfLoader, MetallicRoughnessEmissionAndVertexColoursAreRead) {
   EXPECT_EQ(named, 1u) << "an unsupported material extension is named once";
 }
 
+TEST(GltfLoader, PunctualLightsArePlacedByTheirNodes) {
+  std::string text = triangleGltf("{}");
+  // Two lights on two nodes under the mesh's node: a spot turned to point along -Y, a point moved up.
+  const std::string nodes = R"("nodes":[{"mesh":0,"children":[1,2]},
+    {"rotation":[-0.7071068,0,0,0.7071068],"extensions":{"KHR_lights_punctual":{"light":0}}},
+    {"translation":[0,3,0],"extensions":{"KHR_lights_punctual":{"light":1}}}],
+  "extensions":{"KHR_lights_punctual":{"lights":[
+    {"type":"spot","color":[1,0.5,0.25],"intensity":4,"spot":{"innerConeAngle":0.2,"outerConeAngle":0.4}},
+    {"type":"point","intensity":2,"range":5}]}},)";
+  text.replace(text.find(R"("nodes":[{"mesh":0}],)"), std::string(R"("nodes":[{"mesh":0}],)").size(), nodes);
+  const Scene s = loadGltfText(text);
+  ASSERT_EQ(s.lights.size(), 2u);
+  EXPECT_EQ(s.lights[0].type, PunctualLight::Type::Spot);
+  EXPECT_NEAR(s.lights[0].direction.y, -1.0f, 1e-5f);
+  EXPECT_FLOAT_EQ(s.lights[0].intensity.y, 2.0f);
+  EXPECT_FLOAT_EQ(s.lights[0].outerConeAngle, 0.4f);
+  EXPECT_EQ(s.lights[1].type, PunctualLight::Type::Point);
+  EXPECT_FLOAT_EQ(s.lights[1].position.y, 3.0f);
+  EXPECT_FLOAT_EQ(s.lights[1].range, 5.0f);
+}
+
 TEST(GltfLoader, MetallicZeroRoughnessOneIsLambertian) {
   const Scene s = loadGltfText(triangleGltf(R"({"pbrMetallicRoughness":{"metallicFactor":0,"roughnessFactor":1}})"));
   EXPECT_FLOAT_EQ(s.materials[0].specular, 0.0f);
