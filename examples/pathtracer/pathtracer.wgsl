@@ -238,7 +238,8 @@ fn closesthit(payload: Payload, hit: RtHit) {
   // Both sides of a surface shade alike (glTF's back-face culling is a rasteriser's); the normals
   // turn to the side the ray arrives from, and the shading normal stays in the geometric hemisphere.
   let ng = select(-hit.geometricNormal, hit.geometricNormal, hit.frontFace);
-  var n = select(-hit.normal, hit.normal, hit.frontFace);
+  let shading = rtShadingNormal(hit);
+  var n = select(-shading, shading, hit.frontFace);
   if (dot(n, v) <= 1e-4) {
     n = ng;
   }

@@ -16,13 +16,15 @@ namespace rtwave {
 // loaders stop at it (a glTF node graph whose nodes share children can place far more).
 inline constexpr uint32_t kMaxInstances = 1u << 20;
 
-// Triangles with per-vertex attributes. `normals`, `uvs` and `colors` are empty or one per position.
+// Triangles with per-vertex attributes. `normals`, `uvs`, `colors` and `tangents` are empty or one per
+// position.
 struct Mesh {
   std::string name;
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;
   std::vector<Vec2> uvs;
   std::vector<Vec4> colors;               // empty or one linear RGBA per position (glTF COLOR_0)
+  std::vector<Vec4> tangents;             // empty or one per position: xyz, w = bitangent sign (glTF TANGENT)
   std::vector<uint32_t> indices;          // 3 per triangle, each < positions.size()
   std::vector<uint32_t> triangleMaterial; // one per triangle: an index into Scene::materials
 
@@ -57,8 +59,10 @@ struct Material {
   float specular = 0.0f;             // weight of the dielectric specular layer (0: none, 1: glTF's)
   Vec3 emissive{0, 0, 0};            // linear RGB radiance (glTF factor x KHR_materials_emissive_strength)
   int32_t emissiveTexture = -1;      // multiplies `emissive`
-  // Per texture: base colour, metallic-roughness, emissive.
-  TextureTransform baseColorTransform, metallicRoughnessTransform, emissiveTransform;
+  int32_t normalTexture = -1;        // tangent-space normal map (linear), with the mesh's tangents
+  float normalScale = 1.0f;          // scales the map's x and y
+  // Per texture: base colour, metallic-roughness, emissive, normal.
+  TextureTransform baseColorTransform, metallicRoughnessTransform, emissiveTransform, normalTransform;
   bool twoSided = false;             // also emits from the back, when emissive
   AlphaMode alphaMode = AlphaMode::Opaque;
   float alphaCutoff = 0.5f;          // AlphaMode::Mask only

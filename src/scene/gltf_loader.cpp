@@ -138,7 +138,11 @@ class GltfReader {
       out.alphaCutoff = float(m.alphaCutoff);
       for (const auto& [name, value] : m.extensions)
         if (!supportedMaterialExtension(name)) ignored.insert(name);
-      if (m.normalTexture.index >= 0) ignored.insert("normalTexture (normal maps)");
+      if (m.normalTexture.index >= 0) {
+        out.normalTexture = textureFor(m.normalTexture.index, m.name, false);
+        out.normalScale = std::isfinite(m.normalTexture.scale) ? float(m.normalTexture.scale) : 1.0f;
+        out.normalTransform = textureTransform(m.normalTexture.extensions, m.normalTexture.texCoord, ignored);
+      }
       out.baseColorTransform = textureTransform(pbr.baseColorTexture.extensions, pbr.baseColorTexture.texCoord, ignored);
       out.metallicRoughnessTransform =
           textureTransform(pbr.metallicRoughnessTexture.extensions, pbr.metallicRoughnessTexture.texCoord, ignored);
@@ -415,7 +419,7 @@ class GltfReader {
     const tinygltf::Mesh& in = model_.meshes[index];
     Mesh out;
     out.name = in.name.empty() ? "mesh" + std::to_string(index) : in.name;
-    bool anyNormals = false, anyUvs = false, anyColors = false, missingNormals = false;
+    bool anyNormals = false, anyUvs = false, anyColors = false, anyTangents = false, missingNormals = false;
     for (size_t p = 0; p < in.primitives.size(); ++p) {
       const tinygltf::Primitive& prim = in.primitives[p];
       const std::string where = "mesh " + std::to_string(index) + " (\"" + in.name + "\") primitive " + std::to_string(p);
@@ -444,6 +448,14 @@ class GltfReader {
         if (uvs.size() != vertexCount) fail(where + ": TEXCOORD_0 count differs from POSITION count");
         anyUvs = true;
       }
+      std::vector<Vec4> tangents;
+      if (auto it = prim.attributes.find("TANGENT"); it != prim.attributes.end()) {
+        if (accessor(it->second, where + " TANGENT").type != TINYGLTF_TYPE_VEC4) fail(where + " TANGENT: expected a VEC4 accessor");
+        const std::vector<float> f = readFloats(it->second, where + " TANGENT", 4);
+        for (size_t i = 0; i + 3 < f.size(); i += 4) tangents.push_back({f[i], f[i + 1], f[i + 2], f[i + 3] < 0 ? -1.0f : 1.0f});
+        if (tangents.size() != vertexCount) fail(where + ": TANGENT count differs from POSITION count");
+        anyTangents = true;
+      }
       std::vector<Vec4> colors;
       if (auto it = prim.attributes.find("COLOR_0"); it != prim.attributes.end()) {
         colors = readColors(it->second, where + " COLOR_0");
@@ -454,6 +466,7 @@ class GltfReader {
       pendingNormals_.push_back(std::move(normals));
       pendingUvs_.push_back(std::move(uvs));
       pendingColors_.push_back(std::move(colors));
+      pendingTangents_.push_back(std::move(tangents));
 
       std::vector<uint32_t> indices;
       if (prim.indices >= 0) {
@@ -493,9 +506,21 @@ class GltfReader {
         for (size_t i = 0; i < pendingCounts_[p]; ++i)
           out.colors.push_back(pendingColors_[p].empty() ? Vec4{1, 1, 1, 1} : pendingColors_[p][i]);
     }
+    // Normal maps need tangents: the file's, or generated from the UVs (for every vertex of the mesh
+    // when any primitive lacks them, so the frame is consistent).
+    bool normalMapped = false;
+    for (uint32_t m : out.triangleMaterial) normalMapped = normalMapped || scene_.materials[m].normalTexture >= 0;
+    bool allTangents = anyTangents;
+    for (const auto& t : pendingTangents_) allTangents = allTangents && !t.empty();
+    if (allTangents) {
+      for (const auto& t : pendingTangents_) out.tangents.insert(out.tangents.end(), t.begin(), t.end());
+    } else if (normalMapped) {
+      out.tangents = computeVertexTangents(out);
+    }
     pendingNormals_.clear();
     pendingUvs_.clear();
     pendingColors_.clear();
+    pendingTangents_.clear();
     pendingCounts_.clear();
     int result = -1;
     if (!out.indices.empty()) {
@@ -646,7 +671,7 @@ class GltfReader {
   std::optional<Camera> camera_;  // (image, sRGB) -> texture
   std::vector<std::vector<Vec3>> pendingNormals_;
   std::vector<std::vector<Vec2>> pendingUvs_;
-  std::vector<std::vector<Vec4>> pendingColors_;
+  std::vector<std::vector<Vec4>> pendingColors_, pendingTangents_;
   std::vector<size_t> pendingCounts_;
 };
 

@@ -1,5 +1,6 @@
 #include "scene/mesh_utils.h"
 
+#include <cmath>
 #include <fstream>
 #include <iterator>
 
@@ -35,6 +36,37 @@ std::vector<Vec3> computeVertexNormals(const Mesh& mesh) {
   return sum;
 }
 
+std::vector<Vec4> computeVertexTangents(const Mesh& mesh) {
+  const size_t n = mesh.positions.size();
+  std::vector<Vec3> tan(n, Vec3{0, 0, 0}), bitan(n, Vec3{0, 0, 0});
+  if (mesh.uvs.size() == n) {
+    for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+      const uint32_t i0 = mesh.indices[t], i1 = mesh.indices[t + 1], i2 = mesh.indices[t + 2];
+      const Vec3 e1 = mesh.positions[i1] - mesh.positions[i0], e2 = mesh.positions[i2] - mesh.positions[i0];
+      const float du1 = mesh.uvs[i1].x - mesh.uvs[i0].x, dv1 = mesh.uvs[i1].y - mesh.uvs[i0].y;
+      const float du2 = mesh.uvs[i2].x - mesh.uvs[i0].x, dv2 = mesh.uvs[i2].y - mesh.uvs[i0].y;
+      const float det = du1 * dv2 - du2 * dv1;
+      if (!(std::abs(det) > 1e-20f)) continue;
+      // Area-weighted: the unnormalized gradients scale with the triangle.
+      const Vec3 tu = (e1 * dv2 - e2 * dv1) * (1.0f / det), tv = (e2 * du1 - e1 * du2) * (1.0f / det);
+      for (uint32_t i : {i0, i1, i2}) {
+        tan[i] = tan[i] + tu;
+        bitan[i] = bitan[i] + tv;
+      }
+    }
+  }
+  std::vector<Vec4> out(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3 nrm = i < mesh.normals.size() ? mesh.normals[i] : Vec3{0, 1, 0};
+    Vec3 t = tan[i] - nrm * dot(nrm, tan[i]);  // Gram-Schmidt against the normal
+    if (!(length(t) > 1e-12f) || !isFinite(t)) t = cross(nrm, std::abs(nrm.x) < 0.9f ? Vec3{1, 0, 0} : Vec3{0, 1, 0});
+    t = normalize(t);
+    const float w = dot(cross(nrm, t), bitan[i]) < 0 ? -1.0f : 1.0f;
+    out[i] = {t.x, t.y, t.z, w};
+  }
+  return out;
+}
+
 Camera defaultCameraFor(const Scene& scene) {
   const Aabb bounds = scene.worldBounds();
   Camera camera;
@@ -61,8 +93,11 @@ Scene flattenInstances(const Scene& scene) {
   out.camera = scene.camera;
   Mesh mesh;
   mesh.name = out.name;
-  bool anyColors = false;
-  for (const Instance& inst : scene.instances) anyColors = anyColors || !scene.meshes[inst.mesh].colors.empty();
+  bool anyColors = false, anyTangents = false;
+  for (const Instance& inst : scene.instances) {
+    anyColors = anyColors || !scene.meshes[inst.mesh].colors.empty();
+    anyTangents = anyTangents || !scene.meshes[inst.mesh].tangents.empty();
+  }
   for (const Instance& inst : scene.instances) {
     const Mesh& m = scene.meshes[inst.mesh];
     const uint32_t base = uint32_t(mesh.positions.size());
@@ -79,6 +114,11 @@ Scene flattenInstances(const Scene& scene) {
       }
       mesh.uvs.push_back(m.uvs.empty() ? Vec2{} : m.uvs[v]);
       if (anyColors) mesh.colors.push_back(m.colors.empty() ? Vec4{1, 1, 1, 1} : m.colors[v]);
+      if (anyTangents) {
+        const Vec4 t = m.tangents.empty() ? Vec4{1, 0, 0, 1} : m.tangents[v];
+        const Vec3 w = normalize(inst.objectToWorld.transformVector({t.x, t.y, t.z}));
+        mesh.tangents.push_back({w.x, w.y, w.z, t.w * (inst.objectToWorld.determinant() < 0 ? -1.0f : 1.0f)});
+      }
     }
     for (uint32_t i : m.indices) mesh.indices.push_back(base + i);
     mesh.triangleMaterial.insert(mesh.triangleMaterial.end(), m.triangleMaterial.begin(), m.triangleMaterial.end());

@@ -16,6 +16,11 @@ std::string readSceneFile(const std::filesystem::path& file);
 // a vertex no triangle touches gets +Y).
 std::vector<Vec3> computeVertexNormals(const Mesh& mesh);
 
+// Per-vertex tangents from the UV layout (the direction of increasing u, orthogonal to the vertex
+// normal; w = +1 or -1, the handedness of v), for normal maps on meshes without glTF TANGENTs. Needs
+// normals and UVs; a vertex without a usable UV gradient gets any tangent orthogonal to its normal.
+std::vector<Vec4> computeVertexTangents(const Mesh& mesh);
+
 // A view of the whole scene: from the front-right-above of its bounds, looking at the centre.
 Camera defaultCameraFor(const Scene& scene);
 

@@ -131,7 +131,7 @@ std::vector<uint32_t> packSceneData(const Scene& scene, GpuSceneInfo& info, uint
   words.resize(words.size() + scene.meshes.size() * kMeshRecordWords);
   uint32_t indexBase = 0, vertexBase = 0, triangleBase = 0;
   // Indices, normals, uvs and triangle materials each in one section; a mesh record points into them.
-  std::vector<uint32_t> indices, positions, normals, uvs, colors, materials;
+  std::vector<uint32_t> indices, positions, normals, uvs, colors, tangents, materials;
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
     const Mesh& mesh = scene.meshes[m];
     uint32_t* rec = &words[info.meshWord + m * kMeshRecordWords];
@@ -142,7 +142,7 @@ std::vector<uint32_t> packSceneData(const Scene& scene, GpuSceneInfo& info, uint
     rec[4] = triangleBase;
     rec[5] = uint32_t(mesh.triangleCount());
     rec[6] = uint32_t(mesh.positions.size());
-    rec[7] = mesh.colors.empty() ? 0 : 1;
+    rec[7] = (mesh.colors.empty() ? 0u : 1u) | (mesh.tangents.empty() ? 0u : 2u);  // which optional attributes
     indices.insert(indices.end(), mesh.indices.begin(), mesh.indices.end());
     for (size_t v = 0; v < mesh.positions.size(); ++v) {
       const Vec3 p = mesh.positions[v];
@@ -153,6 +153,8 @@ std::vector<uint32_t> packSceneData(const Scene& scene, GpuSceneInfo& info, uint
       uvs.insert(uvs.end(), {floatBits(uv.x), floatBits(uv.y)});
       const Vec4 c = mesh.colors.empty() ? Vec4{1, 1, 1, 1} : mesh.colors[v];
       colors.insert(colors.end(), {floatBits(c.x), floatBits(c.y), floatBits(c.z), floatBits(c.w)});
+      const Vec4 t = mesh.tangents.empty() ? Vec4{1, 0, 0, 1} : mesh.tangents[v];
+      tangents.insert(tangents.end(), {floatBits(t.x), floatBits(t.y), floatBits(t.z), floatBits(t.w)});
     }
     for (size_t t = 0; t < mesh.triangleCount(); ++t)
       materials.push_back(t < mesh.triangleMaterial.size() ? mesh.triangleMaterial[t] : 0);
@@ -170,6 +172,8 @@ std::vector<uint32_t> packSceneData(const Scene& scene, GpuSceneInfo& info, uint
   words.insert(words.end(), uvs.begin(), uvs.end());
   info.colorWord = at();
   words.insert(words.end(), colors.begin(), colors.end());
+  info.tangentWord = at();
+  words.insert(words.end(), tangents.begin(), tangents.end());
   info.triangleMaterialWord = at();
   words.insert(words.end(), materials.begin(), materials.end());
 
@@ -182,13 +186,15 @@ std::vector<uint32_t> packSceneData(const Scene& scene, GpuSceneInfo& info, uint
                                floatBits(mat.emissive.x), floatBits(mat.emissive.y), floatBits(mat.emissive.z),
                                uint32_t(mat.baseColorTexture), flags, floatBits(mat.alphaCutoff),
                                floatBits(mat.metallic), floatBits(mat.roughness), uint32_t(mat.metallicRoughnessTexture),
-                               uint32_t(mat.emissiveTexture), floatBits(mat.specular), 0u, 0u, 0u, 0u, 0u});
+                               uint32_t(mat.emissiveTexture), floatBits(mat.specular), uint32_t(mat.normalTexture),
+                               floatBits(mat.normalScale), 0u, 0u, 0u});
     // Texture transforms (TextureTransform::matrix).
-    for (const TextureTransform* t : {&mat.baseColorTransform, &mat.metallicRoughnessTransform, &mat.emissiveTransform})
+    for (const TextureTransform* t :
+         {&mat.baseColorTransform, &mat.metallicRoughnessTransform, &mat.emissiveTransform, &mat.normalTransform})
       for (float f : t->matrix()) words.push_back(floatBits(f));
-    words.insert(words.end(), {0u, 0u});
+    words.insert(words.end(), {0u, 0u, 0u, 0u});
   }
-  static_assert(kMaterialRecordWords == 20 + 3 * 6 + 2);
+  static_assert(kMaterialRecordWords == 20 + 4 * 6 + 4);
   info.punctualWord = at();
   info.punctualCount = uint32_t(scene.lights.size());
   for (const PunctualLight& l : scene.lights) {

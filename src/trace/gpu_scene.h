@@ -5,7 +5,8 @@
 //   accel:     TLAS inner nodes (4 rows each, heap order) | leaf instance ids (4 per row) |
 //              instance records (7 rows each, InstanceRecord) | BLAS nodes (4 rows each, BvhNode)
 //   triangles: BvhTriangle, 3 rows each
-//   sceneData: u32 words: mesh records | indices | positions | normals | uvs | colours | triangle materials |
+//   sceneData: u32 words: mesh records | indices | positions | normals | uvs | colours | tangents |
+//              triangle materials |
 //              materials | punctual lights (16 words each) | emissive triangles (instance, primitive) and their power CDF | environment texels
 //              (RGB floats) and CDFs | texture records | texels (RGBA8)
 #pragma once
@@ -41,12 +42,13 @@ struct GpuSceneInfo {
   uint32_t punctualCount;   // KHR_lights_punctual lights
   float envColor[3];        // the uniform environment (without intensity)
   uint32_t punctualWord;
+  uint32_t tangentWord, pad[3];
 };
-static_assert(sizeof(GpuSceneInfo) == 176);
+static_assert(sizeof(GpuSceneInfo) == 192);
 
 // Words per record in sceneData (mirrored in rt_scene.wgsl and rt_materials.wgsl).
 inline constexpr uint32_t kMeshRecordWords = 8;
-inline constexpr uint32_t kMaterialRecordWords = 40;  // 20 + 3 texture transforms (2x3) + 2
+inline constexpr uint32_t kMaterialRecordWords = 48;  // 20 + 4 texture transforms (2x3) + 4
 inline constexpr uint32_t kTextureRecordWords = 20;
 inline constexpr uint32_t kPunctualLightWords = 16;  // type, position, direction, intensity, range, cos inner/outer  // width, height, mips, srgb, 16 mip offsets
 inline constexpr uint32_t kMaxTextureMips = 16;

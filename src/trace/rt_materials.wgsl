@@ -15,6 +15,8 @@ struct RtMaterial {
   metallicRoughnessTexture: i32, // G scales roughness, B metallic
   emissiveTexture: i32,
   specular: f32,                 // weight of the dielectric specular layer
+  normalTexture: i32,            // tangent-space normal map, -1: none
+  normalScale: f32,
 }
 
 fn rtWordF(word: u32) -> f32 {
@@ -31,7 +33,8 @@ fn rtMaterial(id: u32) -> RtMaterial {
   return RtMaterial(vec4f(rtWordF(w), rtWordF(w + 1u), rtWordF(w + 2u), rtWordF(w + 3u)), rtWordVec3(w + 4u),
                     bitcast<i32>(rtSceneData[w + 7u]), (flags & 1u) != 0u, flags >> 1u, rtWordF(w + 9u),
                     rtWordF(w + 10u), rtWordF(w + 11u), bitcast<i32>(rtSceneData[w + 12u]),
-                    bitcast<i32>(rtSceneData[w + 13u]), rtWordF(w + 14u));
+                    bitcast<i32>(rtSceneData[w + 13u]), rtWordF(w + 14u), bitcast<i32>(rtSceneData[w + 15u]),
+                    rtWordF(w + 16u));
 }
 
 fn rtSrgbToLinear(c: vec3f) -> vec3f {
@@ -77,6 +80,7 @@ fn rtSampleTexture(texture: i32, uv: vec2f, level: u32) -> vec4f {
 const RT_BASE_COLOR_TEXTURE: u32 = 0u;
 const RT_METALLIC_ROUGHNESS_TEXTURE: u32 = 1u;
 const RT_EMISSIVE_TEXTURE: u32 = 2u;
+const RT_NORMAL_TEXTURE: u32 = 3u;
 
 fn rtTransformUv(materialWord: u32, slot: u32, uv: vec2f) -> vec2f {
   let t = materialWord + 20u + 6u * slot;
@@ -87,7 +91,8 @@ fn rtTransformUv(materialWord: u32, slot: u32, uv: vec2f) -> vec2f {
 // Texture `slot` of material `id` at `uv` (mip 0): white when the material has none.
 fn rtMaterialTexture(id: u32, slot: u32, uv: vec2f) -> vec4f {
   let w = rtScene.materialWord + min(id, rtScene.materialCount - 1u) * RT_MATERIAL_WORDS;
-  let texture = bitcast<i32>(rtSceneData[w + select(select(13u, 12u, slot == 1u), 7u, slot == 0u)]);
+  let words = vec4u(7u, 12u, 13u, 15u);  // the texture index of each slot in the record
+  let texture = bitcast<i32>(rtSceneData[w + words[min(slot, 3u)]]);
   return rtSampleTexture(texture, rtTransformUv(w, slot, uv), 0u);
 }
 

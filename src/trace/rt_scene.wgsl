@@ -16,7 +16,7 @@ const RT_TLAS_STACK: u32 = 32u;
 const RT_BLAS_STACK: u32 = 64u;       // kMaxBlasDepth
 const RT_INSTANCE_ROWS: u32 = 7u;
 const RT_MESH_WORDS: u32 = 8u;
-const RT_MATERIAL_WORDS: u32 = 40u;
+const RT_MATERIAL_WORDS: u32 = 48u;
 const RT_TEXTURE_WORDS: u32 = 20u;
 
 // Mirrors GpuSceneInfo in src/trace/gpu_scene.h.
@@ -57,6 +57,7 @@ struct RtSceneInfo {
   punctualCount: u32,       // KHR_lights_punctual lights
   envColor: vec3f,
   punctualWord: u32,
+  tangentWord: u32,
 }
 
 @group(1) @binding(0) var<uniform> rtScene: RtSceneInfo;

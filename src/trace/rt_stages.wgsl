@@ -228,6 +228,8 @@ struct RtHit {
   // shadow terminator"): the origin for secondary rays, so that coarse smooth meshes do not shadow
   // themselves in steps. `position` without vertex normals.
   smoothPosition: vec3f,
+  tangent: vec4f,         // unit, world space, along increasing u; w: the sign of the bitangent. Zero
+                          // without tangents (a mesh with no normal-mapped material)
 }
 
 // Normal transform: the transpose of world-to-object's 3x3 part.
@@ -281,8 +283,21 @@ fn rtMakeHit(ray: RtRayState) -> RtHit {
     let uv2 = vec2f(rtWordF(rtScene.uvWord + 2u * i.z), rtWordF(rtScene.uvWord + 2u * i.z + 1u));
     uv = w.x * uv0 + w.y * uv1 + w.z * uv2;
   }
+  let optional = rtSceneData[m + 7u];  // bit 0: colours, bit 1: tangents
+  var tangent = vec4f(0.0);
+  if ((optional & 2u) != 0u) {
+    let t = rtScene.tangentWord;
+    let t0 = bitcast<vec4f>(vec4u(rtSceneData[t + 4u * i.x], rtSceneData[t + 4u * i.x + 1u], rtSceneData[t + 4u * i.x + 2u],
+                                  rtSceneData[t + 4u * i.x + 3u]));
+    let t1 = bitcast<vec3f>(vec3u(rtSceneData[t + 4u * i.y], rtSceneData[t + 4u * i.y + 1u], rtSceneData[t + 4u * i.y + 2u]));
+    let t2 = bitcast<vec3f>(vec3u(rtSceneData[t + 4u * i.z], rtSceneData[t + 4u * i.z + 1u], rtSceneData[t + 4u * i.z + 2u]));
+    let tw = rtTransformVector(rtObjectToWorld(ray.hitInstance), w.x * t0.xyz + w.y * t1 + w.z * t2);
+    if (dot(tw, tw) > 0.0) {
+      tangent = vec4f(normalize(tw), select(-1.0, 1.0, t0.w >= 0.0));
+    }
+  }
   var color = vec4f(1.0);
-  if (rtSceneData[m + 7u] != 0u) {
+  if ((optional & 1u) != 0u) {
     let c = rtScene.colorWord;
     color = w.x * bitcast<vec4f>(vec4u(rtSceneData[c + 4u * i.x], rtSceneData[c + 4u * i.x + 1u], rtSceneData[c + 4u * i.x + 2u],
                                        rtSceneData[c + 4u * i.x + 3u])) +
@@ -299,13 +314,31 @@ fn rtMakeHit(ray: RtRayState) -> RtHit {
     smoothPosition = position + rtTransformVector(rtObjectToWorld(ray.hitInstance), smoothObject - pObject);
   }
   return RtHit(ray.hitT, ray.hitInstance, tri, info.z, mesh, material, vec2f(ray.hitB1, ray.hitB2), position,
-               dot(ng, ray.direction) < 0.0, ng, n, uv, ray.origin, ray.direction, ray.flags, color, smoothPosition);
+               dot(ng, ray.direction) < 0.0, ng, n, uv, ray.origin, ray.direction, ray.flags, color, smoothPosition,
+               tangent);
 }
 
 // The material's base colour at the hit: factor x texture (mip 0, transformed UV) x vertex colour.
 fn rtBaseColor(hit: RtHit) -> vec4f {
   let m = rtMaterial(hit.material);
   return m.baseColorFactor * rtMaterialTexture(hit.material, RT_BASE_COLOR_TEXTURE, hit.uv) * hit.color;
+}
+
+// The shading normal at the hit with the material's normal map applied (tangent space: x along the
+// tangent, y along the bitangent cross(n, t) * w, z along the interpolated normal; x and y scaled by
+// normalScale): hit.normal when the material has no normal map or the mesh no tangents. Unit, on the
+// side of the winding like hit.normal.
+fn rtShadingNormal(hit: RtHit) -> vec3f {
+  let m = rtMaterial(hit.material);
+  if (m.normalTexture < 0 || hit.tangent.w == 0.0) {
+    return hit.normal;
+  }
+  let texel = rtMaterialTexture(hit.material, RT_NORMAL_TEXTURE, hit.uv).xyz * 2.0 - 1.0;
+  let local = vec3f(texel.xy * m.normalScale, texel.z);
+  let t = normalize(hit.tangent.xyz - hit.normal * dot(hit.normal, hit.tangent.xyz));
+  let b = cross(hit.normal, t) * hit.tangent.w;
+  let n = t * local.x + b * local.y + hit.normal * local.z;
+  return select(hit.normal, normalize(n), dot(n, n) > 0.0);
 }
 
 // A ray origin just off the surface at `p`, on the side `n` (the geometric normal, turned to the side

@@ -9,6 +9,7 @@
 #include "programs/builtin_programs.h"
 #include "rtwave/rtwave.h"
 #include "scene/mesh_builder.h"
+#include "scene/mesh_utils.h"
 
 namespace rtwave {
 namespace {
@@ -239,6 +240,45 @@ TEST(PathTracer, FloorUnderPunctualLightsMatchesTheirIrradiance) {
     scene.lights = {lights[i]};
     expectNear(renderPathTraced(scene, 8, 8, 4).mean(), want[i], 0.01f, "light " + std::to_string(i));
   }
+}
+
+// A normal map tilts the floor's shading normal: under a light from straight above, the floor's
+// radiance falls by the cosine of the tilt the map encodes.
+TEST(PathTracer, NormalMapTiltsTheShadingNormal) {
+  const float albedo = 0.5f;
+  Scene scene;
+  scene.name = "normal map";
+  MeshBuilder floor("floor");
+  floor.quad({-50, 0, 50}, {50, 0, 50}, {50, 0, -50}, {-50, 0, -50}, 0, {20, 20});
+  Mesh mesh = floor.take();
+  mesh.tangents = computeVertexTangents(mesh);
+  scene.meshes.push_back(std::move(mesh));
+  Texture map;
+  map.name = "tilt";
+  map.srgb = false;
+  const uint8_t texel[4] = {200, 128, 230, 255};  // tangent space (0.569, 0.004, 0.804)
+  map.mips.push_back({4, 4, std::vector<uint8_t>(64)});
+  for (int i = 0; i < 16; ++i) std::copy(texel, texel + 4, map.mips[0].rgba.begin() + i * 4);
+  map.generateMips();
+  scene.textures.push_back(std::move(map));
+  Material m;
+  m.baseColorFactor = {albedo, albedo, albedo, 1};
+  m.normalTexture = 0;
+  scene.materials.push_back(m);
+  scene.instances.push_back({0, Mat3x4::identity(), 0, 0xFF});
+  scene.environment.color = {0, 0, 0};
+  scene.sun.enabled = false;
+  PunctualLight above;
+  above.type = PunctualLight::Type::Directional;
+  above.direction = {0, -1, 0};
+  above.intensity = {3, 3, 3};
+  scene.lights = {above};
+  scene.camera = {{0, 1, 1}, {0, 0, 0}, {0, 1, 0}, 1.0f};
+  const Vec3 local{200 / 255.0f * 2 - 1, 128 / 255.0f * 2 - 1, 230 / 255.0f * 2 - 1};
+  const float cosTilt = local.z / length(local);
+  expectNear(renderPathTraced(scene, 8, 8, 4).mean(), above.intensity * (albedo / kPi * cosTilt), 0.01f, "tilted");
+  scene.materials[0].normalTexture = -1;
+  expectNear(renderPathTraced(scene, 8, 8, 4).mean(), above.intensity * (albedo / kPi), 0.01f, "flat");
 }
 
 // An upward-facing diffuse floor under an HDR environment with a small bright spot: albedo / pi x the
