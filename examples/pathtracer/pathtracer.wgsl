@@ -21,26 +21,15 @@ const PI: f32 = 3.14159265358979;
 const MIN_ALPHA: f32 = 0.002;   // GGX alpha floor: roughness 0 stays a (very) sharp lobe, not a delta
 const ROULETTE_FROM: u32 = 3u;  // bounce index from which paths may be ended by Russian roulette
 
-// ---- random numbers: a hash of (pixel, sample, bounce, dimension), so frames are reproducible ----
-
-fn hash(x: u32) -> u32 {
-  // lowbias32 (Chris Wellons)
-  var h = x;
-  h ^= h >> 16u;
-  h *= 0x7FEB352Du;
-  h ^= h >> 15u;
-  h *= 0x846CA68Bu;
-  h ^= h >> 16u;
-  return h;
-}
+// ---- random numbers: a hash (rtHash) of (pixel, sample, bounce, dimension): reproducible frames ----
 
 fn pathSeed() -> u32 {
   let id = rtLaunchId();
-  return hash(hash(hash(id.x + id.y * rtLaunchSize().x) ^ rtSampleIndex()) ^ (rtBounce() * 0x9E3779B9u));
+  return rtHash(rtHash(rtHash(id.x + id.y * rtLaunchSize().x) ^ rtSampleIndex()) ^ (rtBounce() * 0x9E3779B9u));
 }
 
 fn random(seed: u32, dimension: u32) -> f32 {
-  return f32(hash(seed ^ hash(dimension + 0x68E31DA4u)) >> 8u) / 16777216.0;
+  return f32(rtHash(seed ^ rtHash(dimension + 0x68E31DA4u)) >> 8u) / 16777216.0;
 }
 
 fn random2(seed: u32, dimension: u32) -> vec2f {

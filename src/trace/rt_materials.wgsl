@@ -100,6 +100,7 @@ fn rtMaterialTexture(id: u32, slot: u32, uv: vec2f) -> vec4f {
 
 const RT_INSTANCE_ALPHA_TESTED: u32 = 256u;  // kInstanceAlphaTested, in the instance's mask word
 
+// An integer hash (lowbias32, Chris Wellons): for alpha thresholds, and random numbers in programs.
 fn rtHash(x: u32) -> u32 {
   var h = x;
   h ^= h >> 16u;

@@ -355,8 +355,9 @@ fn rtSunDirection() -> vec3f {
   return rtScene.sunDirection;
 }
 
+// The sun's irradiance; zero when the scene has no sun (--sun off).
 fn rtSunColor() -> vec3f {
-  return rtScene.sunColor;
+  return select(vec3f(0.0), rtScene.sunColor, rtScene.sunEnabled != 0u);
 }
 
 fn rtAmbient() -> vec3f {

@@ -37,6 +37,24 @@ Scene sphereScene(const Material& material, const Environment& environment) {
   return scene;
 }
 
+// A 100 m Lambertian floor of `albedo` at y = 0 in the dark (no environment, no sun), seen through a
+// narrow camera looking down at the origin from above and in front.
+Scene floorScene(const std::string& name, float albedo) {
+  Scene scene;
+  scene.name = name;
+  MeshBuilder floor("floor");
+  floor.quad({-50, 0, 50}, {50, 0, 50}, {50, 0, -50}, {-50, 0, -50}, 0);
+  scene.meshes.push_back(floor.take());
+  Material m;
+  m.baseColorFactor = {albedo, albedo, albedo, 1};
+  scene.materials.push_back(m);
+  scene.instances.push_back({0, Mat3x4::identity(), 0, 0xFF});
+  scene.environment.color = {0, 0, 0};
+  scene.sun.enabled = false;
+  scene.camera = {{0, 1, 1}, {0, 0, 0}, {0, 1, 0}, 1.0f};
+  return scene;
+}
+
 struct Rendered {
   uint32_t width, height;
   std::vector<float> rgba;
@@ -178,25 +196,17 @@ TEST(PathTracer, GgxMetalFurnaceMatchesTheSingleScatteringAlbedo) {
 // the square's centre is albedo / pi x irradiance, E = 4 L A / sqrt(1 + A^2) atan(A / sqrt(1 + A^2))
 // for a square of half-side a at height h, A = a / h.
 TEST(PathTracer, FloorUnderAnEmissiveSquareMatchesItsIrradiance) {
-  Scene scene;
-  scene.name = "emissive square";
   const float a = 0.5f, h = 1.0f, albedo = 0.5f;
   const Vec3 emission{5.0f, 4.0f, 3.0f};
-  MeshBuilder floor("floor");
-  floor.quad({-50, 0, 50}, {50, 0, 50}, {50, 0, -50}, {-50, 0, -50}, 0);
+  Scene scene = floorScene("emissive square", albedo);
   MeshBuilder light("light");
   light.quad({-a, h, -a}, {a, h, -a}, {a, h, a}, {-a, h, a}, 1);  // faces down
-  scene.meshes.push_back(floor.take());
   scene.meshes.push_back(light.take());
-  Material floorMaterial;
-  floorMaterial.baseColorFactor = {albedo, albedo, albedo, 1};
   Material lightMaterial;
   lightMaterial.baseColorFactor = {0, 0, 0, 1};
   lightMaterial.emissive = emission;
-  scene.materials = {floorMaterial, lightMaterial};
-  scene.instances = {{0, Mat3x4::identity(), 0, 0xFF}, {1, Mat3x4::identity(), 1, 0xFF}};
-  scene.environment.color = {0, 0, 0};
-  scene.sun.enabled = false;
+  scene.materials.push_back(lightMaterial);
+  scene.instances.push_back({1, Mat3x4::identity(), 1, 0xFF});
   scene.camera = {{0, 0.6f, 1.2f}, {0, 0, 0}, {0, 1, 0}, 2.0f};  // a narrow view of the spot
   const Rendered r = renderPathTraced(scene, 16, 16, 256);
   const float A = a / h, s = A / std::sqrt(1 + A * A);
@@ -208,18 +218,7 @@ TEST(PathTracer, FloorUnderAnEmissiveSquareMatchesItsIrradiance) {
 // cone) and one directional light, each alone: albedo / pi x the irradiance they give.
 TEST(PathTracer, FloorUnderPunctualLightsMatchesTheirIrradiance) {
   const float albedo = 0.5f, h = 2.0f;
-  Scene base;
-  base.name = "punctual";
-  MeshBuilder floor("floor");
-  floor.quad({-50, 0, 50}, {50, 0, 50}, {50, 0, -50}, {-50, 0, -50}, 0);
-  base.meshes.push_back(floor.take());
-  Material m;
-  m.baseColorFactor = {albedo, albedo, albedo, 1};
-  base.materials.push_back(m);
-  base.instances.push_back({0, Mat3x4::identity(), 0, 0xFF});
-  base.environment.color = {0, 0, 0};
-  base.sun.enabled = false;
-  base.camera = {{0, 1, 1}, {0, 0, 0}, {0, 1, 0}, 1.0f};  // a narrow view of the point below the lights
+  const Scene base = floorScene("punctual", albedo);  // looking at the point below the lights
   PunctualLight point;
   point.position = {0, h, 0};
   point.intensity = {8, 6, 4};
@@ -246,13 +245,8 @@ TEST(PathTracer, FloorUnderPunctualLightsMatchesTheirIrradiance) {
 // radiance falls by the cosine of the tilt the map encodes.
 TEST(PathTracer, NormalMapTiltsTheShadingNormal) {
   const float albedo = 0.5f;
-  Scene scene;
-  scene.name = "normal map";
-  MeshBuilder floor("floor");
-  floor.quad({-50, 0, 50}, {50, 0, 50}, {50, 0, -50}, {-50, 0, -50}, 0, {20, 20});
-  Mesh mesh = floor.take();
-  mesh.tangents = computeVertexTangents(mesh);
-  scene.meshes.push_back(std::move(mesh));
+  Scene scene = floorScene("normal map", albedo);
+  scene.meshes[0].tangents = computeVertexTangents(scene.meshes[0]);
   Texture map;
   map.name = "tilt";
   map.srgb = false;
@@ -261,19 +255,12 @@ TEST(PathTracer, NormalMapTiltsTheShadingNormal) {
   for (int i = 0; i < 16; ++i) std::copy(texel, texel + 4, map.mips[0].rgba.begin() + i * 4);
   map.generateMips();
   scene.textures.push_back(std::move(map));
-  Material m;
-  m.baseColorFactor = {albedo, albedo, albedo, 1};
-  m.normalTexture = 0;
-  scene.materials.push_back(m);
-  scene.instances.push_back({0, Mat3x4::identity(), 0, 0xFF});
-  scene.environment.color = {0, 0, 0};
-  scene.sun.enabled = false;
+  scene.materials[0].normalTexture = 0;
   PunctualLight above;
   above.type = PunctualLight::Type::Directional;
   above.direction = {0, -1, 0};
   above.intensity = {3, 3, 3};
   scene.lights = {above};
-  scene.camera = {{0, 1, 1}, {0, 0, 0}, {0, 1, 0}, 1.0f};
   const Vec3 local{200 / 255.0f * 2 - 1, 128 / 255.0f * 2 - 1, 230 / 255.0f * 2 - 1};
   const float cosTilt = local.z / length(local);
   expectNear(renderPathTraced(scene, 8, 8, 4).mean(), above.intensity * (albedo / kPi * cosTilt), 0.01f, "tilted");
@@ -301,20 +288,11 @@ TEST(PathTracer, FloorUnderAnHdrEnvironmentMatchesItsIrradiance) {
     for (uint32_t x = 0; x < map.width; ++x)
       for (int k = 0; k < 3; ++k) irradiance[k] += (&map.texels[size_t(y) * map.width + x].x)[k] * cosWeight;
   }
-  Scene scene;
-  scene.name = "hdr floor";
-  MeshBuilder floor("floor");
-  floor.quad({-50, 0, 50}, {50, 0, 50}, {50, 0, -50}, {-50, 0, -50}, 0);
-  scene.meshes.push_back(floor.take());
-  Material m;
-  m.baseColorFactor = {0.5f, 0.5f, 0.5f, 1};
-  scene.materials.push_back(m);
-  scene.instances.push_back({0, Mat3x4::identity(), 0, 0xFF});
+  Scene scene = floorScene("hdr floor", 0.5f);
   scene.environment.map = map;
   scene.environment.color = {1, 1, 1};
   scene.environment.intensity = 0.5f;
-  scene.sun.enabled = false;
-  scene.camera = {{0, 1, 1}, {0, 0, 0}, {0, 1, 0}, 20.0f};
+  scene.camera.fovYDegrees = 20.0f;
   const Rendered r = renderPathTraced(scene, 16, 16, 256);
   const float scale = 0.5f * 0.5f / kPi;  // intensity x albedo / pi
   expectNear(r.mean(), Vec3{float(irradiance[0]), float(irradiance[1]), float(irradiance[2])} * scale, 0.02f, "floor");
