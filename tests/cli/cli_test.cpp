@@ -307,6 +307,48 @@ TEST_F(Cli, PfmAndExrHoldLinearRadianceUntouchedByTheDisplayOptions) {
     ASSERT_NEAR(float(pixels[i].g), pfm[i * 3 + 1], 1e-3f * std::max(1.0f, pfm[i * 3 + 1])) << "pixel " << i;
 }
 
+// A flat (not run-length encoded) Radiance HDR file of one colour.
+void writeHdr(const std::string& file, int w, int h, float r, float g, float b) {
+  std::ofstream out(file, std::ios::binary);
+  out << "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y " << h << " +X " << w << "\n";
+  const float m = std::max({r, g, b});
+  int e = 0;
+  const float scale = std::frexp(m, &e) * 256.0f / m;
+  const unsigned char rgbe[4] = {(unsigned char)(r * scale), (unsigned char)(g * scale), (unsigned char)(b * scale),
+                                 (unsigned char)(e + 128)};
+  for (int i = 0; i < w * h; ++i) out.write(reinterpret_cast<const char*>(rgbe), 4);
+}
+
+TEST_F(Cli, HdrEnvironmentIsWhatMissingRaysSee) {
+  writeHdr(path("sky.hdr"), 32, 16, 0.5f, 0.25f, 2.0f);  // exactly representable in RGBE
+  const Result r = run("render triangle --program pathtracer --sun off --env " + path("sky.hdr") +
+                       " --env-intensity 3 --size 24x16 -o " + path("x.pfm"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  int w = 0, h = 0;
+  const std::vector<float> pfm = readPfm(path("x.pfm"), w, h);
+  ASSERT_FALSE(pfm.empty());
+  EXPECT_FLOAT_EQ(pfm[0], 1.5f);
+  EXPECT_FLOAT_EQ(pfm[1], 0.75f);
+  EXPECT_FLOAT_EQ(pfm[2], 6.0f);
+  const Result notHdr = run("render triangle --env " + path("x.pfm") + " --size 8x8 -o " + path("y.png"));
+  EXPECT_NE(notHdr.exitCode, 0);
+  EXPECT_NE(notHdr.output.find("not a Radiance HDR"), std::string::npos) << notHdr.output;
+}
+
+TEST_F(Cli, WithoutLightsThePathTracerRendersBlack) {
+  const Result r = run("render atrium --sun off --env 0,0,0 --size 32x18 --spp 2 -o " + path("x.pfm"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  int w = 0, h = 0;
+  const std::vector<float> pfm = readPfm(path("x.pfm"), w, h);
+  ASSERT_EQ(pfm.size(), size_t(32 * 18 * 3));
+  for (float v : pfm) ASSERT_EQ(v, 0.0f);
+  // The sun alone lights it.
+  ASSERT_EQ(run("render atrium --env 0,0,0 --size 32x18 --spp 2 -o " + path("sun.pfm")).exitCode, 0);
+  double sum = 0;
+  for (float v : readPfm(path("sun.pfm"), w, h)) sum += v;
+  EXPECT_GT(sum, 1.0);
+}
+
 TEST_F(Cli, OutputExtensionMustBeAnImageFormat) {
   const Result r = run("render triangle --size 8x8 -o " + path("x.jpg"));
   EXPECT_EQ(r.exitCode, 2) << r.output;
