@@ -41,9 +41,31 @@ RTCRay toEmbree(const Ray& r) {
   return e;
 }
 
+// The intersect context with what the alpha filter needs: the world-space ray (BLEND's threshold
+// hashes it) and the coverage rule. Embree passes the context to filters unchanged.
+struct AlphaContext {
+  RTCIntersectContext base;
+  const Ray* ray;
+  const AlphaCoverage* alpha;
+};
+
+// Rejects candidate hits on alpha-tested triangles the coverage rule refuses (the geometry's user
+// pointer is its mesh index).
+void alphaFilter(const RTCFilterFunctionNArguments* args) {
+  const auto* context = reinterpret_cast<const AlphaContext*>(args->context);
+  const uint32_t mesh = uint32_t(reinterpret_cast<uintptr_t>(args->geometryUserPtr));
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const uint32_t primitive = RTCHitN_primID(args->hit, args->N, i);
+    const uint32_t instance = RTCHitN_instID(args->hit, args->N, i, 0);
+    const float u = RTCHitN_u(args->hit, args->N, i), v = RTCHitN_v(args->hit, args->N, i);
+    if (!context->alpha->accepts(mesh, primitive, u, v, *context->ray, instance)) args->valid[i] = 0;
+  }
+}
+
 }  // namespace
 
-EmbreeTracer::EmbreeTracer(const Scene& scene) {
+EmbreeTracer::EmbreeTracer(const Scene& scene) : alpha_(scene) {
   RTCDevice device = rtcNewDevice(nullptr);
   if (device == nullptr) throw std::runtime_error("Embree: rtcNewDevice failed");
   device_ = device;
@@ -54,6 +76,12 @@ EmbreeTracer::EmbreeTracer(const Scene& scene) {
     std::memcpy(v, mesh.positions.data(), mesh.positions.size() * 12);
     auto* idx = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, mesh.triangleCount()));
     std::memcpy(idx, mesh.indices.data(), mesh.indices.size() * 4);
+    const uint32_t meshIndex = uint32_t(meshScenes_.size());
+    if (alpha_.meshTested(meshIndex)) {
+      rtcSetGeometryUserData(g, reinterpret_cast<void*>(uintptr_t(meshIndex)));
+      rtcSetGeometryIntersectFilterFunction(g, alphaFilter);
+      rtcSetGeometryOccludedFilterFunction(g, alphaFilter);
+    }
     rtcCommitGeometry(g);
     rtcAttachGeometry(s, g);
     rtcReleaseGeometry(g);
@@ -85,13 +113,13 @@ std::vector<cpu::Hit> EmbreeTracer::intersect(const std::vector<Ray>& rays, unsi
   std::vector<cpu::Hit> hits(rays.size());
   RTCScene top = static_cast<RTCScene>(top_);
   parallelFor(rays.size(), threads, [&](size_t i) {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
+    AlphaContext context{{}, &rays[i], &alpha_};
+    rtcInitIntersectContext(&context.base);
     RTCRayHit rh{};
     rh.ray = toEmbree(rays[i]);
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(top, &context, &rh);
+    rtcIntersect1(top, &context.base, &rh);
     if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID)
       hits[i] = {rh.ray.tfar, rh.hit.instID[0], rh.hit.primID, rh.hit.u, rh.hit.v};
   });
@@ -102,10 +130,10 @@ std::vector<char> EmbreeTracer::occluded(const std::vector<Ray>& rays, unsigned 
   std::vector<char> out(rays.size(), 0);
   RTCScene top = static_cast<RTCScene>(top_);
   parallelFor(rays.size(), threads, [&](size_t i) {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
+    AlphaContext context{{}, &rays[i], &alpha_};
+    rtcInitIntersectContext(&context.base);
     RTCRay r = toEmbree(rays[i]);
-    rtcOccluded1(top, &context, &r);
+    rtcOccluded1(top, &context.base, &r);
     out[i] = r.tfar < 0 ? 1 : 0;  // Embree sets tfar to -inf for an occluded ray
   });
   return out;

@@ -1,10 +1,13 @@
 // The CPU baseline: Embree 3 (Debian's libembree-dev) over the same triangles and instance transforms
-// as rtwave (a two-level scene: one Embree scene per mesh, instanced), tracing on every core.
+// as rtwave (a two-level scene: one Embree scene per mesh, instanced), tracing on every core. Meshes
+// with alpha-tested materials get intersection filters that apply rtwave's coverage rule, so both
+// tracers answer the same question.
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
+#include "accel/alpha_coverage.h"
 #include "cpu/intersect.h"
 #include "rtwave/scene.h"
 
@@ -26,6 +29,7 @@ class EmbreeTracer {
   void* device_ = nullptr;            // RTCDevice
   void* top_ = nullptr;               // RTCScene
   std::vector<void*> meshScenes_;     // RTCScene per mesh
+  AlphaCoverage alpha_;
 };
 
 }  // namespace rtwave::bench

@@ -37,6 +37,7 @@ add_executable(rtwave_scene_tests
   cpu/reference_test.cpp
 )
 target_include_directories(rtwave_scene_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(rtwave_scene_tests PRIVATE RTWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(rtwave_scene_tests PRIVATE rtwave GTest::gtest GTest::gtest_main rtwave_warnings)
 gtest_discover_tests(rtwave_scene_tests DISCOVERY_TIMEOUT 60)
 

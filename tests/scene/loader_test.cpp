@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <random>
 
@@ -281,6 +282,30 @@ TEST(ObjLoader, MissingTextureIsAWarning) {
   EXPECT_EQ(scene.materials[0].baseColorTexture, -1);
   ASSERT_EQ(warnings.messages.size(), 1u);
   EXPECT_NE(warnings.messages[0].find("missing.png"), std::string::npos) << warnings.messages[0];
+}
+
+TEST(ObjLoader, MtlMapsOntoTheMetallicRoughnessModel) {
+  const char* obj = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl shiny\nf 1 2 3\nusemtl matte\nf 1 3 2\n";
+  const char* mtl = "newmtl shiny\nKd 0.5 0.4 0.3\nKs 0.6 0.3 0.3\nNs 98\nKe 1 2 3\n"
+                    "newmtl matte\nKd 0.2 0.2 0.2\nKs 0 0 0\nNs 10\n";
+  const Scene s = loadObjFromMemory(obj, mtl, "test.obj");
+  ASSERT_EQ(s.materials.size(), 2u);
+  const Material& shiny = s.materials[0].name == "shiny" ? s.materials[0] : s.materials[1];
+  const Material& matte = s.materials[0].name == "shiny" ? s.materials[1] : s.materials[0];
+  EXPECT_FLOAT_EQ(shiny.baseColorFactor.y, 0.4f);
+  EXPECT_FLOAT_EQ(shiny.specular, 0.4f) << "the mean of Ks";
+  EXPECT_NEAR(shiny.roughness, std::sqrt(std::sqrt(2.0f / 100.0f)), 1e-6f) << "alpha = sqrt(2 / (Ns + 2))";
+  EXPECT_FLOAT_EQ(shiny.emissive.z, 3.0f);
+  EXPECT_FLOAT_EQ(shiny.metallic, 0.0f);
+  EXPECT_FLOAT_EQ(matte.specular, 0.0f) << "Ks 0 0 0 is a Lambertian diffuse";
+}
+
+TEST(GltfLoader, FernAssetHasAlphaMaskedFrondsAndItsCamera) {
+  const Scene s = loadGltf(fs::path(RTWAVE_SOURCE_DIR) / "examples/assets/fern.gltf");
+  bool masked = false;
+  for (const Material& m : s.materials) masked = masked || (m.alphaMode == AlphaMode::Mask && m.baseColorTexture >= 0);
+  EXPECT_TRUE(masked);
+  EXPECT_NEAR(s.camera.eye.z, 4.2f, 1e-5f) << "the file's camera";
 }
 
 TEST(ObjLoader, BrokenFilesGiveErrors) {
