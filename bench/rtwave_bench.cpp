@@ -11,6 +11,7 @@
 // installed, OUT/*.png.
 //
 //   ./build/bench/rtwave-bench [--out DIR] [--frames N] [--quick] [--only SECTION] [--adapter cpu|gpu|NAME]
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -181,28 +182,60 @@ void megakernelComparison(Session& s) {
   s.results["megakernel"] = rows;
 }
 
-// 2b. Path tracing: the multi-bounce workload the wavefront is for.
+// 2b. Path tracing: the multi-bounce workload the wavefront is for. The two modes' frames alternate
+// (one wavefront frame, one megakernel frame, ...), so that the load of a shared machine drifting
+// during the run falls on both alike; the speed-up is the median of the per-pair ratios.
 void pathTracing(Session& s) {
   const uint32_t w = 640, h = 360;
   Prepared p = prepare(s.device, "atrium");
-  const FrameTimings wave = timeFrames(s, p, "pathtracer", w, h, ExecutionMode::Wavefront);
-  const FrameTimings mega = timeFrames(s, p, "pathtracer", w, h, ExecutionMode::Megakernel);
-  auto mrays = [](const FrameTimings& t) { return double(t.rays.traced) / std::max(1.0, t.total.medianUs); };
-  const PassStat trace = passSum(wave, "TRACE"), shade = passSum(wave, "SHADE");
-  const double speedup = mega.total.medianUs / wave.total.medianUs;
+  const BuiltinProgram b = *findBuiltinProgram("pathtracer");
+  struct Mode {
+    std::unique_ptr<WavefrontProgram> program;
+    std::unique_ptr<Renderer> renderer;
+    std::vector<double> totals, traces, shades;
+    FrameTimings last;
+  };
+  Mode modes[2];
+  for (int m = 0; m < 2; ++m) {
+    const ExecutionMode mode = m == 0 ? ExecutionMode::Wavefront : ExecutionMode::Megakernel;
+    modes[m].program = std::make_unique<WavefrontProgram>(s.device, ProgramDesc{std::string(b.source), "pathtracer.wgsl", b.maxDepth, true, mode});
+    modes[m].renderer = std::make_unique<Renderer>(s.device, *modes[m].program, *p.gpuScene, RenderTargetDesc{w, h});
+    measureFrames(*modes[m].renderer, p.scene.camera, s.options.warmup, 0);
+  }
+  std::vector<double> ratios;
+  for (uint32_t f = 0; f < s.options.frames; ++f) {
+    for (Mode& m : modes) {
+      m.last = measureFrames(*m.renderer, p.scene.camera, 0, 1);
+      m.totals.push_back(m.last.total.medianUs);
+      m.traces.push_back(passSum(m.last, "TRACE").medianUs);
+      m.shades.push_back(passSum(m.last, "SHADE").medianUs);
+    }
+    ratios.push_back(modes[1].totals.back() / modes[0].totals.back());
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+  };
+  auto stat = [&](const std::vector<double>& v) {
+    return PassStat{"", median(v), *std::min_element(v.begin(), v.end()), *std::max_element(v.begin(), v.end())};
+  };
+  const FrameStats& rays = modes[0].last.rays;
+  const double wave = median(modes[0].totals), mega = median(modes[1].totals), speedup = median(ratios);
+  auto mrays = [&](double us) { return double(rays.traced) / std::max(1.0, us); };
   s.md << "## Path tracing: atrium " << w << "x" << h << ", pathtracer program, depth 8\n\n"
-       << "Both modes trace the same rays (" << wave.rays.traced << " per frame: " << wave.rays.primary << " primary, "
-       << wave.rays.secondary << " bounce, " << wave.rays.shadow << " shadow) and render the same image.\n\n"
+       << "Both modes trace the same rays (" << rays.traced << " per frame: " << rays.primary << " primary, " << rays.secondary
+       << " bounce, " << rays.shadow << " shadow) and render the same image. Their frames alternate, one of each per pair.\n\n"
        << "| mode | ms per frame | Mrays/s | TRACE ms | SHADE ms |\n|---|---|---|---|---|\n"
-       << "| wavefront | " << spread(wave.total) << " | " << fmt("%.2f", mrays(wave)) << " | " << spread(trace) << " | "
-       << spread(shade) << " |\n"
-       << "| megakernel | " << spread(mega.total) << " | " << fmt("%.2f", mrays(mega)) << " | - | - |\n\n"
-       << "Wavefront speed-up: **" << fmt("%.2f", speedup) << "x** (megakernel frame time / wavefront frame time; "
-       << "goal >= 1.25x).\n\n";
-  s.results["pathtracing"] = {{"traced_rays", wave.rays.traced}, {"wavefront_ms", wave.total.medianUs / 1e3},
-                              {"megakernel_ms", mega.total.medianUs / 1e3}, {"wavefront_mrays", mrays(wave)},
-                              {"megakernel_mrays", mrays(mega)}, {"trace_ms", trace.medianUs / 1e3},
-                              {"shade_ms", shade.medianUs / 1e3}, {"speedup", speedup}};
+       << "| wavefront | " << spread(stat(modes[0].totals)) << " | " << fmt("%.2f", mrays(wave)) << " | " << spread(stat(modes[0].traces))
+       << " | " << spread(stat(modes[0].shades)) << " |\n"
+       << "| megakernel | " << spread(stat(modes[1].totals)) << " | " << fmt("%.2f", mrays(mega)) << " | - | - |\n\n"
+       << "Wavefront speed-up: **" << fmt("%.2f", speedup) << "x** (median over the pairs of megakernel frame time / wavefront "
+       << "frame time; " << fmt("%.2f", *std::min_element(ratios.begin(), ratios.end())) << ".."
+       << fmt("%.2f", *std::max_element(ratios.begin(), ratios.end())) << "x; goal >= 1.25x).\n\n";
+  s.results["pathtracing"] = {{"traced_rays", rays.traced}, {"wavefront_ms", wave / 1e3}, {"megakernel_ms", mega / 1e3},
+                              {"wavefront_mrays", mrays(wave)}, {"megakernel_mrays", mrays(mega)},
+                              {"trace_ms", median(modes[0].traces) / 1e3}, {"shade_ms", median(modes[0].shades) / 1e3},
+                              {"speedup", speedup}};
 }
 
 struct Curve {

@@ -241,6 +241,9 @@ WavefrontProgram::WavefrontProgram(const gpu::Device& device, const ProgramDesc&
   if (mode_ == ExecutionMode::Wavefront) {
     generate_ = createComputePipeline(device, module_.get(), "rtGenerate", stageLayouts, "GENERATE", constants);
     prep_ = createComputePipeline(device, module_.get(), "rtPrep", prepLayouts, "PREP", constants);
+    binCount_ = createComputePipeline(device, module_.get(), "rtBinCount", stageLayouts, "TRACE (binning)", constants);
+    binPrefix_ = createComputePipeline(device, module_.get(), "rtBinPrefix", stageLayouts, "TRACE (bin offsets)", constants);
+    binScatter_ = createComputePipeline(device, module_.get(), "rtBinScatter", stageLayouts, "TRACE (binned order)", constants);
     tracePaths_ = createComputePipeline(device, module_.get(), "rtTracePaths", stageLayouts, "TRACE (path rays)", constants);
     traceShadows_ = createComputePipeline(device, module_.get(), "rtTraceShadows", stageLayouts, "TRACE (shadow rays)", constants);
     shade_ = createComputePipeline(device, module_.get(), "rtShade", stageLayouts, "SHADE", constants);
@@ -277,7 +280,9 @@ Renderer::Renderer(const gpu::Device& device, const WavefrontProgram& program, G
 
   rays_ = Buffer::create(device, uint64_t{2} * capacity_ * kRayStateBytes, WGPUBufferUsage_Storage | WGPUBufferUsage_CopySrc, "rays A/B");
   payloads_ = Buffer::create(device, uint64_t{2} * capacity_ * program.payloadStride(), WGPUBufferUsage_Storage, "payloads A/B");
-  counters_ = Buffer::create(device, kCounterWords * 4, WGPUBufferUsage_Storage | WGPUBufferUsage_CopyDst | WGPUBufferUsage_CopySrc,
+  // The counter words, then the direction bins' counts and cursors and the binned order of path rays.
+  counters_ = Buffer::create(device, (uint64_t{kCounterWords} + 2 * kDirectionBins + (wavefront ? capacity_ : 0)) * 4,
+                             WGPUBufferUsage_Storage | WGPUBufferUsage_CopyDst | WGPUBufferUsage_CopySrc,
                              "ray counters");
   indirect_ = Buffer::create(device, 48, WGPUBufferUsage_Storage | WGPUBufferUsage_Indirect, "indirect arguments");
   const uint32_t tileCount = uint32_t((pixels + tilePixels_ - 1) / tilePixels_);
@@ -467,8 +472,11 @@ void Renderer::renderFrame(const Camera& camera) {
       }
       {
         ComputePass pass(encoder.get(), "TRACE", timer_->pass(timed++));
-        bindStage(pass, program_.tracePaths_.get(), 1 + b, emptyGroup_.get());
+        bindStage(pass, program_.binCount_.get(), 1 + b, emptyGroup_.get());
         pass.dispatchIndirect(indirect_.get(), 0);
+        pass.pipeline(program_.binPrefix_.get()).dispatch(1);
+        pass.pipeline(program_.binScatter_.get()).dispatchIndirect(indirect_.get(), 0);
+        pass.pipeline(program_.tracePaths_.get()).dispatchIndirect(indirect_.get(), 0);
         pass.pipeline(program_.traceShadows_.get());
         pass.dispatchIndirect(indirect_.get(), 16);
       }

@@ -74,10 +74,31 @@ fn rtLiveRays() -> u32 {
   return min(rtPathRays() + min(shadow, rtParams.rayCapacity), rtParams.rayCapacity);
 }
 
-// The slot of the current buffer that live ray i is in: path rays first, then shadow rays.
+// Path rays are traced and shaded binned by direction (RT_DIRECTION_BINS cells of an octahedral map),
+// so that neighbouring threads follow similar paths through the BVH: rtBinCount, rtBinPrefix and
+// rtBinScatter write their order into rtCounters after the counter words (a counting sort of slot
+// numbers; the rays themselves stay where SHADE stored them).
+const RT_DIRECTION_BINS: u32 = 64u;
+const RT_BIN_COUNTS: u32 = 12u;                       // after the counter words (kCounterWords)
+const RT_BIN_CURSORS: u32 = RT_BIN_COUNTS + RT_DIRECTION_BINS;
+const RT_PATH_ORDER: u32 = RT_BIN_CURSORS + RT_DIRECTION_BINS;  // rayCapacity words
+
+fn rtDirectionBin(d: vec3f) -> u32 {
+  let n = d / max(abs(d.x) + abs(d.y) + abs(d.z), 1e-30);
+  var uv = n.xz;
+  if (n.y < 0.0) {
+    uv = (1.0 - abs(n.zx)) * select(vec2f(-1.0), vec2f(1.0), n.xz >= vec2f(0.0));
+  }
+  let cell = min(vec2u(clamp(uv * 0.5 + 0.5, vec2f(0.0), vec2f(1.0)) * 8.0), vec2u(7u));
+  return cell.y * 8u + cell.x;
+}
+
+// The slot of the current buffer that live ray i is in: path rays first, in binned order, then
+// shadow rays.
 fn rtRaySlot(i: u32) -> u32 {
   let path = rtPathRays();
-  return rtParams.current * rtParams.rayCapacity + select(rtParams.rayCapacity - 1u - (i - path), i, i < path);
+  let slot = select(rtParams.rayCapacity - 1u - (i - path), atomicLoad(&rtCounters[RT_PATH_ORDER + i]), i < path);
+  return rtParams.current * rtParams.rayCapacity + slot;
 }
 
 @compute @workgroup_size(RT_GROUP_SIZE)
@@ -127,15 +148,46 @@ fn rtTraceSlot(index: u32, anyHit: bool) {
   rtRays[index].hitB2 = hit.b2;
 }
 
+@compute @workgroup_size(RT_GROUP_SIZE)
+fn rtBinCount(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let i = rtThreadIndex(gid, groups);
+  if (i >= rtPathRays()) {
+    return;
+  }
+  let bin = rtDirectionBin(rtRays[rtParams.current * rtParams.rayCapacity + i].direction);
+  atomicAdd(&rtCounters[RT_BIN_COUNTS + bin], 1u);
+}
+
+// Each bin's first place in the order; the counts go back to zero for the next round.
+@compute @workgroup_size(1)
+fn rtBinPrefix() {
+  var run = 0u;
+  for (var b = 0u; b < RT_DIRECTION_BINS; b++) {
+    let count = atomicExchange(&rtCounters[RT_BIN_COUNTS + b], 0u);
+    atomicStore(&rtCounters[RT_BIN_CURSORS + b], run);
+    run += count;
+  }
+}
+
+@compute @workgroup_size(RT_GROUP_SIZE)
+fn rtBinScatter(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let i = rtThreadIndex(gid, groups);
+  if (i >= rtPathRays()) {
+    return;
+  }
+  let bin = rtDirectionBin(rtRays[rtParams.current * rtParams.rayCapacity + i].direction);
+  atomicStore(&rtCounters[RT_PATH_ORDER + atomicAdd(&rtCounters[RT_BIN_CURSORS + bin], 1u)], i);
+}
+
 // TRACE runs as two dispatches, each with the traversal specialised for its kind: closest hits for
-// path rays (from the bottom of the buffer), any hit for shadow rays (from the top).
+// path rays (from the bottom of the buffer, in binned order), any hit for shadow rays (from the top).
 @compute @workgroup_size(RT_GROUP_SIZE)
 fn rtTracePaths(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
   let i = rtThreadIndex(gid, groups);
   if (i >= rtPathRays()) {
     return;
   }
-  rtTraceSlot(rtParams.current * rtParams.rayCapacity + i, false);
+  rtTraceSlot(rtRaySlot(i), false);
 }
 
 @compute @workgroup_size(RT_GROUP_SIZE)
