@@ -241,9 +241,12 @@ WavefrontProgram::WavefrontProgram(const gpu::Device& device, const ProgramDesc&
   if (mode_ == ExecutionMode::Wavefront) {
     generate_ = createComputePipeline(device, module_.get(), "rtGenerate", stageLayouts, "GENERATE", constants);
     prep_ = createComputePipeline(device, module_.get(), "rtPrep", prepLayouts, "PREP", constants);
-    binCount_ = createComputePipeline(device, module_.get(), "rtBinCount", stageLayouts, "TRACE (binning)", constants);
-    binPrefix_ = createComputePipeline(device, module_.get(), "rtBinPrefix", stageLayouts, "TRACE (bin offsets)", constants);
-    binScatter_ = createComputePipeline(device, module_.get(), "rtBinScatter", stageLayouts, "TRACE (binned order)", constants);
+    auto sortStage = [&](const char* entry) { return createComputePipeline(device, module_.get(), entry, stageLayouts, entry, constants); };
+    sortForTraceCount_ = sortStage("rtSortForTraceCount");
+    sortForTraceScatter_ = sortStage("rtSortForTraceScatter");
+    sortForShadeCount_ = sortStage("rtSortForShadeCount");
+    sortForShadeScatter_ = sortStage("rtSortForShadeScatter");
+    sortPrefix_ = sortStage("rtSortPrefix");
     tracePaths_ = createComputePipeline(device, module_.get(), "rtTracePaths", stageLayouts, "TRACE (path rays)", constants);
     traceShadows_ = createComputePipeline(device, module_.get(), "rtTraceShadows", stageLayouts, "TRACE (shadow rays)", constants);
     shade_ = createComputePipeline(device, module_.get(), "rtShade", stageLayouts, "SHADE", constants);
@@ -280,8 +283,8 @@ Renderer::Renderer(const gpu::Device& device, const WavefrontProgram& program, G
 
   rays_ = Buffer::create(device, uint64_t{2} * capacity_ * kRayStateBytes, WGPUBufferUsage_Storage | WGPUBufferUsage_CopySrc, "rays A/B");
   payloads_ = Buffer::create(device, uint64_t{2} * capacity_ * program.payloadStride(), WGPUBufferUsage_Storage, "payloads A/B");
-  // The counter words, then the direction bins' counts and cursors and the binned order of path rays.
-  counters_ = Buffer::create(device, (uint64_t{kCounterWords} + 2 * kDirectionBins + (wavefront ? capacity_ : 0)) * 4,
+  // The counter words, then the ray sorts' counts and cursors and the two orders of path rays.
+  counters_ = Buffer::create(device, (uint64_t{kCounterWords} + 2 * kSortBins + (wavefront ? 2 * uint64_t{capacity_} : 0)) * 4,
                              WGPUBufferUsage_Storage | WGPUBufferUsage_CopyDst | WGPUBufferUsage_CopySrc,
                              "ray counters");
   indirect_ = Buffer::create(device, 48, WGPUBufferUsage_Storage | WGPUBufferUsage_Indirect, "indirect arguments");
@@ -472,10 +475,10 @@ void Renderer::renderFrame(const Camera& camera) {
       }
       {
         ComputePass pass(encoder.get(), "TRACE", timer_->pass(timed++));
-        bindStage(pass, program_.binCount_.get(), 1 + b, emptyGroup_.get());
+        bindStage(pass, program_.sortForTraceCount_.get(), 1 + b, emptyGroup_.get());
         pass.dispatchIndirect(indirect_.get(), 0);
-        pass.pipeline(program_.binPrefix_.get()).dispatch(1);
-        pass.pipeline(program_.binScatter_.get()).dispatchIndirect(indirect_.get(), 0);
+        pass.pipeline(program_.sortPrefix_.get()).dispatch(1);
+        pass.pipeline(program_.sortForTraceScatter_.get()).dispatchIndirect(indirect_.get(), 0);
         pass.pipeline(program_.tracePaths_.get()).dispatchIndirect(indirect_.get(), 0);
         pass.pipeline(program_.traceShadows_.get());
         pass.dispatchIndirect(indirect_.get(), 16);
@@ -483,8 +486,11 @@ void Renderer::renderFrame(const Camera& camera) {
       cut(stageLabel("TRACE", b, t));
       {
         ComputePass pass(encoder.get(), "SHADE", timer_->pass(timed++));
-        bindStage(pass, program_.shade_.get(), 1 + b, emptyGroup_.get());
-        pass.dispatchIndirect(indirect_.get(), 32);
+        bindStage(pass, program_.sortForShadeCount_.get(), 1 + b, emptyGroup_.get());
+        pass.dispatchIndirect(indirect_.get(), 0);
+        pass.pipeline(program_.sortPrefix_.get()).dispatch(1);
+        pass.pipeline(program_.sortForShadeScatter_.get()).dispatchIndirect(indirect_.get(), 0);
+        pass.pipeline(program_.shade_.get()).dispatchIndirect(indirect_.get(), 32);
       }
       cut(stageLabel("SHADE", b, t));
     }

@@ -42,7 +42,7 @@ inline constexpr uint32_t kFrameWordsPerPixel = 13; // RT_FRAME_WORDS
 inline constexpr uint32_t kFrameOutputWord = 9;     // RT_FRAME_OUTPUT_WORD: the RGBA output floats
 inline constexpr uint32_t kCounterWords = 12;     // rtCounters (rt_stages.wgsl)
 inline constexpr uint32_t kTileCounterWords = 6;  // RT_TILE_COUNTERS: cleared before each tile
-inline constexpr uint32_t kDirectionBins = 64;    // RT_DIRECTION_BINS: counts and cursors follow the counters
+inline constexpr uint32_t kSortBins = 64;  // RT_BINS: the ray sorts' counts and cursors follow the counter words
 // The largest struct Payload, in bytes per ray. Above it lavapipe's shader compiler slows down
 // quadratically (measured: 512 B ~6 s, 1 KiB ~16 s, 2 KiB ~65 s, 4 KiB ~4 min for a program that
 // indexes its payload array in a loop), and every byte is moved twice per bounce.
@@ -92,8 +92,9 @@ class WavefrontProgram {
   std::vector<UserBinding> userBindings_;
   gpu::BindGroupLayoutHandle group0_, scene_, args_, empty_, user_;
   gpu::ShaderModuleHandle module_;
-  gpu::ComputePipelineHandle generate_, prep_, binCount_, binPrefix_, binScatter_, tracePaths_, traceShadows_, shade_,
-      resolve_;  // wavefront
+  gpu::ComputePipelineHandle generate_, prep_, tracePaths_, traceShadows_, shade_, resolve_;  // wavefront
+  gpu::ComputePipelineHandle sortForTraceCount_, sortForTraceScatter_, sortForShadeCount_, sortForShadeScatter_,
+      sortPrefix_;
   gpu::ComputePipelineHandle megakernel_;                                // megakernel (with resolve_)
 };
 

@@ -74,14 +74,22 @@ fn rtLiveRays() -> u32 {
   return min(rtPathRays() + min(shadow, rtParams.rayCapacity), rtParams.rayCapacity);
 }
 
-// Path rays are traced and shaded binned by direction (RT_DIRECTION_BINS cells of an octahedral map),
-// so that neighbouring threads follow similar paths through the BVH: rtBinCount, rtBinPrefix and
-// rtBinScatter write their order into rtCounters after the counter words (a counting sort of slot
-// numbers; the rays themselves stay where SHADE stored them).
-const RT_DIRECTION_BINS: u32 = 64u;
-const RT_BIN_COUNTS: u32 = 12u;                       // after the counter words (kCounterWords)
-const RT_BIN_CURSORS: u32 = RT_BIN_COUNTS + RT_DIRECTION_BINS;
-const RT_PATH_ORDER: u32 = RT_BIN_CURSORS + RT_DIRECTION_BINS;  // rayCapacity words
+// Path rays are put in order twice per round by counting sorts of their slot numbers (the rays stay
+// where SHADE stored them), written into rtCounters after the counter words:
+//   before TRACE, by direction (RT_BINS cells of an octahedral map), so that neighbouring threads
+//   follow similar paths through the BVH;
+//   before SHADE, by what they hit (misses, then hits by material), keeping the direction order within
+//   each group, so that neighbouring threads run the same shading code.
+const RT_BINS: u32 = 64u;
+const RT_SHADE_BINS: u32 = 16u;                      // misses, and hits by material id modulo 15
+const RT_BIN_COUNTS: u32 = 12u;                      // after the counter words (kCounterWords)
+const RT_BIN_CURSORS: u32 = RT_BIN_COUNTS + RT_BINS;
+const RT_TRACE_ORDER: u32 = RT_BIN_CURSORS + RT_BINS; // rayCapacity words
+// The shade order follows the trace order's rayCapacity words: rtShadeOrder().
+
+fn rtShadeOrder() -> u32 {
+  return RT_TRACE_ORDER + rtParams.rayCapacity;
+}
 
 fn rtDirectionBin(d: vec3f) -> u32 {
   let n = d / max(abs(d.x) + abs(d.y) + abs(d.z), 1e-30);
@@ -93,12 +101,24 @@ fn rtDirectionBin(d: vec3f) -> u32 {
   return cell.y * 8u + cell.x;
 }
 
-// The slot of the current buffer that live ray i is in: path rays first, in binned order, then
-// shadow rays.
-fn rtRaySlot(i: u32) -> u32 {
-  let path = rtPathRays();
-  let slot = select(rtParams.rayCapacity - 1u - (i - path), atomicLoad(&rtCounters[RT_PATH_ORDER + i]), i < path);
-  return rtParams.current * rtParams.rayCapacity + slot;
+// What SHADE will run for the traced path ray in `slot`: 0 for a miss, 1 + material % 15 for a hit.
+fn rtShadeBin(slot: u32) -> u32 {
+  let ray = rtRays[rtParams.current * rtParams.rayCapacity + slot];
+  if (ray.hitInstance == RT_NO_HIT) {
+    return 0u;
+  }
+  let m = rtScene.meshWord + rtInstanceInfo(ray.hitInstance).y * RT_MESH_WORDS;
+  let material = rtSceneData[rtScene.triangleMaterialWord + rtSceneData[m + 4u] + ray.hitPrimitive];
+  return 1u + material % (RT_SHADE_BINS - 1u);
+}
+
+// The slot of path ray i in the order TRACE and SHADE take them.
+fn rtTraceSlot(i: u32) -> u32 {
+  return atomicLoad(&rtCounters[RT_TRACE_ORDER + i]);
+}
+
+fn rtShadeSlot(i: u32) -> u32 {
+  return atomicLoad(&rtCounters[rtShadeOrder() + i]);
 }
 
 @compute @workgroup_size(RT_GROUP_SIZE)
@@ -138,7 +158,7 @@ fn rtPrep() {
   }
 }
 
-fn rtTraceSlot(index: u32, anyHit: bool) {
+fn rtTraceRay(index: u32, anyHit: bool) {
   let ray = rtRays[index];
   let hit = rtTraverse(rtDescOf(ray), anyHit);
   rtRays[index].hitT = hit.t;
@@ -148,46 +168,61 @@ fn rtTraceSlot(index: u32, anyHit: bool) {
   rtRays[index].hitB2 = hit.b2;
 }
 
+// The counting sorts: count per bin, first place per bin (one thread), then each slot to its place.
 @compute @workgroup_size(RT_GROUP_SIZE)
-fn rtBinCount(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
+fn rtSortForTraceCount(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
   let i = rtThreadIndex(gid, groups);
-  if (i >= rtPathRays()) {
-    return;
+  if (i < rtPathRays()) {
+    atomicAdd(&rtCounters[RT_BIN_COUNTS + rtDirectionBin(rtRays[rtParams.current * rtParams.rayCapacity + i].direction)], 1u);
   }
-  let bin = rtDirectionBin(rtRays[rtParams.current * rtParams.rayCapacity + i].direction);
-  atomicAdd(&rtCounters[RT_BIN_COUNTS + bin], 1u);
 }
 
-// Each bin's first place in the order; the counts go back to zero for the next round.
+@compute @workgroup_size(RT_GROUP_SIZE)
+fn rtSortForTraceScatter(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let i = rtThreadIndex(gid, groups);
+  if (i < rtPathRays()) {
+    let bin = rtDirectionBin(rtRays[rtParams.current * rtParams.rayCapacity + i].direction);
+    atomicStore(&rtCounters[RT_TRACE_ORDER + atomicAdd(&rtCounters[RT_BIN_CURSORS + bin], 1u)], i);
+  }
+}
+
+@compute @workgroup_size(RT_GROUP_SIZE)
+fn rtSortForShadeCount(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let i = rtThreadIndex(gid, groups);
+  if (i < rtPathRays()) {
+    atomicAdd(&rtCounters[RT_BIN_COUNTS + rtShadeBin(rtTraceSlot(i))], 1u);
+  }
+}
+
+@compute @workgroup_size(RT_GROUP_SIZE)
+fn rtSortForShadeScatter(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let i = rtThreadIndex(gid, groups);
+  if (i < rtPathRays()) {
+    let slot = rtTraceSlot(i);
+    atomicStore(&rtCounters[rtShadeOrder() + atomicAdd(&rtCounters[RT_BIN_CURSORS + rtShadeBin(slot)], 1u)], slot);
+  }
+}
+
+// Each bin's first place in the order; the counts go back to zero for the next sort.
 @compute @workgroup_size(1)
-fn rtBinPrefix() {
+fn rtSortPrefix() {
   var run = 0u;
-  for (var b = 0u; b < RT_DIRECTION_BINS; b++) {
+  for (var b = 0u; b < RT_BINS; b++) {
     let count = atomicExchange(&rtCounters[RT_BIN_COUNTS + b], 0u);
     atomicStore(&rtCounters[RT_BIN_CURSORS + b], run);
     run += count;
   }
 }
 
-@compute @workgroup_size(RT_GROUP_SIZE)
-fn rtBinScatter(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
-  let i = rtThreadIndex(gid, groups);
-  if (i >= rtPathRays()) {
-    return;
-  }
-  let bin = rtDirectionBin(rtRays[rtParams.current * rtParams.rayCapacity + i].direction);
-  atomicStore(&rtCounters[RT_PATH_ORDER + atomicAdd(&rtCounters[RT_BIN_CURSORS + bin], 1u)], i);
-}
-
 // TRACE runs as two dispatches, each with the traversal specialised for its kind: closest hits for
-// path rays (from the bottom of the buffer, in binned order), any hit for shadow rays (from the top).
+// path rays (from the bottom of the buffer, in direction order), any hit for shadow rays (from the top).
 @compute @workgroup_size(RT_GROUP_SIZE)
 fn rtTracePaths(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
   let i = rtThreadIndex(gid, groups);
   if (i >= rtPathRays()) {
     return;
   }
-  rtTraceSlot(rtRaySlot(i), false);
+  rtTraceRay(rtParams.current * rtParams.rayCapacity + rtTraceSlot(i), false);
 }
 
 @compute @workgroup_size(RT_GROUP_SIZE)
@@ -196,7 +231,7 @@ fn rtTraceShadows(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgr
   if (i >= rtLiveRays() - rtPathRays()) {
     return;
   }
-  rtTraceSlot(rtParams.current * rtParams.rayCapacity + rtParams.rayCapacity - 1u - i, true);
+  rtTraceRay(rtParams.current * rtParams.rayCapacity + rtParams.rayCapacity - 1u - i, true);
 }
 
 @compute @workgroup_size(RT_GROUP_SIZE)
@@ -205,7 +240,9 @@ fn rtShade(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) g
   if (i >= rtLiveRays()) {
     return;
   }
-  let index = rtRaySlot(i);
+  let path = rtPathRays();
+  let index = rtParams.current * rtParams.rayCapacity +
+              select(rtParams.rayCapacity - 1u - (i - path), rtShadeSlot(i), i < path);
   let ray = rtRays[index];
   let payload = rtPayloads[index];
   rtPixel = ray.pixel;
