@@ -224,11 +224,12 @@ fn closesthit(payload: Payload, hit: RtHit) {
   }
   let material = rtMaterial(hit.material);
   let v = -normalize(hit.rayDirection);
-  // Both sides of a surface shade alike (glTF's back-face culling is a rasteriser's); the normals
-  // turn to the side the ray arrives from, and the shading normal stays in the geometric hemisphere.
+  // Both sides of a surface shade alike (glTF's back-face culling is a rasteriser's): each normal turns
+  // to the side the ray arrives from on its own, so meshes whose vertex normals disagree with their
+  // winding shade smoothly too. A shading normal seen edge-on falls back to the geometric one.
   let ng = select(-hit.geometricNormal, hit.geometricNormal, hit.frontFace);
   let shading = rtShadingNormal(hit);
-  var n = select(-shading, shading, hit.frontFace);
+  var n = select(-shading, shading, dot(shading, v) > 0.0);
   if (dot(n, v) <= 1e-4) {
     n = ng;
   }
@@ -256,7 +257,10 @@ fn closesthit(payload: Payload, hit: RtHit) {
   // Next-event estimation.
   let choice = sampleLight(origin, vec4f(random2(seed, 2u), random2(seed, 4u)));
   let light = choice.sample;
-  if (light.pdf > 0.0 && dot(ng, light.direction) > 0.0) {
+  // The shading normal decides whether the light is in front: near the terminator of a coarse smooth
+  // mesh the facet may already face away. The shadow ray, from the smoothed position, finds out
+  // whether the light is really visible (a flat surface seen from behind blocks it itself).
+  if (light.pdf > 0.0 && dot(n, light.direction) > 0.0) {
     let value = evalBsdf(surface, n, v, light.direction);
     let w = select(1.0, powerHeuristic(light.pdf, value.pdf), choice.mis);
     let contribution = payload.throughput * value.f * dot(n, light.direction) * light.radiance * (w / light.pdf);

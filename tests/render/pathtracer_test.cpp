@@ -16,12 +16,13 @@ namespace {
 
 constexpr float kPi = 3.14159265358979f;
 
-// One material's sphere of radius 1 at the origin, smooth normals, under `environment`, no sun.
-Scene sphereScene(const Material& material, const Environment& environment) {
+// One material's sphere of radius 1 at the origin (`segments` around, half as many rings), smooth
+// normals, under `environment`, no sun.
+Scene sphereScene(const Material& material, const Environment& environment, int segments = 96) {
   Scene scene;
   scene.name = "sphere";
   MeshBuilder b("sphere");
-  b.surface(96, 48, [](float u, float v) {
+  b.surface(segments, segments / 2, [](float u, float v) {
     const float theta = kPi * v, phi = 2 * kPi * u;
     return Vec3{std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi)};
   }, 0);
@@ -266,6 +267,51 @@ TEST(PathTracer, NormalMapTiltsTheShadingNormal) {
   expectNear(renderPathTraced(scene, 8, 8, 4).mean(), above.intensity * (albedo / kPi * cosTilt), 0.01f, "tilted");
   scene.materials[0].normalTexture = -1;
   expectNear(renderPathTraced(scene, 8, 8, 4).mean(), above.intensity * (albedo / kPi), 0.01f, "flat");
+}
+
+// A coarse smooth sphere (16 facets around; its winding faces inwards, its vertex normals outwards, as
+// in many real files) lit from the side: near the terminator, where facets turn away from the light
+// but the smooth normals still face it, the shading follows the smooth normal (no dark steps along
+// facet edges), and the lit side matches albedo / pi x E x cos.
+TEST(PathTracer, CoarseSmoothMeshesHaveASmoothShadowTerminator) {
+  Material m;
+  m.baseColorFactor = {0.8f, 0.8f, 0.8f, 1};
+  Environment dark;
+  dark.color = {0, 0, 0};
+  Scene scene = sphereScene(m, dark, 16);
+  // Turned by a quarter facet: the facet the terminator crosses faces slightly away from the light, so
+  // shadow rays leaving it unsmoothed would hit it (55 of 278 band pixels went dark that way).
+  scene.instances[0].objectToWorld = Mat3x4::rotation({0, 1, 0}, kPi / 32);
+  PunctualLight side;
+  side.type = PunctualLight::Type::Directional;
+  side.direction = {-1, 0, 0};  // light arrives from +x
+  side.intensity = {3, 3, 3};
+  scene.lights = {side};
+  const uint32_t size = 64;
+  const Rendered r = renderPathTraced(scene, size, size, 4);
+  size_t band = 0, dark_steps = 0;
+  double got = 0, want = 0;
+  for (uint32_t y = 0; y < size; ++y)
+    for (uint32_t x = 0; x < size; ++x) {
+      const Ray ray = primaryRay(scene.camera, x, y, size, size);
+      const Vec3 d = normalize(ray.direction), oc = -ray.origin;
+      const float along = dot(oc, d), miss = length(oc - d * along);
+      if (miss >= 0.85f) continue;
+      const Vec3 n = normalize(ray.origin + d * (along - std::sqrt(1 - miss * miss)));
+      const float expected = 3.0f * 0.8f / kPi * std::max(0.0f, n.x);
+      const float value = r.at(x, y).y;
+      if (n.x > 0.05f && n.x < 0.3f) {
+        ++band;
+        if (value < 0.5f * expected) ++dark_steps;
+      }
+      if (n.x > 0.3f) {
+        got += value;
+        want += expected;
+      }
+    }
+  EXPECT_GT(band, 20u);
+  EXPECT_EQ(dark_steps, 0u) << "of " << band << " pixels near the terminator are much darker than smooth shading";
+  EXPECT_NEAR(got, want, 0.05 * want);
 }
 
 // An upward-facing diffuse floor under an HDR environment with a small bright spot: albedo / pi x the
