@@ -475,10 +475,12 @@ void Renderer::renderFrame(const Camera& camera) {
       }
       {
         ComputePass pass(encoder.get(), "TRACE", timer_->pass(timed++));
-        bindStage(pass, program_.sortForTraceCount_.get(), 1 + b, emptyGroup_.get());
-        pass.dispatchIndirect(indirect_.get(), 0);
-        pass.pipeline(program_.sortPrefix_.get()).dispatch(1);
-        pass.pipeline(program_.sortForTraceScatter_.get()).dispatchIndirect(indirect_.get(), 0);
+        bindStage(pass, program_.tracePaths_.get(), 1 + b, emptyGroup_.get());
+        if (b > 0) {  // round 0's primary rays keep their pixel order (rtTraceSlot)
+          pass.pipeline(program_.sortForTraceCount_.get()).dispatchIndirect(indirect_.get(), 0);
+          pass.pipeline(program_.sortPrefix_.get()).dispatch(1);
+          pass.pipeline(program_.sortForTraceScatter_.get()).dispatchIndirect(indirect_.get(), 0);
+        }
         pass.pipeline(program_.tracePaths_.get()).dispatchIndirect(indirect_.get(), 0);
         pass.pipeline(program_.traceShadows_.get());
         pass.dispatchIndirect(indirect_.get(), 16);
@@ -486,10 +488,12 @@ void Renderer::renderFrame(const Camera& camera) {
       cut(stageLabel("TRACE", b, t));
       {
         ComputePass pass(encoder.get(), "SHADE", timer_->pass(timed++));
-        bindStage(pass, program_.sortForShadeCount_.get(), 1 + b, emptyGroup_.get());
-        pass.dispatchIndirect(indirect_.get(), 0);
-        pass.pipeline(program_.sortPrefix_.get()).dispatch(1);
-        pass.pipeline(program_.sortForShadeScatter_.get()).dispatchIndirect(indirect_.get(), 0);
+        bindStage(pass, program_.shade_.get(), 1 + b, emptyGroup_.get());
+        if (b > 0) {  // and are shaded in that order (rtShadeSlot)
+          pass.pipeline(program_.sortForShadeCount_.get()).dispatchIndirect(indirect_.get(), 0);
+          pass.pipeline(program_.sortPrefix_.get()).dispatch(1);
+          pass.pipeline(program_.sortForShadeScatter_.get()).dispatchIndirect(indirect_.get(), 0);
+        }
         pass.pipeline(program_.shade_.get()).dispatchIndirect(indirect_.get(), 32);
       }
       cut(stageLabel("SHADE", b, t));

@@ -112,13 +112,14 @@ fn rtShadeBin(slot: u32) -> u32 {
   return 1u + material % (RT_SHADE_BINS - 1u);
 }
 
-// The slot of path ray i in the order TRACE and SHADE take them.
+// The slot of path ray i in the order TRACE and SHADE take them. Round 0 is not sorted: primary rays
+// arrive in pixel order, coherent already, and sorting them would crowd their atomics onto a few bins.
 fn rtTraceSlot(i: u32) -> u32 {
-  return atomicLoad(&rtCounters[RT_TRACE_ORDER + i]);
+  return select(atomicLoad(&rtCounters[RT_TRACE_ORDER + i]), i, rtParams.bounce == 0u);
 }
 
 fn rtShadeSlot(i: u32) -> u32 {
-  return atomicLoad(&rtCounters[rtShadeOrder() + i]);
+  return select(atomicLoad(&rtCounters[rtShadeOrder() + i]), i, rtParams.bounce == 0u);
 }
 
 @compute @workgroup_size(RT_GROUP_SIZE)
