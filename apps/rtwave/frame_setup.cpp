@@ -105,6 +105,7 @@ void applyLighting(const FrameOptions& o, Scene& scene) {
     scene.environment = std::move(env);
   }
   scene.environment.intensity *= o.envIntensity;
+  if (o.sunAngle >= 0) scene.sun.angularDiameterDegrees = o.sunAngle;
   if (!o.sun.empty()) {
     if (o.sun == "off") {
       scene.sun.enabled = false;
@@ -179,6 +180,9 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
       ->check(CLI::Range(0.0f, 1e30f));
   cmd->add_option("--sun", o.sun, "off, or x,y,z[,r,g,b]: the direction towards the sun and its irradiance, linear "
                                   "(default: the scene's)");
+  cmd->add_option("--sun-angle", o.sunAngle,
+                  "the sun disc's angular diameter in degrees, for soft shadows (0: a point; default: the scene's, 0.53)")
+      ->check(CLI::Range(0.0f, 90.0f));
   cmd->add_option("--gpu-timeout", o.gpuTimeout,
                   "seconds a frame's GPU work may run before rtwave reports the stage that did not finish and exits "
                   "(an endless loop in a user stage); 0: no limit")

@@ -25,6 +25,7 @@ struct FrameOptions {
   std::string env;                 // "R,G,B" (uniform radiance, linear) or an equirectangular .hdr file
   float envIntensity = 1.0f;       // multiplies the environment, the scene's or --env's
   std::string sun;                 // "off", or "x,y,z[,r,g,b]" (towards the sun; irradiance)
+  float sunAngle = -1;             // the sun disc's angular diameter in degrees; < 0: the scene's
   // The GPU watchdog (DeviceOptions::gpuTimeoutSeconds). A whole 7680x4320 atrium frame of the
   // sponza program (depth 2) took 154 s on lavapipe with 2 busy cores: the default leaves room for
   // deeper programs at 8K.
@@ -33,7 +34,8 @@ struct FrameOptions {
 };
 
 // Registers the shared options on `cmd` (SCENE positional, --program, --size, --camera, --max-depth,
-// --mode, --env, --env-intensity, --sun, --adapter, --gpu-timeout).
+// --mode, --env, --env-intensity, --sun, --sun-angle, --aperture, --focus-distance, --adapter,
+// --gpu-timeout).
 void addFrameOptions(CLI::App* cmd, FrameOptions& options);
 
 // --tonemap and --exposure: how linear radiance becomes a PNG or a window's pixels.

@@ -252,7 +252,8 @@ TEST_F(Cli, HelpListsEveryOptionWithItsDefault) {
   const Result r = run("render --help");
   EXPECT_EQ(r.exitCode, 0);
   for (const char* option : {"--program", "--size", "--camera", "--spp", "--max-depth", "--adapter", "--output", "--aov",
-                             "--gpu-timeout", "--mode", "--env", "--env-intensity", "--sun", "--tonemap", "--exposure"})
+                             "--gpu-timeout", "--mode", "--env", "--env-intensity", "--sun", "--sun-angle", "--tonemap",
+                             "--exposure", "--aperture", "--focus-distance"})
     EXPECT_NE(r.output.find(option), std::string::npos) << option;
   EXPECT_NE(r.output.find("640x360"), std::string::npos) << "the --size default";
 }

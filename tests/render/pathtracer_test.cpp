@@ -314,6 +314,32 @@ TEST(PathTracer, CoarseSmoothMeshesHaveASmoothShadowTerminator) {
   EXPECT_NEAR(got, want, 0.05 * want);
 }
 
+// The sun is a disc: a floor point just inside the shadow edge of a blocker sees part of it. At 1 m
+// below the edge and 3 cm inside, a 10-degree sun (angular radius a) is cut at b = atan(0.03) from its
+// centre: the visible fraction of a uniform disc is (acos(b/a) - (b/a) sqrt(1 - (b/a)^2)) / pi; a
+// point sun leaves it in full shadow.
+TEST(PathTracer, SunDiscCastsPenumbrae) {
+  Scene scene = floorScene("penumbra", 0.5f);
+  MeshBuilder blocker("blocker");
+  blocker.quad({-5, 1, 5}, {0, 1, 5}, {0, 1, -5}, {-5, 1, -5}, 1);
+  scene.meshes.push_back(blocker.take());
+  Material black;  // so that no light reaches the floor by way of the blocker
+  black.baseColorFactor = {0, 0, 0, 1};
+  scene.materials.push_back(black);
+  scene.instances.push_back({1, Mat3x4::identity(), 1, 0xFF});
+  scene.sun.enabled = true;
+  scene.sun.direction = {0, 1, 0};
+  scene.sun.color = {2, 2, 2};
+  scene.camera = {{2.0f, 1.5f, 0}, {-0.03f, 0, 0}, {0, 1, 0}, 0.4f};
+  const double a = 5.0 * kPi / 180, b = std::atan(0.03), r = b / a;
+  const double visible = (std::acos(r) - r * std::sqrt(1 - r * r)) / kPi;
+  const float unblocked = 2.0f * 0.5f / kPi;
+  scene.sun.angularDiameterDegrees = 10.0f;
+  EXPECT_NEAR(renderPathTraced(scene, 8, 8, 16).mean().y, unblocked * visible, 0.05 * unblocked * visible);
+  scene.sun.angularDiameterDegrees = 0.0f;
+  EXPECT_NEAR(renderPathTraced(scene, 8, 8, 2).mean().y, 0.0f, 1e-6f);
+}
+
 // An upward-facing diffuse floor under an HDR environment with a small bright spot: albedo / pi x the
 // irradiance, integrated exactly over the map's texels (nearest lookup: piecewise constant).
 TEST(PathTracer, FloorUnderAnHdrEnvironmentMatchesItsIrradiance) {
