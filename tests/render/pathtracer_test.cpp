@@ -85,6 +85,21 @@ Rendered renderPathTraced(const Scene& scene, uint32_t width, uint32_t height, u
   return out;
 }
 
+// Where the centre ray of pixel (x, y) passes the unit sphere at the origin: its distance from the
+// centre and, when it hits (miss < 1), the sphere's normal there and the direction back to the eye.
+struct PixelOnSphere {
+  float miss;
+  Vec3 normal, toEye;
+};
+
+PixelOnSphere pixelOnUnitSphere(const Camera& camera, uint32_t x, uint32_t y, uint32_t width, uint32_t height) {
+  const Ray ray = primaryRay(camera, x, y, width, height);
+  const Vec3 d = normalize(ray.direction), oc = -ray.origin;
+  const float along = dot(oc, d), miss = length(oc - d * along);
+  const Vec3 n = miss < 1 ? normalize(ray.origin + d * (along - std::sqrt(1 - miss * miss))) : Vec3{0, 0, 0};
+  return {miss, n, -d};
+}
+
 // Mean of the pixels whose centre ray meets the unit sphere well inside its outline, and of those
 // that miss it by a margin.
 struct SphereMeans {
@@ -98,10 +113,7 @@ SphereMeans sphereMeans(const Rendered& r, const Camera& camera) {
   SphereMeans m;
   for (uint32_t y = 0; y < r.height; ++y)
     for (uint32_t x = 0; x < r.width; ++x) {
-      const Ray ray = primaryRay(camera, x, y, r.width, r.height);
-      // Distance of the ray's line from the centre.
-      const Vec3 d = normalize(ray.direction), oc = -ray.origin;
-      const float miss = length(oc - d * dot(oc, d));
+      const float miss = pixelOnUnitSphere(camera, x, y, r.width, r.height).miss;
       const Vec3 c = r.at(x, y);
       if (miss < 0.9f) {
         for (int k = 0; k < 3; ++k) in[k] += (&c.x)[k];
@@ -173,12 +185,9 @@ TEST(PathTracer, GgxMetalFurnaceMatchesTheSingleScatteringAlbedo) {
     size_t n = 0;
     for (uint32_t y = 0; y < size; ++y)
       for (uint32_t x = 0; x < size; ++x) {
-        const Ray ray = primaryRay(scene.camera, x, y, size, size);
-        const Vec3 d = normalize(ray.direction), oc = -ray.origin;
-        const float along = dot(oc, d), miss = length(oc - d * along);
-        if (miss >= 0.9f) continue;
-        const Vec3 hit = ray.origin + d * (along - std::sqrt(1 - miss * miss));
-        const double mu = std::clamp(double(dot(normalize(hit), -d)), 0.0, 1.0) * 64;
+        const PixelOnSphere p = pixelOnUnitSphere(scene.camera, x, y, size, size);
+        if (p.miss >= 0.9f) continue;
+        const double mu = std::clamp(double(dot(p.normal, p.toEye)), 0.0, 1.0) * 64;
         const size_t i = std::min<size_t>(size_t(mu), 63);
         want += table[i] + (table[i + 1] - table[i]) * (mu - double(i));
         got += r.at(x, y).y;
@@ -293,11 +302,9 @@ TEST(PathTracer, CoarseSmoothMeshesHaveASmoothShadowTerminator) {
   double got = 0, want = 0;
   for (uint32_t y = 0; y < size; ++y)
     for (uint32_t x = 0; x < size; ++x) {
-      const Ray ray = primaryRay(scene.camera, x, y, size, size);
-      const Vec3 d = normalize(ray.direction), oc = -ray.origin;
-      const float along = dot(oc, d), miss = length(oc - d * along);
-      if (miss >= 0.85f) continue;
-      const Vec3 n = normalize(ray.origin + d * (along - std::sqrt(1 - miss * miss)));
+      const PixelOnSphere p = pixelOnUnitSphere(scene.camera, x, y, size, size);
+      if (p.miss >= 0.85f) continue;
+      const Vec3 n = p.normal;
       const float expected = 3.0f * 0.8f / kPi * std::max(0.0f, n.x);
       const float value = r.at(x, y).y;
       if (n.x > 0.05f && n.x < 0.3f) {
