@@ -97,12 +97,36 @@ void packEmissiveTriangles(const Scene& scene, GpuSceneInfo& info, std::vector<u
 
 // The environment map's texels (RGB floats) and the CDFs that importance-sample it by luminance x
 // sin(theta) (pbrt's piecewise-constant 2D distribution): a marginal over rows, a conditional per row.
-void packEnvironment(const Environment& env, GpuSceneInfo& info, std::vector<uint32_t>& words) {
+// The map halved (2x2 box filter) until its texels and CDFs take at most `budget` bytes.
+EnvironmentMap fitEnvironmentMap(const EnvironmentMap& in, uint64_t budget, std::vector<std::string>& notes) {
+  EnvironmentMap map = in;
+  const auto bytes = [](const EnvironmentMap& m) { return (uint64_t(m.width) + 2) * (uint64_t(m.height) + 1) * 16; };
+  while (!map.empty() && bytes(map) > budget && map.width > 1 && map.height > 1) {
+    EnvironmentMap half;
+    half.width = map.width / 2;
+    half.height = map.height / 2;
+    half.texels.resize(size_t(half.width) * half.height);
+    for (uint32_t y = 0; y < half.height; ++y)
+      for (uint32_t x = 0; x < half.width; ++x) {
+        const auto at = [&](uint32_t dx, uint32_t dy) { return map.texels[size_t(2 * y + dy) * map.width + 2 * x + dx]; };
+        half.texels[size_t(y) * half.width + x] = (at(0, 0) + at(1, 0) + at(0, 1) + at(1, 1)) * 0.25f;
+      }
+    map = std::move(half);
+  }
+  if (map.width != in.width)
+    notes.push_back("environment map: reduced from " + std::to_string(in.width) + "x" + std::to_string(in.height) + " to " +
+                    std::to_string(map.width) + "x" + std::to_string(map.height) + " to fit the device's maxStorageBufferBindingSize");
+  return map;
+}
+
+// The environment: intensity, colour and mean in the info; the map (reduced to fit `budget` bytes).
+void packEnvironment(const Environment& env, GpuSceneInfo& info, std::vector<uint32_t>& words, uint64_t budget,
+                     std::vector<std::string>& notes) {
   info.envIntensity = env.intensity;
   std::memcpy(info.envColor, &env.color, 12);
   const Vec3 mean = env.mean();
   std::memcpy(info.ambient, &mean, 12);
-  const EnvironmentMap& map = env.map;
+  const EnvironmentMap map = fitEnvironmentMap(env.map, budget, notes);
   info.envWidth = map.empty() ? 0 : map.width;
   info.envHeight = map.empty() ? 0 : map.height;
   info.envTexelWord = uint32_t(words.size());
@@ -205,7 +229,8 @@ std::vector<uint32_t> packSceneData(const Scene& scene, GpuSceneInfo& info, uint
   }
   static_assert(kPunctualLightWords == 16);
   packEmissiveTriangles(scene, info, words);
-  packEnvironment(scene.environment, info, words);
+  // At most half of a binding for the environment: geometry and textures need the rest.
+  packEnvironment(scene.environment, info, words, limit / 2, notes);
 
   // Textures: drop top mip levels of the largest texture until everything fits the binding.
   std::vector<std::vector<Texture::Level>> levels;

@@ -347,6 +347,25 @@ TEST(PathTracer, SunDiscCastsPenumbrae) {
   EXPECT_NEAR(renderPathTraced(scene, 8, 8, 2).mean().y, 0.0f, 1e-6f);
 }
 
+// An environment map too large for a binding is reduced (with a note), not refused.
+TEST(PathTracer, LargeEnvironmentMapsAreReducedToFit) {
+  Scene scene = floorScene("large map", 0.5f);
+  EnvironmentMap& map = scene.environment.map;
+  map.width = 4096;
+  map.height = 2048;
+  map.texels.assign(size_t(map.width) * map.height, Vec3{0.5f, 0.25f, 0.125f});
+  scene.environment.color = {1, 1, 1};
+  scene.camera = {{0, 1, 0}, {0, 2, 1}, {0, 1, 0}, 10.0f};  // looking up at the sky
+  gpu::Device device = test::makeTestDevice();
+  const SceneAccel accel = buildSceneAccel(scene);
+  GpuScene gpuScene(device, scene, accel);
+  bool noted = false;
+  for (const std::string& note : gpuScene.notes()) noted = noted || note.find("environment map: reduced") != std::string::npos;
+  EXPECT_TRUE(noted);
+  const Rendered r = renderPathTraced(scene, 4, 4, 1);
+  expectNear(r.mean(), Vec3{0.5f, 0.25f, 0.125f}, 1e-5f, "sky");
+}
+
 // An upward-facing diffuse floor under an HDR environment with a small bright spot: albedo / pi x the
 // irradiance, integrated exactly over the map's texels (nearest lookup: piecewise constant).
 TEST(PathTracer, FloorUnderAnHdrEnvironmentMatchesItsIrradiance) {
