@@ -219,21 +219,18 @@ struct RtWorldTriangle {
 fn rtWorldTriangle(instance: u32, primitive: u32) -> RtWorldTriangle {
   let info = rtInstanceInfo(instance);
   let m = rtScene.meshWord + info.y * RT_MESH_WORDS;
-  let indexBase = rtSceneData[m];
-  let vertexBase = rtSceneData[m + 1u];
   let hasUvs = rtSceneData[m + 3u] != 0u;
   let triangleBase = rtSceneData[m + 4u];
-  let k = rtScene.indexWord + indexBase + 3u * primitive;
-  let i = vec3u(rtSceneData[k], rtSceneData[k + 1u], rtSceneData[k + 2u]) + vec3u(vertexBase);
+  let i = rtTriangleVertices(m, primitive);
   let o2w = rtObjectToWorld(instance);
   var t: RtWorldTriangle;
   t.p0 = rtTransformPoint(o2w, rtWordVec3(rtScene.positionWord + 3u * i.x));
   t.p1 = rtTransformPoint(o2w, rtWordVec3(rtScene.positionWord + 3u * i.y));
   t.p2 = rtTransformPoint(o2w, rtWordVec3(rtScene.positionWord + 3u * i.z));
   if (hasUvs) {
-    t.uv0 = vec2f(rtWordF(rtScene.uvWord + 2u * i.x), rtWordF(rtScene.uvWord + 2u * i.x + 1u));
-    t.uv1 = vec2f(rtWordF(rtScene.uvWord + 2u * i.y), rtWordF(rtScene.uvWord + 2u * i.y + 1u));
-    t.uv2 = vec2f(rtWordF(rtScene.uvWord + 2u * i.z), rtWordF(rtScene.uvWord + 2u * i.z + 1u));
+    t.uv0 = rtVertexUv(i.x);
+    t.uv1 = rtVertexUv(i.y);
+    t.uv2 = rtVertexUv(i.z);
   }
   t.material = rtSceneData[rtScene.triangleMaterialWord + triangleBase + primitive];
   return t;

@@ -27,6 +27,17 @@ fn rtWordVec3(word: u32) -> vec3f {
   return vec3f(rtWordF(word), rtWordF(word + 1u), rtWordF(word + 2u));
 }
 
+// The vertices (indices into the vertex arrays) of triangle `primitive` of the mesh whose record
+// starts at word `meshRecord`.
+fn rtTriangleVertices(meshRecord: u32, primitive: u32) -> vec3u {
+  let k = rtScene.indexWord + rtSceneData[meshRecord] + 3u * primitive;
+  return vec3u(rtSceneData[k], rtSceneData[k + 1u], rtSceneData[k + 2u]) + vec3u(rtSceneData[meshRecord + 1u]);
+}
+
+fn rtVertexUv(vertex: u32) -> vec2f {
+  return vec2f(rtWordF(rtScene.uvWord + 2u * vertex), rtWordF(rtScene.uvWord + 2u * vertex + 1u));
+}
+
 fn rtMaterial(id: u32) -> RtMaterial {
   let w = rtScene.materialWord + min(id, rtScene.materialCount - 1u) * RT_MATERIAL_WORDS;
   let flags = rtSceneData[w + 8u];
@@ -133,15 +144,11 @@ fn rtAlphaAccepts(ray: RtRayDesc, instance: u32, mesh: u32, primitive: u32, b1: 
   if (mode == 0u) {
     return true;
   }
-  let k = rtScene.indexWord + rtSceneData[m] + 3u * primitive;
-  let i = vec3u(rtSceneData[k], rtSceneData[k + 1u], rtSceneData[k + 2u]) + vec3u(rtSceneData[m + 1u]);
+  let i = rtTriangleVertices(m, primitive);
   let b0 = 1.0 - b1 - b2;
   var uv = vec2f(b1, b2);
   if (rtSceneData[m + 3u] != 0u) {
-    let uv0 = vec2f(rtWordF(rtScene.uvWord + 2u * i.x), rtWordF(rtScene.uvWord + 2u * i.x + 1u));
-    let uv1 = vec2f(rtWordF(rtScene.uvWord + 2u * i.y), rtWordF(rtScene.uvWord + 2u * i.y + 1u));
-    let uv2 = vec2f(rtWordF(rtScene.uvWord + 2u * i.z), rtWordF(rtScene.uvWord + 2u * i.z + 1u));
-    uv = b0 * uv0 + b1 * uv1 + b2 * uv2;
+    uv = b0 * rtVertexUv(i.x) + b1 * rtVertexUv(i.y) + b2 * rtVertexUv(i.z);
   }
   var alpha = rtWordF(w + 3u) * rtSampleTexture(bitcast<i32>(rtSceneData[w + 7u]), rtTransformUv(w, 0u, uv), 0u).a;
   if (rtSceneData[m + 7u] != 0u) {

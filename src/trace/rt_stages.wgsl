@@ -243,15 +243,11 @@ fn rtMakeHit(ray: RtRayState) -> RtHit {
   let info = rtInstanceInfo(ray.hitInstance);
   let mesh = info.y;
   let m = rtScene.meshWord + mesh * RT_MESH_WORDS;
-  let indexBase = rtSceneData[m];
-  let vertexBase = rtSceneData[m + 1u];
   let hasNormals = rtSceneData[m + 2u] != 0u;
   let hasUvs = rtSceneData[m + 3u] != 0u;
   let triangleBase = rtSceneData[m + 4u];
   let tri = ray.hitPrimitive;
-  let i = vec3u(rtSceneData[rtScene.indexWord + indexBase + 3u * tri],
-                rtSceneData[rtScene.indexWord + indexBase + 3u * tri + 1u],
-                rtSceneData[rtScene.indexWord + indexBase + 3u * tri + 2u]) + vec3u(vertexBase);
+  let i = rtTriangleVertices(m, tri);
   let w = vec3f(1.0 - ray.hitB1 - ray.hitB2, ray.hitB1, ray.hitB2);
   let p0 = rtWordVec3(rtScene.positionWord + 3u * i.x);
   let p1 = rtWordVec3(rtScene.positionWord + 3u * i.y);
@@ -278,10 +274,7 @@ fn rtMakeHit(ray: RtRayState) -> RtHit {
   }
   var uv = vec2f(ray.hitB1, ray.hitB2);
   if (hasUvs) {
-    let uv0 = vec2f(rtWordF(rtScene.uvWord + 2u * i.x), rtWordF(rtScene.uvWord + 2u * i.x + 1u));
-    let uv1 = vec2f(rtWordF(rtScene.uvWord + 2u * i.y), rtWordF(rtScene.uvWord + 2u * i.y + 1u));
-    let uv2 = vec2f(rtWordF(rtScene.uvWord + 2u * i.z), rtWordF(rtScene.uvWord + 2u * i.z + 1u));
-    uv = w.x * uv0 + w.y * uv1 + w.z * uv2;
+    uv = w.x * rtVertexUv(i.x) + w.y * rtVertexUv(i.y) + w.z * rtVertexUv(i.z);
   }
   let optional = rtSceneData[m + 7u];  // bit 0: colours, bit 1: tangents
   var tangent = vec4f(0.0);

@@ -115,11 +115,17 @@ fn rtShadeBin(slot: u32) -> u32 {
 // The slot of path ray i in the order TRACE and SHADE take them. Round 0 is not sorted: primary rays
 // arrive in pixel order, coherent already, and sorting them would crowd their atomics onto a few bins.
 fn rtTraceSlot(i: u32) -> u32 {
-  return select(atomicLoad(&rtCounters[RT_TRACE_ORDER + i]), i, rtParams.bounce == 0u);
+  if (rtParams.bounce == 0u) {
+    return i;
+  }
+  return atomicLoad(&rtCounters[RT_TRACE_ORDER + i]);
 }
 
 fn rtShadeSlot(i: u32) -> u32 {
-  return select(atomicLoad(&rtCounters[rtShadeOrder() + i]), i, rtParams.bounce == 0u);
+  if (rtParams.bounce == 0u) {
+    return i;
+  }
+  return atomicLoad(&rtCounters[rtShadeOrder() + i]);
 }
 
 @compute @workgroup_size(RT_GROUP_SIZE)
