@@ -100,6 +100,7 @@ add_library(rtwave STATIC
   src/gpu/timestamps.cpp
   src/trace/gpu_scene.cpp
   src/trace/module_source.cpp
+  src/trace/program_checks.cpp
   src/trace/ray_query.cpp
   src/trace/wavefront.cpp
   src/trace/frame_timing.cpp

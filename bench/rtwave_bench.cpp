@@ -99,7 +99,7 @@ FrameTimings timeFrames(Session& s, Prepared& p, const std::string& programName,
                         ExecutionMode mode = ExecutionMode::Wavefront, Renderer** keep = nullptr,
                         std::unique_ptr<Renderer>* owner = nullptr, std::unique_ptr<WavefrontProgram>* programOwner = nullptr) {
   const BuiltinProgram b = *findBuiltinProgram(programName);
-  auto program = std::make_unique<WavefrontProgram>(s.device, ProgramDesc{std::string(b.source), b.name + ".wgsl", b.maxDepth, true, mode});
+  auto program = std::make_unique<WavefrontProgram>(s.device, ProgramDesc{std::string(b.source), b.name + ".wgsl", 0, true, mode});
   auto renderer = std::make_unique<Renderer>(s.device, *program, *p.gpuScene, RenderTargetDesc{width, height});
   FrameTimings t = measureFrames(*renderer, p.scene.camera, s.options.warmup, s.options.frames);
   if (keep != nullptr) {
@@ -198,7 +198,7 @@ void pathTracing(Session& s) {
   Mode modes[2];
   for (int m = 0; m < 2; ++m) {
     const ExecutionMode mode = m == 0 ? ExecutionMode::Wavefront : ExecutionMode::Megakernel;
-    modes[m].program = std::make_unique<WavefrontProgram>(s.device, ProgramDesc{std::string(b.source), "pathtracer.wgsl", b.maxDepth, true, mode});
+    modes[m].program = std::make_unique<WavefrontProgram>(s.device, ProgramDesc{std::string(b.source), "pathtracer.wgsl", 0, true, mode});
     modes[m].renderer = std::make_unique<Renderer>(s.device, *modes[m].program, *p.gpuScene, RenderTargetDesc{w, h});
     measureFrames(*modes[m].renderer, p.scene.camera, s.options.warmup, 0);
   }

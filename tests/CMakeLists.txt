@@ -62,10 +62,11 @@ target_link_libraries(rtwave_render_tests PRIVATE rtwave GTest::gtest GTest::gte
 gtest_discover_tests(rtwave_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
 # The command-line tool, run as a process.
-add_executable(rtwave_cli_tests cli/cli_test.cpp)
+add_executable(rtwave_cli_tests cli/cli_test.cpp cli/user_program_test.cpp)
 target_compile_definitions(rtwave_cli_tests PRIVATE RTWAVE_CLI="$<TARGET_FILE:rtwave_cli>")
 target_link_libraries(rtwave_cli_tests PRIVATE rtwave GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json PkgConfig::STB
                       OpenEXR::OpenEXR rtwave_warnings)
+target_include_directories(rtwave_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(rtwave_cli_tests rtwave_cli)
 gtest_discover_tests(rtwave_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 

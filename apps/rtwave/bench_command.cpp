@@ -60,6 +60,7 @@ int runBench(const BenchOptions& o) {
                 << " passes); the total covers the timed ones\n";
   }
   const FrameStats& r = t.rays;
+  warnAboutLostRays(r, *s.program);
   const double frameUs = t.timestamps ? t.total.medianUs : t.wallSecondsPerFrame * 1e6;
   std::cout << "rays per frame: " << r.primary << " primary, " << r.secondary << " secondary, " << r.shadow << " shadow; "
             << r.traced << " traced, " << r.overflowed << " overflowed\n"
@@ -99,9 +100,12 @@ Command addBenchCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("bench", "Time every pass of a frame with GPU timestamp queries");
   auto o = std::make_shared<BenchOptions>();
   addFrameOptions(cmd, o->frame);
-  cmd->add_option("--frames", o->frames, "frames measured")->capture_default_str()->check(CLI::Range(1, 100000));
-  cmd->add_option("--warmup", o->warmup, "frames rendered before measuring")->capture_default_str()->check(CLI::Range(0, 1000));
-  cmd->add_option("--json", o->json, "also write the figures, adapter, scene, size and date to this JSON file");
+  cmd->add_option("--frames", o->frames, "frames measured")
+      ->option_text("N")->capture_default_str()->check(CLI::Range(1, 100000));
+  cmd->add_option("--warmup", o->warmup, "frames rendered before measuring")
+      ->option_text("N")->capture_default_str()->check(CLI::Range(0, 1000));
+  cmd->add_option("--json", o->json, "also write the figures, adapter, scene, size and date to this JSON file")
+      ->option_text("FILE");
   return {cmd, [o] { return runBench(*o); }};
 }
 

@@ -15,11 +15,15 @@ namespace rtwave::cli {
 
 namespace {
 
-// "a,b,c,..." -> floats; throws CLI::ValidationError naming the item that is not a number.
-std::vector<float> parseNumbers(const std::string& text) {
+// "a,b,c,..." (or "a b c", or both) -> floats; throws CLI::ValidationError naming the item that is
+// not a number.
+std::vector<float> parseNumbers(std::string text) {
+  for (char& c : text)
+    if (c == ' ' || c == '\t') c = ',';
   std::vector<float> v;
   std::stringstream in(text);
   for (std::string item; std::getline(in, item, ',');) {
+    if (item.empty()) continue;  // ", " and repeated spaces
     try {
       size_t used = 0;
       v.push_back(std::stof(item, &used));
@@ -67,10 +71,42 @@ ImageKind imageKind(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".png") return ImageKind::Png;
+  if (ext == ".jpg" || ext == ".jpeg") return ImageKind::Jpeg;
   if (ext == ".pfm") return ImageKind::Pfm;
   if (ext == ".exr") return ImageKind::Exr;
-  throw CLI::ValidationError("\"" + path + "\": the output's extension must be .png (tone-mapped, sRGB), .pfm or .exr " +
+  throw CLI::ValidationError("\"" + path + "\": the extension must be .png or .jpg (tone-mapped, sRGB), .pfm or .exr " +
                              "(linear radiance)");
+}
+
+std::string checkImagePath(const std::string& path) {
+  try {
+    imageKind(path);
+    return {};
+  } catch (const CLI::ValidationError& e) {
+    return e.what();
+  }
+}
+
+void writeImage(const std::string& path, uint32_t width, uint32_t height, const std::vector<float>& rgba, int floatChannels,
+                const std::function<std::vector<uint8_t>(const std::vector<float>&)>& display) {
+  switch (imageKind(path)) {
+    case ImageKind::Pfm: writePfm(path, width, height, rgba, floatChannels); break;
+    case ImageKind::Exr: writeExr(path, width, height, rgba, floatChannels); break;
+    case ImageKind::Png: writePng(path, width, height, display(rgba)); break;
+    case ImageKind::Jpeg: writeJpeg(path, width, height, display(rgba)); break;
+  }
+}
+
+void warnAboutLostRays(const FrameStats& stats, const WavefrontProgram& program) {
+  if (stats.primary == 0)
+    std::cerr << "rtwave: warning: " << program.file() << ": raygen emitted no rays (rtEmitPrimaryRay); the image is only what "
+              << "raygen accumulated\n";
+  if (stats.pastMaxDepth > 0)
+    std::cerr << "rtwave: warning: " << program.file() << ": " << stats.pastMaxDepth << " rays emitted in the last round ("
+              << program.maxDepth() << ") were dropped; raise the depth with --max-depth or a line \"// rtwave: max-depth N\" "
+              << "in the program, or test rtCanEmit() before rtEmitRay\n";
+  if (stats.overflowed > 0)
+    std::cerr << "rtwave: warning: " << stats.overflowed << " rays found the ray buffer full and were not traced\n";
 }
 
 std::vector<uint8_t> displayPixels(const WavefrontProgram& program, const std::vector<float>& rgba,
@@ -86,6 +122,7 @@ void addDisplayOptions(CLI::App* cmd, DisplayTransform& display) {
          "tone-mapped")
       ->check(CLI::IsMember({"none", "reinhard", "aces", "agx"}));
   cmd->add_option("--exposure", display.exposureEv, "exposure in stops (EV) for PNG output and the window: radiance x 2^EV")
+      ->option_text("EV")
       ->capture_default_str()
       ->check(CLI::Range(-64.0f, 64.0f));
 }
@@ -131,8 +168,10 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
   for (const BuiltinProgram& p : builtinPrograms()) programs += (programs.empty() ? "" : ", ") + p.name;
   cmd->add_option("--program", o.program,
                   "built-in program (" + programs + ") or a .wgsl file (default: triangle for the triangle scene, "
-                  "stress for cubes:N, pathtracer otherwise)");
-  cmd->add_option("--size", o.size, "image size WIDTHxHEIGHT")->capture_default_str()->check([](const std::string& s) {
+                  "stress for cubes:N, pathtracer otherwise)")
+      ->option_text("NAME|FILE.wgsl");
+  cmd->add_option("--size", o.size, "image size WIDTHxHEIGHT")
+      ->option_text("WxH")->capture_default_str()->check([](const std::string& s) {
     try {
       parseSize(s);
       return std::string();
@@ -140,56 +179,61 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
       return std::string(e.what());
     }
   });
-  // Accepts "--camera 0,1,5,0,0,0,60" as well as space-separated numbers.
-  cmd->add_option_function<std::vector<std::string>>(
-         "--camera",
-         [&o](const std::vector<std::string>& parts) {
-           std::string joined;
-           for (const std::string& p : parts) joined += (joined.empty() ? "" : ",") + p;
-           try {
-             parseCamera(joined, Camera{});
-           } catch (const CLI::ValidationError& e) {
-             throw CLI::ValidationError("--camera", e.what());  // a parse error: exit code 2
-           }
-           o.camera = joined;
-         },
-         "ex,ey,ez,tx,ty,tz,fov or ex,ey,ez,tx,ty,tz,ux,uy,uz,fov: eye, target, [up,] vertical fov in degrees "
-         "(default: the scene's camera)")
-      ->expected(1, 10)
-      ->delimiter(',');
+  // One argument, numbers separated by commas or spaces ("0,1,5,0,0,0,60" or "0 1 5 0 0 0 60"), so
+  // the scene may follow it.
+  cmd->add_option("--camera", o.camera,
+                  "eye, target, [up,] vertical fov in degrees: ex,ey,ez,tx,ty,tz,fov or ex,ey,ez,tx,ty,tz,ux,uy,uz,fov "
+                  "(commas or spaces, one argument; default: the scene's camera)")
+      ->option_text("CAMERA")
+      ->check([](const std::string& text) {
+        try {
+          parseCamera(text, Camera{});
+          return std::string();
+        } catch (const CLI::ValidationError& e) {
+          return std::string(e.what());
+        }
+      });
   cmd->add_option("--aperture", o.aperture,
                   "thin-lens diameter for depth of field, in scene units (0: a pinhole; programs that call "
                   "rtCameraRayLens, such as pathtracer)")
+      ->option_text("A")
       ->capture_default_str()
       ->check(CLI::Range(0.0f, 1e6f));
   cmd->add_option("--focus-distance", o.focusDistance,
                   "distance from the eye to the plane in focus (default: to the camera's target)")
+      ->option_text("F")
       ->check(CLI::Range(0.0f, 1e9f));
-  cmd->add_option("--max-depth", o.maxDepth, "rounds of TRACE + SHADE (default: the program's; 0 keeps it)")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 64));
+  cmd->add_option("--max-depth", o.maxDepth, "rounds of TRACE + SHADE, 1..64 (default: the program's own)")
+      ->option_text("D")
+      ->check(CLI::Range(1, 64));
   cmd->add_option("--mode", o.mode, "how the stages are scheduled: wavefront (kernels handing rays on through buffers) or "
                                     "megakernel (one kernel per pixel, for A/B comparisons)")
       ->capture_default_str()
       ->check(CLI::IsMember({"wavefront", "megakernel"}));
   cmd->add_option("--env", o.env,
                   "environment: R,G,B (uniform radiance, linear) or an equirectangular Radiance .hdr file (importance-"
-                  "sampled); replaces the scene's sky and ambient (default: the scene's)");
+                  "sampled); replaces the scene's sky and ambient (default: the scene's)")
+      ->option_text("R,G,B|FILE.hdr");
   cmd->add_option("--env-intensity", o.envIntensity, "multiplies the environment's radiance")
+      ->option_text("K")
       ->capture_default_str()
       ->check(CLI::Range(0.0f, 1e30f));
   cmd->add_option("--sun", o.sun, "off, or x,y,z[,r,g,b]: the direction towards the sun and its irradiance, linear "
-                                  "(default: the scene's)");
+                                  "(default: the scene's)")
+      ->option_text("off|x,y,z[,r,g,b]");
   cmd->add_option("--sun-angle", o.sunAngle,
                   "the sun disc's angular diameter in degrees, for soft shadows (0: a point; default: the scene's, 0.53)")
+      ->option_text("DEG")
       ->check(CLI::Range(0.0f, 90.0f));
   cmd->add_option("--gpu-timeout", o.gpuTimeout,
                   "seconds a frame's GPU work may run before rtwave reports the stage that did not finish and exits "
                   "(an endless loop in a user stage); 0: no limit")
+      ->option_text("S")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1e6));
   cmd->add_option("--adapter", o.adapter, "cpu, gpu or a substring of the adapter name (default: $RTWAVE_ADAPTER, "
-                                          "else a GPU if present, else the CPU adapter)");
+                                          "else a GPU if present, else the CPU adapter)")
+      ->option_text("cpu|gpu|NAME");
 }
 
 namespace {
@@ -202,20 +246,18 @@ std::string defaultProgramFor(const std::string& scene) {
 
 }  // namespace
 
-FrameSetup prepareFrame(const FrameOptions& o, const std::string* sourceOverride, uint32_t maxDepthOverride) {
+FrameSetup prepareFrame(const FrameOptions& o, const std::string* sourceOverride) {
   const auto [width, height] = parseSize(o.size);
   std::string source, file;
-  uint32_t maxDepth = 1;
+  uint32_t maxDepth = 0;  // the program's own (`// rtwave: max-depth N`, else kDefaultMaxDepth)
   if (sourceOverride != nullptr) {
     source = *sourceOverride;
     file = "aov.wgsl";
-    maxDepth = maxDepthOverride;
   } else {
     const std::string name = o.program.empty() ? defaultProgramFor(o.scene) : o.program;
     if (auto builtin = findBuiltinProgram(name)) {
       source = std::string(builtin->source);
       file = builtin->name + ".wgsl";
-      maxDepth = builtin->maxDepth;
     } else if (name.size() > 5 && name.substr(name.size() - 5) == ".wgsl") {
       std::ifstream in(name);
       if (!in) throw Error("--program " + name + ": no such file");
@@ -223,13 +265,12 @@ FrameSetup prepareFrame(const FrameOptions& o, const std::string* sourceOverride
       text << in.rdbuf();
       source = text.str();
       file = name;
-      maxDepth = 1;
     } else {
       std::string names;
       for (const BuiltinProgram& p : builtinPrograms()) names += (names.empty() ? "" : ", ") + p.name;
       throw Error("--program " + name + ": not a built-in program (" + names + ") nor a .wgsl file");
     }
-    if (o.maxDepth > 0) maxDepth = o.maxDepth;
+    maxDepth = o.maxDepth;
   }
   gpu::DeviceOptions deviceOptions;
   deviceOptions.adapter = o.adapter;

@@ -2,6 +2,7 @@
 // everything built from them.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -16,7 +17,7 @@ struct FrameOptions {
   std::string program;   // built-in name or .wgsl file; empty: the scene's default
   std::string size = "640x360";
   std::string camera;    // "ex,ey,ez,tx,ty,tz,fov" or "ex,ey,ez,tx,ty,tz,ux,uy,uz,fov"; empty: the scene's
-  uint32_t maxDepth = 0; // 0: the program's own
+  uint32_t maxDepth = 0; // 0: the program's own (`// rtwave: max-depth N`, else kDefaultMaxDepth)
   float aperture = 0;       // thin-lens diameter (Camera::aperture)
   float focusDistance = 0;  // 0: the distance from the eye to the camera's target
   std::string adapter;
@@ -55,14 +56,17 @@ struct FrameSetup {
   uint32_t width = 0, height = 0;
 };
 
-// Loads the scene, builds its structures, compiles the program (or `sourceOverride` with
-// `maxDepthOverride`). Throws rtwave::Error with a one-line message.
-FrameSetup prepareFrame(const FrameOptions& options, const std::string* sourceOverride = nullptr,
-                        uint32_t maxDepthOverride = 0);
+// Loads the scene, builds its structures, compiles the program (or `sourceOverride`, at the depth it
+// declares). Throws rtwave::Error with a one-line message.
+FrameSetup prepareFrame(const FrameOptions& options, const std::string* sourceOverride = nullptr);
 
 // renderer.renderFrame + waitFrame for a renderer's first frame, with one line saying so when it takes
 // over 2 s: lavapipe compiles each pipeline when it first runs.
 void renderFirstFrame(Renderer& renderer, const Camera& camera, const std::string& programFile);
+
+// One warning line each for rays a frame lost: past the program's last round (with the depth to raise),
+// over the ray buffer, or none emitted by raygen at all.
+void warnAboutLostRays(const FrameStats& stats, const WavefrontProgram& program);
 
 // The 8-bit image shown or written as PNG: a program without a resolve stage outputs linear radiance,
 // which goes through `display` (tone curve, exposure, sRGB); a program with one already wrote
@@ -70,9 +74,16 @@ void renderFirstFrame(Renderer& renderer, const Camera& camera, const std::strin
 std::vector<uint8_t> displayPixels(const WavefrontProgram& program, const std::vector<float>& rgba,
                                    const DisplayTransform& display);
 
-// Output files by extension: .png (8-bit, display-referred), .pfm and .exr (linear floats).
-enum class ImageKind { Png, Pfm, Exr };
+// Output files by extension: .png and .jpg/.jpeg (8-bit, display-referred), .pfm and .exr (linear floats).
+enum class ImageKind { Png, Jpeg, Pfm, Exr };
 ImageKind imageKind(const std::string& path);  // throws CLI::ValidationError for anything else
+// A CLI11 validator over imageKind, for -o and --screenshot.
+std::string checkImagePath(const std::string& path);
+
+// Writes an image where `path` says: .pfm/.exr get the first `floatChannels` (1 or 3) of each RGBA float
+// pixel; .png/.jpg get what `display` makes of them.
+void writeImage(const std::string& path, uint32_t width, uint32_t height, const std::vector<float>& rgba, int floatChannels,
+                const std::function<std::vector<uint8_t>(const std::vector<float>&)>& display);
 
 // "WxH" -> (W, H); throws CLI::ValidationError.
 std::pair<uint32_t, uint32_t> parseSize(const std::string& text);

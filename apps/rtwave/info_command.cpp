@@ -45,7 +45,8 @@ Command addInfoCommand(CLI::App& app) {
   auto adapter = std::make_shared<std::string>();
   cmd->add_option("--adapter", *adapter,
                   "cpu, gpu, or a substring of the adapter name (default: $RTWAVE_ADAPTER, else a GPU "
-                  "if present, else the CPU adapter)");
+                  "if present, else the CPU adapter)")
+      ->option_text("cpu|gpu|NAME");
   return {cmd, [adapter] {
             gpu::DeviceOptions options;
             options.adapter = *adapter;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "help_formatter.h"
 #include "gpu/shader.h"
 #include "rtwave/error.h"
 
@@ -27,6 +28,7 @@ int main(int argc, char** argv) {
   ensureRuntimeDir();
   CLI::App app{"rtwave: real-time ray tracing on WebGPU (wavefront pipeline)"};
   app.require_subcommand(1);
+  app.formatter(std::make_shared<rtwave::cli::HelpFormatter>());
   const std::vector<rtwave::cli::Command> commands = {
       rtwave::cli::addRenderCommand(app),
       rtwave::cli::addBenchCommand(app),

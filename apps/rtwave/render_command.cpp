@@ -1,4 +1,4 @@
-// rtwave render SCENE: renders to PNG, PFM or OpenEXR, or writes a first-hit AOV.
+// rtwave render SCENE: renders to PNG, JPEG, PFM or OpenEXR, or writes a first-hit AOV.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -47,7 +47,7 @@ class Progress {
   double lastDrawn_ = 0;
 };
 
-// AOV floats to a viewable PNG: depth as grey (nearest white), normals as 0.5 n + 0.5, ids as colours.
+// AOV floats to a viewable PNG or JPEG: depth as grey (nearest white), normals as 0.5 n + 0.5, ids as colours.
 std::vector<uint8_t> aovToPng(Aov kind, const std::vector<float>& rgba) {
   const size_t pixels = rgba.size() / 4;
   std::vector<float> shown(rgba.size(), 0.0f);
@@ -76,7 +76,7 @@ int runRender(const RenderOptions& o) {
   if (!o.aov.empty()) {
     const Aov kind = *parseAov(o.aov);
     const std::string source(aovProgramSource());
-    FrameSetup s = prepareFrame(o.frame, &source, 1);
+    FrameSetup s = prepareFrame(o.frame, &source);
     gpu::Buffer params = gpu::Buffer::create(s.device, 16, WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst, "aov kind");
     const uint64_t bytes = uint64_t(s.width) * s.height * 16;
     if (bytes > s.device.limits().maxBufferSize)
@@ -92,11 +92,8 @@ int runRender(const RenderOptions& o) {
     renderer.setUserBufferPerPixel(1, out.get(), 16);
     renderFirstFrame(renderer, s.camera, s.programName);
     const std::vector<float> values = gpu::readArray<float>(s.device, out, size_t(s.width) * s.height * 4);
-    switch (imageKind(o.output)) {
-      case ImageKind::Pfm: writePfm(o.output, s.width, s.height, values); break;
-      case ImageKind::Exr: writeExr(o.output, s.width, s.height, values); break;
-      case ImageKind::Png: writePng(o.output, s.width, s.height, aovToPng(kind, values)); break;
-    }
+    writeImage(o.output, s.width, s.height, values, kind == Aov::Normal ? 3 : 1,
+               [kind](const std::vector<float>& v) { return aovToPng(kind, v); });
   } else {
     FrameSetup s = prepareFrame(o.frame);
     Renderer renderer(s.device, *s.program, *s.gpuScene, {s.width, s.height});
@@ -111,14 +108,9 @@ int runRender(const RenderOptions& o) {
       progress.update(i + 1);
     }
     const std::vector<float> image = renderer.readImage();
-    const FrameStats stats = renderer.readStats();
-    if (stats.overflowed > 0)
-      std::cerr << "rtwave: warning: " << stats.overflowed << " rays of the last frame found the ray buffer full and were not traced\n";
-    switch (imageKind(o.output)) {
-      case ImageKind::Pfm: writePfm(o.output, s.width, s.height, image); break;
-      case ImageKind::Exr: writeExr(o.output, s.width, s.height, image); break;
-      case ImageKind::Png: writePng(o.output, s.width, s.height, displayPixels(*s.program, image, o.display)); break;
-    }
+    warnAboutLostRays(renderer.readStats(), *s.program);
+    writeImage(o.output, s.width, s.height, image, 3,
+               [&](const std::vector<float>& v) { return displayPixels(*s.program, v, o.display); });
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << "wrote " << o.output << " (" << o.frame.size << ", " << (o.aov.empty() ? std::to_string(o.spp) + " spp" : "aov " + o.aov)
@@ -129,23 +121,19 @@ int runRender(const RenderOptions& o) {
 }  // namespace
 
 Command addRenderCommand(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand("render", "Render a scene to a PNG, PFM or OpenEXR image");
+  CLI::App* cmd = app.add_subcommand("render", "Render a scene to a PNG, JPEG, PFM or OpenEXR image");
   auto o = std::make_shared<RenderOptions>();
   addFrameOptions(cmd, o->frame);
   addDisplayOptions(cmd, o->display);
-  cmd->add_option("--spp", o->spp, "samples per pixel, accumulated")->capture_default_str()->check(CLI::Range(1, 1 << 16));
+  cmd->add_option("--spp", o->spp, "samples per pixel, accumulated")
+      ->option_text("N")->capture_default_str()->check(CLI::Range(1, 1 << 16));
   cmd->add_option("-o,--output", o->output,
-                  ".png (tone-mapped with --tonemap/--exposure, sRGB-encoded), or .pfm / .exr (linear radiance: the mean "
-                  "over samples, no tone mapping, exposure or sRGB)")
+                  ".png or .jpg (tone-mapped with --tonemap/--exposure, sRGB-encoded), or .pfm / .exr (linear radiance: the "
+                  "mean over samples, no tone mapping, exposure or sRGB; an --aov depth, instance or primitive has one "
+                  "channel)")
+      ->option_text("FILE")
       ->capture_default_str()
-      ->check([](const std::string& path) {
-        try {
-          imageKind(path);
-          return std::string();
-        } catch (const CLI::ValidationError& e) {
-          return std::string(e.what());
-        }
-      });
+      ->check(checkImagePath);
   cmd->add_option("--aov", o->aov,
                   "write a first-hit quantity instead: depth (hit distance along the normalized ray; +inf for a miss), "
                   "normal (world shading normal; 0 for a miss), instance or primitive (index; -1 for a miss)")

@@ -1,6 +1,6 @@
 // rtwave view SCENE: an interactive window. Mouse drag looks around, W/A/S/D move, Q/E go down/up,
 // Shift runs, Esc quits. The HUD line (per-pass GPU times, about once a second) goes to the title and
-// stdout. --frames N --screenshot FILE.png renders N frames and saves the last one.
+// stdout. --frames N --screenshot FILE renders N frames and saves the last one.
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
@@ -133,8 +133,10 @@ int runView(const ViewOptions& o) {
     }
   }
   s.device.waitIdle();
+  warnAboutLostRays(renderer.readStats(), *s.program);
   if (!o.screenshot.empty()) {
-    writePng(o.screenshot, s.width, s.height, displayPixels(*s.program, renderer.readImage(), o.display));
+    writeImage(o.screenshot, s.width, s.height, renderer.readImage(), 3,
+               [&](const std::vector<float>& v) { return displayPixels(*s.program, v, o.display); });
     std::cout << "wrote " << o.screenshot << "\n";
   }
   return 0;
@@ -147,8 +149,12 @@ Command addViewCommand(CLI::App& app) {
   auto o = std::make_shared<ViewOptions>();
   addFrameOptions(cmd, o->frame);
   addDisplayOptions(cmd, o->display);
-  cmd->add_option("--frames", o->frames, "render this many frames, then close (0: until closed)")->capture_default_str();
-  cmd->add_option("--screenshot", o->screenshot, "save the last frame to this PNG file");
+  cmd->add_option("--frames", o->frames, "render this many frames, then close (0: until closed)")
+      ->option_text("N")->capture_default_str();
+  cmd->add_option("--screenshot", o->screenshot,
+                  "save the last frame: .png or .jpg (as shown), .pfm or .exr (linear radiance)")
+      ->option_text("FILE")
+      ->check(checkImagePath);
   cmd->add_flag("--animate", o->animate, "turn every instance each frame (the TLAS is rebuilt on the GPU every frame anyway)");
   return {cmd, [o] { return runView(*o); }};
 }

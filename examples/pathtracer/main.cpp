@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
     for (const std::string& w : warnings.messages) std::fprintf(stderr, "warning: %s\n", w.c_str());
     const rtwave::SceneAccel accel = rtwave::buildSceneAccel(scene);
     rtwave::GpuScene gpuScene(device, scene, accel);
-    const rtwave::WavefrontProgram program(device, {source.str(), "pathtracer.wgsl", 8, true});
+    const rtwave::WavefrontProgram program(device, {source.str(), "pathtracer.wgsl"});
     const uint32_t width = 640, height = 360;
     rtwave::Renderer renderer(device, program, gpuScene, {width, height});
     for (int s = 0; s < samples; ++s) renderer.renderFrame(scene.camera);  // jittered, accumulated

@@ -8,6 +8,7 @@
 //
 // Each vertex of a path emits at most one shadow ray (one light, chosen uniformly among the kinds the
 // scene has) and one continuation: two ray slots per pixel.
+// rtwave: max-depth 8
 
 struct Payload {
   throughput: vec3f,  // camera and bounce rays: the path weight; shadow rays: the light's contribution

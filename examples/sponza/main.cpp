@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
     for (const std::string& w : warnings.messages) std::fprintf(stderr, "warning: %s\n", w.c_str());
     const rtwave::SceneAccel accel = rtwave::buildSceneAccel(scene);
     rtwave::GpuScene gpuScene(device, scene, accel);
-    const rtwave::WavefrontProgram program(device, {source.str(), "sponza.wgsl", 2, true});
+    const rtwave::WavefrontProgram program(device, {source.str(), "sponza.wgsl"});
     const uint32_t width = 960, height = 540;
     rtwave::Renderer renderer(device, program, gpuScene, {width, height});
     for (int s = 0; s < samples; ++s) renderer.renderFrame(scene.camera);  // jittered, accumulated

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
     const rtwave::Scene scene = rtwave::loadScene("cubes:" + std::to_string(n));
     const rtwave::SceneAccel accel = rtwave::buildSceneAccel(scene);
     rtwave::GpuScene gpuScene(device, scene, accel);
-    const rtwave::WavefrontProgram program(device, {source.str(), "stress.wgsl", 2, true});
+    const rtwave::WavefrontProgram program(device, {source.str(), "stress.wgsl"});
     rtwave::Renderer renderer(device, program, gpuScene, {640, 360});
 
     std::optional<rtwave::gpu::PassTimings> last;

@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
     const rtwave::Scene scene = rtwave::loadScene(sceneName);
     const rtwave::SceneAccel accel = rtwave::buildSceneAccel(scene);
     rtwave::GpuScene gpuScene(device, scene, accel);
-    const rtwave::WavefrontProgram program(device, {source.str(), "triangle.wgsl", 1, true});
+    const rtwave::WavefrontProgram program(device, {source.str(), "triangle.wgsl"});
     rtwave::Renderer renderer(device, program, gpuScene, {640, 360});
     renderer.renderFrame(scene.camera);
     rtwave::writePng(output, 640, 360, rtwave::toRgba8(renderer.readImage()));

@@ -1,5 +1,7 @@
-// triangle: flat shading, one primary ray per pixel through its centre, maxDepth = 1.
+// triangle: flat shading, one primary ray per pixel through its centre (no jitter: --spp adds the same
+// sample again), one round.
 // Every value is a deterministic function of the pixel, so the image is bit-identical run to run.
+// rtwave: max-depth 1
 struct Payload {
   unused: u32,
 }

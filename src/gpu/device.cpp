@@ -167,7 +167,11 @@ AdapterChoice AdapterChoice::parse(std::string_view text) {
 
 AdapterChoice AdapterChoice::resolve(std::string_view explicitChoice) {
   if (!explicitChoice.empty()) return parse(explicitChoice);
-  if (const char* env = std::getenv("RTWAVE_ADAPTER"); env != nullptr && *env != '\0') return parse(env);
+  if (const char* env = std::getenv("RTWAVE_ADAPTER"); env != nullptr && *env != '\0') {
+    AdapterChoice choice = parse(env);
+    choice.source = "$RTWAVE_ADAPTER";
+    return choice;
+  }
   return {};
 }
 
@@ -275,7 +279,8 @@ Device Device::create(const DeviceOptions& options) {
     std::string list;
     for (const auto& c : candidates)
       list += (list.empty() ? "" : ", ") + c.second.name() + " (" + std::string(adapterTypeName(c.second.type)) + ")";
-    throw NoAdapterError("no WebGPU adapter matches --adapter " + choice.describe() + "; adapters found: " + list);
+    const std::string asked = choice.source == "--adapter" ? "--adapter " + choice.describe() : choice.source + " (" + choice.describe() + ")";
+    throw NoAdapterError("no WebGPU adapter matches " + asked + "; adapters found: " + list);
   }
   AdapterHandle adapter = std::move(chosen->first);
   state->adapter = std::move(adapter);

@@ -21,6 +21,7 @@ struct AdapterChoice {
   enum class Kind { Default, Cpu, Gpu, Name };
   Kind kind = Kind::Default;
   std::string name;  // Kind::Name only
+  std::string source = "--adapter";  // where the choice was spelled, for messages: "--adapter" or "$RTWAVE_ADAPTER"
 
   static AdapterChoice parse(std::string_view text);
   // `explicitChoice` when non-empty, else $RTWAVE_ADAPTER when set, else Default.

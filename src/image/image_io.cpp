@@ -58,6 +58,16 @@ void writePng(const std::filesystem::path& file, uint32_t width, uint32_t height
     throw Error(file.string() + ": cannot write the PNG file");
 }
 
+void writeJpeg(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<uint8_t>& rgba,
+               int quality) {
+  if (rgba.size() != size_t(width) * height * 4) throw Error(file.string() + ": image data does not match its size");
+  std::vector<uint8_t> rgb(size_t(width) * height * 3);  // JPEG has no alpha
+  for (size_t i = 0; i < size_t(width) * height; ++i)
+    for (int c = 0; c < 3; ++c) rgb[i * 3 + size_t(c)] = rgba[i * 4 + size_t(c)];
+  if (stbi_write_jpg(file.string().c_str(), int(width), int(height), 3, rgb.data(), quality) == 0)
+    throw Error(file.string() + ": cannot write the JPEG file");
+}
+
 std::vector<uint8_t> toRgba8(const std::vector<float>& rgba) {
   std::vector<uint8_t> out(rgba.size());
   for (size_t i = 0; i < rgba.size(); ++i) {
@@ -73,15 +83,17 @@ std::vector<uint8_t> toRgba8(const std::vector<float>& rgba) {
 
 namespace rtwave {
 
-void writePfm(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<float>& rgba) {
+void writePfm(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<float>& rgba,
+              int channels) {
   if (rgba.size() != size_t(width) * height * 4) throw Error(file.string() + ": image data does not match its size");
+  if (channels != 1 && channels != 3) throw Error(file.string() + ": a PFM file holds 1 or 3 channels");
   std::ofstream out(file, std::ios::binary);
   if (!out) throw Error(file.string() + ": cannot write the PFM file");
-  out << "PF\n" << width << " " << height << "\n-1.0\n";
-  std::vector<float> row(size_t(width) * 3);
+  out << (channels == 1 ? "Pf\n" : "PF\n") << width << " " << height << "\n-1.0\n";
+  std::vector<float> row(size_t(width) * size_t(channels));
   for (uint32_t y = height; y-- > 0;) {
     for (uint32_t x = 0; x < width; ++x)
-      for (int c = 0; c < 3; ++c) row[size_t(x) * 3 + c] = rgba[(size_t(y) * width + x) * 4 + c];
+      for (int c = 0; c < channels; ++c) row[size_t(x) * channels + c] = rgba[(size_t(y) * width + x) * 4 + c];
     out.write(reinterpret_cast<const char*>(row.data()), std::streamsize(row.size() * sizeof(float)));
   }
   if (!out) throw Error(file.string() + ": writing the PFM file failed");
@@ -96,14 +108,18 @@ void writePfm(const std::filesystem::path& file, uint32_t width, uint32_t height
 
 namespace rtwave {
 
-void writeExr(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<float>& rgba) {
+void writeExr(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<float>& rgba,
+              int channels) {
   if (rgba.size() != size_t(width) * height * 4) throw Error(file.string() + ": image data does not match its size");
+  if (channels != 1 && channels != 3) throw Error(file.string() + ": rtwave writes OpenEXR files of 1 or 3 channels");
   try {
     Imf::Header header(static_cast<int>(width), static_cast<int>(height));
     header.compression() = Imf::ZIP_COMPRESSION;
-    const char* names[3] = {"R", "G", "B"};
+    const char* rgb[3] = {"R", "G", "B"};
+    const char* gray[1] = {"Y"};
+    const char** names = channels == 1 ? gray : rgb;
     Imf::FrameBuffer frame;
-    for (int c = 0; c < 3; ++c) {
+    for (int c = 0; c < channels; ++c) {
       header.channels().insert(names[c], Imf::Channel(Imf::FLOAT));
       // Read in place from the RGBA floats: x stride 16 bytes, y stride one row.
       frame.insert(names[c], Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(const_cast<float*>(rgba.data() + c)),

@@ -27,6 +27,10 @@ namespace rtwave {
 // Writes an RGBA8 image (rows top to bottom) as PNG. Throws rtwave::Error naming the file on failure.
 void writePng(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<uint8_t>& rgba);
 
+// Writes an RGBA8 image (rows top to bottom) as a baseline JPEG of `quality` 1..100 (alpha dropped).
+void writeJpeg(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<uint8_t>& rgba,
+               int quality = 95);
+
 // Float RGBA (as Renderer::readImage returns) to RGBA8, clamped to [0, 1], unencoded: for programs
 // whose resolve stage writes display values. Linear radiance goes through toDisplayRgba8 (display.h).
 std::vector<uint8_t> toRgba8(const std::vector<float>& rgba);
@@ -35,12 +39,14 @@ std::vector<uint8_t> toRgba8(const std::vector<float>& rgba);
 
 namespace rtwave {
 
-// Writes RGB floats (from RGBA, rows top to bottom) as a little-endian PFM (which stores the bottom
-// row first). Infinities are kept.
-void writePfm(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<float>& rgba);
+// Writes the first `channels` floats (3: RGB, "PF"; 1: grey, "Pf") of each RGBA pixel (rows top to
+// bottom) as a little-endian PFM (which stores the bottom row first). Infinities are kept.
+void writePfm(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<float>& rgba,
+              int channels = 3);
 
-// Writes RGB floats (from RGBA, rows top to bottom) as an OpenEXR file: 32-bit float R, G, B
-// channels, ZIP-compressed scanlines, linear (no transfer function).
-void writeExr(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<float>& rgba);
+// Writes the first `channels` floats of each RGBA pixel (rows top to bottom) as an OpenEXR file of
+// 32-bit float channels (3: R, G, B; 1: Y), ZIP-compressed scanlines, linear (no transfer function).
+void writeExr(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<float>& rgba,
+              int channels = 3);
 
 }  // namespace rtwave

@@ -3,6 +3,7 @@
 //   normal     world-space shading normal (x, y, z); miss: (0, 0, 0)
 //   instance   instance index; miss: -1
 //   primitive  triangle index in its mesh; miss: -1
+// rtwave: max-depth 1
 struct Payload {
   unused: u32,
 }

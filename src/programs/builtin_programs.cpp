@@ -6,10 +6,10 @@ namespace rtwave {
 
 const std::vector<BuiltinProgram>& builtinPrograms() {
   static const std::vector<BuiltinProgram> programs = {
-      {"triangle", wgsl::triangle, 1, "flat base colour, one ray per pixel (maxDepth 1)"},
-      {"stress", wgsl::stress, 2, "primary + shadow rays, sun + ambient, colour per instance"},
-      {"sponza", wgsl::sponza, 2, "textures, two-sided, sun + ambient, shadows, one bounce, Reinhard + gamma"},
-      {"pathtracer", wgsl::pathtracer, 8,
+      {"triangle", wgsl::triangle, "flat base colour, one ray per pixel through its centre (one round)"},
+      {"stress", wgsl::stress, "primary + shadow rays, sun + ambient, colour per instance"},
+      {"sponza", wgsl::sponza, "textures, two-sided, sun + ambient, shadows, one bounce, Reinhard + gamma"},
+      {"pathtracer", wgsl::pathtracer,
        "path tracing: glTF PBR materials, sun, environment and emissive triangles, NEE + MIS (linear output)"},
   };
   return programs;

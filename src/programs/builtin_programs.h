@@ -11,8 +11,7 @@ namespace rtwave {
 
 struct BuiltinProgram {
   std::string name;
-  std::string_view source;
-  uint32_t maxDepth;
+  std::string_view source;  // declares its depth (`// rtwave: max-depth N`)
   std::string description;
 };
 

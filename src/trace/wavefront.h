@@ -53,10 +53,17 @@ inline constexpr uint32_t kMaxPayloadBytes = 512;
 // it replaced, for A/B measurements.
 enum class ExecutionMode { Wavefront, Megakernel };
 
+// Rounds a program may run: its own `// rtwave: max-depth N` line, else kDefaultMaxDepth (enough for
+// a path tracer's bounces and shadow rays); --max-depth and ProgramDesc::maxDepth go up to kMaxProgramDepth.
+inline constexpr uint32_t kDefaultMaxDepth = 8;
+inline constexpr uint32_t kMaxProgramDepth = 64;
+
 struct ProgramDesc {
   std::string source;                 // the user's WGSL: Payload, raygen, closesthit, miss[, resolve]
   std::string file = "program.wgsl";  // the name compiler messages use
-  uint32_t maxDepth = 1;              // rounds of PREP -> TRACE -> SHADE (ray depth in Megakernel)
+  // Rounds of PREP -> TRACE -> SHADE (ray depth in Megakernel); 0: the source's `// rtwave: max-depth N`
+  // line, else kDefaultMaxDepth. Rays emitted in the last round are counted (FrameStats::pastMaxDepth).
+  uint32_t maxDepth = 0;
   bool orderedTraversal = true;
   ExecutionMode mode = ExecutionMode::Wavefront;
 };

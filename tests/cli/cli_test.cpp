@@ -16,63 +16,12 @@
 #include <ImfRgbaFile.h>
 #include <nlohmann/json.hpp>
 
+#include "cli/cli_support.h"
 #include "rtwave/camera.h"
 #include "rtwave/loaders.h"
 
-#ifndef RTWAVE_CLI
-#error "RTWAVE_CLI (the path of the rtwave binary) is set by tests/CMakeLists.txt"
-#endif
-
 namespace rtwave {
 namespace {
-
-namespace fs = std::filesystem;
-
-struct Result {
-  int exitCode;
-  std::string output;  // stdout and stderr together
-};
-
-// Runs the tool with `args`; `prefix` goes before it on the command line (a `timeout`).
-Result run(const std::string& args, const std::string& prefix = "") {
-  const std::string command = prefix + std::string(RTWAVE_CLI) + " " + args + " 2>&1";
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
-  Result r{-1, {}};
-  std::array<char, 4096> buf;
-  while (size_t n = fread(buf.data(), 1, buf.size(), pipe.get())) r.output.append(buf.data(), n);
-  const int status = pclose(pipe.release());
-  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-class Cli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("rtwave-cli-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
-};
-
-std::string readAll(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
-// The lines of output that are not Dawn's or the Vulkan loader's own warnings.
-size_t ownLines(const std::string& out) {
-  size_t n = 0, start = 0;
-  while (start < out.size()) {
-    const size_t end = out.find('\n', start);
-    const std::string line = out.substr(start, end == std::string::npos ? std::string::npos : end - start);
-    if (line.rfind("rtwave:", 0) == 0) ++n;
-    start = end == std::string::npos ? out.size() : end + 1;
-  }
-  return n;
-}
 
 TEST_F(Cli, RenderWritesAPngOfTheRequestedSize) {
   const Result r = run("render cubes:2 --size 64x40 -o " + path("cubes.png"));
@@ -92,30 +41,15 @@ TEST_F(Cli, TriangleImageIsBitIdenticalAcrossRuns) {
 }
 
 // PFM: "PF", width height, scale (negative: little-endian), then RGB floats from the bottom row up.
-std::vector<float> readPfm(const std::string& file, int& w, int& h) {
-  std::ifstream in(file, std::ios::binary);
-  std::string magic;
-  float scale = 0;
-  in >> magic >> w >> h >> scale;
-  in.get();
-  std::vector<float> rows(size_t(w) * h * 3);
-  in.read(reinterpret_cast<char*>(rows.data()), std::streamsize(rows.size() * 4));
-  if (magic != "PF" || scale >= 0 || !in) return {};
-  std::vector<float> topDown(rows.size());
-  for (int y = 0; y < h; ++y)
-    std::memcpy(&topDown[size_t(y) * w * 3], &rows[size_t(h - 1 - y) * w * 3], size_t(w) * 12);
-  return topDown;
-}
-
 TEST_F(Cli, DepthAovOfTheTriangleIsTheDistanceToItsPlane) {
   const int W = 80, H = 60;
   const Result r = run("render triangle --aov depth --size 80x60 -o " + path("depth.pfm"));
   ASSERT_EQ(r.exitCode, 0) << r.output;
   int w = 0, h = 0;
-  const std::vector<float> depth = readPfm(path("depth.pfm"), w, h);
+  const std::vector<float> depth = readPfm(path("depth.pfm"), w, h, 1);  // one channel: "Pf"
   ASSERT_EQ(w, W);
   ASSERT_EQ(h, H);
-  ASSERT_EQ(depth.size(), size_t(W) * H * 3);
+  ASSERT_EQ(depth.size(), size_t(W) * H);
   const Camera camera = makeProceduralScene("triangle").camera;  // eye (0, 0, 2.5), the triangle in z = 0
   size_t hits = 0, misses = 0;
   for (int y = 0; y < H; y += 3)
@@ -126,7 +60,7 @@ TEST_F(Cli, DepthAovOfTheTriangleIsTheDistanceToItsPlane) {
       // Inside the triangle (-1,-1), (1,-1), (0,1), away from its edges by a margin.
       const bool inside = p.y > -1 + 1e-3f && p.y < 1 - 1e-3f && std::abs(p.x) < (1 - p.y) / 2 - 1e-3f;
       const bool outside = p.y < -1 - 1e-3f || p.y > 1 + 1e-3f || std::abs(p.x) > (1 - p.y) / 2 + 1e-3f;
-      const float got = depth[(size_t(y) * W + x) * 3];
+      const float got = depth[size_t(y) * W + x];
       if (inside) {
         ++hits;
         EXPECT_NEAR(got, t, 1e-5f * t) << "pixel " << x << "," << y;
@@ -350,11 +284,80 @@ TEST_F(Cli, WithoutLightsThePathTracerRendersBlack) {
   EXPECT_GT(sum, 1.0);
 }
 
-TEST_F(Cli, OutputExtensionMustBeAnImageFormat) {
-  const Result r = run("render triangle --size 8x8 -o " + path("x.jpg"));
+// The first bytes of each format rtwave writes.
+bool hasSignature(const std::string& file, const std::string& kind) {
+  const std::string bytes = readAll(file).substr(0, 8);
+  if (kind == "png") return bytes == std::string("\x89PNG\r\n\x1a\n", 8);
+  if (kind == "jpg") return bytes.substr(0, 3) == "\xFF\xD8\xFF";
+  if (kind == "pfm") return bytes.substr(0, 3) == "PF\n";
+  if (kind == "exr") return bytes.substr(0, 4) == "\x76\x2f\x31\x01";
+  return false;
+}
+
+TEST_F(Cli, OutputsAreWhatTheirExtensionSays) {
+  for (const char* name : {"x.png", "x.jpg", "x.jpeg", "x.JPG", "x.pfm", "x.exr"}) {
+    const Result r = run("render triangle --size 8x8 -o " + path(name));
+    ASSERT_EQ(r.exitCode, 0) << name << "\n" << r.output;
+    std::string ext = fs::path(name).extension().string().substr(1);
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    EXPECT_TRUE(hasSignature(path(name), ext == "jpeg" ? "jpg" : ext)) << name;
+  }
+  for (const char* name : {"x.bmp", "noext", "x.png.txt", "x.tga"}) {
+    const Result r = run("render triangle --size 8x8 -o " + path(name));
+    EXPECT_EQ(r.exitCode, 2) << name << "\n" << r.output;
+    EXPECT_EQ(ownLines(r.output), 1u) << r.output;
+    EXPECT_NE(r.output.find(".png or .jpg"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(path(name))) << name;
+  }
+}
+
+TEST_F(Cli, CameraIsOneArgumentOfCommasOrSpacesAndTheSceneMayFollowIt) {
+  const Result a = run("render --camera 0,0.5,3,0,0.5,0,40 triangle --size 24x16 -o " + path("a.pfm"));
+  ASSERT_EQ(a.exitCode, 0) << a.output;
+  const Result b = run("render triangle --camera \"0 0.5 3 0 0.5 0 40\" --size 24x16 -o " + path("b.pfm"));
+  ASSERT_EQ(b.exitCode, 0) << b.output;
+  const Result c = run("render triangle --camera \"0, 0.5, 3, 0, 0.5, 0, 0, 1, 0, 40\" --size 24x16 -o " + path("c.pfm"));
+  ASSERT_EQ(c.exitCode, 0) << c.output;
+  const Result d = run("render triangle --camera=-0.5,0.5,3,0,0.5,0,40 --size 24x16 -o " + path("d.pfm"));
+  ASSERT_EQ(d.exitCode, 0) << d.output;
+  EXPECT_EQ(readAll(path("a.pfm")), readAll(path("b.pfm")));
+  EXPECT_EQ(readAll(path("a.pfm")), readAll(path("c.pfm")));
+  EXPECT_NE(readAll(path("a.pfm")), readAll(path("d.pfm")));
+  const Result e = run("render triangle --size 24x16 -o " + path("e.pfm"));
+  EXPECT_NE(readAll(path("a.pfm")), readAll(path("e.pfm"))) << "--camera was ignored";
+  for (const char* bad : {"\"0 0.5 3 0 0.5 0\"", "0,0,3,0,0,0,0", "0,0,3,0,0,3,40", "0,0,3,x,0,0,40", "0,0,3,0,0,0,0,0,1,40"}) {
+    const Result r = run(std::string("render triangle --camera ") + bad + " -o " + path("x.png"));
+    EXPECT_EQ(r.exitCode, 2) << bad << "\n" << r.output;
+    EXPECT_EQ(ownLines(r.output), 1u) << bad << "\n" << r.output;
+  }
+}
+
+TEST_F(Cli, HelpShowsPlaceholdersNotTypes) {
+  for (const char* command : {"render --help", "bench --help", "view --help", "info --help"}) {
+    const Result r = run(command);
+    EXPECT_EQ(r.exitCode, 0) << command;
+    for (const char* noise : {"UINT", "FLOAT", "INT in", "TEXT"}) EXPECT_EQ(r.output.find(noise), std::string::npos) << command << ": " << noise << "\n" << r.output;
+  }
+  EXPECT_NE(run("render --help").output.find("--max-depth D "), std::string::npos);
+}
+
+TEST_F(Cli, AnAdapterChosenByTheEnvironmentIsNamedAsSuch) {
+  const Result r = run("info", "RTWAVE_ADAPTER=no-such-adapter ");
+  EXPECT_EQ(r.exitCode, 1) << r.output;
+  EXPECT_NE(r.output.find("$RTWAVE_ADAPTER"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("--adapter"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, ViewScreenshotIsWhatItsExtensionSays) {
+  for (const char* name : {"s.jpg", "s.pfm"}) {
+    const std::string command = "xvfb-run -a " + std::string(RTWAVE_CLI) + " view triangle --size 32x24 --frames 2 --screenshot " +
+                                path(name) + " 2>&1";
+    ASSERT_EQ(std::system(command.c_str()), 0) << name;
+    EXPECT_TRUE(hasSignature(path(name), fs::path(name).extension().string().substr(1))) << name;
+  }
+  const Result r = run("view triangle --frames 1 --screenshot " + path("s.gif"));
   EXPECT_EQ(r.exitCode, 2) << r.output;
-  EXPECT_NE(r.output.find(".png"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(path("x.jpg")));
+  EXPECT_EQ(ownLines(r.output), 1u) << r.output;
 }
 
 TEST_F(Cli, WavefrontAndMegakernelModesRenderTheSamePathTracedImage) {

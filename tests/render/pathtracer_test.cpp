@@ -77,7 +77,7 @@ Rendered renderPathTraced(const Scene& scene, uint32_t width, uint32_t height, u
   const SceneAccel accel = buildSceneAccel(scene);
   GpuScene gpuScene(device, scene, accel);
   const BuiltinProgram pt = *findBuiltinProgram("pathtracer");
-  const WavefrontProgram program(device, {std::string(pt.source), "pathtracer.wgsl", pt.maxDepth, true});
+  const WavefrontProgram program(device, {std::string(pt.source), "pathtracer.wgsl"});
   Renderer renderer(device, program, gpuScene, {width, height});
   for (uint32_t s = 0; s < spp; ++s) renderer.renderFrame(scene.camera);
   Rendered out{width, height, renderer.readImage()};
