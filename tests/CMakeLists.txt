@@ -28,6 +28,19 @@ set_tests_properties(cli.missing_vulkan_driver_names_the_package PROPERTIES
                      ENVIRONMENT "VK_DRIVER_FILES=/nonexistent/vulkan_icd.json;XDG_RUNTIME_DIR=/tmp"
                      PASS_REGULAR_EXPRESSION "no Vulkan driver is installed: install mesa-vulkan-drivers")
 
+# Every example answers --help with its usage (exit 0) and refuses what it does not take (exit 2),
+# before touching the GPU or any file.
+foreach(example triangle stress sponza pathtracer)
+  add_test(NAME examples.${example}_help COMMAND example_${example} --help)
+  set_tests_properties(examples.${example}_help PROPERTIES PASS_REGULAR_EXPRESSION "^usage: ${example} ")
+  add_test(NAME examples.${example}_refuses_unknown_options
+           COMMAND sh -c "\"$0\" --no-such-option 2>&1 | grep -q 'unknown option --no-such-option'; test $? -eq 0 && \"$0\" --no-such-option 2>/dev/null; test $? -eq 2"
+                   $<TARGET_FILE:example_${example}>)
+endforeach()
+add_test(NAME examples.triangle_refuses_an_output_it_cannot_write
+         COMMAND sh -c "cd \"$1\" && \"$0\" triangle out.jpg 2>&1 | grep -q 'must end in .png' && test ! -e out.jpg"
+                 $<TARGET_FILE:example_triangle> ${CMAKE_CURRENT_BINARY_DIR})
+
 # Scenes, acceleration structures and the CPU reference: no GPU needed.
 add_executable(rtwave_scene_tests
   scene/loader_test.cpp

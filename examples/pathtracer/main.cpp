@@ -8,12 +8,19 @@
 #include <sstream>
 #include <string>
 
+#include "common/example_args.h"
 #include "rtwave/rtwave.h"
 
 int main(int argc, char** argv) {
-  const std::string sceneName = argc > 1 ? argv[1] : "atrium";
-  const int samples = argc > 2 ? std::atoi(argv[2]) : 64;
-  const std::string output = argc > 3 ? argv[3] : "pathtracer.png";
+  const example::Args args(argc, argv,
+                           "usage: pathtracer [SCENE] [SAMPLES] [OUT.png|OUT.exr|OUT.pfm]\n"
+                           "  Path-traces SCENE (default: atrium; or a .gltf/.glb/.obj file) at 640x360 with pathtracer.wgsl, SAMPLES\n"
+                           "  samples per pixel (default: 64), and writes OUT (default: pathtracer.png, replaced): linear\n"
+                           "  radiance in .exr/.pfm, sRGB in .png.\n",
+                           3);
+  const std::string sceneName = args.text(0, "atrium");
+  const int samples = args.number(1, 64, 1, 65536, "SAMPLES");
+  const std::string output = args.output(2, "pathtracer.png", {".png", ".exr", ".pfm"});
   try {
     std::ifstream file(EXAMPLE_DIR "/pathtracer.wgsl");
     std::stringstream source;

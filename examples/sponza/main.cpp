@@ -7,12 +7,18 @@
 #include <sstream>
 #include <string>
 
+#include "common/example_args.h"
 #include "rtwave/rtwave.h"
 
 int main(int argc, char** argv) {
-  const std::string sceneName = argc > 1 ? argv[1] : "atrium";
-  const int samples = argc > 2 ? std::atoi(argv[2]) : 16;
-  const std::string output = argc > 3 ? argv[3] : "sponza.png";
+  const example::Args args(argc, argv,
+                           "usage: sponza [SCENE] [SAMPLES] [OUT.png]\n"
+                           "  Renders SCENE (default: atrium; or a .gltf/.glb/.obj file) at 960x540 with sponza.wgsl,\n"
+                           "  SAMPLES samples per pixel (default: 16), and writes OUT.png (default: sponza.png, replaced).\n",
+                           3);
+  const std::string sceneName = args.text(0, "atrium");
+  const int samples = args.number(1, 16, 1, 65536, "SAMPLES");
+  const std::string output = args.output(2, "sponza.png", {".png"});
   try {
     std::ifstream file(EXAMPLE_DIR "/sponza.wgsl");
     std::stringstream source;

@@ -8,11 +8,17 @@
 #include <optional>
 #include <string>
 
+#include "common/example_args.h"
 #include "rtwave/rtwave.h"
 
 int main(int argc, char** argv) {
-  const int n = argc > 1 ? std::atoi(argv[1]) : 8;
-  const int frames = argc > 2 ? std::atoi(argv[2]) : 20;
+  const example::Args args(argc, argv,
+                           "usage: stress [N] [FRAMES]\n"
+                           "  Renders FRAMES frames (default: 20) of the cubes:N grid (N^3 instances, N from 1 to 64, default 8)\n"
+                           "  at 640x360, every instance turning, and prints each pass's GPU time. Writes no file.\n",
+                           2);
+  const int n = args.number(0, 8, 1, 64, "N");
+  const int frames = args.number(1, 20, 1, 100000, "FRAMES");
   try {
     std::ifstream file(EXAMPLE_DIR "/stress.wgsl");
     std::stringstream source;

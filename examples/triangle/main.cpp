@@ -1,16 +1,22 @@
 // triangle: the smallest complete rtwave program. Renders a scene with triangle.wgsl (flat base
-// colour, maxDepth 1) and writes a PNG; the image is bit-identical run to run.
+// colour, one round) and writes a PNG; the image is bit-identical run to run.
 //
 //   ./build/examples/triangle [scene] [out.png]     (defaults: triangle, triangle.png)
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 
+#include "common/example_args.h"
 #include "rtwave/rtwave.h"
 
 int main(int argc, char** argv) {
-  const std::string sceneName = argc > 1 ? argv[1] : "triangle";
-  const std::string output = argc > 2 ? argv[2] : "triangle.png";
+  const example::Args args(argc, argv,
+                           "usage: triangle [SCENE] [OUT.png]\n"
+                           "  Renders SCENE (default: triangle; or cubes:N, atrium, a .gltf/.glb/.obj file) at 640x360 with\n"
+                           "  triangle.wgsl and writes OUT.png (default: triangle.png in the current folder, replaced).\n",
+                           2);
+  const std::string sceneName = args.text(0, "triangle");
+  const std::string output = args.output(1, "triangle.png", {".png"});
   try {
     std::ifstream file(EXAMPLE_DIR "/triangle.wgsl");
     std::stringstream source;
