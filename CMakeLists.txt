@@ -47,6 +47,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(nlohmann_json REQUIRED)  # tinygltf's JSON parser, also used to check a file before it
 find_package(OpenEXR 3 REQUIRED)      # .exr output
+pkg_check_modules(DRACO REQUIRED IMPORTED_TARGET draco)  # KHR_draco_mesh_compression
+find_package(meshoptimizer REQUIRED)  # EXT_meshopt_compression
 
 # ---- the CPU core: scenes, loaders, acceleration structures, the CPU reference ----
 add_library(rtwave_core STATIC
@@ -59,6 +61,7 @@ add_library(rtwave_core STATIC
   src/image/image_io.cpp
   src/math/math.cpp
   src/scene/camera.cpp
+  src/scene/gltf_compression.cpp
   src/scene/gltf_loader.cpp
   src/scene/mesh_builder.cpp
   src/scene/mesh_utils.cpp
@@ -67,7 +70,8 @@ add_library(rtwave_core STATIC
   src/scene/scene.cpp
 )
 target_include_directories(rtwave_core PUBLIC include src)
-target_link_libraries(rtwave_core PRIVATE PkgConfig::STB nlohmann_json::nlohmann_json OpenEXR::OpenEXR rtwave_warnings)
+target_link_libraries(rtwave_core PRIVATE PkgConfig::STB nlohmann_json::nlohmann_json OpenEXR::OpenEXR PkgConfig::DRACO
+                                          meshoptimizer::meshoptimizer rtwave_warnings)
 
 if(RTWAVE_FUZZ)
   add_subdirectory(fuzz)

@@ -46,12 +46,13 @@ add_executable(rtwave_scene_tests
   scene/loader_test.cpp
   scene/procedural_test.cpp
   scene/hostile_input_test.cpp
+  scene/gltf_formats_test.cpp
   accel/bvh_test.cpp
   cpu/reference_test.cpp
 )
 target_include_directories(rtwave_scene_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(rtwave_scene_tests PRIVATE RTWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(rtwave_scene_tests PRIVATE rtwave GTest::gtest GTest::gtest_main rtwave_warnings)
+target_link_libraries(rtwave_scene_tests PRIVATE rtwave GTest::gtest GTest::gtest_main meshoptimizer::meshoptimizer rtwave_warnings)
 gtest_discover_tests(rtwave_scene_tests DISCOVERY_TIMEOUT 60)
 
 # The wavefront pipeline and its GPU structures, against the CPU reference (lavapipe).
@@ -75,7 +76,7 @@ target_link_libraries(rtwave_render_tests PRIVATE rtwave GTest::gtest GTest::gte
 gtest_discover_tests(rtwave_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
 # The command-line tool, run as a process.
-add_executable(rtwave_cli_tests cli/cli_test.cpp cli/user_program_test.cpp)
+add_executable(rtwave_cli_tests cli/cli_test.cpp cli/user_program_test.cpp cli/scene_files_test.cpp)
 target_compile_definitions(rtwave_cli_tests PRIVATE RTWAVE_CLI="$<TARGET_FILE:rtwave_cli>")
 target_link_libraries(rtwave_cli_tests PRIVATE rtwave GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json PkgConfig::STB
                       OpenEXR::OpenEXR rtwave_warnings)

@@ -18,11 +18,15 @@
 #include "rtwave/error.h"
 #include "rtwave/loaders.h"
 #include "scene/checked_size.h"
+#include "scene/gltf_compression.h"
 #include "scene/mesh_utils.h"
 
 namespace rtwave {
 
 namespace {
+
+// What one meshopt-compressed buffer view may decode to.
+constexpr uint64_t kMaxDecodedViewBytes = uint64_t{1} << 30;
 
 class GltfReader {
  public:
@@ -54,7 +58,14 @@ class GltfReader {
       fail("the node graph places more than " + std::to_string(kMaxInstances) +
            " mesh instances (rtwave's instance limit; nodes sharing children multiply)");
     for (int root : roots) visitNode(root, Mat3x4::identity(), 0);
-    if (scene_.instances.empty()) fail("no triangle meshes reachable from the scene's nodes");
+    if (scene_.instances.empty()) {
+      // The warnings are lost with the scene, so the reason goes into the error.
+      std::string why;
+      if (!skippedPrimitives_.empty())
+        why = " (" + skippedPrimitives_.front() +
+              (skippedPrimitives_.size() > 1 ? "; and " + std::to_string(skippedPrimitives_.size() - 1) + " more primitives" : "") + ")";
+      fail("no triangle meshes reachable from the scene's nodes" + why);
+    }
     lightBelow_.assign(model_.nodes.size(), kUnknown);
     for (int root : roots) placeLights(root, Mat3x4::identity(), 0);
     cameraBelow_.assign(model_.nodes.size(), kUnknown);
@@ -75,6 +86,38 @@ class GltfReader {
     }
     ++warned_;
     warnings_->messages.push_back(file_ + ": " + what);
+  }
+
+  // A primitive left out: a warning, kept for the error if nothing else is left.
+  void skipped(const std::string& what) {
+    if (skippedPrimitives_.size() < kMaxWarnings) skippedPrimitives_.push_back(what);
+    warn(what + "; skipped");
+  }
+
+  static std::string modeName(int mode) {
+    static const char* names[] = {"POINTS", "LINES", "LINE_LOOP", "LINE_STRIP"};
+    if (mode >= 0 && mode < 4) return std::string(names[mode]) + " (mode " + std::to_string(mode) + ")";
+    return "mode " + std::to_string(mode) + " (not a glTF 2.0 primitive mode)";
+  }
+
+  // glTF 2.0's triangle strips and fans as a triangle list, in the winding the specification gives:
+  // strip triangle i is (v_i, v_{i+1+i%2}, v_{i+2-i%2}), fan triangle i is (v_{i+1}, v_{i+2}, v_0).
+  // Degenerate triangles (a repeated index: how strips are joined) are dropped.
+  static std::vector<uint32_t> triangulate(int mode, const std::vector<uint32_t>& v) {
+    std::vector<uint32_t> out;
+    if (v.size() < 3) return out;
+    out.reserve((v.size() - 2) * 3);
+    for (size_t i = 0; i + 2 < v.size(); ++i) {
+      uint32_t a, b, c;
+      if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+        a = v[i], b = v[i + 1 + i % 2], c = v[i + 2 - i % 2];
+      } else {
+        a = v[i + 1], b = v[i + 2], c = v[0];
+      }
+      if (a == b || b == c || a == c) continue;
+      out.insert(out.end(), {a, b, c});
+    }
+    return out;
   }
 
   // Material extensions the loader reads; others are named once in a warning.
@@ -423,59 +466,30 @@ class GltfReader {
     for (size_t p = 0; p < in.primitives.size(); ++p) {
       const tinygltf::Primitive& prim = in.primitives[p];
       const std::string where = "mesh " + std::to_string(index) + " (\"" + in.name + "\") primitive " + std::to_string(p);
-      if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) {
-        warn(where + ": mode " + std::to_string(prim.mode) + " is not triangles; skipped");
+      // Draco decodes to a triangle list whatever the mode says.
+      const bool draco = prim.extensions.count("KHR_draco_mesh_compression") != 0;
+      const int mode = prim.mode == -1 || draco ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+      if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+        skipped(where + " is " + modeName(mode) + ", not triangles");
         continue;
       }
-      auto pos = prim.attributes.find("POSITION");
-      if (pos == prim.attributes.end()) fail(where + " has no POSITION attribute");
+      PrimitiveData data = readPrimitive(prim, where);
       const uint32_t base = uint32_t(out.positions.size());
-      std::vector<Vec3> positions = readVec<Vec3, 3>(pos->second, where + " POSITION");
-      const size_t vertexCount = positions.size();
-      out.positions.insert(out.positions.end(), positions.begin(), positions.end());
-
-      std::vector<Vec3> normals;
-      if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) {
-        normals = readVec<Vec3, 3>(it->second, where + " NORMAL");
-        if (normals.size() != vertexCount) fail(where + ": NORMAL count differs from POSITION count");
-        anyNormals = true;
-      } else {
-        missingNormals = true;
-      }
-      std::vector<Vec2> uvs;
-      if (auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end()) {
-        uvs = readVec<Vec2, 2>(it->second, where + " TEXCOORD_0");
-        if (uvs.size() != vertexCount) fail(where + ": TEXCOORD_0 count differs from POSITION count");
-        anyUvs = true;
-      }
-      std::vector<Vec4> tangents;
-      if (auto it = prim.attributes.find("TANGENT"); it != prim.attributes.end()) {
-        if (accessor(it->second, where + " TANGENT").type != TINYGLTF_TYPE_VEC4) fail(where + " TANGENT: expected a VEC4 accessor");
-        const std::vector<float> f = readFloats(it->second, where + " TANGENT", 4);
-        for (size_t i = 0; i + 3 < f.size(); i += 4) tangents.push_back({f[i], f[i + 1], f[i + 2], f[i + 3] < 0 ? -1.0f : 1.0f});
-        if (tangents.size() != vertexCount) fail(where + ": TANGENT count differs from POSITION count");
-        anyTangents = true;
-      }
-      std::vector<Vec4> colors;
-      if (auto it = prim.attributes.find("COLOR_0"); it != prim.attributes.end()) {
-        colors = readColors(it->second, where + " COLOR_0");
-        if (colors.size() != vertexCount) fail(where + ": COLOR_0 count differs from POSITION count");
-        anyColors = true;
-      }
+      const size_t vertexCount = data.positions.size();
+      out.positions.insert(out.positions.end(), data.positions.begin(), data.positions.end());
+      anyNormals = anyNormals || !data.normals.empty();
+      missingNormals = missingNormals || data.normals.empty();
+      anyUvs = anyUvs || !data.uvs.empty();
+      anyTangents = anyTangents || !data.tangents.empty();
+      anyColors = anyColors || !data.colors.empty();
       // Attributes are kept per vertex for all primitives; gaps are filled below.
-      pendingNormals_.push_back(std::move(normals));
-      pendingUvs_.push_back(std::move(uvs));
-      pendingColors_.push_back(std::move(colors));
-      pendingTangents_.push_back(std::move(tangents));
-
-      std::vector<uint32_t> indices;
-      if (prim.indices >= 0) {
-        indices = readIndices(prim.indices, where);
-      } else {
-        indices.resize(vertexCount);
-        for (size_t i = 0; i < vertexCount; ++i) indices[i] = uint32_t(i);
-      }
-      if (indices.size() % 3 != 0) fail(where + ": " + std::to_string(indices.size()) + " indices is not a multiple of 3");
+      pendingNormals_.push_back(std::move(data.normals));
+      pendingUvs_.push_back(std::move(data.uvs));
+      pendingColors_.push_back(std::move(data.colors));
+      pendingTangents_.push_back(std::move(data.tangents));
+      std::vector<uint32_t> indices = std::move(data.indices);
+      if (mode == TINYGLTF_MODE_TRIANGLES && indices.size() % 3 != 0)
+        fail(where + ": " + std::to_string(indices.size()) + " indices is not a multiple of 3");
       for (size_t i = 0; i < indices.size(); ++i)
         if (indices[i] >= vertexCount)
           fail(where + ": index " + std::to_string(indices[i]) + " at position " + std::to_string(i) +
@@ -483,6 +497,7 @@ class GltfReader {
       uint32_t material = prim.material >= 0 ? uint32_t(prim.material) : defaultMaterial();
       if (prim.material >= 0 && size_t(prim.material) >= model_.materials.size())
         fail(where + " uses material " + std::to_string(prim.material) + ", which does not exist");
+      if (mode != TINYGLTF_MODE_TRIANGLES) indices = triangulate(mode, indices);
       for (uint32_t i : indices) out.indices.push_back(base + i);
       out.triangleMaterial.insert(out.triangleMaterial.end(), indices.size() / 3, material);
       pendingCounts_.push_back(vertexCount);
@@ -529,6 +544,125 @@ class GltfReader {
     }
     gltfToMesh_[index] = result;
     return result;
+  }
+
+  struct PrimitiveData {
+    std::vector<Vec3> positions, normals;
+    std::vector<Vec2> uvs;
+    std::vector<Vec4> tangents, colors;
+    std::vector<uint32_t> indices;  // as the primitive's mode lists them, each < positions.size()
+  };
+
+  // A primitive's vertices and indices, from its accessors or its Draco-compressed data. Attributes
+  // other than POSITION are empty when absent; every present one has one element per position.
+  PrimitiveData readPrimitive(const tinygltf::Primitive& prim, const std::string& where) const {
+    if (prim.attributes.find("POSITION") == prim.attributes.end()) fail(where + " has no POSITION attribute");
+    if (auto draco = prim.extensions.find("KHR_draco_mesh_compression"); draco != prim.extensions.end())
+      return readDracoPrimitive(prim, draco->second, where);
+    PrimitiveData d;
+    d.positions = readVec<Vec3, 3>(prim.attributes.at("POSITION"), where + " POSITION");
+    const size_t vertexCount = d.positions.size();
+    auto sameCount = [&](size_t n, const char* name) {
+      if (n != vertexCount) fail(where + ": " + name + " count differs from POSITION count");
+    };
+    if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) {
+      d.normals = readVec<Vec3, 3>(it->second, where + " NORMAL");
+      sameCount(d.normals.size(), "NORMAL");
+    }
+    if (auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end()) {
+      d.uvs = readVec<Vec2, 2>(it->second, where + " TEXCOORD_0");
+      sameCount(d.uvs.size(), "TEXCOORD_0");
+    }
+    if (auto it = prim.attributes.find("TANGENT"); it != prim.attributes.end()) {
+      if (accessor(it->second, where + " TANGENT").type != TINYGLTF_TYPE_VEC4) fail(where + " TANGENT: expected a VEC4 accessor");
+      d.tangents = toTangents(readFloats(it->second, where + " TANGENT", 4));
+      sameCount(d.tangents.size(), "TANGENT");
+    }
+    if (auto it = prim.attributes.find("COLOR_0"); it != prim.attributes.end()) {
+      d.colors = readColors(it->second, where + " COLOR_0");
+      sameCount(d.colors.size(), "COLOR_0");
+    }
+    if (prim.indices >= 0) {
+      d.indices = readIndices(prim.indices, where);
+    } else {
+      d.indices.resize(vertexCount);
+      for (size_t i = 0; i < vertexCount; ++i) d.indices[i] = uint32_t(i);
+    }
+    return d;
+  }
+
+  // KHR_draco_mesh_compression: the attributes the extension names come from the Draco data (the
+  // accessors only describe them); the others would come from accessors, which Draco files do not mix.
+  PrimitiveData readDracoPrimitive(const tinygltf::Primitive& prim, const tinygltf::Value& ext, const std::string& where) const {
+    const std::string what = where + " (KHR_draco_mesh_compression)";
+    if (!ext.IsObject() || !ext.Has("bufferView") || !ext.Get("bufferView").IsInt() || !ext.Has("attributes") ||
+        !ext.Get("attributes").IsObject())
+      fail(what + ": needs a bufferView and an attributes object");
+    const int viewIndex = ext.Get("bufferView").GetNumberAsInt();
+    if (viewIndex < 0 || size_t(viewIndex) >= model_.bufferViews.size()) fail(what + ": buffer view " + std::to_string(viewIndex) + " does not exist");
+    const tinygltf::BufferView& view = model_.bufferViews[size_t(viewIndex)];
+    if (view.buffer < 0 || size_t(view.buffer) >= model_.buffers.size())
+      fail(what + ": buffer view " + std::to_string(viewIndex) + " refers to missing buffer " + std::to_string(view.buffer));
+    const tinygltf::Buffer& buffer = model_.buffers[size_t(view.buffer)];
+    if (!rangeFits(view.byteOffset, view.byteLength, buffer.data.size()))
+      fail(what + ": buffer view " + std::to_string(viewIndex) + " runs past the end of its buffer");
+    std::map<std::string, int> ids;
+    std::map<std::string, bool> normalized;
+    const tinygltf::Value& attributes = ext.Get("attributes");
+    for (const std::string& name : attributes.Keys()) {
+      if (!attributes.Get(name).IsInt()) fail(what + ": attribute " + name + " has no integer id");
+      if (prim.attributes.find(name) == prim.attributes.end()) continue;  // not one the primitive declares
+      ids[name] = attributes.Get(name).GetNumberAsInt();
+      normalized[name] = accessor(prim.attributes.at(name), where + " " + name).normalized;
+    }
+    if (ids.find("POSITION") == ids.end()) fail(what + ": POSITION is not in the compressed data");
+    DecodedMesh mesh;
+    try {
+      mesh = decodeDracoMesh({buffer.data.data() + view.byteOffset, view.byteLength}, ids, normalized);
+    } catch (const DecodeError& e) {
+      fail(what + ": " + e.what());
+    }
+    PrimitiveData d;
+    auto floats = [&](const char* name, int minComponents) -> const std::vector<float>* {
+      auto it = mesh.attributes.find(name);
+      if (it == mesh.attributes.end()) return nullptr;
+      if (it->second.components < minComponents)
+        fail(what + ": " + name + " has " + std::to_string(it->second.components) + " components");
+      return &it->second.values;
+    };
+    auto components = [&](const char* name) { return mesh.attributes.at(name).components; };
+    const std::vector<float>* p = floats("POSITION", 3);
+    for (size_t i = 0; i < mesh.points; ++i) {
+      const float* v = &(*p)[i * size_t(components("POSITION"))];
+      d.positions.push_back({v[0], v[1], v[2]});
+    }
+    if (const std::vector<float>* n = floats("NORMAL", 3))
+      for (size_t i = 0; i < mesh.points; ++i) {
+        const float* v = &(*n)[i * size_t(components("NORMAL"))];
+        d.normals.push_back({v[0], v[1], v[2]});
+      }
+    if (const std::vector<float>* t = floats("TEXCOORD_0", 2))
+      for (size_t i = 0; i < mesh.points; ++i) {
+        const float* v = &(*t)[i * size_t(components("TEXCOORD_0"))];
+        d.uvs.push_back({v[0], v[1]});
+      }
+    if (const std::vector<float>* t = floats("TANGENT", 4)) d.tangents = toTangents(*t);
+    if (const std::vector<float>* c = floats("COLOR_0", 3)) {
+      const int n = components("COLOR_0");
+      for (size_t i = 0; i < mesh.points; ++i) {
+        const float* v = &(*c)[i * size_t(n)];
+        d.colors.push_back({v[0], v[1], v[2], n == 4 ? v[3] : 1.0f});
+      }
+    }
+    d.indices = std::move(mesh.indices);
+    return d;
+  }
+
+  // VEC4 floats as tangents, the bitangent sign snapped to +-1.
+  static std::vector<Vec4> toTangents(const std::vector<float>& f) {
+    std::vector<Vec4> out;
+    for (size_t i = 0; i + 3 < f.size(); i += 4) out.push_back({f[i], f[i + 1], f[i + 2], f[i + 3] < 0 ? -1.0f : 1.0f});
+    return out;
   }
 
   // The bytes of an accessor, validated: returns a pointer to element 0 and the stride.
@@ -673,6 +807,7 @@ class GltfReader {
   std::vector<std::vector<Vec2>> pendingUvs_;
   std::vector<std::vector<Vec4>> pendingColors_, pendingTangents_;
   std::vector<size_t> pendingCounts_;
+  std::vector<std::string> skippedPrimitives_;
 };
 
 // tinygltf's own decoder, with the image's file named when it fails.
@@ -702,8 +837,7 @@ std::string_view gltfJson(std::span<const uint8_t> bytes, bool binary) {
 // with view.byteLength bytes, checking neither against the buffer: a hostile offset points anywhere.
 // Every such view is checked here, before tinygltf runs, against its buffer's byteLength (which
 // tinygltf does enforce on the data it loads).
-void checkImageViews(std::string_view json, const std::string& name) {
-  const nlohmann::json doc = nlohmann::json::parse(json, nullptr, /*allow_exceptions=*/false);
+void checkImageViews(const nlohmann::json& doc, const std::string& name) {
   if (!doc.is_object() || !doc.contains("images") || !doc["images"].is_array()) return;
   auto unsignedAt = [](const nlohmann::json& object, const char* key, uint64_t fallback) -> std::optional<uint64_t> {
     if (!object.is_object() || !object.contains(key)) return fallback;
@@ -731,6 +865,44 @@ void checkImageViews(std::string_view json, const std::string& name) {
   }
 }
 
+// glTF 1.0 (asset.version "1.0", meshes and nodes as objects, or a version-1 GLB) is a different format
+// that tinygltf would report as a missing "asset" object or worse: say what it is.
+void rejectGltf1(const nlohmann::json& doc, std::span<const uint8_t> bytes, bool binary, const std::string& name) {
+  const char* advice = ": glTF 1.0 is not supported; rtwave reads glTF 2.0 (convert the file to glTF 2.0 first)";
+  if (binary && bytes.size() >= 8) {
+    uint32_t version = 0;
+    std::memcpy(&version, bytes.data() + 4, 4);
+    if (version == 1) throw SceneError(name + advice);
+  }
+  if (!doc.is_object()) return;
+  if (doc.contains("asset") && doc["asset"].is_object() && doc["asset"].contains("version")) {
+    const nlohmann::json& v = doc["asset"]["version"];
+    if ((v.is_string() && v.get<std::string>().rfind("1.", 0) == 0) || (v.is_string() && v.get<std::string>() == "1") ||
+        (v.is_number() && v.get<double>() < 2.0))
+      throw SceneError(name + advice);
+  }
+  for (const char* key : {"meshes", "nodes", "accessors", "materials"})
+    if (doc.contains(key) && doc[key].is_object()) throw SceneError(name + advice);  // 1.0 keeps these by id
+}
+
+// A .gltf (or .glb, its BIN chunk kept) with `json` in place of its JSON.
+std::vector<uint8_t> withJson(std::span<const uint8_t> bytes, bool binary, std::string json) {
+  if (!binary) return {json.begin(), json.end()};
+  while (json.size() % 4 != 0) json.push_back(' ');
+  const std::string_view oldJson = gltfJson(bytes, binary);
+  const size_t rest = 20 + oldJson.size();  // the chunks after JSON
+  std::vector<uint8_t> out(20);
+  auto put = [&](size_t at, uint32_t v) { std::memcpy(out.data() + at, &v, 4); };
+  std::memcpy(out.data(), "glTF", 4);
+  put(4, 2);
+  put(12, uint32_t(json.size()));
+  std::memcpy(out.data() + 16, "JSON", 4);
+  out.insert(out.end(), json.begin(), json.end());
+  if (rest <= bytes.size()) out.insert(out.end(), bytes.begin() + std::ptrdiff_t(rest), bytes.end());
+  put(8, uint32_t(std::min<size_t>(out.size(), UINT32_MAX)));
+  return out;
+}
+
 // File access for a glTF given as bytes: there is no directory to resolve external files in.
 tinygltf::FsCallbacks noFileAccess() {
   tinygltf::FsCallbacks fs{};
@@ -749,7 +921,14 @@ tinygltf::FsCallbacks noFileAccess() {
 Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const std::string& baseDir, LoadWarnings* warnings) {
   if (bytes.size() > UINT_MAX) throw SceneError(name + ": larger than 4 GiB, the most tinygltf reads");
   const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
-  checkImageViews(gltfJson(bytes, binary), name);
+  nlohmann::json doc = nlohmann::json::parse(gltfJson(bytes, binary), nullptr, /*allow_exceptions=*/false);
+  rejectGltf1(doc, bytes, binary, name);
+  checkImageViews(doc, name);
+  std::vector<uint8_t> rewritten;  // the file as tinygltf can read it, when it is compressed
+  if (prepareCompressedJson(doc)) {
+    rewritten = withJson(bytes, binary, doc.dump());
+    bytes = rewritten;
+  }
   tinygltf::TinyGLTF loader;
   tinygltf::Model model;
   loader.SetImageLoader(loadImageNamingTheFile, nullptr);
@@ -768,6 +947,11 @@ Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const s
     throw SceneError(name + ": " + (err.empty() ? "not a valid glTF file" : err));
   }
   if (warnings != nullptr && !warn.empty()) warnings->messages.push_back(name + ": " + warn);
+  try {
+    decodeMeshoptBufferViews(model, kMaxDecodedViewBytes);
+  } catch (const DecodeError& e) {
+    throw SceneError(name + ": " + e.what());
+  }
   Scene scene;
   scene.name = std::filesystem::path(name).stem().string();
   GltfReader reader(name, model, scene, warnings);

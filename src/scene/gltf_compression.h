@@ -1,0 +1,55 @@
+// Compressed glTF geometry: KHR_draco_mesh_compression primitives (Debian's libdraco) and
+// EXT_meshopt_compression buffer views (Debian's libmeshoptimizer). Both decode from bytes a hostile
+// file controls: every size is checked before anything is allocated or read.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace tinygltf {
+class Model;
+}
+
+namespace rtwave {
+
+// What a decoder could not do, without the file's name (the loader adds it and the primitive).
+class DecodeError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// One decoded attribute: `components` floats per point, integers mapped to [0, 1] / [-1, 1] when
+// `normalized` asked for it.
+struct DecodedAttribute {
+  int components = 0;
+  std::vector<float> values;
+};
+
+struct DecodedMesh {
+  uint32_t points = 0;
+  std::vector<uint32_t> indices;                         // 3 per triangle, each < points
+  std::map<std::string, DecodedAttribute> attributes;    // by glTF name: POSITION, NORMAL, ...
+};
+
+// Decodes a Draco mesh. `attributeIds` maps glTF attribute names to the Draco unique ids the extension
+// gives; `normalized` says which of them the file's accessors declare as normalized integers.
+DecodedMesh decodeDracoMesh(std::span<const uint8_t> bytes, const std::map<std::string, int>& attributeIds,
+                            const std::map<std::string, bool>& normalized);
+
+// Rewrites what tinygltf (which knows neither extension) would refuse in a compressed file: buffers
+// that only exist as EXT_meshopt_compression fallbacks (no uri) get a 4-byte data uri, and Draco
+// primitives lose their indices accessor, which has no buffer view (Draco gives the faces). Returns
+// whether `doc` was changed.
+bool prepareCompressedJson(nlohmann::json& doc);
+
+// Replaces each EXT_meshopt_compression (or KHR_meshopt_compression) buffer view's bytes with the
+// decoded ones, in a buffer of its own. `maxBytes` bounds what one view may decode to.
+void decodeMeshoptBufferViews(tinygltf::Model& model, uint64_t maxBytes);
+
+}  // namespace rtwave

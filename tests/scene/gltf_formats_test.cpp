@@ -1,0 +1,267 @@
+// glTF as real assets come: triangle strips and fans, Draco- and meshopt-compressed geometry, and the
+// files rtwave refuses (glTF 1.0, nothing but points and lines) with a plain reason.
+#include <gtest/gtest.h>
+
+#include <meshoptimizer.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "rtwave/error.h"
+#include "rtwave/loaders.h"
+#include "support/test_paths.h"
+
+namespace rtwave {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct WorldTriangle {
+  Vec3 a, b, c;
+};
+
+std::vector<WorldTriangle> worldTriangles(const Scene& scene) {
+  std::vector<WorldTriangle> out;
+  for (const Instance& inst : scene.instances) {
+    const Mesh& m = scene.meshes[inst.mesh];
+    for (size_t t = 0; t < m.triangleCount(); ++t)
+      out.push_back({inst.objectToWorld.transformPoint(m.positions[m.indices[3 * t]]),
+                     inst.objectToWorld.transformPoint(m.positions[m.indices[3 * t + 1]]),
+                     inst.objectToWorld.transformPoint(m.positions[m.indices[3 * t + 2]])});
+  }
+  return out;
+}
+
+// How many of `triangles` contain p (projected along `axis`, the plane's normal), counting only those
+// wound like `normal`; -1 if one is wound the other way.
+int coverage(const std::vector<WorldTriangle>& triangles, Vec3 p, Vec3 normal) {
+  int n = 0;
+  for (const WorldTriangle& t : triangles) {
+    const Vec3 w = cross(t.b - t.a, t.c - t.a);
+    if (dot(w, normal) < 0) return -1;
+    const float d0 = dot(cross(t.b - t.a, p - t.a), w), d1 = dot(cross(t.c - t.b, p - t.b), w), d2 = dot(cross(t.a - t.c, p - t.c), w);
+    if (d0 > 0 && d1 > 0 && d2 > 0) ++n;
+  }
+  return n;
+}
+
+TEST(GltfFormats, EveryTriangleModeOfTheAssetGeneratorSetIsTheSameSquare) {
+  const fs::path dir = test::kModels / "glTF2/glTF-Asset-Generator/Mesh_PrimitiveMode";
+  // 06 is the plain triangle list; 04/11 strips, 05/12 fans, 13-15 indexed lists of each index type.
+  const Scene reference = loadScene((dir / "Mesh_PrimitiveMode_06.gltf").string());
+  const std::vector<WorldTriangle> want = worldTriangles(reference);
+  ASSERT_EQ(want.size(), 2u);
+  const Vec3 normal = normalize(cross(want[0].b - want[0].a, want[0].c - want[0].a));
+  Aabb box;
+  for (const WorldTriangle& t : want) box.grow(t.a), box.grow(t.b), box.grow(t.c);
+  for (const char* name : {"04", "05", "11", "12", "13", "14", "15"}) {
+    const fs::path file = dir / ("Mesh_PrimitiveMode_" + std::string(name) + ".gltf");
+    LoadWarnings warnings;
+    const Scene scene = loadScene(file.string(), &warnings);
+    const std::vector<WorldTriangle> got = worldTriangles(scene);
+    EXPECT_EQ(got.size(), want.size()) << file;
+    EXPECT_TRUE(warnings.messages.empty()) << file << ": " << warnings.messages.front();
+    // Sample the square's bounding box: every point covered once where the reference covers it,
+    // by triangles wound the same way.
+    size_t inside = 0;
+    for (int i = 0; i < 40; ++i)
+      for (int j = 0; j < 40; ++j) {
+        const Vec3 e = box.hi - box.lo;
+        // The square's plane holds two of the box's axes; the third has no extent.
+        const Vec3 u = e.x > 0 ? Vec3{e.x, 0, 0} : Vec3{0, e.y, 0}, v = e.z > 0 ? Vec3{0, 0, e.z} : Vec3{0, e.y, 0};
+        // Offsets keep the points off the square's diagonals, where the triangulations differ.
+        const Vec3 p = box.lo + u * ((i + 0.31f) / 40.0f) + v * ((j + 0.17f) / 40.0f);
+        const int expected = coverage(want, p, normal);
+        inside += expected > 0;
+        ASSERT_EQ(coverage(got, p, normal), expected) << file << " at " << i << "," << j;
+      }
+    EXPECT_EQ(inside, 1600u);
+  }
+}
+
+TEST(GltfFormats, PointsAndLinesOnlyFailWithTheReason) {
+  const fs::path dir = test::kModels / "glTF2/glTF-Asset-Generator/Mesh_PrimitiveMode";
+  const struct {
+    const char* file;
+    const char* mode;
+  } cases[] = {{"Mesh_PrimitiveMode_00.gltf", "POINTS (mode 0)"}, {"Mesh_PrimitiveMode_01.gltf", "LINES (mode 1)"},
+               {"Mesh_PrimitiveMode_02.gltf", "LINE_LOOP (mode 2)"}, {"Mesh_PrimitiveMode_10.gltf", "LINE_STRIP (mode 3)"}};
+  for (const auto& c : cases) {
+    try {
+      loadScene((dir / c.file).string());
+      ADD_FAILURE() << c.file << " loaded";
+    } catch (const SceneError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("no triangle meshes"), std::string::npos) << what;
+      EXPECT_NE(what.find(c.mode), std::string::npos) << what;
+      EXPECT_NE(what.find(c.file), std::string::npos) << what;
+    }
+  }
+}
+
+TEST(GltfFormats, GltfOneIsRefusedByName) {
+  for (const char* file : {"glTF/BoxTextured-glTF/BoxTextured.gltf", "glTF/BoxTextured-glTF-Binary/BoxTextured.glb",
+                           "glTF/TwoBoxes/TwoBoxes.gltf", "glTF/CesiumMilkTruck/CesiumMilkTruck.gltf"}) {
+    try {
+      loadScene((test::kModels / file).string());
+      ADD_FAILURE() << file << " loaded";
+    } catch (const SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find("glTF 1.0 is not supported"), std::string::npos) << e.what();
+    }
+  }
+}
+
+Aabb worldBounds(const Scene& scene) {
+  Aabb box;
+  for (const WorldTriangle& t : worldTriangles(scene)) box.grow(t.a), box.grow(t.b), box.grow(t.c);
+  return box;
+}
+
+TEST(GltfFormats, DracoCompressedEngineMatchesTheUncompressedOne) {
+  LoadWarnings warnings;
+  const Scene draco = loadScene((test::kModels / "glTF2/draco/2CylinderEngine.gltf").string(), &warnings);
+  const Scene plain = loadScene(test::kCylinderEngine.string());
+  EXPECT_EQ(draco.instances.size(), plain.instances.size());
+  // The Draco encoder dropped the uncompressed file's degenerate triangles (11154 repeat an index;
+  // a few more collapse when positions are quantized): compare what has area.
+  auto area = [](const std::vector<WorldTriangle>& ts) {
+    double sum = 0;
+    size_t withArea = 0;
+    for (const WorldTriangle& t : ts) {
+      const double a = 0.5 * double(length(cross(t.b - t.a, t.c - t.a)));
+      sum += a;
+      withArea += a > 0;
+    }
+    return std::pair{sum, withArea};
+  };
+  const auto [dracoArea, dracoTriangles] = area(worldTriangles(draco));
+  const auto [plainArea, plainTriangles] = area(worldTriangles(plain));
+  EXPECT_NEAR(dracoArea, plainArea, 1e-3 * plainArea);
+  EXPECT_NEAR(double(dracoTriangles), double(plainTriangles), 1e-3 * double(plainTriangles));
+  EXPECT_GT(dracoTriangles, 100000u);
+  const Aabb a = worldBounds(draco), b = worldBounds(plain);
+  const float extent = length(b.hi - b.lo);
+  EXPECT_LT(length(a.lo - b.lo), 1e-3f * extent);  // Draco quantizes positions
+  EXPECT_LT(length(a.hi - b.hi), 1e-3f * extent);
+  for (const Mesh& m : draco.meshes) EXPECT_EQ(m.normals.size(), m.positions.size());
+  for (const std::string& w : warnings.messages) EXPECT_EQ(w.find("draco"), std::string::npos) << w;
+}
+
+// ---- EXT_meshopt_compression: a small mesh encoded here with meshoptimizer's own encoder ----
+
+std::string base64(const std::vector<uint8_t>& bytes) {
+  static const char* digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (size_t i = 0; i < bytes.size(); i += 3) {
+    const uint32_t n = (uint32_t(bytes[i]) << 16) | (i + 1 < bytes.size() ? uint32_t(bytes[i + 1]) << 8 : 0) |
+                       (i + 2 < bytes.size() ? bytes[i + 2] : 0);
+    out += digits[(n >> 18) & 63];
+    out += digits[(n >> 12) & 63];
+    out += i + 1 < bytes.size() ? digits[(n >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? digits[n & 63] : '=';
+  }
+  return out;
+}
+
+template <typename T>
+std::vector<uint8_t> bytesOf(const std::vector<T>& v) {
+  std::vector<uint8_t> out(v.size() * sizeof(T));
+  std::memcpy(out.data(), v.data(), out.size());
+  return out;
+}
+
+struct GridMesh {
+  std::vector<float> positions;  // xyz per vertex
+  std::vector<uint32_t> indices;
+};
+
+GridMesh grid(int n) {
+  GridMesh g;
+  for (int y = 0; y <= n; ++y)
+    for (int x = 0; x <= n; ++x) g.positions.insert(g.positions.end(), {float(x) / n, float(y) / n, 0.1f * float((x * 7 + y * 3) % 5)});
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      const uint32_t a = uint32_t(y * (n + 1) + x), b = a + 1, c = a + uint32_t(n) + 1, d = c + 1;
+      g.indices.insert(g.indices.end(), {a, b, d, a, d, c});
+    }
+  return g;
+}
+
+// The grid as a .gltf whose views are meshopt-compressed (`indexMode` TRIANGLES or INDICES), with the
+// fallback buffer the extension describes (no uri). `corrupt` truncates the compressed vertices.
+std::string meshoptGltf(const GridMesh& g, const std::string& indexMode, bool corrupt = false) {
+  const size_t vertices = g.positions.size() / 3;
+  std::vector<uint8_t> v(meshopt_encodeVertexBufferBound(vertices, 12));
+  v.resize(meshopt_encodeVertexBuffer(v.data(), v.size(), g.positions.data(), vertices, 12));
+  std::vector<uint8_t> i(meshopt_encodeIndexBufferBound(g.indices.size(), vertices));
+  i.resize(indexMode == "TRIANGLES" ? meshopt_encodeIndexBuffer(i.data(), i.size(), g.indices.data(), g.indices.size())
+                                    : meshopt_encodeIndexSequence(i.data(), i.size(), g.indices.data(), g.indices.size()));
+  if (corrupt) v.resize(v.size() / 2);
+  std::vector<uint8_t> compressed = v;
+  while (compressed.size() % 4) compressed.push_back(0);
+  const size_t indexOffset = compressed.size();
+  compressed.insert(compressed.end(), i.begin(), i.end());
+  const size_t vertexBytes = vertices * 12, indexBytes = g.indices.size() * 4;
+  return R"({"asset": {"version": "2.0"}, "extensionsUsed": ["EXT_meshopt_compression"],
+    "extensionsRequired": ["EXT_meshopt_compression"],
+    "buffers": [{"byteLength": )" + std::to_string(compressed.size()) + R"(, "uri": "data:application/octet-stream;base64,)" +
+         base64(compressed) + R"("},
+                {"byteLength": )" + std::to_string(vertexBytes + indexBytes) + R"(, "extensions": {"EXT_meshopt_compression": {"fallback": true}}}],
+    "bufferViews": [
+      {"buffer": 1, "byteOffset": 0, "byteLength": )" + std::to_string(vertexBytes) + R"(, "byteStride": 12,
+       "extensions": {"EXT_meshopt_compression": {"buffer": 0, "byteOffset": 0, "byteLength": )" + std::to_string(v.size()) +
+         R"(, "byteStride": 12, "count": )" + std::to_string(vertices) + R"(, "mode": "ATTRIBUTES"}}},
+      {"buffer": 1, "byteOffset": )" + std::to_string(vertexBytes) + R"(, "byteLength": )" + std::to_string(indexBytes) + R"(,
+       "extensions": {"EXT_meshopt_compression": {"buffer": 0, "byteOffset": )" + std::to_string(indexOffset) + R"(, "byteLength": )" +
+         std::to_string(i.size()) + R"(, "byteStride": 4, "count": )" + std::to_string(g.indices.size()) + R"(, "mode": ")" + indexMode +
+         R"("}}}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": )" + std::to_string(vertices) + R"(, "type": "VEC3",
+                   "min": [0, 0, 0], "max": [1, 1, 0.4]},
+                  {"bufferView": 1, "componentType": 5125, "count": )" + std::to_string(g.indices.size()) + R"(, "type": "SCALAR"}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+    "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0})";
+}
+
+Scene loadText(const std::string& text, const std::string& name) {
+  return loadGltfFromMemory({reinterpret_cast<const uint8_t*>(text.data()), text.size()}, name);
+}
+
+TEST(GltfFormats, MeshoptCompressedViewsDecodeToTheOriginalMesh) {
+  const GridMesh g = grid(12);
+  for (const char* mode : {"TRIANGLES", "INDICES"}) {
+    const Scene scene = loadText(meshoptGltf(g, mode), "meshopt.gltf");
+    ASSERT_EQ(scene.meshes.size(), 1u) << mode;
+    const Mesh& m = scene.meshes[0];
+    ASSERT_EQ(m.positions.size(), g.positions.size() / 3) << mode;
+    for (size_t k = 0; k < m.positions.size(); ++k) {
+      EXPECT_EQ(m.positions[k].x, g.positions[3 * k]);
+      EXPECT_EQ(m.positions[k].y, g.positions[3 * k + 1]);
+      EXPECT_EQ(m.positions[k].z, g.positions[3 * k + 2]);
+    }
+    // TRIANGLES may start a triangle at another corner (same winding); compare each rotated to its
+    // smallest index first.
+    auto canonical = [](std::vector<uint32_t> v) {
+      for (size_t t = 0; t + 2 < v.size(); t += 3)
+        while (v[t] > v[t + 1] || v[t] > v[t + 2]) std::rotate(v.begin() + std::ptrdiff_t(t), v.begin() + std::ptrdiff_t(t) + 1, v.begin() + std::ptrdiff_t(t) + 3);
+      return v;
+    };
+    EXPECT_EQ(canonical(m.indices), canonical(g.indices)) << mode;
+    if (std::string(mode) == "INDICES") EXPECT_EQ(m.indices, g.indices);
+  }
+}
+
+TEST(GltfFormats, MalformedMeshoptDataIsAnErrorNamingTheView) {
+  try {
+    loadText(meshoptGltf(grid(12), "TRIANGLES", /*corrupt=*/true), "broken-meshopt.gltf");
+    ADD_FAILURE() << "loaded";
+  } catch (const SceneError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("broken-meshopt.gltf: buffer view 0 (meshopt)"), std::string::npos) << what;
+  }
+}
+
+}  // namespace
+}  // namespace rtwave
