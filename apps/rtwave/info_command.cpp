@@ -1,20 +1,23 @@
-// rtwave info: the adapter (name, vendor, backend, type), its features and limits, and what the
-// device rtwave creates on it gets.
+// rtwave info: the WebGPU adapter (name, vendor, backend, type), its features and limits, and what
+// the device rtwave creates on it gets. rtwave info SCENE: what a scene holds, without a GPU.
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <sstream>
 #include <string>
 
 #include "commands.h"
 #include "gpu/device.h"
 #include "gpu/limits.h"
 #include "gpu/strings.h"
+#include "rtwave/loaders.h"
 
 namespace rtwave::cli {
 
 namespace {
 
-void printInfo(const gpu::Device& device) {
+void printAdapterInfo(const gpu::Device& device) {
   const gpu::AdapterInfo& a = device.adapterInfo();
   std::cout << "adapter:      " << a.name() << "\n"
             << "vendor:       " << a.vendor << " (0x" << std::hex << a.vendorId << ")" << std::dec << "\n"
@@ -38,19 +41,95 @@ void printInfo(const gpu::Device& device) {
   for (const std::string& note : device.limitNotes()) std::cout << "note: " << note << "\n";
 }
 
+// Nine significant digits: a float printed so it reads back as the same float.
+std::string vec(Vec3 v) {
+  std::ostringstream out;
+  out << std::setprecision(9) << v.x << "," << v.y << "," << v.z;
+  return out.str();
+}
+
+// The camera as `--camera` takes it, so it can be copied, changed and passed back.
+std::string cameraOption(const Camera& c) {
+  std::ostringstream out;
+  out << vec(c.eye) << "," << vec(c.target) << "," << vec(c.up) << "," << std::setprecision(9) << c.fovYDegrees;
+  return out.str();
+}
+
+void printSceneInfo(const std::string& name) {
+  LoadWarnings warnings;
+  const Scene scene = loadScene(name, &warnings);
+  std::cout << "scene:        " << name << "\n"
+            << "meshes:       " << scene.meshes.size() << " (" << scene.meshTriangleCount() << " triangles)\n"
+            << "instances:    " << scene.instances.size() << " (" << scene.instancedTriangleCount() << " triangles placed)\n";
+  size_t emissive = 0, masked = 0, blended = 0, metallic = 0, normalMapped = 0, textured = 0;
+  for (const Material& m : scene.materials) {
+    emissive += m.emits();
+    masked += m.alphaMode == AlphaMode::Mask;
+    blended += m.alphaMode == AlphaMode::Blend;
+    metallic += m.metallic > 0;
+    normalMapped += m.normalTexture >= 0;
+    textured += m.baseColorTexture >= 0;
+  }
+  std::cout << "materials:    " << scene.materials.size() << " (" << textured << " textured, " << metallic << " metallic, "
+            << emissive << " emissive, " << masked << " alpha-masked, " << blended << " alpha-blended, " << normalMapped
+            << " normal-mapped)\n";
+  uint64_t texels = 0;
+  for (const Texture& t : scene.textures)
+    if (!t.mips.empty()) texels += uint64_t(t.mips[0].width) * t.mips[0].height;
+  std::cout << "textures:     " << scene.textures.size() << " (" << texels << " texels at full size)\n";
+  for (size_t i = 0; i < scene.textures.size() && i < 16; ++i) {
+    const Texture& t = scene.textures[i];
+    if (t.mips.empty()) continue;
+    std::cout << "  " << (t.name.empty() ? "texture " + std::to_string(i) : t.name) << ": " << t.mips[0].width << "x"
+              << t.mips[0].height << (t.srgb ? " sRGB" : " linear") << "\n";
+  }
+  if (scene.textures.size() > 16) std::cout << "  ... and " << scene.textures.size() - 16 << " more\n";
+  std::map<PunctualLight::Type, size_t> lights;
+  for (const PunctualLight& l : scene.lights) ++lights[l.type];
+  std::cout << "lights:       sun " << (scene.sun.enabled ? "towards " + vec(normalize(scene.sun.direction)) : std::string("off"))
+            << "; environment "
+            << (scene.environment.map.empty() ? "uniform " + vec(scene.environment.color * scene.environment.intensity)
+                                              : "map " + std::to_string(scene.environment.map.width) + "x" +
+                                                    std::to_string(scene.environment.map.height))
+            << "; " << lights[PunctualLight::Type::Point] << " point, " << lights[PunctualLight::Type::Spot] << " spot, "
+            << lights[PunctualLight::Type::Directional] << " directional; " << emissive << " emissive materials\n";
+  const Aabb b = scene.worldBounds();
+  const Vec3 size = b.hi - b.lo;
+  std::cout << "bounds:       " << vec(b.lo) << " .. " << vec(b.hi) << " (size " << vec(size) << ")";
+  const float largest = std::max({size.x, size.y, size.z});
+  // glTF's unit is the metre: a model hundreds of units across was most likely made in centimetres
+  // or millimetres.
+  if (largest > 200) std::cout << "; " << largest << " units across: in metres that is large (a model in mm or cm?)";
+  std::cout << "\n"
+            << "camera:       --camera " << cameraOption(scene.camera)
+            << (scene.cameraFramesBounds ? "  (none in the file: placed to frame the bounds)" : "") << "\n";
+  if (warnings.messages.empty()) std::cout << "warnings:     none\n";
+  else std::cout << "warnings:     " << warnings.messages.size() << "\n";
+  for (const std::string& w : warnings.messages) std::cout << "  " << w << "\n";
+}
+
 }  // namespace
 
 Command addInfoCommand(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand("info", "Print the WebGPU adapter, its features and its limits");
+  CLI::App* cmd = app.add_subcommand(
+      "info", "Print the WebGPU adapter, its features and its limits; or, given a SCENE, what the scene holds (no GPU needed)");
   auto adapter = std::make_shared<std::string>();
+  auto scene = std::make_shared<std::string>();
+  cmd->add_option("scene", *scene,
+                  "triangle, cubes:N, atrium or a .gltf/.glb/.obj file: print its meshes, triangles, instances, materials, "
+                  "textures, lights, world bounds, default camera (in --camera form) and the loader's warnings");
   cmd->add_option("--adapter", *adapter,
                   "cpu, gpu, or a substring of the adapter name (default: $RTWAVE_ADAPTER, else a GPU "
                   "if present, else the CPU adapter)")
       ->option_text("cpu|gpu|NAME");
-  return {cmd, [adapter] {
+  return {cmd, [adapter, scene] {
+            if (!scene->empty()) {
+              printSceneInfo(*scene);
+              return 0;
+            }
             gpu::DeviceOptions options;
             options.adapter = *adapter;
-            printInfo(gpu::Device::create(options));
+            printAdapterInfo(gpu::Device::create(options));
             return 0;
           }};
 }

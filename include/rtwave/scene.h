@@ -141,6 +141,7 @@ struct Scene {
   Environment environment;
   std::vector<PunctualLight> lights;
   Camera camera;                    // the scene's default view
+  bool cameraFramesBounds = false;  // `camera` was placed to frame the world bounds (the file has none)
 
   // Triangles in the meshes (each mesh once).
   [[nodiscard]] size_t meshTriangleCount() const;

@@ -957,6 +957,7 @@ Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const s
   GltfReader reader(name, model, scene, warnings);
   reader.read();
   scene.camera = reader.camera().value_or(defaultCameraFor(scene));
+  scene.cameraFramesBounds = !reader.camera().has_value();
   return scene;
 }
 

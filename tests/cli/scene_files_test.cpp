@@ -2,6 +2,8 @@
 // trace, and `rtwave info SCENE` to look at one before rendering it.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "cli/cli_support.h"
 #include "support/test_paths.h"
 
@@ -33,6 +35,60 @@ TEST_F(Cli, UnsupportedGltfSaysWhyInOneLine) {
     EXPECT_EQ(ownLines(r.output), 1u) << r.output;
     EXPECT_NE(r.output.find(c.file + ": " + c.expect), std::string::npos) << r.output;
   }
+}
+
+// The value after "label:" on its line of `text`.
+std::string field(const std::string& text, const std::string& label) {
+  const size_t at = text.find(label + ":");
+  if (at == std::string::npos) return {};
+  const size_t begin = text.find_first_not_of(' ', at + label.size() + 1), end = text.find('\n', at);
+  return text.substr(begin, end - begin);
+}
+
+TEST_F(Cli, InfoDescribesASceneAndItsCameraRoundTrips) {
+  const std::string fern = std::string(RTWAVE_SOURCE_DIR) + "/examples/assets/fern.gltf";
+  const Result r = run("info " + fern);
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(field(r.output, "meshes"), "1 (20 triangles)") << r.output;
+  EXPECT_EQ(field(r.output, "instances"), "1 (20 triangles placed)") << r.output;
+  EXPECT_NE(field(r.output, "materials").find("2 (2 textured"), std::string::npos) << r.output;
+  EXPECT_NE(field(r.output, "materials").find("1 alpha-masked"), std::string::npos) << r.output;
+  EXPECT_EQ(field(r.output, "textures").substr(0, 1), "2") << r.output;
+  EXPECT_NE(field(r.output, "bounds").find("-3,0,-3 .. 3,"), std::string::npos) << r.output;
+  EXPECT_EQ(field(r.output, "warnings"), "none") << r.output;
+  // The printed camera, passed back, renders exactly the default view.
+  const std::string camera = field(r.output, "camera");
+  ASSERT_EQ(camera.rfind("--camera ", 0), 0u) << r.output;
+  const std::string common = "render " + fern + " --program triangle --size 32x24 ";
+  ASSERT_EQ(run(common + "-o " + path("default.pfm")).exitCode, 0);
+  const Result again = run(common + camera.substr(0, camera.find("  ")) + " -o " + path("printed.pfm"));
+  ASSERT_EQ(again.exitCode, 0) << again.output;
+  EXPECT_EQ(readAll(path("default.pfm")), readAll(path("printed.pfm")));
+}
+
+TEST_F(Cli, InfoNamesAGuessedCameraLargeUnitsAndTheLoadersWarnings) {
+  Result r = run("info " + (test::kModels / "OBJ/spider.obj").string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(field(r.output, "camera").find("placed to frame the bounds"), std::string::npos) << r.output;
+  r = run("info " + test::kCylinderEngine.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(field(r.output, "bounds").find("a model in mm or cm?"), std::string::npos) << r.output;
+  EXPECT_EQ(field(r.output, "camera").find("placed"), std::string::npos) << "the file has a camera\n" << r.output;
+  // Mesh_PrimitiveMode_03 has a line strip beside nothing else: an error. A file with triangles and
+  // a skipped line primitive lists the warning.
+  r = run("info " + kPrimitiveModes + "/Mesh_PrimitiveMode_03.gltf");
+  EXPECT_EQ(r.exitCode, 1) << r.output;
+  EXPECT_EQ(ownLines(r.output), 1u) << r.output;
+  std::ofstream(path("mixed.gltf")) << R"({"asset": {"version": "2.0"},
+    "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}, {"attributes": {"POSITION": 0}, "mode": 1}]}],
+    "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0})";
+  r = run("info " + path("mixed.gltf"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(field(r.output, "warnings"), "1") << r.output;
+  EXPECT_NE(r.output.find("LINES (mode 1), not triangles; skipped"), std::string::npos) << r.output;
 }
 
 }  // namespace
