@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -32,10 +33,18 @@ std::string utcNow() {
 }
 
 int runBench(const BenchOptions& o) {
-  FrameSetup s = prepareFrame(o.frame);
+  std::optional<StatusLine> status(std::in_place);
+  FrameSetup s = prepareFrame(o.frame, *status);
   Renderer renderer(s.device, *s.program, *s.gpuScene, {s.width, s.height});
-  renderFirstFrame(renderer, s.camera, s.programName);  // compiles the pipelines before anything is timed
-  const FrameTimings t = measureFrames(renderer, s.camera, o.warmup, o.frames);
+  showStageProgress(renderer, *status, /*firstFrameOnly=*/true);  // measured frames stay one submit each
+  status->set("first frame (not measured)");
+  renderer.renderFrame(s.camera);  // the driver compiles the pipelines here, before anything is timed
+  renderer.waitFrame();
+  const FrameTimings t = measureFrames(renderer, s.camera, o.warmup, o.frames, [&](uint32_t frame, bool warmup) {
+    status->set(warmup ? "warm-up frame " + std::to_string(frame + 1) + "/" + std::to_string(o.warmup)
+                       : "measuring frame " + std::to_string(frame + 1) + "/" + std::to_string(o.frames));
+  });
+  status.reset();
   const gpu::AdapterInfo& adapter = s.device.adapterInfo();
   std::cout << "adapter: " << adapter.name() << " (" << gpu::backendName(adapter.backend) << ", "
             << gpu::adapterTypeName(adapter.type) << ")\n"

@@ -6,10 +6,10 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "programs/builtin_programs.h"
-#include "slow_notice.h"
 
 namespace rtwave::cli {
 
@@ -98,6 +98,7 @@ void writeImage(const std::string& path, uint32_t width, uint32_t height, const 
 }
 
 void warnAboutLostRays(const FrameStats& stats, const WavefrontProgram& program) {
+  if (stats.primary == 0 || stats.pastMaxDepth > 0 || stats.overflowed > 0) StatusLine::clear();
   if (stats.primary == 0)
     std::cerr << "rtwave: warning: " << program.file() << ": raygen emitted no rays (rtEmitPrimaryRay); the image is only what "
               << "raygen accumulated\n";
@@ -246,7 +247,7 @@ std::string defaultProgramFor(const std::string& scene) {
 
 }  // namespace
 
-FrameSetup prepareFrame(const FrameOptions& o, const std::string* sourceOverride) {
+FrameSetup prepareFrame(const FrameOptions& o, StatusLine& status, const std::string* sourceOverride) {
   const auto [width, height] = parseSize(o.size);
   std::string source, file;
   uint32_t maxDepth = 0;  // the program's own (`// rtwave: max-depth N`, else kDefaultMaxDepth)
@@ -279,33 +280,43 @@ FrameSetup prepareFrame(const FrameOptions& o, const std::string* sourceOverride
   // exit handlers (lavapipe's among them) would wait for them.
   deviceOptions.onGpuTimeout = [](const std::string& message) {
     std::fflush(stdout);
+    StatusLine::clear();
     std::fprintf(stderr, "rtwave: %s\n", message.c_str());
     std::_Exit(1);
   };
+  status.set("opening the WebGPU device");
   FrameSetup s{gpu::Device::create(deviceOptions), {}, {}, nullptr, nullptr, file, {}, width, height};
+  status.set("loading " + o.scene);
   LoadWarnings warnings;
   s.scene = loadScene(o.scene, &warnings);
+  if (!warnings.messages.empty()) StatusLine::clear();
   for (const std::string& w : warnings.messages) std::cerr << "rtwave: warning: " << w << "\n";
   applyLighting(o, s.scene);
+  status.set("building the BVHs of " + std::to_string(s.scene.meshes.size()) + " meshes (" +
+             std::to_string(s.scene.meshTriangleCount()) + " triangles)");
   s.accel = buildSceneAccel(s.scene);
+  status.set("uploading the scene");
   s.gpuScene = std::make_unique<GpuScene>(s.device, s.scene, s.accel);
+  if (!s.gpuScene->notes().empty()) StatusLine::clear();
   for (const std::string& note : s.gpuScene->notes()) std::cerr << "rtwave: note: " << note << "\n";
-  {
-    SlowNotice notice("compiling the pipelines of " + file + "...");
-    const ExecutionMode mode = o.mode == "megakernel" ? ExecutionMode::Megakernel : ExecutionMode::Wavefront;
-    s.program = std::make_unique<WavefrontProgram>(s.device, ProgramDesc{source, file, maxDepth, true, mode});
-  }
+  status.set("compiling the pipelines of " + file);
+  const ExecutionMode mode = o.mode == "megakernel" ? ExecutionMode::Megakernel : ExecutionMode::Wavefront;
+  s.program = std::make_unique<WavefrontProgram>(s.device, ProgramDesc{source, file, maxDepth, true, mode});
   s.camera = parseCamera(o.camera, s.scene.camera);
   s.camera.aperture = o.aperture;
   s.camera.focusDistance = o.focusDistance;
   return s;
 }
 
-void renderFirstFrame(Renderer& renderer, const Camera& camera, const std::string& programFile) {
-  SlowNotice notice("the first frame of " + programFile +
-                    " is still running: a CPU adapter compiles each pipeline when it first runs...");
-  renderer.renderFrame(camera);
-  renderer.waitFrame();
+void showStageProgress(Renderer& renderer, StatusLine& status, bool firstFrameOnly) {
+  auto frames = std::make_shared<uint32_t>(0);
+  renderer.setStageProgress(
+      [&status, frames](const std::string& stage, uint32_t done, uint32_t total) {
+        // The first frame is slow on a CPU adapter because the driver compiles each pipeline then.
+        const std::string why = *frames == 0 ? " (the first frame also compiles each pipeline)" : "";
+        if (done == total) ++*frames;
+        status.setDetail("stage " + std::to_string(done) + "/" + std::to_string(total) + " done: " + stage + why);
+      },
+      firstFrameOnly ? std::numeric_limits<double>::infinity() : 1.0);
 }
-
 }  // namespace rtwave::cli

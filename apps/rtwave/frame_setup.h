@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "rtwave/rtwave.h"
+#include "status_line.h"
 
 namespace rtwave::cli {
 
@@ -57,12 +58,13 @@ struct FrameSetup {
 };
 
 // Loads the scene, builds its structures, compiles the program (or `sourceOverride`, at the depth it
-// declares). Throws rtwave::Error with a one-line message.
-FrameSetup prepareFrame(const FrameOptions& options, const std::string* sourceOverride = nullptr);
+// declares), saying on `status` which. Throws rtwave::Error with a one-line message.
+FrameSetup prepareFrame(const FrameOptions& options, StatusLine& status, const std::string* sourceOverride = nullptr);
 
-// renderer.renderFrame + waitFrame for a renderer's first frame, with one line saying so when it takes
-// over 2 s: lavapipe compiles each pipeline when it first runs.
-void renderFirstFrame(Renderer& renderer, const Camera& camera, const std::string& programFile);
+// Shows, as the status line's detail, each stage of the renderer's frames as the GPU finishes it: the
+// first frame's (lavapipe compiles each pipeline when it first runs, inside it), and every frame's when
+// frames take over a second, unless `firstFrameOnly` (benchmarks keep one submit a frame).
+void showStageProgress(Renderer& renderer, StatusLine& status, bool firstFrameOnly = false);
 
 // One warning line each for rays a frame lost: past the program's last round (with the depth to raise),
 // over the ray buffer, or none emitted by raygen at all.

@@ -21,31 +21,14 @@ struct RenderOptions {
   std::string aov;
 };
 
-// "[=====     ] 12/64 samples, 3.1 s left" on one line of stderr, once the render has taken a second,
-// redrawn at most 10 times a second (and once at the end).
-class Progress {
- public:
-  explicit Progress(uint32_t total) : total_(total), start_(std::chrono::steady_clock::now()) {}
-  void update(uint32_t done) {
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    if (elapsed < 1.0 && done < total_) return;
-    if (elapsed < 1.0 && !shown_) return;
-    if (done < total_ && shown_ && elapsed - lastDrawn_ < 0.1) return;
-    shown_ = true;
-    lastDrawn_ = elapsed;
-    const int width = 30, filled = int(width * double(done) / total_);
-    const double left = done ? elapsed / done * (total_ - done) : 0;
-    std::fprintf(stderr, "\r[%s%s] %u/%u samples, %.1f s left ", std::string(size_t(filled), '=').c_str(),
-                 std::string(size_t(width - filled), ' ').c_str(), done, total_, left);
-    if (done == total_) std::fprintf(stderr, "\n");
-  }
-
- private:
-  uint32_t total_;
-  std::chrono::steady_clock::time_point start_;
-  bool shown_ = false;
-  double lastDrawn_ = 0;
-};
+// "[=====     ] 12/64 samples, 3.1 s left".
+std::string sampleBar(uint32_t done, uint32_t total, double elapsedSeconds) {
+  const int width = 30, filled = int(width * double(done) / total);
+  char left[64] = "";
+  if (done > 0) std::snprintf(left, sizeof left, ", %.1f s left", elapsedSeconds / done * (total - done));
+  return "[" + std::string(size_t(filled), '=') + std::string(size_t(width - filled), ' ') + "] " + std::to_string(done) + "/" +
+         std::to_string(total) + " samples" + left;
+}
 
 // AOV floats to a viewable PNG or JPEG: depth as grey (nearest white), normals as 0.5 n + 0.5, ids as colours.
 std::vector<uint8_t> aovToPng(Aov kind, const std::vector<float>& rgba) {
@@ -73,10 +56,11 @@ std::vector<uint8_t> aovToPng(Aov kind, const std::vector<float>& rgba) {
 
 int runRender(const RenderOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
+  StatusLine status;
   if (!o.aov.empty()) {
     const Aov kind = *parseAov(o.aov);
     const std::string source(aovProgramSource());
-    FrameSetup s = prepareFrame(o.frame, &source);
+    FrameSetup s = prepareFrame(o.frame, status, &source);
     gpu::Buffer params = gpu::Buffer::create(s.device, 16, WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst, "aov kind");
     const uint64_t bytes = uint64_t(s.width) * s.height * 16;
     if (bytes > s.device.limits().maxBufferSize)
@@ -90,23 +74,24 @@ int runRender(const RenderOptions& o) {
     gpu::fillWords(s.device, out, 0x7FC00000u);  // NaN: a pixel no stage wrote stays visible
     renderer.setUserBuffer(0, params.get());
     renderer.setUserBufferPerPixel(1, out.get(), 16);
-    renderFirstFrame(renderer, s.camera, s.programName);
+    showStageProgress(renderer, status);
+    status.set("rendering the " + o.aov + " AOV");
+    renderer.renderFrame(s.camera);
+    renderer.waitFrame();
     const std::vector<float> values = gpu::readArray<float>(s.device, out, size_t(s.width) * s.height * 4);
     writeImage(o.output, s.width, s.height, values, kind == Aov::Normal ? 3 : 1,
                [kind](const std::vector<float>& v) { return aovToPng(kind, v); });
   } else {
-    FrameSetup s = prepareFrame(o.frame);
+    FrameSetup s = prepareFrame(o.frame, status);
     Renderer renderer(s.device, *s.program, *s.gpuScene, {s.width, s.height});
-    Progress progress(o.spp);
+    showStageProgress(renderer, status);
+    const auto start = std::chrono::steady_clock::now();
     for (uint32_t i = 0; i < o.spp; ++i) {
-      if (i == 0) {
-        renderFirstFrame(renderer, s.camera, s.programName);
-      } else {
-        renderer.renderFrame(s.camera);
-        renderer.waitFrame();
-      }
-      progress.update(i + 1);
+      status.set(sampleBar(i, o.spp, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()));
+      renderer.renderFrame(s.camera);
+      renderer.waitFrame();
     }
+    status.set(sampleBar(o.spp, o.spp, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()));
     const std::vector<float> image = renderer.readImage();
     warnAboutLostRays(renderer.readStats(), *s.program);
     writeImage(o.output, s.width, s.height, image, 3,

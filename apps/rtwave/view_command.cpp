@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "commands.h"
@@ -79,8 +80,14 @@ std::vector<Instance> animated(const Scene& scene, float seconds) {
 }
 
 int runView(const ViewOptions& o) {
-  FrameSetup s = prepareFrame(o.frame);
+  std::optional<StatusLine> status(std::in_place);
+  FrameSetup s = prepareFrame(o.frame, *status);
   Renderer renderer(s.device, *s.program, *s.gpuScene, {s.width, s.height});
+  showStageProgress(renderer, *status, /*firstFrameOnly=*/true);
+  status->set("first frame");
+  renderer.renderFrame(s.camera);
+  renderer.waitFrame();
+  status.reset();  // from here the HUD reports, once a second
   WindowSurface window(s.device, s.width, s.height, "rtwave " + o.frame.scene);
   FlyCamera fly(s.camera);
   const float speed = std::max(0.5f, length(s.scene.worldBounds().extent()) * 0.15f);  // metres per second

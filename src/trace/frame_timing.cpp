@@ -20,9 +20,11 @@ PassStat summarise(std::string name, std::vector<double> values) {
 
 }  // namespace
 
-FrameTimings measureFrames(Renderer& renderer, const Camera& camera, uint32_t warmup, uint32_t frames) {
+FrameTimings measureFrames(Renderer& renderer, const Camera& camera, uint32_t warmup, uint32_t frames,
+                           const std::function<void(uint32_t frame, bool warmup)>& onFrame) {
   gpu::PassTimer& timer = renderer.timer();
   for (uint32_t i = 0; i < warmup; ++i) {
+    if (onFrame) onFrame(i, true);
     renderer.renderFrame(camera);
     renderer.waitFrame();
     timer.flush();
@@ -36,6 +38,7 @@ FrameTimings measureFrames(Renderer& renderer, const Camera& camera, uint32_t wa
   out.untimedPasses = out.timestamps ? uint32_t(all.size() - names.size()) : 0;
   double wall = 0;
   for (uint32_t i = 0; i < frames; ++i) {
+    if (onFrame) onFrame(i, false);
     const auto start = std::chrono::steady_clock::now();
     renderer.renderFrame(camera);
     renderer.waitFrame();

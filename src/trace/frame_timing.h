@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -26,8 +27,10 @@ struct FrameTimings {
 };
 
 // Renders `warmup` frames, then `frames` frames, waiting for each one's timestamps (flush), and
-// summarises them. The same camera every frame; accumulation continues across them.
-FrameTimings measureFrames(Renderer& renderer, const Camera& camera, uint32_t warmup, uint32_t frames);
+// summarises them. The same camera every frame; accumulation continues across them. `onFrame` (when
+// set) hears of each frame before it is rendered: its index among the warm-up or measured frames.
+FrameTimings measureFrames(Renderer& renderer, const Camera& camera, uint32_t warmup, uint32_t frames,
+                           const std::function<void(uint32_t frame, bool warmup)>& onFrame = {});
 
 // Sum of the medians of passes whose name starts with `prefix` ("TRACE" -> every TRACE round).
 double medianOf(const FrameTimings& t, const std::string& prefix);

@@ -294,13 +294,19 @@ void Renderer::renderFrame(const Camera& camera) {
   // (see renderFrame's contract); `cut` ends one. Recording waits too: lavapipe may block an API call
   // (creating a pipeline) while its queue runs a shader that never ends, so nothing is recorded
   // behind a stage that has not finished.
-  const bool checked = frameIndex_ == 0;
   waitFrame();
+  const bool checked = frameIndex_ == 0 || (stageProgress_ && lastFrameSeconds_ > stagedAfterSeconds_);
+  frameStart_ = std::chrono::steady_clock::now();
+  // Stages a checked frame is cut into: the TLAS build, per tile GENERATE + TRACE and SHADE per round
+  // (or MEGAKERNEL) and RESOLVE.
+  const uint32_t perTile = program_.mode() == ExecutionMode::Megakernel ? 2 : 2 + 2 * program_.maxDepth();
+  const uint32_t stagesTotal = 1 + uint32_t(tiles_.size()) * perTile;
+  uint32_t stagesDone = 0;
   CommandEncoder encoder(device_, "rtwave frame");
   auto cut = [&](const std::string& stage) {
     if (!checked) return;
     device_.submit(encoder.finish());
-    pending_ = PendingWork{stage, device_.submittedWorkDone()};
+    pending_ = PendingWork{stage, device_.submittedWorkDone(), ++stagesDone, stagesTotal};
     waitFrame();
     encoder = CommandEncoder(device_, "rtwave frame");
   };
@@ -387,9 +393,14 @@ void Renderer::renderFrame(const Camera& camera) {
   device_.submit(encoder.finish());
   pending_ = PendingWork{checked ? stageLabel("RESOLVE", {}, tiles_.size() - 1)
                                   : "frame " + std::to_string(frameIndex_) + " (its raygen, closesthit, miss or resolve)",
-                         device_.submittedWorkDone()};
+                         device_.submittedWorkDone(), checked ? stagesTotal : 0, stagesTotal, true};
   ++frameIndex_;
   timer_->submitted();
+}
+
+void Renderer::setStageProgress(StageProgress callback, double stagedAfterSeconds) {
+  stageProgress_ = std::move(callback);
+  stagedAfterSeconds_ = stagedAfterSeconds;
 }
 
 std::string Renderer::stageLabel(std::string_view pass, std::optional<uint32_t> round, size_t tile) const {
@@ -409,6 +420,8 @@ void Renderer::waitFrame() const {
   if (!device_.tryWait(work.done))
     device_.failTimeout(program_.file() + ": " + work.stage + " did not finish within " +
                         gpu::formatSeconds(device_.gpuTimeoutSeconds()) + " (the GPU timeout): an endless loop in a user stage?");
+  if (work.endsFrame) lastFrameSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - frameStart_).count();
+  if (stageProgress_ && work.stagesDone > 0) stageProgress_(work.stage, work.stagesDone, work.stagesTotal);
 }
 
 std::vector<float> Renderer::readImage() const {

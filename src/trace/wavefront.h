@@ -9,6 +9,8 @@
 #pragma once
 
 #include <cstdint>
+#include <chrono>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -136,8 +138,14 @@ class Renderer {
 
   // Records and submits one frame: one sample per pixel, added to the accumulated image. The first
   // frame goes to the queue one stage at a time, so that a stage that never finishes (an endless loop
-  // in user code) can be named; later frames go in one submit.
+  // in user code) can be named; later frames go in one submit (unless stage progress asks otherwise).
   void renderFrame(const Camera& camera);
+  // Called as the GPU finishes each stage of a frame that goes to the queue stage by stage: the first
+  // frame, and later ones when the frame before took over `stagedAfterSeconds` of wall time (so long
+  // frames report progress and short ones stay one submit). `stage` is named as a GPU timeout would
+  // name it; `done` of `total` stages of the frame have finished.
+  using StageProgress = std::function<void(const std::string& stage, uint32_t done, uint32_t total)>;
+  void setStageProgress(StageProgress callback, double stagedAfterSeconds = 1.0);
   // Blocks until the last frame has finished. Throws GpuTimeoutError naming the program's file and
   // the stage still running when the device's GPU timeout passed (the whole frame after the first).
   // readImage, readStats and readRays call it first.
@@ -186,6 +194,8 @@ class Renderer {
   struct PendingWork {
     std::string stage;  // what a timeout names
     WGPUFuture done;
+    uint32_t stagesDone = 0, stagesTotal = 0;  // for StageProgress: stages finished once this one is; 0: not reported
+    bool endsFrame = false;
   };
 
   const gpu::Device& device_;
@@ -205,6 +215,10 @@ class Renderer {
   std::vector<std::string> passNames_;
   // The last submission not yet waited for: renderFrame waits before recording, so there is at most one.
   mutable std::optional<PendingWork> pending_;
+  StageProgress stageProgress_;
+  double stagedAfterSeconds_ = 1.0;
+  std::chrono::steady_clock::time_point frameStart_;
+  mutable double lastFrameSeconds_ = 0;  // wall time from renderFrame to the frame's end
 };
 
 }  // namespace rtwave

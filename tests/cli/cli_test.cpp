@@ -182,6 +182,19 @@ TEST_F(Cli, ProgressRedrawsAtMostTenTimesASecond) {
   EXPECT_LE(double(redraws), 10.0 * seconds + 2) << seconds << " s";
 }
 
+// Long work says what it is doing within a second (loading, compiling, which stage of which sample),
+// and short work says nothing.
+TEST_F(Cli, LongRendersShowProgressWithinASecondAndShortOnesStayQuiet) {
+  const Result slow = run("render atrium --size 320x180 --spp 2 -o " + path("a.png"));
+  ASSERT_EQ(slow.exitCode, 0) << slow.output;
+  EXPECT_NE(slow.output.find("[1 s] "), std::string::npos) << slow.output;
+  EXPECT_NE(slow.output.find(" samples"), std::string::npos) << slow.output;
+  EXPECT_NE(slow.output.find(" done: "), std::string::npos) << "no stage of the first frame was shown\n" << slow.output;
+  const Result quick = run("render triangle --size 8x8 -o " + path("t.png"));
+  ASSERT_EQ(quick.exitCode, 0) << quick.output;
+  EXPECT_EQ(quick.output.find('\r'), std::string::npos) << quick.output;
+}
+
 TEST_F(Cli, HelpListsEveryOptionWithItsDefault) {
   const Result r = run("render --help");
   EXPECT_EQ(r.exitCode, 0);
