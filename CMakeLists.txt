@@ -30,6 +30,7 @@ if(RTWAVE_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)  # coverage feedback from the code under test
 endif()
 
+include(GNUInstallDirs)
 include(cmake/EmbedWgsl.cmake)
 
 # ---- warnings ----
@@ -47,7 +48,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(nlohmann_json REQUIRED)  # tinygltf's JSON parser, also used to check a file before it
 find_package(OpenEXR 3 REQUIRED)      # .exr output
-pkg_check_modules(DRACO REQUIRED IMPORTED_TARGET draco)  # KHR_draco_mesh_compression
+find_package(draco REQUIRED)          # KHR_draco_mesh_compression
 find_package(meshoptimizer REQUIRED)  # EXT_meshopt_compression
 
 # ---- the CPU core: scenes, loaders, acceleration structures, the CPU reference ----
@@ -69,9 +70,14 @@ add_library(rtwave_core STATIC
   src/scene/procedural.cpp
   src/scene/scene.cpp
 )
-target_include_directories(rtwave_core PUBLIC include src)
-target_link_libraries(rtwave_core PRIVATE PkgConfig::STB nlohmann_json::nlohmann_json OpenEXR::OpenEXR PkgConfig::DRACO
-                                          meshoptimizer::meshoptimizer rtwave_warnings)
+# Users see include/ only; src/ holds the internals, which rtwave's own tools, tests and benchmarks
+# reach through rtwave_internal.
+target_include_directories(rtwave_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+                                       PRIVATE src)
+target_link_libraries(rtwave_core PRIVATE $<BUILD_INTERFACE:PkgConfig::STB> nlohmann_json::nlohmann_json OpenEXR::OpenEXR
+                                          draco::draco meshoptimizer::meshoptimizer $<BUILD_INTERFACE:rtwave_warnings>)
+add_library(rtwave_internal INTERFACE)
+target_include_directories(rtwave_internal INTERFACE src)
 
 if(RTWAVE_FUZZ)
   add_subdirectory(fuzz)
@@ -91,7 +97,7 @@ set_target_properties(rtwave_webgpu PROPERTIES IMPORTED_LOCATION "${RTWAVE_WEBGP
 get_filename_component(RTWAVE_WEBGPU_DIR "${RTWAVE_WEBGPU_LIBRARY}" DIRECTORY)
 # Binaries find Dawn through an absolute rpath, so ./build/rtwave runs from any directory.
 set(CMAKE_BUILD_RPATH "${RTWAVE_WEBGPU_DIR}")
-set(CMAKE_INSTALL_RPATH "${RTWAVE_WEBGPU_DIR}")
+
 
 # ---- the library: the GPU layer and the wavefront pipeline over the core ----
 add_library(rtwave STATIC
@@ -124,8 +130,9 @@ rtwave_embed_wgsl(rtwave NAMESPACE rtwave::wgsl FILES
   examples/pathtracer/pathtracer.wgsl
   src/programs/aov.wgsl
 )
-target_include_directories(rtwave PUBLIC include src)
-target_link_libraries(rtwave PUBLIC rtwave_core rtwave_webgpu ${CMAKE_DL_LIBS} PRIVATE rtwave_warnings)
+target_include_directories(rtwave PRIVATE src)
+target_link_libraries(rtwave PUBLIC rtwave_core $<BUILD_INTERFACE:rtwave_webgpu> $<INSTALL_INTERFACE:rtwave::webgpu> ${CMAKE_DL_LIBS}
+                             PRIVATE $<BUILD_INTERFACE:rtwave_warnings>)
 if(RTWAVE_SYSTEM_WEBGPU_HEADER)
   target_compile_definitions(rtwave PUBLIC RTWAVE_SYSTEM_WEBGPU_HEADER)
 endif()
@@ -138,9 +145,12 @@ add_executable(rtwave_cli apps/rtwave/main.cpp apps/rtwave/info_command.cpp apps
                           apps/rtwave/window_surface.cpp apps/rtwave/status_line.cpp)
 rtwave_embed_wgsl(rtwave_cli NAMESPACE rtwave::cli::wgsl FILES apps/rtwave/present.wgsl)
 set_target_properties(rtwave_cli PROPERTIES OUTPUT_NAME rtwave RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
-target_link_libraries(rtwave_cli PRIVATE rtwave CLI11::CLI11 nlohmann_json::nlohmann_json glfw rtwave_warnings)
+target_link_libraries(rtwave_cli PRIVATE rtwave rtwave_internal CLI11::CLI11 nlohmann_json::nlohmann_json glfw rtwave_warnings)
+# Installed, the tool finds Dawn where the package puts it: lib/rtwave beside the libraries.
+set_target_properties(rtwave_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}/rtwave")
 
 add_subdirectory(examples)
+include(cmake/Install.cmake)
 
 if(RTWAVE_BUILD_TESTS)
   enable_testing()

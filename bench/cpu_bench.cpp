@@ -12,7 +12,7 @@
 #include <thread>
 #include <vector>
 
-#include "accel/scene_accel.h"
+#include "rtwave/accel/scene_accel.h"
 #include "cpu_timing.h"
 #include "cpu/reference_tracer.h"
 #include "rtwave/loaders.h"

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "accel/alpha_coverage.h"
+#include "rtwave/accel/alpha_coverage.h"
 #include "cpu/intersect.h"
 #include "rtwave/scene.h"
 

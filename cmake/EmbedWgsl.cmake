@@ -39,5 +39,5 @@ namespace ${ARG_NAMESPACE} {
 ${decls}}  // namespace ${ARG_NAMESPACE}
 ")
   target_sources(${target} PRIVATE ${sources})
-  target_include_directories(${target} PUBLIC "${out_dir}")
+  target_include_directories(${target} PUBLIC "$<BUILD_INTERFACE:${out_dir}>")
 endfunction()

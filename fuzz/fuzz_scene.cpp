@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "accel/scene_accel.h"
+#include "rtwave/accel/scene_accel.h"
 #include "rtwave/error.h"
 #include "rtwave/loaders.h"
 

@@ -14,7 +14,7 @@ rtwave_embed_wgsl(rtwave_gpu_tests NAMESPACE rtwave::test_wgsl FILES
   gpu/kernels/emit_prep_consume.wgsl
   gpu/kernels/busy_loop.wgsl
 )
-target_link_libraries(rtwave_gpu_tests PRIVATE rtwave GTest::gtest GTest::gtest_main rtwave_warnings)
+target_link_libraries(rtwave_gpu_tests PRIVATE rtwave rtwave_internal GTest::gtest GTest::gtest_main rtwave_warnings)
 # Tests pick the CPU adapter unless RTWAVE_ADAPTER says otherwise, so CI and every machine test lavapipe.
 gtest_discover_tests(rtwave_gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
@@ -52,7 +52,7 @@ add_executable(rtwave_scene_tests
 )
 target_include_directories(rtwave_scene_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(rtwave_scene_tests PRIVATE RTWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(rtwave_scene_tests PRIVATE rtwave GTest::gtest GTest::gtest_main meshoptimizer::meshoptimizer rtwave_warnings)
+target_link_libraries(rtwave_scene_tests PRIVATE rtwave rtwave_internal GTest::gtest GTest::gtest_main meshoptimizer::meshoptimizer rtwave_warnings)
 gtest_discover_tests(rtwave_scene_tests DISCOVERY_TIMEOUT 60)
 
 # The wavefront pipeline and its GPU structures, against the CPU reference (lavapipe).
@@ -66,19 +66,19 @@ rtwave_embed_wgsl(rtwave_trace_tests NAMESPACE rtwave::test_wgsl FILES
   trace/kernels/trace_rays.wgsl
 )
 target_include_directories(rtwave_trace_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rtwave_trace_tests PRIVATE rtwave GTest::gtest GTest::gtest_main rtwave_warnings)
+target_link_libraries(rtwave_trace_tests PRIVATE rtwave rtwave_internal GTest::gtest GTest::gtest_main rtwave_warnings)
 gtest_discover_tests(rtwave_trace_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
 # Rendering: the pathtracer program against closed-form answers (lavapipe).
 add_executable(rtwave_render_tests render/pathtracer_test.cpp)
 target_include_directories(rtwave_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rtwave_render_tests PRIVATE rtwave GTest::gtest GTest::gtest_main rtwave_warnings)
+target_link_libraries(rtwave_render_tests PRIVATE rtwave rtwave_internal GTest::gtest GTest::gtest_main rtwave_warnings)
 gtest_discover_tests(rtwave_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
 # The command-line tool, run as a process.
 add_executable(rtwave_cli_tests cli/cli_test.cpp cli/user_program_test.cpp cli/scene_files_test.cpp)
 target_compile_definitions(rtwave_cli_tests PRIVATE RTWAVE_CLI="$<TARGET_FILE:rtwave_cli>" RTWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(rtwave_cli_tests PRIVATE rtwave GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json PkgConfig::STB
+target_link_libraries(rtwave_cli_tests PRIVATE rtwave rtwave_internal GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json PkgConfig::STB
                       OpenEXR::OpenEXR rtwave_warnings)
 target_include_directories(rtwave_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(rtwave_cli_tests rtwave_cli)
@@ -133,3 +133,8 @@ endif()
 
 # Inputs that once crashed or hung a loader (fuzzing finds, hostile files): each must load or fail cleanly.
 target_compile_definitions(rtwave_scene_tests PRIVATE RTWAVE_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/scene/regressions")
+
+# The installed package, used from outside the tree (find_package(rtwave) and pkg-config).
+add_test(NAME install.out_of_tree_consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(install.out_of_tree_consumer PROPERTIES ENVIRONMENT "XDG_RUNTIME_DIR=/tmp" TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "consumer: ok.*consumer: ok.*wrote .*cli.png")

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "commands.h"
-#include "gpu/device.h"
+#include "rtwave/gpu/device.h"
 #include "gpu/limits.h"
 #include "gpu/strings.h"
 #include "rtwave/loaders.h"

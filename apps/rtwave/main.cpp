@@ -9,7 +9,7 @@
 
 #include "commands.h"
 #include "help_formatter.h"
-#include "gpu/shader.h"
+#include "rtwave/gpu/shader.h"
 #include "rtwave/error.h"
 
 namespace {

@@ -14,8 +14,8 @@ extern "C" unsigned long glfwGetX11Window(GLFWwindow* window);
 #include <cstring>
 
 #include "gpu/commands.h"
-#include "gpu/pipeline.h"
-#include "gpu/shader.h"
+#include "rtwave/gpu/pipeline.h"
+#include "rtwave/gpu/shader.h"
 #include "gpu/strings.h"
 #include "rtwave/error.h"
 #include "rtwave_cli_wgsl.h"

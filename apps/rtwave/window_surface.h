@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "gpu/buffer.h"
-#include "gpu/device.h"
-#include "gpu/handle.h"
-#include "image/display.h"
-#include "trace/wavefront.h"
+#include "rtwave/gpu/buffer.h"
+#include "rtwave/gpu/device.h"
+#include "rtwave/gpu/handle.h"
+#include "rtwave/image/display.h"
+#include "rtwave/trace/wavefront.h"
 
 struct GLFWwindow;
 

@@ -15,15 +15,16 @@
 // Plain compute shaders trace rays inline with RayQueryProgram (rtTraceClosest / rtTraceAny).
 #pragma once
 
-#include "accel/scene_accel.h"    // IWYU pragma: export
-#include "gpu/device.h"           // IWYU pragma: export
-#include "gpu/shader.h"           // IWYU pragma: export
-#include "rtwave/camera.h"        // IWYU pragma: export
-#include "rtwave/error.h"         // IWYU pragma: export
-#include "rtwave/loaders.h"       // IWYU pragma: export
-#include "rtwave/scene.h"         // IWYU pragma: export
-#include "image/display.h"        // IWYU pragma: export
-#include "image/image_io.h"       // IWYU pragma: export
-#include "trace/gpu_scene.h"      // IWYU pragma: export
-#include "trace/ray_query.h"      // IWYU pragma: export
-#include "trace/wavefront.h"      // IWYU pragma: export
+#include "rtwave/accel/scene_accel.h"  // IWYU pragma: export
+#include "rtwave/camera.h"             // IWYU pragma: export
+#include "rtwave/error.h"              // IWYU pragma: export
+#include "rtwave/gpu/device.h"         // IWYU pragma: export
+#include "rtwave/gpu/shader.h"         // IWYU pragma: export
+#include "rtwave/image/display.h"      // IWYU pragma: export
+#include "rtwave/image/image_io.h"     // IWYU pragma: export
+#include "rtwave/loaders.h"            // IWYU pragma: export
+#include "rtwave/scene.h"              // IWYU pragma: export
+#include "rtwave/trace/gpu_scene.h"    // IWYU pragma: export
+#include "rtwave/trace/ray_query.h"    // IWYU pragma: export
+#include "rtwave/trace/wavefront.h"    // IWYU pragma: export
+

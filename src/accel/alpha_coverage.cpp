@@ -1,4 +1,4 @@
-#include "accel/alpha_coverage.h"
+#include "rtwave/accel/alpha_coverage.h"
 
 #include <cmath>
 #include <cstring>

@@ -1,4 +1,4 @@
-#include "accel/blas.h"
+#include "rtwave/accel/blas.h"
 
 #include <algorithm>
 #include <array>

@@ -1,4 +1,4 @@
-#include "accel/scene_accel.h"
+#include "rtwave/accel/scene_accel.h"
 
 #include <chrono>
 #include <cstring>

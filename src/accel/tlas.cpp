@@ -1,4 +1,4 @@
-#include "accel/tlas.h"
+#include "rtwave/accel/tlas.h"
 
 #include <algorithm>
 #include <cmath>

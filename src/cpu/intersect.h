@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "accel/bvh_layout.h"
+#include "rtwave/accel/bvh_layout.h"
 #include "rtwave/camera.h"
 
 namespace rtwave::cpu {

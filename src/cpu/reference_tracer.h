@@ -3,7 +3,7 @@
 // against the tightened closest distance), with the watertight triangle test of cpu/intersect.h.
 #pragma once
 
-#include "accel/scene_accel.h"
+#include "rtwave/accel/scene_accel.h"
 #include "cpu/intersect.h"
 
 namespace rtwave::cpu {

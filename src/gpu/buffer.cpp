@@ -1,4 +1,4 @@
-#include "gpu/buffer.h"
+#include "rtwave/gpu/buffer.h"
 
 #include "gpu/commands.h"
 #include "gpu/strings.h"

@@ -1,4 +1,4 @@
-#include "gpu/device.h"
+#include "rtwave/gpu/device.h"
 
 #include <dlfcn.h>
 
@@ -14,7 +14,7 @@
 #include <sstream>
 #include <thread>
 
-#include "gpu/handle.h"
+#include "rtwave/gpu/handle.h"
 #include "gpu/limits.h"
 #include "gpu/strings.h"
 #include "rtwave/error.h"

@@ -1,7 +1,7 @@
 // One list of WGPULimits' fields, used to initialise a request to "undefined" and to print limits.
 #pragma once
 
-#include "gpu/webgpu.h"
+#include "rtwave/gpu/webgpu.h"
 
 // X(type, field): every field of WGPULimits after nextInChain, in declaration order.
 #define RTWAVE_WGPU_LIMITS(X)                          \

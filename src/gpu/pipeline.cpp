@@ -1,4 +1,4 @@
-#include "gpu/pipeline.h"
+#include "rtwave/gpu/pipeline.h"
 
 #include <string>
 #include <vector>

@@ -1,4 +1,4 @@
-#include "gpu/shader.h"
+#include "rtwave/gpu/shader.h"
 
 #include <sstream>
 

@@ -4,7 +4,7 @@
 #include <string>
 #include <string_view>
 
-#include "gpu/webgpu.h"
+#include "rtwave/gpu/webgpu.h"
 
 namespace rtwave::gpu {
 

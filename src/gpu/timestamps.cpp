@@ -1,11 +1,11 @@
-#include "gpu/timestamps.h"
+#include "rtwave/gpu/timestamps.h"
 
 #include <algorithm>
 #include <cstring>
 #include <utility>
 
-#include "gpu/buffer.h"
-#include "gpu/handle.h"
+#include "rtwave/gpu/buffer.h"
+#include "rtwave/gpu/handle.h"
 #include "gpu/strings.h"
 
 namespace rtwave::gpu {

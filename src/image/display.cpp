@@ -1,4 +1,4 @@
-#include "image/display.h"
+#include "rtwave/image/display.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "image/image_io.h"
+#include "rtwave/image/image_io.h"
 
 #include <stb_image.h>
 

@@ -10,7 +10,7 @@
 
 #include "rtwave/error.h"
 #include "rtwave/loaders.h"
-#include "image/image_io.h"
+#include "rtwave/image/image_io.h"
 #include "scene/mesh_utils.h"
 
 namespace rtwave {

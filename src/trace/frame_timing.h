@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "trace/wavefront.h"
+#include "rtwave/trace/wavefront.h"
 
 namespace rtwave {
 

@@ -1,4 +1,4 @@
-#include "trace/gpu_scene.h"
+#include "rtwave/trace/gpu_scene.h"
 
 #include <algorithm>
 #include <array>
@@ -6,8 +6,8 @@
 #include <cstring>
 
 #include "gpu/commands.h"
-#include "gpu/pipeline.h"
-#include "gpu/shader.h"
+#include "rtwave/gpu/pipeline.h"
+#include "rtwave/gpu/shader.h"
 #include "rtwave/error.h"
 #include "rtwave_wgsl.h"
 

@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-#include "gpu/shader.h"
+#include "rtwave/gpu/shader.h"
 
 namespace rtwave {
 

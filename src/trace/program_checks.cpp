@@ -5,9 +5,9 @@
 #include <regex>
 #include <set>
 
-#include "gpu/shader.h"
+#include "rtwave/gpu/shader.h"
 #include "rtwave/error.h"
-#include "trace/gpu_scene.h"
+#include "rtwave/trace/gpu_scene.h"
 
 namespace rtwave {
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "trace/module_source.h"
-#include "trace/wavefront.h"
+#include "rtwave/trace/wavefront.h"
 
 namespace rtwave {
 

@@ -1,8 +1,8 @@
-#include "trace/ray_query.h"
+#include "rtwave/trace/ray_query.h"
 
 #include "gpu/commands.h"
-#include "gpu/pipeline.h"
-#include "gpu/shader.h"
+#include "rtwave/gpu/pipeline.h"
+#include "rtwave/gpu/shader.h"
 #include "rtwave_wgsl.h"
 #include "trace/module_source.h"
 

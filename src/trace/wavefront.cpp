@@ -1,4 +1,4 @@
-#include "trace/wavefront.h"
+#include "rtwave/trace/wavefront.h"
 
 #include <algorithm>
 #include <array>
@@ -7,8 +7,8 @@
 #include <regex>
 
 #include "gpu/commands.h"
-#include "gpu/pipeline.h"
-#include "gpu/shader.h"
+#include "rtwave/gpu/pipeline.h"
+#include "rtwave/gpu/shader.h"
 #include "rtwave/error.h"
 #include "rtwave_wgsl.h"
 #include "trace/module_source.h"

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <numeric>
 
-#include "accel/scene_accel.h"
+#include "rtwave/accel/scene_accel.h"
 #include "rtwave/error.h"
 #include "support/scenes.h"
 

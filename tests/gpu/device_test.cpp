@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "gpu/device.h"
+#include "rtwave/gpu/device.h"
 #include "gpu/strings.h"
 #include "rtwave/error.h"
 #include "test_device.h"

@@ -7,10 +7,10 @@
 #include <cstring>
 #include <vector>
 
-#include "gpu/buffer.h"
+#include "rtwave/gpu/buffer.h"
 #include "gpu/commands.h"
-#include "gpu/pipeline.h"
-#include "gpu/shader.h"
+#include "rtwave/gpu/pipeline.h"
+#include "rtwave/gpu/shader.h"
 #include "rtwave/error.h"
 #include "rtwave_gpu_tests_wgsl.h"
 #include "test_device.h"

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "gpu/shader.h"
+#include "rtwave/gpu/shader.h"
 #include "test_device.h"
 
 namespace rtwave {

@@ -4,7 +4,7 @@
 
 #include <cstdlib>
 
-#include "gpu/device.h"
+#include "rtwave/gpu/device.h"
 
 namespace rtwave::test {
 

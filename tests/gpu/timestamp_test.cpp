@@ -4,11 +4,11 @@
 #include <iostream>
 #include <vector>
 
-#include "gpu/buffer.h"
+#include "rtwave/gpu/buffer.h"
 #include "gpu/commands.h"
-#include "gpu/pipeline.h"
-#include "gpu/shader.h"
-#include "gpu/timestamps.h"
+#include "rtwave/gpu/pipeline.h"
+#include "rtwave/gpu/shader.h"
+#include "rtwave/gpu/timestamps.h"
 #include "rtwave_gpu_tests_wgsl.h"
 #include "test_device.h"
 

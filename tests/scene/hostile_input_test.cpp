@@ -8,9 +8,9 @@
 #include <filesystem>
 #include <string>
 
-#include "accel/blas.h"
-#include "accel/scene_accel.h"
-#include "accel/tlas.h"
+#include "rtwave/accel/blas.h"
+#include "rtwave/accel/scene_accel.h"
+#include "rtwave/accel/tlas.h"
 #include "rtwave/error.h"
 #include "rtwave/loaders.h"
 #include "scene/mesh_builder.h"

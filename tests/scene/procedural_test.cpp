@@ -4,7 +4,7 @@
 #include <map>
 #include <string>
 
-#include "accel/scene_accel.h"
+#include "rtwave/accel/scene_accel.h"
 #include "cpu/reference_tracer.h"
 #include "rtwave/loaders.h"
 

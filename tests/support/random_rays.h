@@ -6,7 +6,7 @@
 #include <random>
 #include <vector>
 
-#include "accel/scene_accel.h"
+#include "rtwave/accel/scene_accel.h"
 #include "rtwave/camera.h"
 
 namespace rtwave::test {

@@ -4,8 +4,8 @@
 
 #include "gpu/test_device.h"
 #include "rtwave/loaders.h"
-#include "trace/gpu_scene.h"
-#include "trace/wavefront.h"
+#include "rtwave/trace/gpu_scene.h"
+#include "rtwave/trace/wavefront.h"
 
 namespace rtwave {
 namespace {

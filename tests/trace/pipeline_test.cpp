@@ -6,13 +6,13 @@
 #include <cmath>
 #include <cstring>
 
-#include "gpu/buffer.h"
-#include "gpu/shader.h"
+#include "rtwave/gpu/buffer.h"
+#include "rtwave/gpu/shader.h"
 #include "gpu/test_device.h"
 #include "rtwave/error.h"
 #include "rtwave/loaders.h"
 #include "programs/builtin_programs.h"
-#include "trace/wavefront.h"
+#include "rtwave/trace/wavefront.h"
 
 namespace rtwave {
 namespace {

@@ -4,11 +4,11 @@
 #include <cstring>
 #include <random>
 
-#include "accel/scene_accel.h"
+#include "rtwave/accel/scene_accel.h"
 #include "gpu/commands.h"
 #include "gpu/test_device.h"
 #include "scene/mesh_builder.h"
-#include "trace/gpu_scene.h"
+#include "rtwave/trace/gpu_scene.h"
 
 namespace rtwave {
 namespace {

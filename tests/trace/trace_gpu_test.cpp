@@ -6,15 +6,15 @@
 #include <cstring>
 
 #include "cpu/reference_tracer.h"
-#include "gpu/buffer.h"
+#include "rtwave/gpu/buffer.h"
 #include "gpu/commands.h"
-#include "gpu/pipeline.h"
+#include "rtwave/gpu/pipeline.h"
 #include "gpu/test_device.h"
 #include "rtwave_trace_tests_wgsl.h"
 #include "support/alpha_scene.h"
 #include "support/random_rays.h"
 #include "support/scenes.h"
-#include "trace/ray_query.h"
+#include "rtwave/trace/ray_query.h"
 
 namespace rtwave {
 namespace {

@@ -9,8 +9,8 @@
 #include <string_view>
 #include <vector>
 
-#include "gpu/device.h"
-#include "gpu/handle.h"
+#include "rtwave/gpu/device.h"
+#include "rtwave/gpu/handle.h"
 
 namespace rtwave::gpu {
 

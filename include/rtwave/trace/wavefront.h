@@ -17,13 +17,13 @@
 #include <string_view>
 #include <vector>
 
-#include "gpu/buffer.h"
-#include "gpu/device.h"
-#include "gpu/handle.h"
-#include "gpu/pipeline.h"
-#include "gpu/timestamps.h"
+#include "rtwave/gpu/buffer.h"
+#include "rtwave/gpu/device.h"
+#include "rtwave/gpu/handle.h"
+#include "rtwave/gpu/pipeline.h"
+#include "rtwave/gpu/timestamps.h"
 #include "rtwave/camera.h"
-#include "trace/gpu_scene.h"
+#include "rtwave/trace/gpu_scene.h"
 
 namespace rtwave {
 

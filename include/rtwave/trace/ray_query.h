@@ -8,9 +8,9 @@
 #include <string>
 #include <string_view>
 
-#include "gpu/device.h"
-#include "gpu/handle.h"
-#include "trace/gpu_scene.h"
+#include "rtwave/gpu/device.h"
+#include "rtwave/gpu/handle.h"
+#include "rtwave/trace/gpu_scene.h"
 
 namespace rtwave {
 

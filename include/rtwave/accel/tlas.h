@@ -11,7 +11,7 @@
 #include <span>
 #include <vector>
 
-#include "accel/bvh_layout.h"
+#include "rtwave/accel/bvh_layout.h"
 #include "rtwave/math.h"
 #include "rtwave/scene.h"  // kMaxInstances
 

@@ -10,8 +10,8 @@
 #include <string_view>
 #include <vector>
 
-#include "gpu/handle.h"
-#include "gpu/webgpu.h"
+#include "rtwave/gpu/handle.h"
+#include "rtwave/gpu/webgpu.h"
 
 namespace rtwave::gpu {
 

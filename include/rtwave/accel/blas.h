@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "accel/bvh_layout.h"
+#include "rtwave/accel/bvh_layout.h"
 #include "rtwave/scene.h"
 
 namespace rtwave {

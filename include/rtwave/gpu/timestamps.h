@@ -9,7 +9,7 @@
 #include <optional>
 #include <vector>
 
-#include "gpu/device.h"
+#include "rtwave/gpu/device.h"
 
 namespace rtwave::gpu {
 

@@ -5,8 +5,8 @@
 #include <span>
 #include <string_view>
 
-#include "gpu/device.h"
-#include "gpu/handle.h"
+#include "rtwave/gpu/device.h"
+#include "rtwave/gpu/handle.h"
 
 namespace rtwave::gpu {
 

@@ -15,11 +15,11 @@
 #include <string>
 #include <vector>
 
-#include "accel/scene_accel.h"
-#include "gpu/buffer.h"
-#include "gpu/device.h"
-#include "gpu/handle.h"
-#include "gpu/timestamps.h"
+#include "rtwave/accel/scene_accel.h"
+#include "rtwave/gpu/buffer.h"
+#include "rtwave/gpu/device.h"
+#include "rtwave/gpu/handle.h"
+#include "rtwave/gpu/timestamps.h"
 #include "rtwave/scene.h"
 
 namespace rtwave {

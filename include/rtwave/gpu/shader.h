@@ -7,8 +7,8 @@
 #include <string_view>
 #include <vector>
 
-#include "gpu/device.h"
-#include "gpu/handle.h"
+#include "rtwave/gpu/device.h"
+#include "rtwave/gpu/handle.h"
 #include "rtwave/error.h"
 
 namespace rtwave::gpu {

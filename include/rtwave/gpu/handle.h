@@ -3,7 +3,7 @@
 
 #include <utility>
 
-#include "gpu/webgpu.h"
+#include "rtwave/gpu/webgpu.h"
 
 namespace rtwave::gpu {
 

@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "accel/alpha_coverage.h"
-#include "accel/blas.h"
-#include "accel/tlas.h"
+#include "rtwave/accel/alpha_coverage.h"
+#include "rtwave/accel/blas.h"
+#include "rtwave/accel/tlas.h"
 #include "rtwave/scene.h"
 
 namespace rtwave {
