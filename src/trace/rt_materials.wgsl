@@ -107,7 +107,7 @@ fn rtMaterialTexture(id: u32, slot: u32, uv: vec2f) -> vec4f {
   return rtSampleTexture(texture, rtTransformUv(w, slot, uv), 0u);
 }
 
-// ---- alpha testing, inside the traversal (src/accel/alpha_coverage.h states the rule) ----
+// ---- alpha testing, inside the traversal (include/rtwave/accel/alpha_coverage.h states the rule) ----
 
 const RT_INSTANCE_ALPHA_TESTED: u32 = 256u;  // kInstanceAlphaTested, in the instance's mask word
 

@@ -19,7 +19,7 @@ const RT_MESH_WORDS: u32 = 8u;
 const RT_MATERIAL_WORDS: u32 = 48u;
 const RT_TEXTURE_WORDS: u32 = 20u;
 
-// Mirrors GpuSceneInfo in src/trace/gpu_scene.h.
+// Mirrors GpuSceneInfo in include/rtwave/trace/gpu_scene.h.
 struct RtSceneInfo {
   instanceCount: u32,
   tlasPaddedCount: u32,

@@ -27,7 +27,7 @@ const RT_EMITTED_SHADOW: u32 = 9u;
 const RT_PAST_MAX_DEPTH: u32 = 10u; // rays emitted in the last round, which no round traces
 const RT_TRACED: u32 = 11u;
 
-// Mirrors WavefrontParams in src/trace/wavefront.h.
+// Mirrors WavefrontParams in include/rtwave/trace/wavefront.h.
 struct RtParams {
   launchSize: vec2u,
   tileFirst: u32,      // first pixel (row-major index) of this tile
@@ -92,6 +92,26 @@ fn rtLaunchId() -> vec2u {
 
 fn rtSampleIndex() -> u32 {
   return rtParams.sampleIndex;
+}
+
+// The frame's camera, for programs that build their own rays (the convention of
+// include/rtwave/camera.h): the primary ray through image point (sx, sy) in [-1, 1]^2 (+y up) has
+// direction normalize(forward + right * sx * tanHalfFov * aspect + up * sy * tanHalfFov). `up` is
+// the orthonormal up (cross(right, forward)); lensRadius is half the aperture (0: a pinhole).
+struct RtCamera {
+  eye: vec3f,
+  forward: vec3f,
+  right: vec3f,
+  up: vec3f,
+  tanHalfFov: f32,
+  aspect: f32,
+  lensRadius: f32,
+  focusDistance: f32,
+}
+
+fn rtCamera() -> RtCamera {
+  return RtCamera(rtParams.cameraEye, rtParams.cameraForward, rtParams.cameraRight, rtParams.cameraUp,
+                  rtParams.cameraTanHalfFov, rtParams.cameraAspect, rtParams.cameraLensRadius, rtParams.cameraFocusDistance);
 }
 
 // The camera ray of the current pixel, offset by `jitter` in [0, 1)^2 ((0.5, 0.5) is the centre):

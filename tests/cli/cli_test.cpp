@@ -324,6 +324,23 @@ TEST_F(Cli, OutputsAreWhatTheirExtensionSays) {
   }
 }
 
+// An AOV over the binding limit is written tile by tile like a render: 4096x2304 depth floats are
+// 151 MB against lavapipe's 128 MiB binding.
+TEST_F(Cli, LargeAovsAreTiledAndEveryPixelIsWritten) {
+  const Result r = run("render triangle --aov depth --size 4096x2304 -o " + path("depth.pfm"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  int w = 0, h = 0;
+  const std::vector<float> depth = readPfm(path("depth.pfm"), w, h, 1);
+  ASSERT_EQ(depth.size(), size_t(4096) * 2304);
+  size_t nan = 0, hits = 0;
+  for (float d : depth) {
+    nan += std::isnan(d);  // the AOV buffer is poisoned with NaN before the frame
+    hits += std::isfinite(d);
+  }
+  EXPECT_EQ(nan, 0u);
+  EXPECT_GT(hits, depth.size() / 10);
+}
+
 TEST_F(Cli, CameraIsOneArgumentOfCommasOrSpacesAndTheSceneMayFollowIt) {
   const Result a = run("render --camera 0,0.5,3,0,0.5,0,40 triangle --size 24x16 -o " + path("a.pfm"));
   ASSERT_EQ(a.exitCode, 0) << a.output;

@@ -135,5 +135,59 @@ TEST_F(Cli, ARaygenThatEmitsNothingIsWarnedAbout) {
   EXPECT_NE(r.output.find("raygen emitted no rays"), std::string::npos) << r.output;
 }
 
+// rtCamera() is the frame's camera: a ray built from it equals rtCameraRay's.
+TEST_F(Cli, ACameraRayBuiltFromRtCameraIsRtCameraRay) {
+  std::ofstream(path("camera.wgsl")) << R"(struct Payload { w: f32, }
+fn raygen() {
+  let c = rtCamera();
+  let id = vec2f(rtLaunchId());
+  let size = vec2f(rtLaunchSize());
+  let sx = 2.0 * (id.x + 0.5) / size.x - 1.0;
+  let sy = 1.0 - 2.0 * (id.y + 0.5) / size.y;
+  let d = normalize(c.forward + c.right * (sx * c.tanHalfFov * c.aspect) + c.up * (sy * c.tanHalfFov));
+  let r = rtCameraRay(vec2f(0.5));
+  rtAccumulate(vec3f(length(d - r.direction) * 1e5, length(c.eye - r.origin) * 1e5, abs(dot(c.up, c.forward)) * 1e5));
+}
+fn closesthit(p: Payload, hit: RtHit) {}
+fn miss(p: Payload, r: RtRayDesc) {}
+)";
+  const Result r = run("render cubes:2 --program " + path("camera.wgsl") + " --camera 1,2,9,0.5,0,0,50 --size 24x16 -o " + path("c.pfm"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  int w = 0, h = 0;
+  const std::vector<float> px = readPfm(path("c.pfm"), w, h);
+  ASSERT_EQ(px.size(), size_t(24 * 16 * 3));
+  for (size_t i = 0; i < px.size(); ++i) EXPECT_LT(px[i], 1.0f) << "value " << i % 3 << " of pixel " << i / 3;
+}
+
+// Inline ray queries work in closesthit: the camera ray traced again from there finds the same hit,
+// and a shadow ray with rtTraceAny agrees with one traced through the pipeline.
+TEST_F(Cli, InlineRayQueriesWorkInClosestHit) {
+  std::ofstream(path("query.wgsl")) << R"(struct Payload { w: f32, }
+fn raygen() { rtEmitPrimaryRay(rtCameraRay(vec2f(0.5)), Payload(0.0)); }
+fn closesthit(p: Payload, hit: RtHit) {
+  let again = rtTraceClosest(rtRay(hit.rayOrigin, hit.rayDirection));
+  let same = again.instance == hit.instance && again.primitive == hit.primitive && abs(again.t - hit.t) <= 1e-5 * hit.t;
+  let up = rtRay(rtOffsetRayOrigin(hit.position, hit.geometricNormal), vec3f(0.0, 1.0, 0.0));
+  rtAccumulate(vec3f(select(0.0, 1.0, same), select(1.0, 0.0, rtTraceAny(up)), 0.0));
+}
+fn miss(p: Payload, r: RtRayDesc) { rtAccumulate(vec3f(1.0, 0.0, 1.0)); }
+)";
+  const Result r = run("render cubes:3 --program " + path("query.wgsl") + " --size 48x32 -o " + path("q.pfm"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  int w = 0, h = 0;
+  const std::vector<float> px = readPfm(path("q.pfm"), w, h);
+  ASSERT_EQ(px.size(), size_t(48 * 32 * 3));
+  size_t hits = 0, lit = 0, shadowed = 0;
+  for (size_t i = 0; i < px.size(); i += 3) {
+    if (px[i + 2] == 1.0f) continue;  // a miss
+    ++hits;
+    EXPECT_EQ(px[i], 1.0f) << "rtTraceClosest from closesthit found another hit at pixel " << i / 3;
+    (px[i + 1] == 1.0f ? lit : shadowed)++;
+  }
+  EXPECT_GT(hits, 200u);
+  EXPECT_GT(lit, 0u) << "every upward ray was occluded";
+  EXPECT_GT(shadowed, 0u) << "no upward ray was occluded: rtTraceAny found nothing";
+}
+
 }  // namespace
 }  // namespace rtwave
