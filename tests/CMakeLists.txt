@@ -81,6 +81,7 @@ target_compile_definitions(rtwave_cli_tests PRIVATE RTWAVE_CLI="$<TARGET_FILE:rt
 target_link_libraries(rtwave_cli_tests PRIVATE rtwave rtwave_internal GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json PkgConfig::STB
                       OpenEXR::OpenEXR rtwave_warnings)
 target_include_directories(rtwave_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rtwave_cli_tests PRIVATE meshoptimizer::meshoptimizer)
 add_dependencies(rtwave_cli_tests rtwave_cli)
 gtest_discover_tests(rtwave_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 

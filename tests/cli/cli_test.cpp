@@ -190,9 +190,16 @@ TEST_F(Cli, LongRendersShowProgressWithinASecondAndShortOnesStayQuiet) {
   EXPECT_NE(slow.output.find("[1 s] "), std::string::npos) << slow.output;
   EXPECT_NE(slow.output.find(" samples"), std::string::npos) << slow.output;
   EXPECT_NE(slow.output.find(" done: "), std::string::npos) << "no stage of the first frame was shown\n" << slow.output;
+  const Result bench = run("bench atrium --size 320x180 --warmup 1 --frames 2");
+  ASSERT_EQ(bench.exitCode, 0) << bench.output;
+  EXPECT_NE(bench.output.find("[1 s] "), std::string::npos) << bench.output;
+  EXPECT_NE(bench.output.find("measuring frame 2/2"), std::string::npos) << bench.output;
+  const auto start = std::chrono::steady_clock::now();
   const Result quick = run("render triangle --size 8x8 -o " + path("t.png"));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_EQ(quick.exitCode, 0) << quick.output;
-  EXPECT_EQ(quick.output.find('\r'), std::string::npos) << quick.output;
+  // Only a run that finished within the quiet second can be held to silence (a loaded host is slower).
+  if (seconds < 0.9) EXPECT_EQ(quick.output.find('\r'), std::string::npos) << quick.output;
 }
 
 TEST_F(Cli, HelpListsEveryOptionWithItsDefault) {

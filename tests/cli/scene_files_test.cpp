@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "cli/cli_support.h"
+#include "support/meshopt_asset.h"
 #include "support/test_paths.h"
 
 namespace rtwave {
@@ -19,6 +20,26 @@ TEST_F(Cli, CompressedAndStrippedGltfRender) {
     EXPECT_EQ(r.exitCode, 0) << file << "\n" << r.output;
     EXPECT_EQ(readAll(path("x.png")).substr(1, 3), "PNG") << file;
   }
+}
+
+TEST_F(Cli, MeshoptCompressedGltfRendersAsTheUncompressedMeshDoes) {
+  const test::GridMesh g = test::grid(8);
+  std::ofstream(path("grid.gltf")) << test::meshoptGltf(g, "TRIANGLES");
+  const std::vector<uint8_t> glb = test::meshoptGlb(g);
+  std::ofstream(path("grid.glb"), std::ios::binary).write(reinterpret_cast<const char*>(glb.data()), std::streamsize(glb.size()));
+  Result r = run("info " + path("grid.glb"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("1 (128 triangles)"), std::string::npos) << r.output;
+  for (const char* file : {"grid.gltf", "grid.glb"}) {
+    r = run("render " + path(file) + " --program triangle --size 32x24 --aov depth -o " + path(std::string(file) + ".pfm"));
+    ASSERT_EQ(r.exitCode, 0) << file << "\n" << r.output;
+  }
+  EXPECT_EQ(readAll(path("grid.gltf.pfm")), readAll(path("grid.glb.pfm")));
+  // Broken compressed data is an error naming the file and the view.
+  std::ofstream(path("broken.gltf")) << test::meshoptGltf(g, "TRIANGLES", /*corrupt=*/true);
+  r = run("render " + path("broken.gltf") + " --size 8x8 -o " + path("x.png"));
+  EXPECT_EQ(r.exitCode, 1) << r.output;
+  EXPECT_NE(r.output.find("broken.gltf: buffer view 0 (meshopt): the compressed data is malformed"), std::string::npos) << r.output;
 }
 
 TEST_F(Cli, UnsupportedGltfSaysWhyInOneLine) {

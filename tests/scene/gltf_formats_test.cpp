@@ -2,8 +2,6 @@
 // files rtwave refuses (glTF 1.0, nothing but points and lines) with a plain reason.
 #include <gtest/gtest.h>
 
-#include <meshoptimizer.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -12,6 +10,7 @@
 
 #include "rtwave/error.h"
 #include "rtwave/loaders.h"
+#include "support/meshopt_asset.h"
 #include "support/test_paths.h"
 
 namespace rtwave {
@@ -150,89 +149,19 @@ TEST(GltfFormats, DracoCompressedEngineMatchesTheUncompressedOne) {
   for (const std::string& w : warnings.messages) EXPECT_EQ(w.find("draco"), std::string::npos) << w;
 }
 
-// ---- EXT_meshopt_compression: a small mesh encoded here with meshoptimizer's own encoder ----
-
-std::string base64(const std::vector<uint8_t>& bytes) {
-  static const char* digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (size_t i = 0; i < bytes.size(); i += 3) {
-    const uint32_t n = (uint32_t(bytes[i]) << 16) | (i + 1 < bytes.size() ? uint32_t(bytes[i + 1]) << 8 : 0) |
-                       (i + 2 < bytes.size() ? bytes[i + 2] : 0);
-    out += digits[(n >> 18) & 63];
-    out += digits[(n >> 12) & 63];
-    out += i + 1 < bytes.size() ? digits[(n >> 6) & 63] : '=';
-    out += i + 2 < bytes.size() ? digits[n & 63] : '=';
-  }
-  return out;
-}
-
-template <typename T>
-std::vector<uint8_t> bytesOf(const std::vector<T>& v) {
-  std::vector<uint8_t> out(v.size() * sizeof(T));
-  std::memcpy(out.data(), v.data(), out.size());
-  return out;
-}
-
-struct GridMesh {
-  std::vector<float> positions;  // xyz per vertex
-  std::vector<uint32_t> indices;
-};
-
-GridMesh grid(int n) {
-  GridMesh g;
-  for (int y = 0; y <= n; ++y)
-    for (int x = 0; x <= n; ++x) g.positions.insert(g.positions.end(), {float(x) / n, float(y) / n, 0.1f * float((x * 7 + y * 3) % 5)});
-  for (int y = 0; y < n; ++y)
-    for (int x = 0; x < n; ++x) {
-      const uint32_t a = uint32_t(y * (n + 1) + x), b = a + 1, c = a + uint32_t(n) + 1, d = c + 1;
-      g.indices.insert(g.indices.end(), {a, b, d, a, d, c});
-    }
-  return g;
-}
-
-// The grid as a .gltf whose views are meshopt-compressed (`indexMode` TRIANGLES or INDICES), with the
-// fallback buffer the extension describes (no uri). `corrupt` truncates the compressed vertices.
-std::string meshoptGltf(const GridMesh& g, const std::string& indexMode, bool corrupt = false) {
-  const size_t vertices = g.positions.size() / 3;
-  std::vector<uint8_t> v(meshopt_encodeVertexBufferBound(vertices, 12));
-  v.resize(meshopt_encodeVertexBuffer(v.data(), v.size(), g.positions.data(), vertices, 12));
-  std::vector<uint8_t> i(meshopt_encodeIndexBufferBound(g.indices.size(), vertices));
-  i.resize(indexMode == "TRIANGLES" ? meshopt_encodeIndexBuffer(i.data(), i.size(), g.indices.data(), g.indices.size())
-                                    : meshopt_encodeIndexSequence(i.data(), i.size(), g.indices.data(), g.indices.size()));
-  if (corrupt) v.resize(v.size() / 2);
-  std::vector<uint8_t> compressed = v;
-  while (compressed.size() % 4) compressed.push_back(0);
-  const size_t indexOffset = compressed.size();
-  compressed.insert(compressed.end(), i.begin(), i.end());
-  const size_t vertexBytes = vertices * 12, indexBytes = g.indices.size() * 4;
-  return R"({"asset": {"version": "2.0"}, "extensionsUsed": ["EXT_meshopt_compression"],
-    "extensionsRequired": ["EXT_meshopt_compression"],
-    "buffers": [{"byteLength": )" + std::to_string(compressed.size()) + R"(, "uri": "data:application/octet-stream;base64,)" +
-         base64(compressed) + R"("},
-                {"byteLength": )" + std::to_string(vertexBytes + indexBytes) + R"(, "extensions": {"EXT_meshopt_compression": {"fallback": true}}}],
-    "bufferViews": [
-      {"buffer": 1, "byteOffset": 0, "byteLength": )" + std::to_string(vertexBytes) + R"(, "byteStride": 12,
-       "extensions": {"EXT_meshopt_compression": {"buffer": 0, "byteOffset": 0, "byteLength": )" + std::to_string(v.size()) +
-         R"(, "byteStride": 12, "count": )" + std::to_string(vertices) + R"(, "mode": "ATTRIBUTES"}}},
-      {"buffer": 1, "byteOffset": )" + std::to_string(vertexBytes) + R"(, "byteLength": )" + std::to_string(indexBytes) + R"(,
-       "extensions": {"EXT_meshopt_compression": {"buffer": 0, "byteOffset": )" + std::to_string(indexOffset) + R"(, "byteLength": )" +
-         std::to_string(i.size()) + R"(, "byteStride": 4, "count": )" + std::to_string(g.indices.size()) + R"(, "mode": ")" + indexMode +
-         R"("}}}],
-    "accessors": [{"bufferView": 0, "componentType": 5126, "count": )" + std::to_string(vertices) + R"(, "type": "VEC3",
-                   "min": [0, 0, 0], "max": [1, 1, 0.4]},
-                  {"bufferView": 1, "componentType": 5125, "count": )" + std::to_string(g.indices.size()) + R"(, "type": "SCALAR"}],
-    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
-    "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0})";
-}
+// ---- EXT_meshopt_compression: a small mesh encoded with meshoptimizer's own encoder ----
 
 Scene loadText(const std::string& text, const std::string& name) {
   return loadGltfFromMemory({reinterpret_cast<const uint8_t*>(text.data()), text.size()}, name);
 }
 
 TEST(GltfFormats, MeshoptCompressedViewsDecodeToTheOriginalMesh) {
+  using namespace test;
   const GridMesh g = grid(12);
-  for (const char* mode : {"TRIANGLES", "INDICES"}) {
-    const Scene scene = loadText(meshoptGltf(g, mode), "meshopt.gltf");
+  const std::vector<uint8_t> glb = meshoptGlb(g);
+  for (const char* mode : {"TRIANGLES", "INDICES", "GLB"}) {
+    const bool binary = std::string(mode) == "GLB";
+    const Scene scene = binary ? loadGltfFromMemory(glb, "meshopt.glb") : loadText(meshoptGltf(g, mode), "meshopt.gltf");
     ASSERT_EQ(scene.meshes.size(), 1u) << mode;
     const Mesh& m = scene.meshes[0];
     ASSERT_EQ(m.positions.size(), g.positions.size() / 3) << mode;
@@ -255,7 +184,7 @@ TEST(GltfFormats, MeshoptCompressedViewsDecodeToTheOriginalMesh) {
 
 TEST(GltfFormats, MalformedMeshoptDataIsAnErrorNamingTheView) {
   try {
-    loadText(meshoptGltf(grid(12), "TRIANGLES", /*corrupt=*/true), "broken-meshopt.gltf");
+    loadText(test::meshoptGltf(test::grid(12), "TRIANGLES", /*corrupt=*/true), "broken-meshopt.gltf");
     ADD_FAILURE() << "loaded";
   } catch (const SceneError& e) {
     const std::string what = e.what();
