@@ -116,7 +116,8 @@ if(RTWAVE_FUZZ_SMOKE)
              ${RTWAVE_GLTF_MODELS}/simple_skin/simple_skin.gltf
              ${RTWAVE_GLTF_MODELS}/RecursiveNodes/RecursiveNodes.gltf
              ${RTWAVE_GLTF_MODELS}/IndexOutOfRange/IndexOutOfRange.gltf
-             ${CMAKE_CURRENT_SOURCE_DIR}/scene/regressions/dag_2pow40.gltf)
+             ${CMAKE_CURRENT_SOURCE_DIR}/scene/regressions/dag_2pow40.gltf
+             ${CMAKE_SOURCE_DIR}/fuzz/seeds/draco_grid.gltf ${CMAKE_SOURCE_DIR}/fuzz/seeds/meshopt_grid.gltf)
     add_test(NAME fuzz.glb COMMAND ${smoke} ${fuzz_bin}/fuzz_gltf 30 ${artifacts}
              ${RTWAVE_GLTF_MODELS}/BoxTextured-glTF-Binary/BoxTextured.glb
              ${RTWAVE_GLTF_MODELS}/BoxBadNormals-glTF-Binary/BoxBadNormals.glb
