@@ -110,6 +110,7 @@ bool prepareCompressedJson(nlohmann::json& doc) {
 }
 
 void decodeMeshoptBufferViews(tinygltf::Model& model, uint64_t maxBytes) {
+  uint64_t decodedSoFar = 0;
   for (size_t v = 0; v < model.bufferViews.size(); ++v) {
     const tinygltf::Value* ext = meshoptExtension(model.bufferViews[v].extensions);
     if (ext == nullptr) continue;
@@ -136,9 +137,10 @@ void decodeMeshoptBufferViews(tinygltf::Model& model, uint64_t maxBytes) {
       throw DecodeError(what + std::to_string(length) + " bytes from offset " + std::to_string(offset) + " run past the end of buffer " +
                         std::to_string(buffer) + " (" + std::to_string(source.size()) + " bytes)");
     const std::optional<size_t> size = checkedMul(count, stride);
-    if (!size || *size > maxBytes)
-      throw DecodeError(what + std::to_string(count) + " elements of " + std::to_string(stride) + " bytes is over rtwave's limit of " +
-                        std::to_string(maxBytes) + " bytes per buffer view");
+    if (!size || *size > maxBytes - decodedSoFar)
+      throw DecodeError(what + std::to_string(count) + " elements of " + std::to_string(stride) + " bytes would take the file's " +
+                        "decoded geometry over rtwave's limit of " + std::to_string(maxBytes) + " bytes");
+    decodedSoFar += *size;
     std::vector<unsigned char> decoded(*size);
     const unsigned char* in = source.data() + offset;
     int rc = -1;

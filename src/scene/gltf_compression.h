@@ -49,7 +49,8 @@ DecodedMesh decodeDracoMesh(std::span<const uint8_t> bytes, const std::map<std::
 bool prepareCompressedJson(nlohmann::json& doc);
 
 // Replaces each EXT_meshopt_compression (or KHR_meshopt_compression) buffer view's bytes with the
-// decoded ones, in a buffer of its own. `maxBytes` bounds what one view may decode to.
+// decoded ones, in a buffer of its own. `maxBytes` bounds what all views of the file decode to
+// together (a few compressed bytes can ask for a lot).
 void decodeMeshoptBufferViews(tinygltf::Model& model, uint64_t maxBytes);
 
 }  // namespace rtwave

@@ -25,7 +25,7 @@ namespace rtwave {
 
 namespace {
 
-// What one meshopt-compressed buffer view may decode to.
+// What the meshopt-compressed buffer views of one file may decode to, together.
 constexpr uint64_t kMaxDecodedViewBytes = uint64_t{1} << 30;
 
 class GltfReader {

@@ -192,5 +192,19 @@ TEST(GltfFormats, MalformedMeshoptDataIsAnErrorNamingTheView) {
   }
 }
 
+TEST(GltfFormats, MeshoptViewsCannotAskForMoreMemoryThanTheLimit) {
+  // A few compressed bytes claiming 2^26 vertices of 256 bytes (16 GiB decoded).
+  std::string json = test::meshoptGltf(test::grid(12), "TRIANGLES");
+  const std::string from = R"("byteStride": 12, "count": 169, "mode": "ATTRIBUTES")";
+  ASSERT_NE(json.find(from), std::string::npos);
+  json.replace(json.find(from), from.size(), R"("byteStride": 256, "count": 67108864, "mode": "ATTRIBUTES")");
+  try {
+    loadText(json, "huge-meshopt.gltf");
+    ADD_FAILURE() << "loaded";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("over rtwave's limit of"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace rtwave
