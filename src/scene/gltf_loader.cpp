@@ -49,6 +49,9 @@ class GltfReader {
       if (size_t(sceneIndex) >= model_.scenes.size()) fail("default scene " + std::to_string(sceneIndex) + " does not exist");
       roots = model_.scenes[sceneIndex].nodes;
     }
+    if (roots.empty())
+      fail(model_.nodes.empty() ? "the file has no nodes, so nothing places a mesh (nothing to render)"
+                                : "the scene lists no nodes (nothing to render)");
     // Nodes may share children (a DAG), so a small file can place 2^40 instances: count them first,
     // in time linear in the file, and refuse before building any.
     instancesUnder_.assign(model_.nodes.size(), kUncounted);
@@ -463,6 +466,8 @@ class GltfReader {
     Mesh out;
     out.name = in.name.empty() ? "mesh" + std::to_string(index) : in.name;
     bool anyNormals = false, anyUvs = false, anyColors = false, anyTangents = false, missingNormals = false;
+    if (in.primitives.empty())
+      skipped("mesh " + std::to_string(index) + " (\"" + in.name + "\") has no primitives (\"primitives\" must be a non-empty array)");
     for (size_t p = 0; p < in.primitives.size(); ++p) {
       const tinygltf::Primitive& prim = in.primitives[p];
       const std::string where = "mesh " + std::to_string(index) + " (\"" + in.name + "\") primitive " + std::to_string(p);

@@ -81,6 +81,8 @@ std::string withoutVertexWeights(std::string_view text) {
 // `textureDir` empty: texture maps cannot be loaded (the OBJ came as text).
 Scene buildObjScene(std::string_view text, tinyobj::MaterialReader& materialReader, const std::string& name,
                     const std::filesystem::path& textureDir, LoadWarnings* warnings) {
+  if (text.size() >= 2 && ((uint8_t(text[0]) == 0xFE && uint8_t(text[1]) == 0xFF) || (uint8_t(text[0]) == 0xFF && uint8_t(text[1]) == 0xFE)))
+    throw SceneError(name + ": the file is UTF-16 text; rtwave reads OBJ files as ASCII or UTF-8 (save it as UTF-8)");
   tinyobj::attrib_t attrib;
   std::vector<tinyobj::shape_t> shapes;
   std::vector<tinyobj::material_t> materials;
@@ -192,7 +194,13 @@ Scene buildObjScene(std::string_view text, tinyobj::MaterialReader& materialRead
       }
     }
   }
-  if (mesh.indices.empty()) throw SceneError(name + ": no faces");
+  if (mesh.indices.empty()) {
+    const bool pointsOrLines = std::any_of(shapes.begin(), shapes.end(), [](const tinyobj::shape_t& shape) {
+      return !shape.points.indices.empty() || !shape.lines.indices.empty();
+    });
+    if (pointsOrLines) throw SceneError(name + ": no faces, only points or lines (rtwave traces triangles)");
+    throw SceneError(name + ": no faces (" + std::to_string(attrib.vertices.size() / 3) + " vertices, no f lines)");
+  }
   if (!hasNormals) mesh.normals = computeVertexNormals(mesh);
   if (!hasUvs) mesh.uvs.clear();
   if (needDefault) {

@@ -42,13 +42,18 @@ TEST_F(Cli, MeshoptCompressedGltfRendersAsTheUncompressedMeshDoes) {
   EXPECT_NE(r.output.find("broken.gltf: buffer view 0 (meshopt): the compressed data is malformed"), std::string::npos) << r.output;
 }
 
-TEST_F(Cli, UnsupportedGltfSaysWhyInOneLine) {
+TEST_F(Cli, UnsupportedFilesSayWhyInOneLine) {
   const struct {
     std::string file, expect;
   } cases[] = {
       {(test::kModels / "glTF/TwoBoxes/TwoBoxes.gltf").string(), "glTF 1.0 is not supported"},
       {(test::kModels / "glTF/BoxTextured-glTF-Binary/BoxTextured.glb").string(), "glTF 1.0 is not supported"},
       {kPrimitiveModes + "/Mesh_PrimitiveMode_01.gltf", "no triangle meshes reachable from the scene's nodes (mesh 0 (\"\") primitive 0 is LINES (mode 1)"},
+      {(test::kModels / "glTF2/TestNoRootNode/NoScene.gltf").string(), "the file has no nodes, so nothing places a mesh"},
+      {(test::kModels / "glTF2/wrongTypes/badArray.gltf").string(), "no triangle meshes reachable from the scene's nodes (mesh 0 (\"Mesh\") has no primitives"},
+      {(test::kModels / "OBJ/box_UTF16BE.obj").string(), "the file is UTF-16 text"},
+      {(test::kModels / "OBJ/testline.obj").string(), "no faces, only points or lines"},
+      {(test::kModels / "OBJ/point_cloud.obj").string(), "no faces ("},
   };
   for (const auto& c : cases) {
     const Result r = run("render " + c.file + " --size 8x8 -o " + path("x.png"));
