@@ -14,7 +14,7 @@ namespace {
 const std::string kPrimitiveModes = (test::kModels / "glTF2/glTF-Asset-Generator/Mesh_PrimitiveMode").string();
 
 TEST_F(Cli, CompressedAndStrippedGltfRender) {
-  for (const std::string file : {(test::kModels / "glTF2/draco/2CylinderEngine.gltf").string(),
+  for (const std::string& file : {(test::kModels / "glTF2/draco/2CylinderEngine.gltf").string(),
                                  kPrimitiveModes + "/Mesh_PrimitiveMode_04.gltf", kPrimitiveModes + "/Mesh_PrimitiveMode_12.gltf"}) {
     const Result r = run("render " + file + " --size 32x24 -o " + path("x.png"));
     EXPECT_EQ(r.exitCode, 0) << file << "\n" << r.output;
