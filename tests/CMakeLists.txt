@@ -136,7 +136,10 @@ endif()
 # Inputs that once crashed or hung a loader (fuzzing finds, hostile files): each must load or fail cleanly.
 target_compile_definitions(rtwave_scene_tests PRIVATE RTWAVE_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/scene/regressions")
 
-# The installed package, used from outside the tree (find_package(rtwave) and pkg-config).
-add_test(NAME install.out_of_tree_consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.sh ${PROJECT_BINARY_DIR})
-set_tests_properties(install.out_of_tree_consumer PROPERTIES ENVIRONMENT "XDG_RUNTIME_DIR=/tmp" TIMEOUT 300
-                     PASS_REGULAR_EXPRESSION "consumer: ok.*consumer: ok.*wrote .*cli.png")
+# The installed package, used from outside the tree (find_package(rtwave) and pkg-config). Not in
+# sanitizer builds: their libraries need the sanitizer runtime the consumer does not link.
+if(NOT RTWAVE_SANITIZE)
+  add_test(NAME install.out_of_tree_consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(install.out_of_tree_consumer PROPERTIES ENVIRONMENT "XDG_RUNTIME_DIR=/tmp" TIMEOUT 300
+                       PASS_REGULAR_EXPRESSION "consumer: ok.*consumer: ok.*wrote .*cli.png")
+endif()
