@@ -95,6 +95,18 @@ Prepared prepare(const gpu::Device& device, const std::string& sceneName) {
   return p;
 }
 
+// cubes:N shrunk to the extent of cubes:8 (positions and cube sizes scaled by 8/N) and seen from
+// cubes:8's camera: the view and the screen it covers stay the same while the instances grow.
+Prepared prepareFixedViewCubes(const gpu::Device& device, int n) {
+  Prepared p{loadScene("cubes:" + std::to_string(n)), {}, nullptr};
+  const float f = 8.0f / float(n);
+  for (Instance& i : p.scene.instances) i.objectToWorld = Mat3x4::scale({f, f, f}) * i.objectToWorld;
+  p.scene.camera = loadScene("cubes:8").camera;
+  p.accel = buildSceneAccel(p.scene);
+  p.gpuScene = std::make_unique<GpuScene>(device, p.scene, p.accel);
+  return p;
+}
+
 FrameTimings timeFrames(Session& s, Prepared& p, const std::string& programName, uint32_t width, uint32_t height,
                         ExecutionMode mode = ExecutionMode::Wavefront, Renderer** keep = nullptr,
                         std::unique_ptr<Renderer>* owner = nullptr, std::unique_ptr<WavefrontProgram>* programOwner = nullptr) {
@@ -284,6 +296,26 @@ void scaling(Session& s) {
     s.md << "\n![TRACE vs instances](trace_vs_instances.png)\n![TLAS build vs instances](tlas_vs_instances.png)\n\n";
     scalingJson["instances"] = trace.points;
     scalingJson["tlas"] = tlas.points;
+  }
+  // The same against instances with the view held still (issue 11's measure): above, the camera
+  // backs away as the grid grows, so rays see fewer, smaller cubes.
+  {
+    Curve trace{"TRACE (primary + shadow) vs instances, fixed view, 640x360", "instances", "TRACE ms"};
+    s.md << "### Against instances at a fixed view (cubes:N shrunk to cubes:8's extent, cubes:8's camera)\n\n"
+         << "| N | instances | TRACE ms (all rounds) | rays traced | TRACE vs 512 instances |\n|---|---|---|---|---|\n";
+    double base = 0;
+    for (int n : quick ? std::vector<int>{8, 16} : std::vector<int>{8, 16, 24, 32, 40}) {
+      Prepared p = prepareFixedViewCubes(s.device, n);
+      const FrameTimings t = timeFrames(s, p, "stress", 640, 360);
+      const PassStat tr = passSum(t, "TRACE");
+      if (base == 0) base = tr.medianUs;
+      s.md << "| " << n << " | " << n * n * n << " | " << spread(tr) << " | " << t.rays.traced << " | "
+           << fmt("%.2f", tr.medianUs / base) << "x |\n";
+      trace.points.push_back({double(n * n * n), tr.medianUs / 1e3});
+    }
+    writePlot(s, trace, "trace_vs_instances_fixed_view");
+    s.md << "\n![TRACE vs instances, fixed view](trace_vs_instances_fixed_view.png)\n\n";
+    scalingJson["instances_fixed_view"] = trace.points;
   }
   // TRACE against triangles: copies of the atrium (its instances repeated side by side).
   {
