@@ -12,6 +12,7 @@ namespace rtwave::cli {
 class HelpFormatter : public CLI::Formatter {
  public:
   std::string make_option_opts(const CLI::Option* opt) const override {
+    if (opt->get_positional()) return opt->get_required() ? " REQUIRED" : "";  // its name says what it is
     std::string placeholder = opt->get_option_text();
     const std::string type = opt->get_type_name();
     if (placeholder.empty() && (opt->get_type_size() == 0 || type.empty())) return {};  // a flag
