@@ -4,7 +4,7 @@
 //   rtwave::Scene scene = rtwave::loadScene("atrium");                      // or a .gltf/.glb/.obj
 //   rtwave::SceneAccel accel = rtwave::buildSceneAccel(scene);              // BLAS per mesh, CPU TLAS
 //   rtwave::GpuScene gpuScene(device, scene, accel);                        // upload; GPU TLAS each frame
-//   rtwave::WavefrontProgram program(device, {wgslSource, "my.wgsl", 2});   // user stages, maxDepth 2
+//   rtwave::WavefrontProgram program(device, {wgslSource, "my.wgsl"});      // depth: its "// rtwave: max-depth N", else 8
 //   rtwave::Renderer renderer(device, program, gpuScene, {1280, 720});
 //   renderer.renderFrame(scene.camera);                                     // one sample per pixel
 //   std::vector<float> rgba = renderer.readImage();                         // RGBA float, top-left first
