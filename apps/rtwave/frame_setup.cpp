@@ -78,15 +78,6 @@ ImageKind imageKind(const std::string& path) {
                              "(linear radiance)");
 }
 
-std::string checkImagePath(const std::string& path) {
-  try {
-    imageKind(path);
-    return {};
-  } catch (const CLI::ValidationError& e) {
-    return e.what();
-  }
-}
-
 void writeImage(const std::string& path, uint32_t width, uint32_t height, const std::vector<float>& rgba, int floatChannels,
                 const std::function<std::vector<uint8_t>(const std::vector<float>&)>& display) {
   switch (imageKind(path)) {
@@ -172,28 +163,16 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
                   "stress for cubes:N, pathtracer otherwise)")
       ->option_text("NAME|FILE.wgsl");
   cmd->add_option("--size", o.size, "image size WIDTHxHEIGHT")
-      ->option_text("WxH")->capture_default_str()->check([](const std::string& s) {
-    try {
-      parseSize(s);
-      return std::string();
-    } catch (const CLI::ValidationError& e) {
-      return std::string(e.what());
-    }
-  });
+      ->option_text("WxH")
+      ->capture_default_str()
+      ->check(checkWith(parseSize));
   // One argument, numbers separated by commas or spaces ("0,1,5,0,0,0,60" or "0 1 5 0 0 0 60"), so
   // the scene may follow it.
   cmd->add_option("--camera", o.camera,
                   "eye, target, [up,] vertical fov in degrees: ex,ey,ez,tx,ty,tz,fov or ex,ey,ez,tx,ty,tz,ux,uy,uz,fov "
                   "(commas or spaces, one argument; default: the scene's camera)")
       ->option_text("CAMERA")
-      ->check([](const std::string& text) {
-        try {
-          parseCamera(text, Camera{});
-          return std::string();
-        } catch (const CLI::ValidationError& e) {
-          return std::string(e.what());
-        }
-      });
+      ->check(checkWith([](const std::string& text) { return parseCamera(text, Camera{}); }));
   cmd->add_option("--aperture", o.aperture,
                   "thin-lens diameter for depth of field, in scene units (0: a pinhole; programs that call "
                   "rtCameraRayLens, such as pathtracer)")

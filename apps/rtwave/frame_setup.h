@@ -79,13 +79,25 @@ std::vector<uint8_t> displayPixels(const WavefrontProgram& program, const std::v
 // Output files by extension: .png and .jpg/.jpeg (8-bit, display-referred), .pfm and .exr (linear floats).
 enum class ImageKind { Png, Jpeg, Pfm, Exr };
 ImageKind imageKind(const std::string& path);  // throws CLI::ValidationError for anything else
-// A CLI11 validator over imageKind, for -o and --screenshot.
-std::string checkImagePath(const std::string& path);
 
 // Writes an image where `path` says: .pfm/.exr get the first `floatChannels` (1 or 3) of each RGBA float
 // pixel; .png/.jpg get what `display` makes of them.
 void writeImage(const std::string& path, uint32_t width, uint32_t height, const std::vector<float>& rgba, int floatChannels,
                 const std::function<std::vector<uint8_t>(const std::vector<float>&)>& display);
+
+// A CLI11 check from a parser that throws CLI::ValidationError: its message, or "" when `text` parses
+// (--size with parseSize, -o and --screenshot with imageKind, ...).
+template <typename Parse>
+auto checkWith(Parse parse) {
+  return [parse](const std::string& text) -> std::string {
+    try {
+      parse(text);
+      return {};
+    } catch (const CLI::ValidationError& e) {
+      return e.what();
+    }
+  };
+}
 
 // "WxH" -> (W, H); throws CLI::ValidationError.
 std::pair<uint32_t, uint32_t> parseSize(const std::string& text);

@@ -118,7 +118,7 @@ Command addRenderCommand(CLI::App& app) {
                   "channel)")
       ->option_text("FILE")
       ->capture_default_str()
-      ->check(checkImagePath);
+      ->check(checkWith(imageKind));
   cmd->add_option("--aov", o->aov,
                   "write a first-hit quantity instead: depth (hit distance along the normalized ray; +inf for a miss), "
                   "normal (world shading normal; 0 for a miss), instance or primitive (index; -1 for a miss)")

@@ -161,7 +161,7 @@ Command addViewCommand(CLI::App& app) {
   cmd->add_option("--screenshot", o->screenshot,
                   "save the last frame: .png or .jpg (as shown), .pfm or .exr (linear radiance)")
       ->option_text("FILE")
-      ->check(checkImagePath);
+      ->check(checkWith(imageKind));
   cmd->add_flag("--animate", o->animate, "turn every instance each frame (the TLAS is rebuilt on the GPU every frame anyway)");
   return {cmd, [o] { return runView(*o); }};
 }
