@@ -628,37 +628,27 @@ class GltfReader {
       fail(what + ": " + e.what());
     }
     PrimitiveData d;
-    auto floats = [&](const char* name, int minComponents) -> const std::vector<float>* {
+    // Point i of a decoded attribute with at least `minComponents` components (nullptr: absent).
+    auto attribute = [&](const char* name, int minComponents) -> const DecodedAttribute* {
       auto it = mesh.attributes.find(name);
       if (it == mesh.attributes.end()) return nullptr;
       if (it->second.components < minComponents)
         fail(what + ": " + name + " has " + std::to_string(it->second.components) + " components");
-      return &it->second.values;
+      return &it->second;
     };
-    auto components = [&](const char* name) { return mesh.attributes.at(name).components; };
-    const std::vector<float>* p = floats("POSITION", 3);
-    for (size_t i = 0; i < mesh.points; ++i) {
-      const float* v = &(*p)[i * size_t(components("POSITION"))];
-      d.positions.push_back({v[0], v[1], v[2]});
-    }
-    if (const std::vector<float>* n = floats("NORMAL", 3))
+    auto at = [](const DecodedAttribute& a, size_t i) { return &a.values[i * size_t(a.components)]; };
+    const DecodedAttribute& position = *attribute("POSITION", 3);
+    for (size_t i = 0; i < mesh.points; ++i) d.positions.push_back({at(position, i)[0], at(position, i)[1], at(position, i)[2]});
+    if (const DecodedAttribute* n = attribute("NORMAL", 3))
+      for (size_t i = 0; i < mesh.points; ++i) d.normals.push_back({at(*n, i)[0], at(*n, i)[1], at(*n, i)[2]});
+    if (const DecodedAttribute* t = attribute("TEXCOORD_0", 2))
+      for (size_t i = 0; i < mesh.points; ++i) d.uvs.push_back({at(*t, i)[0], at(*t, i)[1]});
+    if (const DecodedAttribute* t = attribute("TANGENT", 4)) d.tangents = toTangents(t->values);  // exactly 4 (decodeDracoMesh)
+    if (const DecodedAttribute* c = attribute("COLOR_0", 3))
       for (size_t i = 0; i < mesh.points; ++i) {
-        const float* v = &(*n)[i * size_t(components("NORMAL"))];
-        d.normals.push_back({v[0], v[1], v[2]});
+        const float* v = at(*c, i);
+        d.colors.push_back({v[0], v[1], v[2], c->components == 4 ? v[3] : 1.0f});
       }
-    if (const std::vector<float>* t = floats("TEXCOORD_0", 2))
-      for (size_t i = 0; i < mesh.points; ++i) {
-        const float* v = &(*t)[i * size_t(components("TEXCOORD_0"))];
-        d.uvs.push_back({v[0], v[1]});
-      }
-    if (const std::vector<float>* t = floats("TANGENT", 4)) d.tangents = toTangents(*t);
-    if (const std::vector<float>* c = floats("COLOR_0", 3)) {
-      const int n = components("COLOR_0");
-      for (size_t i = 0; i < mesh.points; ++i) {
-        const float* v = &(*c)[i * size_t(n)];
-        d.colors.push_back({v[0], v[1], v[2], n == 4 ? v[3] : 1.0f});
-      }
-    }
     d.indices = std::move(mesh.indices);
     return d;
   }
