@@ -182,6 +182,24 @@ TEST(GltfFormats, MeshoptCompressedViewsDecodeToTheOriginalMesh) {
   }
 }
 
+TEST(GltfFormats, MeshoptExponentialFilterDecodesWithinItsPrecision) {
+  const test::GridMesh g = test::grid(12);
+  const Scene scene = loadText(test::meshoptGltf(g, "TRIANGLES", false, /*exponential=*/true), "meshopt-exp.gltf");
+  ASSERT_EQ(scene.meshes.size(), 1u);
+  const Mesh& m = scene.meshes[0];
+  ASSERT_EQ(m.positions.size(), g.positions.size() / 3);
+  float worst = 0;
+  bool exact = true;
+  for (size_t k = 0; k < m.positions.size(); ++k)
+    for (int c = 0; c < 3; ++c) {
+      const float got = (&m.positions[k].x)[c], want = g.positions[3 * k + size_t(c)];
+      worst = std::max(worst, std::abs(got - want));
+      exact = exact && got == want;
+    }
+  EXPECT_LT(worst, 1e-4f) << "15-bit mantissas of values up to 1";
+  EXPECT_FALSE(exact) << "the filter was not applied: the values came through unquantized";
+}
+
 TEST(GltfFormats, MalformedMeshoptDataIsAnErrorNamingTheView) {
   try {
     loadText(test::meshoptGltf(test::grid(12), "TRIANGLES", /*corrupt=*/true), "broken-meshopt.gltf");

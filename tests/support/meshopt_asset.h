@@ -49,11 +49,15 @@ struct MeshoptFile {
 };
 
 // The grid with its views meshopt-compressed (`indexMode` TRIANGLES or INDICES) and the fallback
-// buffer the extension describes (no uri). `corrupt` truncates the compressed vertices.
-inline MeshoptFile meshoptParts(const GridMesh& g, const std::string& indexMode, bool corrupt, bool embedded) {
+// buffer the extension describes (no uri). `corrupt` truncates the compressed vertices; `exponential`
+// passes the positions through the EXPONENTIAL filter (15-bit mantissas) first.
+inline MeshoptFile meshoptParts(const GridMesh& g, const std::string& indexMode, bool corrupt, bool embedded,
+                                bool exponential = false) {
   const size_t vertices = g.positions.size() / 3;
+  std::vector<float> filtered = g.positions;
+  if (exponential) meshopt_encodeFilterExp(filtered.data(), vertices, 12, 15, g.positions.data());
   std::vector<uint8_t> v(meshopt_encodeVertexBufferBound(vertices, 12));
-  v.resize(meshopt_encodeVertexBuffer(v.data(), v.size(), g.positions.data(), vertices, 12));
+  v.resize(meshopt_encodeVertexBuffer(v.data(), v.size(), filtered.data(), vertices, 12));
   std::vector<uint8_t> i(meshopt_encodeIndexBufferBound(g.indices.size(), vertices));
   i.resize(indexMode == "TRIANGLES" ? meshopt_encodeIndexBuffer(i.data(), i.size(), g.indices.data(), g.indices.size())
                                     : meshopt_encodeIndexSequence(i.data(), i.size(), g.indices.data(), g.indices.size()));
@@ -73,7 +77,8 @@ inline MeshoptFile meshoptParts(const GridMesh& g, const std::string& indexMode,
     "bufferViews": [
       {"buffer": 1, "byteOffset": 0, "byteLength": )" + std::to_string(vertexBytes) + R"(, "byteStride": 12,
        "extensions": {"EXT_meshopt_compression": {"buffer": 0, "byteOffset": 0, "byteLength": )" + std::to_string(v.size()) +
-           R"(, "byteStride": 12, "count": )" + std::to_string(vertices) + R"(, "mode": "ATTRIBUTES"}}},
+           R"(, "byteStride": 12, "count": )" + std::to_string(vertices) + R"(, "mode": "ATTRIBUTES")" +
+           (exponential ? R"(, "filter": "EXPONENTIAL")" : "") + R"(}}},
       {"buffer": 1, "byteOffset": )" + std::to_string(vertexBytes) + R"(, "byteLength": )" + std::to_string(indexBytes) + R"(,
        "extensions": {"EXT_meshopt_compression": {"buffer": 0, "byteOffset": )" + std::to_string(indexOffset) + R"(, "byteLength": )" +
            std::to_string(i.size()) + R"(, "byteStride": 4, "count": )" + std::to_string(g.indices.size()) + R"(, "mode": ")" + indexMode +
@@ -86,8 +91,8 @@ inline MeshoptFile meshoptParts(const GridMesh& g, const std::string& indexMode,
   return f;
 }
 
-inline std::string meshoptGltf(const GridMesh& g, const std::string& indexMode, bool corrupt = false) {
-  return meshoptParts(g, indexMode, corrupt, /*embedded=*/true).json;
+inline std::string meshoptGltf(const GridMesh& g, const std::string& indexMode, bool corrupt = false, bool exponential = false) {
+  return meshoptParts(g, indexMode, corrupt, /*embedded=*/true, exponential).json;
 }
 
 // The same as a .glb: the JSON chunk, then the compressed bytes as the BIN chunk (buffer 0, no uri).
