@@ -36,10 +36,8 @@ int runBench(const BenchOptions& o) {
   std::optional<StatusLine> status(std::in_place);
   FrameSetup s = prepareFrame(o.frame, *status);
   Renderer renderer(s.device, *s.program, *s.gpuScene, {s.width, s.height});
-  showStageProgress(renderer, *status, /*firstFrameOnly=*/true);  // measured frames stay one submit each
-  status->set("first frame (not measured)");
-  renderer.renderFrame(s.camera);  // the driver compiles the pipelines here, before anything is timed
-  renderer.waitFrame();
+  // The driver compiles the pipelines in the first frame: before anything is timed.
+  renderFirstFrame(renderer, s.camera, *status, "first frame (not measured)");
   const FrameTimings t = measureFrames(renderer, s.camera, o.warmup, o.frames, [&](uint32_t frame, bool warmup) {
     status->set(warmup ? "warm-up frame " + std::to_string(frame + 1) + "/" + std::to_string(o.warmup)
                        : "measuring frame " + std::to_string(frame + 1) + "/" + std::to_string(o.frames));

@@ -298,4 +298,11 @@ void showStageProgress(Renderer& renderer, StatusLine& status, bool firstFrameOn
       },
       firstFrameOnly ? std::numeric_limits<double>::infinity() : 1.0);
 }
+void renderFirstFrame(Renderer& renderer, const Camera& camera, StatusLine& status, const std::string& label) {
+  showStageProgress(renderer, status, /*firstFrameOnly=*/true);
+  status.set(label);
+  renderer.renderFrame(camera);
+  renderer.waitFrame();
+}
+
 }  // namespace rtwave::cli

@@ -66,6 +66,10 @@ FrameSetup prepareFrame(const FrameOptions& options, StatusLine& status, const s
 // frames take over a second, unless `firstFrameOnly` (benchmarks keep one submit a frame).
 void showStageProgress(Renderer& renderer, StatusLine& status, bool firstFrameOnly = false);
 
+// The renderer's first frame, waited for, its stages on `status` after `label`; later frames stay one
+// submit each (bench and view: their frames are timed or presented).
+void renderFirstFrame(Renderer& renderer, const Camera& camera, StatusLine& status, const std::string& label);
+
 // One warning line each for rays a frame lost: past the program's last round (with the depth to raise),
 // over the ray buffer, or none emitted by raygen at all.
 void warnAboutLostRays(const FrameStats& stats, const WavefrontProgram& program);

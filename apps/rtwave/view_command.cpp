@@ -83,10 +83,7 @@ int runView(const ViewOptions& o) {
   std::optional<StatusLine> status(std::in_place);
   FrameSetup s = prepareFrame(o.frame, *status);
   Renderer renderer(s.device, *s.program, *s.gpuScene, {s.width, s.height});
-  showStageProgress(renderer, *status, /*firstFrameOnly=*/true);
-  status->set("first frame");
-  renderer.renderFrame(s.camera);
-  renderer.waitFrame();
+  renderFirstFrame(renderer, s.camera, *status, "first frame");
   status.reset();  // from here the HUD reports, once a second
   WindowSurface window(s.device, s.width, s.height, "rtwave " + o.frame.scene);
   FlyCamera fly(s.camera);
