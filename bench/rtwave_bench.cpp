@@ -377,7 +377,7 @@ void scaling(Session& s) {
 // 4. Per-ray work of the same traversal (the CPU twin visits exactly what the GPU does).
 void workCounters(Session& s) {
   s.md << "## Per-ray work (primary rays, 640x360; the CPU twin of the GPU traversal, identical hits)\n\n"
-       << "| scene | nodes / ray | triangles / ray | bytes / ray (nodes x 64 + triangles x 48) |\n|---|---|---|---|\n";
+       << "| scene | nodes / ray | of which TLAS | instances / ray | triangles / ray | bytes / ray (nodes x 64 + triangles x 48) |\n|---|---|---|---|---|---|\n";
   json rows = json::array();
   for (const char* name : {"cubes:8", "cubes:16", "atrium"}) {
     const Scene scene = loadScene(name);
@@ -387,8 +387,11 @@ void workCounters(Session& s) {
     for (uint32_t y = 0; y < h; ++y)
       for (uint32_t x = 0; x < w; ++x) cpu::traceClosest(accel, primaryRay(scene.camera, x, y, w, h), 0xFF, &c);
     const double rays = double(w) * h, nodes = c.nodes / rays, tris = c.triangles / rays;
-    s.md << "| " << name << " | " << fmt("%.1f", nodes) << " | " << fmt("%.1f", tris) << " | " << fmt("%.0f", nodes * 64 + tris * 48) << " |\n";
-    rows.push_back({{"scene", name}, {"nodes_per_ray", nodes}, {"triangles_per_ray", tris}});
+    const double tlasNodes = c.tlasNodes / rays, instances = c.instances / rays;
+    s.md << "| " << name << " | " << fmt("%.1f", nodes) << " | " << fmt("%.1f", tlasNodes) << " | " << fmt("%.1f", instances) << " | "
+         << fmt("%.1f", tris) << " | " << fmt("%.0f", nodes * 64 + tris * 48) << " |\n";
+    rows.push_back({{"scene", name}, {"nodes_per_ray", nodes}, {"tlas_nodes_per_ray", tlasNodes},
+                    {"instances_per_ray", instances}, {"triangles_per_ray", tris}});
   }
   s.md << "\n";
   s.results["work"] = rows;

@@ -10,7 +10,7 @@ namespace rtwave {
 
 namespace {
 
-void rebuildTlas(SceneAccel& accel, const std::vector<Instance>& instances) {
+void rebuildTlas(SceneAccel& accel, const std::vector<Instance>& instances, TlasBuilder builder) {
   std::vector<Mat3x4> transforms;
   std::vector<Aabb> bounds;
   transforms.reserve(instances.size());
@@ -19,7 +19,7 @@ void rebuildTlas(SceneAccel& accel, const std::vector<Instance>& instances) {
     transforms.push_back(i.objectToWorld);
     bounds.push_back(accel.blas[i.mesh].bounds);
   }
-  accel.tlas = buildTlas(transforms, bounds);
+  accel.tlas = buildTlas(transforms, bounds, builder);
 }
 
 }  // namespace
@@ -36,9 +36,10 @@ InstanceRecord makeInstanceRecord(const Instance& instance, uint32_t blasRoot, b
   return r;
 }
 
-SceneAccel buildSceneAccel(const Scene& scene, const BlasBuildSettings& settings) {
+SceneAccel buildSceneAccel(const Scene& scene, const BlasBuildSettings& settings, TlasBuilder tlasBuilder) {
   if (scene.instances.empty()) throw Error("scene \"" + scene.name + "\" has no instances to trace");
   SceneAccel accel;
+  accel.tlas.builder = tlasBuilder;
   std::vector<bool> used(scene.meshes.size(), false);
   for (const Instance& i : scene.instances) {
     if (i.mesh >= scene.meshes.size())
@@ -87,7 +88,7 @@ void updateInstances(SceneAccel& accel, const std::vector<Instance>& instances) 
   for (size_t i = 0; i < instances.size(); ++i)
     accel.instances[i] = makeInstanceRecord(instances[i], accel.meshNodeOffset[instances[i].mesh],
                                             accel.alpha.meshTested(instances[i].mesh));
-  rebuildTlas(accel, instances);
+  rebuildTlas(accel, instances, accel.tlas.builder);
 }
 
 }  // namespace rtwave

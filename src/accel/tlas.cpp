@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <string>
 
 #include "rtwave/error.h"
@@ -19,7 +21,176 @@ uint32_t expandBits(uint32_t v) {
   return v;
 }
 
+
+// A subtree while the tree is built: its box as BvhNode stores one (empty: kEmptyLo / kEmptyHi), how a
+// parent refers to it, and its height.
+struct Cluster {
+  float lo[3], hi[3];
+  uint32_t ref, count;  // count 1: the instance ref; 0: the node ref
+  uint32_t height;
+};
+
+Cluster leafCluster(const TlasBuild& t, uint32_t instance) {
+  Cluster c{};
+  const Aabb& box = t.worldBounds[instance];
+  for (int a = 0; a < 3; ++a) {
+    c.lo[a] = box.empty() ? kEmptyLo : box.lo[a];
+    c.hi[a] = box.empty() ? kEmptyHi : box.hi[a];
+  }
+  c.ref = instance;
+  c.count = 1;
+  return c;
+}
+
+Cluster emptyCluster() {
+  Cluster c{};
+  for (int a = 0; a < 3; ++a) {
+    c.lo[a] = kEmptyLo;
+    c.hi[a] = kEmptyHi;
+  }
+  c.ref = kEmptyChild;
+  return c;
+}
+
+void unite(const Cluster& a, const Cluster& b, float lo[3], float hi[3]) {
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = std::min(a.lo[k], b.lo[k]);
+    hi[k] = std::max(a.hi[k], b.hi[k]);
+  }
+}
+
+// Writes node `index` over children a and b and returns the cluster that stands for it.
+Cluster makeNode(std::vector<BvhNode>& nodes, uint32_t index, const Cluster& a, const Cluster& b) {
+  BvhNode& node = nodes[index];
+  const Cluster* children[2] = {&a, &b};
+  for (int side = 0; side < 2; ++side) {
+    const Cluster& c = *children[side];
+    std::memcpy(side == 0 ? node.leftLo : node.rightLo, c.lo, 12);
+    std::memcpy(side == 0 ? node.leftHi : node.rightHi, c.hi, 12);
+    (side == 0 ? node.leftRef : node.rightRef) = c.ref;
+    (side == 0 ? node.leftCount : node.rightCount) = c.count;
+  }
+  Cluster parent{};
+  unite(a, b, parent.lo, parent.hi);
+  parent.ref = index;
+  parent.count = 0;
+  parent.height = std::max(a.height, b.height) + 1;
+  return parent;
+}
+
+uint32_t ceilLog2(uint32_t n) {
+  uint32_t bits = 0;
+  while ((1ull << bits) < n) ++bits;
+  return bits;
+}
+
+// The complete tree over the sorted leaves, refitted bottom up one level at a time as on the GPU.
+void buildSweepTree(TlasBuild& t) {
+  const uint32_t inner = t.paddedCount - 1;
+  t.nodes.assign(std::max(1u, inner), BvhNode{});
+  t.height = std::max(1u, t.depth);
+  auto clusterAt = [&](uint32_t heap) -> Cluster {
+    if (heap >= inner) {
+      const uint32_t instance = t.sortedInstances[heap - inner];
+      return instance == kSentinel ? emptyCluster() : leafCluster(t, instance);
+    }
+    Cluster c{};
+    const BvhNode& node = t.nodes[heap];
+    for (int a = 0; a < 3; ++a) {
+      c.lo[a] = std::min(node.leftLo[a], node.rightLo[a]);
+      c.hi[a] = std::max(node.leftHi[a], node.rightHi[a]);
+    }
+    c.ref = heap;
+    return c;
+  };
+  if (inner == 0) {
+    makeNode(t.nodes, 0, clusterAt(0), emptyCluster());
+    return;
+  }
+  for (int level = int(t.depth) - 1; level >= 0; --level) {
+    const uint32_t first = (1u << level) - 1, last = (1u << (level + 1)) - 1;
+    for (uint32_t k = first; k < last; ++k) makeNode(t.nodes, k, clusterAt(2 * k + 1), clusterAt(2 * k + 2));
+  }
+}
+
+// PLOC over the sorted instances, in rounds exactly as tlasPloc in tlas_build.wgsl runs them. Nodes
+// are numbered from the end, so the last merge is node 0, the root.
+void buildPlocTree(TlasBuild& t) {
+  const uint32_t n = t.instanceCount;
+  t.nodes.assign(std::max(1u, n - 1), BvhNode{});
+  std::vector<Cluster> clusters(n), next(n);
+  for (uint32_t i = 0; i < n; ++i) clusters[i] = leafCluster(t, t.sortedInstances[i]);
+  if (n == 1) {
+    makeNode(t.nodes, 0, clusters[0], emptyCluster());
+    t.height = 1;
+    return;
+  }
+  const uint32_t heightCap = kMaxTlasDepth - ceilLog2(n);
+  std::vector<uint32_t> nearest(n);
+  uint32_t count = n, nodesLeft = n - 1;
+  bool sweep = false;  // no mutual pair within the height cap was left: pair neighbours in order
+  while (count > 1) {
+    ++t.plocRounds;
+    if (!sweep) {
+      for (uint32_t i = 0; i < count; ++i) {
+        const uint32_t first = i > kPlocRadius ? i - kPlocRadius : 0, last = std::min(count - 1, i + kPlocRadius);
+        float best = std::numeric_limits<float>::infinity();
+        uint32_t bestJ = i == first ? i + 1 : first;  // any neighbour; replaced unless every cost is inf
+        for (uint32_t j = first; j <= last; ++j) {
+          if (j == i) continue;
+          float lo[3], hi[3];
+          unite(clusters[i], clusters[j], lo, hi);
+          const float cost = plocCost(lo, hi);
+          if (cost < best) {
+            best = cost;
+            bestJ = j;
+          }
+        }
+        nearest[i] = bestJ;
+      }
+    }
+    // Whether cluster i merges with its partner, and as the lower place (which keeps the new node).
+    auto partner = [&](uint32_t i) -> uint32_t {
+      if (sweep) return (i ^ 1u) < count ? (i ^ 1u) : i;
+      const uint32_t j = nearest[i];
+      if (nearest[j] != i || std::max(clusters[i].height, clusters[j].height) + 1 > heightCap) return i;
+      return j;
+    };
+    uint32_t kept = 0, merges = 0;
+    for (uint32_t i = 0; i < count; ++i) {
+      const uint32_t j = partner(i);
+      if (j == i) next[kept++] = clusters[i];
+      else if (i < j) next[kept++] = makeNode(t.nodes, nodesLeft - 1 - merges++, clusters[i], clusters[j]);
+    }
+    if (!sweep && merges == 0) sweep = true;
+    nodesLeft -= merges;
+    count = kept;
+    std::swap(clusters, next);
+  }
+  t.height = clusters[0].height;
+}
+
 }  // namespace
+
+float plocCost(const float lo[3], const float hi[3]) {
+  float e[3];
+  for (int a = 0; a < 3; ++a) {
+    uint32_t bits;
+    const float extent = std::max(hi[a] - lo[a], 0x1p-60f);
+    std::memcpy(&bits, &extent, 4);
+    bits &= 0xFFFFF800u;  // 12 significant bits: a product of two is exact in float
+    std::memcpy(&e[a], &bits, 4);
+  }
+  return (e[0] * e[1] + e[1] * e[2]) + e[2] * e[0];
+}
+
+const char* tlasBuilderName(TlasBuilder builder) { return builder == TlasBuilder::Lbvh ? "lbvh" : "ploc"; }
+
+TlasBuilder parseTlasBuilder(const std::string& name) {
+  if (name == "ploc") return TlasBuilder::Ploc;
+  if (name == "lbvh") return TlasBuilder::Lbvh;
+  throw Error("unknown TLAS builder '" + name + "': choose ploc (clustering, the default) or lbvh (Morton sweep tree)");
+}
 
 float mortonScale(float extent) {
   if (!(extent > 0) || !std::isfinite(extent)) return 0.0f;
@@ -44,13 +215,14 @@ uint32_t nextPowerOfTwo(uint32_t n) {
   return p;
 }
 
-TlasBuild buildTlas(std::span<const Mat3x4> objectToWorld, std::span<const Aabb> objectBounds) {
+TlasBuild buildTlas(std::span<const Mat3x4> objectToWorld, std::span<const Aabb> objectBounds, TlasBuilder builder) {
   const size_t n = objectToWorld.size();
   if (n == 0) throw Error("a TLAS needs at least one instance");
   if (n > kMaxInstances)
     throw Error("the scene has " + std::to_string(n) + " instances, over rtwave's TLAS limit of " +
                 std::to_string(kMaxInstances));
   TlasBuild t;
+  t.builder = builder;
   t.instanceCount = uint32_t(n);
   t.paddedCount = nextPowerOfTwo(t.instanceCount);
   while ((1u << t.depth) < t.paddedCount) ++t.depth;
@@ -85,25 +257,8 @@ TlasBuild buildTlas(std::span<const Mat3x4> objectToWorld, std::span<const Aabb>
     t.sortedInstances[i] = keys[i].second;
   }
 
-  // Bottom-up refit, one level at a time as on the GPU.
-  const uint32_t inner = t.paddedCount - 1;
-  t.nodes.assign(inner, BvhNode{});
-  auto boundsOf = [&](uint32_t heap) -> Aabb {
-    if (heap >= inner) {
-      const uint32_t instance = t.sortedInstances[heap - inner];
-      return instance == kSentinel ? Aabb{} : t.worldBounds[instance];
-    }
-    Aabb b = childBounds(t.nodes[heap], 0);
-    b.grow(childBounds(t.nodes[heap], 1));
-    return b;
-  };
-  for (int level = int(t.depth) - 1; level >= 0; --level) {
-    const uint32_t first = (1u << level) - 1, last = (1u << (level + 1)) - 1;
-    for (uint32_t k = first; k < last; ++k) {
-      setChild(t.nodes[k], 0, boundsOf(2 * k + 1), 0, 0);
-      setChild(t.nodes[k], 1, boundsOf(2 * k + 2), 0, 0);
-    }
-  }
+  if (builder == TlasBuilder::Lbvh) buildSweepTree(t);
+  else buildPlocTree(t);
   return t;
 }
 

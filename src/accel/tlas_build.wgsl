@@ -6,8 +6,9 @@
 //   tlasSortLocal  one workgroup per 512 keys: the bitonic passes whose pairs lie inside a block, in
 //                  workgroup memory (all of them for k <= 512; the j < 512 tail of each larger k)
 //   tlasSort    nPadded/2       one (k, j) pass with j >= 512, in global memory
-//   tlasRefit   2^level threads one level of the complete tree, bottom up
-//   tlasLeaves  nPadded/4       the sorted instance of every leaf, four to a row
+//   then the tree over the sorted instances (TlasBuilder in tlas.h), written as explicit BvhNodes:
+//   tlasRefit   2^level threads Lbvh: one level of the complete tree, bottom up
+//   tlasPloc    one workgroup   Ploc: every round of the clustering (a round's merges depend on the last)
 
 const GROUP_SIZE: u32 = 256u;
 const SENTINEL: u32 = 0xFFFFFFFFu;
@@ -20,16 +21,17 @@ struct BuildPass {
   k: u32,          // tlasSort: size of the bitonic sequences being merged
   j: u32,          // tlasSort: distance of the compared pairs
   level: u32,      // tlasRefit: tree level (0 = root)
-  leafRow: u32,    // first accel row of the leaf instance ids
+  clusterWord: u32,// tlasPloc: first work word of its clusters (two arrays of 8 words each) and neighbours
   instanceRow: u32,// first accel row of the instance records
-  _pad: u32,
+  heightCap: u32,  // tlasPloc: the highest node a merge may make (kMaxTlasDepth - ceil(log2(n)))
 }
 
 @group(0) @binding(0) var<uniform> build: BuildPass;
-// TLAS nodes (4 rows each, from row 0), leaf ids, instance records (7 rows each).
+// TLAS nodes (4 rows each, BvhNode, root at row 0), instance records (7 rows each).
 @group(0) @binding(1) var<storage, read_write> accel: array<vec4u>;
-// keys[paddedCount] | values[paddedCount] | instance bounds[n * 2 rows] | mesh bounds[meshes * 2 rows],
-// as u32 words; bounds rows are (lo.xyz, 0) and (hi.xyz, 0).
+// keys[paddedCount] | values[paddedCount] | instance bounds[n * 2 rows] | mesh bounds[meshes * 2 rows]
+// | (Ploc) clusters[2][n * 8] | nearest neighbours[n], as u32 words; bounds rows are (lo.xyz, 0) and
+// (hi.xyz, 0).
 @group(0) @binding(2) var<storage, read_write> work: array<u32>;
 // Centroid bounds as order-preserving u32: min x, y, z, max x, y, z.
 @group(0) @binding(3) var<storage, read_write> centroidBounds: array<atomic<u32>, 8>;
@@ -255,54 +257,221 @@ fn tlasSortLocal(@builtin(local_invocation_id) lid: vec3u, @builtin(workgroup_id
   }
 }
 
-struct Box {
+// A subtree while the tree is built (Cluster in tlas.cpp): its box, how a parent refers to it (count 1:
+// the instance child, 0: the node child) and its height.
+struct Cluster {
   lo: vec3f,
   hi: vec3f,
+  child: u32,
+  count: u32,
+  height: u32,
 }
 
-fn childBox(heap: u32) -> Box {
+fn emptyCluster() -> Cluster {
+  return Cluster(vec3f(EMPTY_LO), vec3f(EMPTY_HI), SENTINEL, 0u, 0u);
+}
+
+fn leafCluster(instance: u32) -> Cluster {
+  return Cluster(loadVec3(instanceBoundsAt(instance)), loadVec3(instanceBoundsAt(instance) + 4u), instance, 1u, 0u);
+}
+
+// Writes node `index` over children a and b (the BvhNode rows) and returns the cluster standing for it.
+fn makeNode(index: u32, a: Cluster, b: Cluster) -> Cluster {
+  let row = index * 4u;
+  accel[row] = vec4u(bitcast<vec3u>(a.lo), a.child);
+  accel[row + 1u] = vec4u(bitcast<vec3u>(a.hi), a.count);
+  accel[row + 2u] = vec4u(bitcast<vec3u>(b.lo), b.child);
+  accel[row + 3u] = vec4u(bitcast<vec3u>(b.hi), b.count);
+  return Cluster(min(a.lo, b.lo), max(a.hi, b.hi), index, 0u, max(a.height, b.height) + 1u);
+}
+
+fn sweepCluster(heap: u32) -> Cluster {
   let inner = build.paddedCount - 1u;
   if (heap >= inner) {
     let instance = work[valuesAt() + heap - inner];
     if (instance == SENTINEL) {
-      return Box(vec3f(EMPTY_LO), vec3f(EMPTY_HI));
+      return emptyCluster();
     }
-    return Box(loadVec3(instanceBoundsAt(instance)), loadVec3(instanceBoundsAt(instance) + 4u));
+    return leafCluster(instance);
   }
   let row = heap * 4u;
   let lo = min(bitcast<vec4f>(accel[row]).xyz, bitcast<vec4f>(accel[row + 2u]).xyz);
   let hi = max(bitcast<vec4f>(accel[row + 1u]).xyz, bitcast<vec4f>(accel[row + 3u]).xyz);
-  return Box(lo, hi);
+  return Cluster(lo, hi, heap, 0u, 0u);
 }
 
 @compute @workgroup_size(GROUP_SIZE)
 fn tlasRefit(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
   let t = linearId(gid, groups);
+  if (build.paddedCount == 1u) {  // one instance: a root over it and an empty child
+    if (t == 0u) {
+      makeNode(0u, sweepCluster(0u), emptyCluster());
+    }
+    return;
+  }
   let count = 1u << build.level;
   if (t >= count) {
     return;
   }
   let k = count - 1u + t;
-  let left = childBox(2u * k + 1u);
-  let right = childBox(2u * k + 2u);
-  let row = k * 4u;
-  accel[row] = vec4u(bitcast<vec3u>(left.lo), 0u);
-  accel[row + 1u] = vec4u(bitcast<vec3u>(left.hi), 0u);
-  accel[row + 2u] = vec4u(bitcast<vec3u>(right.lo), 0u);
-  accel[row + 3u] = vec4u(bitcast<vec3u>(right.hi), 0u);
+  makeNode(k, sweepCluster(2u * k + 1u), sweepCluster(2u * k + 2u));
+}
+
+const PLOC_RADIUS: u32 = 16u;      // kPlocRadius
+const PLOC_PER_THREAD: u32 = 8u;   // consecutive clusters a thread handles in a merge step
+const PLOC_CHUNK: u32 = GROUP_SIZE * PLOC_PER_THREAD;
+
+var<workgroup> plocCount: u32;
+var<workgroup> plocNodesLeft: u32;
+var<workgroup> plocSweep: u32;
+var<workgroup> plocParity: u32;
+var<workgroup> plocKept: array<u32, GROUP_SIZE>;    // clusters each thread writes, then its first place
+var<workgroup> plocMerged: array<u32, GROUP_SIZE>;  // nodes each thread makes, then its first rank
+var<workgroup> plocTotals: vec2u;
+
+fn clusterWordOf(parity: u32, i: u32) -> u32 { return build.clusterWord + (parity * build.instanceCount + i) * 8u; }
+fn nearestWordOf(i: u32) -> u32 { return build.clusterWord + 16u * build.instanceCount + i; }
+
+fn loadCluster(parity: u32, i: u32) -> Cluster {
+  let w = clusterWordOf(parity, i);
+  return Cluster(loadVec3(w), loadVec3(w + 4u), work[w + 3u], work[w + 7u] & 1u, work[w + 7u] >> 1u);
+}
+
+fn storeCluster(parity: u32, i: u32, c: Cluster) {
+  let w = clusterWordOf(parity, i);
+  storeVec3(w, c.lo);
+  storeVec3(w + 4u, c.hi);
+  work[w + 3u] = c.child;
+  work[w + 7u] = c.count | (c.height << 1u);
+}
+
+// plocCost in tlas.cpp: extents truncated to 12 significant bits, so every product is exact and a
+// fused multiply-add rounds as the CPU's separate multiply and add do.
+fn plocCost(lo: vec3f, hi: vec3f) -> f32 {
+  let e = bitcast<vec3f>(bitcast<vec3u>(max(hi - lo, vec3f(0x1p-60f))) & vec3u(0xFFFFF800u));
+  return (e.x * e.y + e.y * e.z) + e.z * e.x;
+}
+
+// The cluster that i merges with this round, or i itself (see partner in buildPlocTree).
+fn plocPartner(parity: u32, count: u32, sweep: bool, i: u32) -> u32 {
+  if (sweep) {
+    return select(i, i ^ 1u, (i ^ 1u) < count);
+  }
+  let j = work[nearestWordOf(i)];
+  if (work[nearestWordOf(j)] != i) {
+    return i;
+  }
+  let hi = work[clusterWordOf(parity, i) + 7u] >> 1u;
+  let hj = work[clusterWordOf(parity, j) + 7u] >> 1u;
+  return select(j, i, max(hi, hj) + 1u > build.heightCap);
 }
 
 @compute @workgroup_size(GROUP_SIZE)
-fn tlasLeaves(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
-  let r = linearId(gid, groups);
-  if (r * 4u >= build.paddedCount) {
+fn tlasPloc(@builtin(local_invocation_id) lid: vec3u) {
+  let t = lid.x;
+  let n = build.instanceCount;
+  if (n == 1u) {
+    if (t == 0u) {
+      makeNode(0u, leafCluster(work[valuesAt()]), emptyCluster());
+    }
     return;
   }
-  var ids = vec4u(SENTINEL);
-  for (var c = 0u; c < 4u; c++) {
-    if (r * 4u + c < build.paddedCount) {
-      ids[c] = work[valuesAt() + r * 4u + c];
+  for (var i = t; i < n; i += GROUP_SIZE) {
+    storeCluster(0u, i, leafCluster(work[valuesAt() + i]));
+  }
+  if (t == 0u) {
+    plocCount = n;
+    plocNodesLeft = n - 1u;
+    plocSweep = 0u;
+    plocParity = 0u;
+  }
+  storageBarrier();
+  loop {
+    let count = workgroupUniformLoad(&plocCount);
+    if (count <= 1u) {
+      break;
+    }
+    let sweep = workgroupUniformLoad(&plocSweep) != 0u;
+    let parity = plocParity;
+    if (!sweep) {
+      for (var i = t; i < count; i += GROUP_SIZE) {
+        let c = loadCluster(parity, i);
+        let first = select(0u, i - PLOC_RADIUS, i > PLOC_RADIUS);
+        let last = min(count - 1u, i + PLOC_RADIUS);
+        // The least cost, ties to the lower place; the nearest neighbour in order starts the search
+        // (the CPU starts from infinity: the same pick, as no cost is NaN).
+        var bestJ = select(first, i + 1u, i == first);
+        let start = loadCluster(parity, bestJ);
+        var best = plocCost(min(c.lo, start.lo), max(c.hi, start.hi));
+        for (var j = bestJ + 1u; j <= last; j++) {
+          if (j == i) {
+            continue;
+          }
+          let o = loadCluster(parity, j);
+          let cost = plocCost(min(c.lo, o.lo), max(c.hi, o.hi));
+          if (cost < best) {
+            best = cost;
+            bestJ = j;
+          }
+        }
+        work[nearestWordOf(i)] = bestJ;
+      }
+    }
+    storageBarrier();
+    let nodesLeft = plocNodesLeft;
+    var placeBase = 0u;
+    var rankBase = 0u;
+    for (var chunk = 0u; chunk < count; chunk += PLOC_CHUNK) {
+      let first = chunk + t * PLOC_PER_THREAD;
+      var kept = 0u;
+      var merged = 0u;
+      for (var i = first; i < min(first + PLOC_PER_THREAD, count); i++) {
+        let j = plocPartner(parity, count, sweep, i);
+        kept += select(0u, 1u, j >= i);
+        merged += select(0u, 1u, j > i);
+      }
+      plocKept[t] = kept;
+      plocMerged[t] = merged;
+      workgroupBarrier();
+      if (t == 0u) {  // exclusive prefix sums, in order (ranks and places must not depend on timing)
+        var sumKept = 0u;
+        var sumMerged = 0u;
+        for (var k = 0u; k < GROUP_SIZE; k++) {
+          let a = plocKept[k];
+          let b = plocMerged[k];
+          plocKept[k] = sumKept;
+          plocMerged[k] = sumMerged;
+          sumKept += a;
+          sumMerged += b;
+        }
+        plocTotals = vec2u(sumKept, sumMerged);
+      }
+      workgroupBarrier();
+      var place = placeBase + plocKept[t];
+      var rank = rankBase + plocMerged[t];
+      for (var i = first; i < min(first + PLOC_PER_THREAD, count); i++) {
+        let j = plocPartner(parity, count, sweep, i);
+        if (j == i) {
+          storeCluster(1u - parity, place, loadCluster(parity, i));
+          place++;
+        } else if (i < j) {
+          storeCluster(1u - parity, place, makeNode(nodesLeft - 1u - rank, loadCluster(parity, i), loadCluster(parity, j)));
+          place++;
+          rank++;
+        }
+      }
+      let totals = workgroupUniformLoad(&plocTotals);
+      placeBase += totals.x;
+      rankBase += totals.y;
+    }
+    storageBarrier();
+    if (t == 0u) {
+      plocCount = placeBase;
+      plocNodesLeft = nodesLeft - rankBase;
+      if (!sweep && rankBase == 0u) {
+        plocSweep = 1u;
+      }
+      plocParity = 1u - parity;
     }
   }
-  accel[build.leafRow + r] = ids;
 }

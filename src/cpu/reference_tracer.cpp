@@ -6,7 +6,7 @@ namespace {
 
 struct StackEntry {
   uint32_t ref;
-  uint32_t count;  // BLAS: 0 inner node, > 0 leaf; TLAS: unused
+  uint32_t count;  // 0: inner node; BLAS: > 0 a leaf of count triangles; TLAS: 1 the instance ref
   float t;         // entry distance when pushed; re-culled against the closest hit on pop
 };
 
@@ -21,39 +21,44 @@ class Traversal {
   }
 
   Hit run() {
-    const TlasBuild& tlas = a_.tlas;
-    const uint32_t inner = tlas.paddedCount - 1;
     const BoxRay boxRay = prepareBoxRay(ray_.origin, ray_.direction, ray_.tMin);
-    StackEntry stack[32];
+    StackEntry stack[kMaxTlasDepth];
     int sp = 0;
-    uint32_t cur = 0;  // heap index; a single-instance tree's root is its leaf
+    uint32_t cur = 0, curCount = 0;  // the root node
     for (;;) {
       bool descended = false;
-      if (cur >= inner) {
-        const uint32_t instance = tlas.sortedInstances[cur - inner];
-        if (instance != kSentinel && traceInstance(instance)) return best_;
+      if (curCount > 0) {
+        if (traceInstance(cur)) return best_;
       } else {
-        const BvhNode& node = tlas.nodes[cur];
+        const BvhNode& node = a_.tlas.nodes[cur];
         count(counters_ ? &counters_->nodes : nullptr);
-        const float tl = intersectBox(boxRay, node.leftLo, node.leftHi, best_.t);
-        const float tr = intersectBox(boxRay, node.rightLo, node.rightHi, best_.t);
-        const uint32_t left = 2 * cur + 1, right = 2 * cur + 2;
-        if (tl != kInf || tr != kInf) {
-          const bool leftFirst = tl <= tr;
-          const float tFar = leftFirst ? tr : tl;
-          if (tFar != kInf) stack[sp++] = {leftFirst ? right : left, 0, tFar};
-          cur = leftFirst ? left : right;
-          descended = true;
-        }
+        count(counters_ ? &counters_->tlasNodes : nullptr);
+        descended = visit(node, boxRay, stack, sp, cur, curCount);
       }
       if (descended) continue;
-      if (!pop(stack, sp, cur)) return best_;
+      if (!pop(stack, sp, cur, &curCount)) return best_;
     }
   }
 
  private:
   static void count(uint64_t* c) {
     if (c != nullptr) ++*c;
+  }
+
+  // Ordered descent into a node's children (TLAS and BLAS alike): the nearer child hit becomes
+  // (cur, curCount), the farther one hit is pushed. False when neither is hit.
+  bool visit(const BvhNode& node, const BoxRay& boxRay, StackEntry* stack, int& sp, uint32_t& cur,
+             uint32_t& curCount) const {
+    const float tl = intersectBox(boxRay, node.leftLo, node.leftHi, best_.t);
+    const float tr = intersectBox(boxRay, node.rightLo, node.rightHi, best_.t);
+    if (tl == kInf && tr == kInf) return false;
+    const bool leftFirst = tl <= tr;
+    const float tFar = leftFirst ? tr : tl;
+    if (tFar != kInf)
+      stack[sp++] = leftFirst ? StackEntry{node.rightRef, node.rightCount, tFar} : StackEntry{node.leftRef, node.leftCount, tFar};
+    cur = leftFirst ? node.leftRef : node.rightRef;
+    curCount = leftFirst ? node.leftCount : node.rightCount;
+    return true;
   }
 
   bool pop(const StackEntry* stack, int& sp, uint32_t& cur, uint32_t* countOut = nullptr) const {
@@ -72,6 +77,7 @@ class Traversal {
   bool traceInstance(uint32_t instance) {
     const InstanceRecord& rec = a_.instances[instance];
     if ((rec.mask & mask_ & 0xFFu) == 0) return false;
+    count(counters_ ? &counters_->instances : nullptr);
     const bool alphaTested = (rec.mask & kInstanceAlphaTested) != 0;
     Vec3 o, d;
     toObjectSpace(rec.worldToObject, ray_, o, d);
@@ -95,20 +101,8 @@ class Traversal {
           }
         }
       } else {
-        const BvhNode& node = a_.nodes[cur];
         count(counters_ ? &counters_->nodes : nullptr);
-        const float tl = intersectBox(boxRay, node.leftLo, node.leftHi, best_.t);
-        const float tr = intersectBox(boxRay, node.rightLo, node.rightHi, best_.t);
-        if (tl != kInf || tr != kInf) {
-          const bool leftFirst = tl <= tr;
-          const float tFar = leftFirst ? tr : tl;
-          if (tFar != kInf)
-            stack[sp++] = leftFirst ? StackEntry{node.rightRef, node.rightCount, tFar}
-                                    : StackEntry{node.leftRef, node.leftCount, tFar};
-          cur = leftFirst ? node.leftRef : node.rightRef;
-          curCount = leftFirst ? node.leftCount : node.rightCount;
-          descended = true;
-        }
+        descended = visit(a_.nodes[cur], boxRay, stack, sp, cur, curCount);
       }
       if (descended) continue;
       if (!pop(stack, sp, cur, &curCount)) return false;

@@ -10,6 +10,8 @@ namespace rtwave::cpu {
 
 struct TraceCounters {
   uint64_t nodes = 0;      // BVH nodes fetched (TLAS + BLAS)
+  uint64_t tlasNodes = 0;  // of which TLAS nodes
+  uint64_t instances = 0;  // BLAS traversals begun (instances whose TLAS leaf was reached)
   uint64_t triangles = 0;  // triangle tests
 };
 

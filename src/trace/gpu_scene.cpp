@@ -22,7 +22,7 @@ constexpr uint32_t kNodeRows = 4;
 
 // Mirrors struct BuildPass in tlas_build.wgsl.
 struct BuildPassParams {
-  uint32_t instanceCount, paddedCount, k, j, level, leafRow, instanceRow, pad;
+  uint32_t instanceCount, paddedCount, k, j, level, clusterWord, instanceRow, heightCap;
 };
 
 uint32_t floatBits(float f) {
@@ -300,9 +300,9 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   info_.instanceCount = n;
   info_.tlasPaddedCount = padded;
   info_.tlasDepth = tlas.depth;
-  const uint32_t innerRows = (padded - 1) * kNodeRows;
-  info_.leafRow = innerRows;
-  info_.instanceRow = info_.leafRow + (padded + 3) / 4;
+  info_.tlasBuilder = uint32_t(tlas.builder);
+  tlasNodeCount_ = uint32_t(tlas.nodes.size());
+  info_.instanceRow = tlasNodeCount_ * kNodeRows;
   info_.blasRow = info_.instanceRow + n * kInstanceRows;
   const Vec3 sun = normalize(scene.sun.direction);
   const float sunDir[3] = {sun.x, sun.y, sun.z};
@@ -335,11 +335,15 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   const BufferBinding bindings[] = {{0, infoBuffer_.get()}, {1, accel_.get()}, {2, triangles_.get()}, {3, sceneData_.get()}};
   group_ = createBindGroup(device, layout_.get(), bindings, "rtwave scene (group 1)");
 
-  // The TLAS build: work buffer (keys, values, instance bounds, mesh bounds) and its passes.
-  // Everything the build writes starts poisoned, so a build that did not run cannot pass a check.
+  // The TLAS build: work buffer (keys, values, instance bounds, mesh bounds, PLOC clusters and
+  // neighbours) and its passes. Everything the build writes starts poisoned, so a build that did not
+  // run cannot pass a check.
   constexpr uint32_t kPoison = 0xDEADBEEFu;
   std::vector<uint32_t> work(2 * size_t(padded) + 8 * size_t(n), kPoison);
   for (size_t m = 0; m < scene.meshes.size(); ++m) appendBox(work, accel.blas[m].bounds);
+  const uint32_t clusterWord = uint32_t(work.size());
+  if (tlas.builder == TlasBuilder::Ploc) work.resize(work.size() + 17 * size_t(n), kPoison);
+  checkBinding(device, work.size() * 4, "TLAS build work");
   work_ = Buffer::create(device, work.size() * 4, storage, "tlas work");
   uploadArray<uint32_t>(device, work_, work);
   centroidBounds_ = Buffer::create(device, 32, WGPUBufferUsage_Storage, "tlas centroid bounds");
@@ -347,7 +351,9 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   meshRoots_ = accel.meshNodeOffset;
   for (uint32_t m = 0; m < meshCount_; ++m) meshAlphaTested_.push_back(accel.alpha.meshTested(m));
   std::vector<BuildPassParams> params;
-  const BuildPassParams base{n, padded, 0, 0, 0, info_.leafRow, info_.instanceRow, 0};
+  uint32_t log2n = 0;
+  while ((1ull << log2n) < n) ++log2n;
+  const BuildPassParams base{n, padded, 0, 0, 0, clusterWord, info_.instanceRow, kMaxTlasDepth - log2n};
   paramStride_ = std::max<uint32_t>(sizeof(BuildPassParams), device.limits().minUniformBufferOffsetAlignment);
 
   buildModule_ = createShaderModule(device, wgsl::tlas_build, "tlas_build.wgsl");
@@ -363,7 +369,7 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   sort_ = createComputePipeline(device, buildModule_.get(), "tlasSort", layouts, "tlasSort");
   sortLocal_ = createComputePipeline(device, buildModule_.get(), "tlasSortLocal", layouts, "tlasSortLocal");
   refit_ = createComputePipeline(device, buildModule_.get(), "tlasRefit", layouts, "tlasRefit");
-  leaves_ = createComputePipeline(device, buildModule_.get(), "tlasLeaves", layouts, "tlasLeaves");
+  ploc_ = createComputePipeline(device, buildModule_.get(), "tlasPloc", layouts, "tlasPloc");
 
   steps_.push_back({reset_.get(), 1, 1, 0});
   params.push_back(base);
@@ -386,13 +392,16 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
     steps_.push_back({sortLocal_.get(), blocks * kGroupSize, kGroupSize, uint32_t(params.size())});
     params.push_back(p);
   }
-  for (int level = int(tlas.depth) - 1; level >= 0; --level) {
-    BuildPassParams p = base;
-    p.level = uint32_t(level);
-    steps_.push_back({refit_.get(), 1u << level, kGroupSize, uint32_t(params.size())});
-    params.push_back(p);
+  if (tlas.builder == TlasBuilder::Ploc) {
+    steps_.push_back({ploc_.get(), kGroupSize, kGroupSize, 0});  // one workgroup: the rounds depend on each other
+  } else {
+    for (int level = std::max(int(tlas.depth) - 1, 0); level >= 0; --level) {  // one level for a single instance
+      BuildPassParams p = base;
+      p.level = uint32_t(level);
+      steps_.push_back({refit_.get(), 1u << level, kGroupSize, uint32_t(params.size())});
+      params.push_back(p);
+    }
   }
-  steps_.push_back({leaves_.get(), (padded + 3) / 4, kGroupSize, 0});
 
   std::vector<std::byte> ring(params.size() * paramStride_);
   for (size_t i = 0; i < params.size(); ++i) std::memcpy(ring.data() + i * paramStride_, &params[i], sizeof(BuildPassParams));
@@ -445,9 +454,8 @@ GpuTlas GpuScene::readTlas() const {
     out.worldBounds.push_back(box);
   }
   const auto rows = readArray<uint32_t>(*device_, accel_, size_t(info_.instanceRow) * 4);
-  out.nodes.resize(padded - 1);
-  if (padded > 1) std::memcpy(out.nodes.data(), rows.data(), out.nodes.size() * sizeof(BvhNode));
-  out.leafInstances.assign(rows.begin() + size_t(info_.leafRow) * 4, rows.begin() + size_t(info_.leafRow) * 4 + padded);
+  out.nodes.resize(tlasNodeCount_);
+  std::memcpy(out.nodes.data(), rows.data(), out.nodes.size() * sizeof(BvhNode));
   return out;
 }
 

@@ -12,7 +12,7 @@ const RT_BOX_WIDEN: f32 = 1.0000003576; // 1 + 2 gamma(3), see kBoxWiden
 const RT_NO_HIT: u32 = 0xFFFFFFFFu;
 const RT_SENTINEL: u32 = 0xFFFFFFFFu;
 const RT_EMPTY_CHILD: u32 = 0xFFFFFFFFu;
-const RT_TLAS_STACK: u32 = 32u;
+const RT_TLAS_STACK: u32 = 64u;       // kMaxTlasDepth
 const RT_BLAS_STACK: u32 = 64u;       // kMaxBlasDepth
 const RT_INSTANCE_ROWS: u32 = 7u;
 const RT_MESH_WORDS: u32 = 8u;
@@ -24,7 +24,7 @@ struct RtSceneInfo {
   instanceCount: u32,
   tlasPaddedCount: u32,
   tlasDepth: u32,
-  leafRow: u32,
+  tlasBuilder: u32,
   instanceRow: u32,
   blasRow: u32,
   meshWord: u32,
@@ -307,35 +307,37 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
 // The closest hit (anyHit = false) or the first found (anyHit = true) along `ray`.
 fn rtTraverse(ray: RtRayDesc, anyHit: bool) -> RtHitRecord {
   var best = rtMissRecord(min(ray.tMax, RT_FAR));
-  let inner = rtScene.tlasPaddedCount - 1u;
   let inv = rtSafeInverse(ray.direction);
-  var stackNode: array<u32, RT_TLAS_STACK>;
+  // A child as ref | count << 31: count 1 is an instance, 0 a node (TLAS children, tlas.h).
+  var stackChild: array<u32, RT_TLAS_STACK>;
   var stackT: array<f32, RT_TLAS_STACK>;
   var sp = 0u;
-  var cur = 0u;  // heap index; a single-instance tree's root is its leaf
+  var cur = 0u;  // the root node
+  var curCount = 0u;
   loop {
     var descended = false;
-    if (cur >= inner) {
-      let slot = cur - inner;
-      let instance = rtAccel[rtScene.leafRow + slot / 4u][slot % 4u];
-      if (instance != RT_SENTINEL && rtTraceInstance(ray, instance, anyHit, &best)) {
+    if (curCount > 0u) {
+      if (rtTraceInstance(ray, cur, anyHit, &best)) {
         return best;
       }
     } else {
       let row = cur * 4u;
-      let tl = rtIntersectBox(ray.origin, inv, bitcast<vec3f>(rtAccel[row].xyz), bitcast<vec3f>(rtAccel[row + 1u].xyz),
-                              ray.tMin, best.t);
-      let tr = rtIntersectBox(ray.origin, inv, bitcast<vec3f>(rtAccel[row + 2u].xyz), bitcast<vec3f>(rtAccel[row + 3u].xyz),
-                              ray.tMin, best.t);
+      let r0 = rtAccel[row];
+      let r1 = rtAccel[row + 1u];
+      let r2 = rtAccel[row + 2u];
+      let r3 = rtAccel[row + 3u];
+      let tl = rtIntersectBox(ray.origin, inv, bitcast<vec3f>(r0.xyz), bitcast<vec3f>(r1.xyz), ray.tMin, best.t);
+      let tr = rtIntersectBox(ray.origin, inv, bitcast<vec3f>(r2.xyz), bitcast<vec3f>(r3.xyz), ray.tMin, best.t);
       if (tl < RT_FAR || tr < RT_FAR) {
         let leftFirst = select(tl < RT_FAR, tl <= tr, RT_ORDERED);
         let tFar = select(tl, tr, leftFirst);  // the child not taken
         if (tFar < RT_FAR && sp < RT_TLAS_STACK) {
-          stackNode[sp] = select(2u * cur + 1u, 2u * cur + 2u, leftFirst);
+          stackChild[sp] = select(r0.w | (r1.w << 31u), r2.w | (r3.w << 31u), leftFirst);
           stackT[sp] = tFar;
           sp++;
         }
-        cur = select(2u * cur + 2u, 2u * cur + 1u, leftFirst);
+        cur = select(r2.w, r0.w, leftFirst);
+        curCount = select(r3.w, r1.w, leftFirst);
         descended = true;
       }
     }
@@ -346,7 +348,8 @@ fn rtTraverse(ray: RtRayDesc, anyHit: bool) -> RtHitRecord {
     while (sp > 0u) {
       sp--;
       if (stackT[sp] <= best.t) {
-        cur = stackNode[sp];
+        cur = stackChild[sp] & 0x7FFFFFFFu;
+        curCount = stackChild[sp] >> 31u;
         popped = true;
         break;
       }

@@ -78,49 +78,129 @@ TEST_P(BvhInvariants, EveryMeshBlasIsValid) {
     checkBlas(accel.blas[m], scene.meshes[m], test::shortName(GetParam()) + " mesh " + std::to_string(m));
 }
 
-TEST_P(BvhInvariants, TlasIsACompleteSortedRefittedTree) {
-  const Scene scene = loadScene(GetParam());
-  const SceneAccel accel = buildSceneAccel(scene);
-  const TlasBuild& t = accel.tlas;
-  ASSERT_EQ(t.instanceCount, scene.instances.size());
-  EXPECT_EQ(t.paddedCount, nextPowerOfTwo(t.instanceCount));
-  EXPECT_EQ(1u << t.depth, t.paddedCount);
-  ASSERT_EQ(t.nodes.size(), t.paddedCount - 1);
-  // Sorted by (code, index); each instance once; sentinels last.
-  std::vector<uint32_t> seen(t.instanceCount, 0);
-  for (uint32_t i = 0; i < t.paddedCount; ++i) {
-    if (i > 0) {
-      const auto prev = std::pair{t.sortedCodes[i - 1], t.sortedInstances[i - 1]};
-      const auto here = std::pair{t.sortedCodes[i], t.sortedInstances[i]};
-      if (i < t.instanceCount) ASSERT_LT(prev, here) << "slot " << i;
-      else ASSERT_LE(prev, here) << "slot " << i;  // the padding sentinels are all alike
-    }
-    if (i < t.instanceCount) {
-      ASSERT_LT(t.sortedInstances[i], t.instanceCount);
-      ++seen[t.sortedInstances[i]];
-      EXPECT_EQ(t.sortedCodes[i], t.mortonCodes[t.sortedInstances[i]]);
-    } else {
-      EXPECT_EQ(t.sortedInstances[i], kSentinel);
+// Every instance is one leaf, every node but the root has one parent, each stored child box is the
+// union of that child's boxes (or the instance's world bounds), and the height is what TlasBuild says.
+void expectValidTlasTree(const TlasBuild& t) {
+  ASSERT_FALSE(t.nodes.empty());
+  std::vector<uint32_t> leafSeen(t.instanceCount, 0), parents(t.nodes.size(), 0);
+  struct Item {
+    uint32_t node, depth;
+  };
+  std::vector<Item> stack{{0, 0}};
+  uint32_t height = 0;
+  while (!stack.empty()) {
+    const Item item = stack.back();
+    stack.pop_back();
+    const BvhNode& node = t.nodes[item.node];
+    for (int side = 0; side < 2; ++side) {
+      const uint32_t ref = side == 0 ? node.leftRef : node.rightRef, count = side == 0 ? node.leftCount : node.rightCount;
+      const Aabb got = childBounds(node, side);
+      Aabb expect;
+      if (ref == kEmptyChild) {
+        ASSERT_TRUE(got.empty()) << "node " << item.node;
+        continue;
+      }
+      if (count == 1) {
+        ASSERT_LT(ref, t.instanceCount) << "node " << item.node;
+        ++leafSeen[ref];
+        expect = t.worldBounds[ref];
+        height = std::max(height, item.depth + 1);
+      } else {
+        ASSERT_EQ(count, 0u) << "node " << item.node;
+        ASSERT_LT(ref, t.nodes.size()) << "node " << item.node;
+        ASSERT_NE(ref, 0u) << "the root is nobody's child";
+        ASSERT_EQ(parents[ref]++, 0u) << "node " << ref << " has two parents";
+        expect = childBounds(t.nodes[ref], 0);
+        expect.grow(childBounds(t.nodes[ref], 1));
+        stack.push_back({ref, item.depth + 1});
+      }
+      ASSERT_EQ(got.empty(), expect.empty()) << "node " << item.node;
+      if (!got.empty()) {
+        ASSERT_TRUE(got.lo == expect.lo && got.hi == expect.hi) << "node " << item.node << " side " << side;
+      }
     }
   }
-  for (uint32_t count : seen) ASSERT_EQ(count, 1u);
-  // Refit: each stored child box is the union of that child's boxes (or the leaf's world bounds).
-  const uint32_t inner = t.paddedCount - 1;
-  for (uint32_t k = 0; k < inner; ++k) {
-    for (int side = 0; side < 2; ++side) {
-      const uint32_t child = 2 * k + 1 + side;
-      Aabb expect;
-      if (child >= inner) {
-        const uint32_t instance = t.sortedInstances[child - inner];
-        if (instance != kSentinel) expect = t.worldBounds[instance];
-      } else {
-        expect = childBounds(t.nodes[child], 0);
-        expect.grow(childBounds(t.nodes[child], 1));
+  for (uint32_t count : leafSeen) ASSERT_EQ(count, 1u);
+  for (size_t k = 1; k < t.nodes.size(); ++k) ASSERT_EQ(parents[k], 1u) << "node " << k << " is unreachable";
+  EXPECT_EQ(height, t.height);
+  EXPECT_LE(t.height, kMaxTlasDepth);
+}
+
+TEST_P(BvhInvariants, TlasIsASortedTreeOverEveryInstance) {
+  const Scene scene = loadScene(GetParam());
+  for (TlasBuilder builder : {TlasBuilder::Ploc, TlasBuilder::Lbvh}) {
+    SCOPED_TRACE(tlasBuilderName(builder));
+    const SceneAccel accel = buildSceneAccel(scene, {}, builder);
+    const TlasBuild& t = accel.tlas;
+    ASSERT_EQ(t.instanceCount, scene.instances.size());
+    EXPECT_EQ(t.paddedCount, nextPowerOfTwo(t.instanceCount));
+    EXPECT_EQ(1u << t.depth, t.paddedCount);
+    // Sorted by (code, index); each instance once; sentinels last.
+    std::vector<uint32_t> seen(t.instanceCount, 0);
+    for (uint32_t i = 0; i < t.paddedCount; ++i) {
+      if (i > 0) {
+        const auto prev = std::pair{t.sortedCodes[i - 1], t.sortedInstances[i - 1]};
+        const auto here = std::pair{t.sortedCodes[i], t.sortedInstances[i]};
+        if (i < t.instanceCount) ASSERT_LT(prev, here) << "slot " << i;
+        else ASSERT_LE(prev, here) << "slot " << i;  // the padding sentinels are all alike
       }
-      const Aabb got = childBounds(t.nodes[k], side);
-      ASSERT_EQ(got.empty(), expect.empty()) << "node " << k;
-      if (!got.empty()) ASSERT_TRUE(got.lo == expect.lo && got.hi == expect.hi) << "node " << k << " side " << side;
+      if (i < t.instanceCount) {
+        ASSERT_LT(t.sortedInstances[i], t.instanceCount);
+        ++seen[t.sortedInstances[i]];
+        EXPECT_EQ(t.sortedCodes[i], t.mortonCodes[t.sortedInstances[i]]);
+      } else {
+        EXPECT_EQ(t.sortedInstances[i], kSentinel);
+      }
     }
+    for (uint32_t count : seen) ASSERT_EQ(count, 1u);
+    expectValidTlasTree(t);
+    if (builder == TlasBuilder::Lbvh) {  // the complete tree in heap order
+      ASSERT_EQ(t.nodes.size(), std::max(1u, t.paddedCount - 1));
+      const uint32_t inner = t.paddedCount - 1;
+      for (uint32_t k = 0; k < inner; ++k) {
+        for (int side = 0; side < 2; ++side) {
+          const uint32_t child = 2 * k + 1 + side, ref = side == 0 ? t.nodes[k].leftRef : t.nodes[k].rightRef;
+          const uint32_t want = child < inner ? child
+                                : t.sortedInstances[child - inner] == kSentinel ? kEmptyChild
+                                                                                : t.sortedInstances[child - inner];
+          ASSERT_EQ(ref, want) << "node " << k << " side " << side;
+        }
+      }
+    } else {
+      ASSERT_EQ(t.nodes.size(), std::max<size_t>(1, t.instanceCount - 1));
+    }
+  }
+}
+
+// PLOC clusters small neighbours first: on the atrium (large floors and walls among small columns)
+// its tree has a lower SAH cost than the sweep tree, and rays visit fewer TLAS nodes.
+TEST(Tlas, PlocTreeCostsLessThanTheSweepTree) {
+  const Scene scene = loadScene("atrium");
+  auto sah = [](const TlasBuild& t) {
+    double cost = 0;
+    for (const BvhNode& node : t.nodes)
+      for (int side = 0; side < 2; ++side) cost += childBounds(node, side).area();
+    return cost;
+  };
+  const double ploc = sah(buildSceneAccel(scene, {}, TlasBuilder::Ploc).tlas);
+  const double lbvh = sah(buildSceneAccel(scene, {}, TlasBuilder::Lbvh).tlas);
+  EXPECT_LT(ploc, 0.5 * lbvh) << "PLOC " << ploc << " vs sweep tree " << lbvh;
+}
+
+// Nested boxes each twice the last make every greedy merge a chain; the height cap and the final
+// pairing in order keep the tree within the traversal stacks.
+TEST(Tlas, PlocHeightStaysWithinTheStacks) {
+  for (uint32_t n : {70u, 300u, 5000u}) {
+    std::vector<Mat3x4> xf(n);
+    std::vector<Aabb> bounds(n, Aabb{{-1, -1, -1}, {1, 1, 1}});
+    for (uint32_t i = 0; i < n; ++i) {
+      const float s = std::ldexp(1.0f, int(i % 200) - 100);
+      xf[i] = Mat3x4::translation({float(i / 200), 0, 0}) * Mat3x4::scale({s, s, s});
+    }
+    const TlasBuild t = buildTlas(xf, bounds, TlasBuilder::Ploc);
+    expectValidTlasTree(t);
+    EXPECT_LE(t.height, kMaxTlasDepth) << n;
+    EXPECT_GT(t.height, kMaxTlasDepth - 30) << n << ": the input is meant to reach the cap";
   }
 }
 
@@ -131,10 +211,11 @@ TEST(Tlas, PaddedCountsAndDepths) {
     std::vector<Mat3x4> xf(n);
     std::vector<Aabb> bounds(n, Aabb{{0, 0, 0}, {1, 1, 1}});
     for (uint32_t i = 0; i < n; ++i) xf[i] = Mat3x4::translation({float(i % 97), float(i / 97 % 31), float(i / 3007)});
-    const TlasBuild t = buildTlas(xf, bounds);
+    const TlasBuild t = buildTlas(xf, bounds, TlasBuilder::Lbvh);
     EXPECT_EQ(t.paddedCount, nextPowerOfTwo(n)) << n;
-    EXPECT_EQ(t.nodes.size(), t.paddedCount - 1) << n;
+    EXPECT_EQ(t.nodes.size(), std::max(1u, t.paddedCount - 1)) << n;
     EXPECT_EQ(1u << t.depth, t.paddedCount) << n;
+    EXPECT_EQ(t.height, std::max(1u, t.depth)) << n;
   }
 }
 

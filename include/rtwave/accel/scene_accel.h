@@ -44,11 +44,13 @@ struct SceneAccel {
   double blasBuildSeconds = 0;
 };
 
-// Builds a BLAS per mesh (meshes no instance uses are skipped) and the CPU TLAS. Throws rtwave::Error
-// for a scene without instances, over kMaxInstances, or with a BLAS deeper than kMaxBlasDepth.
-SceneAccel buildSceneAccel(const Scene& scene, const BlasBuildSettings& settings = {});
+// Builds a BLAS per mesh (meshes no instance uses are skipped) and the CPU TLAS; the GPU scene made from
+// it rebuilds the TLAS with the same builder. Throws rtwave::Error for a scene without instances, over
+// kMaxInstances, or with a BLAS deeper than kMaxBlasDepth.
+SceneAccel buildSceneAccel(const Scene& scene, const BlasBuildSettings& settings = {},
+                           TlasBuilder tlasBuilder = TlasBuilder::Ploc);
 
-// Re-runs the TLAS build for moved instances (same meshes): updates the instance records and tlas.
+// Re-runs the TLAS build (same builder) for moved instances (same meshes): updates the instance records and tlas.
 void updateInstances(SceneAccel& accel, const std::vector<Instance>& instances);
 
 }  // namespace rtwave

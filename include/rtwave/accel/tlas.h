@@ -1,14 +1,23 @@
 // The top-level acceleration structure, CPU twin of the GPU build (SPEC §3). Every frame:
 //   instance world bounds -> 30-bit Morton codes of their centres -> sort of (code, index) over the
-//   padded power-of-two count, padding sentinels last -> a complete binary "sweep" tree of depth
-//   log2(paddedCount) over the sorted leaves -> bottom-up refit of the bounds.
-// The tree is implicit (heap order): inner node k has children 2k+1 and 2k+2; heap index
-// h >= paddedCount - 1 is leaf slot h - (paddedCount - 1). A single instance is a valid tree
-// (paddedCount = 1, depth 0, no inner node: the root is the leaf).
+//   padded power-of-two count, padding sentinels last -> a tree over the sorted instances, by one of:
+//   - TlasBuilder::Ploc (the default): locally-ordered agglomerative clustering (PLOC: D. Meister,
+//     J. Bittner, "Parallel Locally-Ordered Clustering for Bounding Volume Hierarchy Construction",
+//     IEEE TVCG 2018). Each round every cluster finds the neighbour within kPlocRadius places of the
+//     sorted order whose union with it has the least surface area; mutual neighbours merge into a new
+//     node at the lower place; the survivors are compacted in order. Small instances close together
+//     merge first and large ones near the root, which the sweep tree cannot do.
+//   - TlasBuilder::Lbvh: the complete binary "sweep" tree of depth log2(paddedCount) over the sorted
+//     leaves (heap order: inner node k has children 2k+1 and 2k+2, heap index h >= paddedCount - 1 is
+//     leaf slot h - (paddedCount - 1)), refitted bottom up.
+// Both write the same explicit nodes, root first: a child with count 0 is the inner node `ref`, with
+// count 1 the instance `ref`, with ref kEmptyChild nothing. One instance gives one root whose right
+// child is empty (the single-instance LBVH still has paddedCount = 1 and depth 0).
 #pragma once
 
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "rtwave/accel/bvh_layout.h"
@@ -19,8 +28,17 @@ namespace rtwave {
 
 inline constexpr uint32_t kSentinel = 0xFFFFFFFFu;  // sort key and instance of a padding leaf
 inline constexpr uint32_t kMortonBitsPerAxis = 10;
+// Neighbours searched on each side in the PLOC build (the paper's r; 16 is its quality/speed balance).
+inline constexpr uint32_t kPlocRadius = 16;
+// The deepest TLAS the traversal stacks hold (CPU and GPU), in edges from the root to a leaf. PLOC
+// merges only up to kMaxTlasDepth - ceil(log2(n)) and, when no pair is left within that, pairs the
+// remaining clusters in order, so no input makes a deeper tree.
+inline constexpr uint32_t kMaxTlasDepth = 64;
+
+enum class TlasBuilder : uint32_t { Ploc = 0, Lbvh = 1 };
 
 struct TlasBuild {
+  TlasBuilder builder = TlasBuilder::Ploc;
   uint32_t instanceCount = 0;
   uint32_t paddedCount = 0;  // next power of two >= instanceCount (1 for one instance)
   uint32_t depth = 0;        // log2(paddedCount)
@@ -31,7 +49,9 @@ struct TlasBuild {
   std::vector<uint32_t> mortonCodes;     // per instance
   std::vector<uint32_t> sortedCodes;     // paddedCount; kSentinel past instanceCount
   std::vector<uint32_t> sortedInstances; // paddedCount; kSentinel past instanceCount
-  std::vector<BvhNode> nodes;            // paddedCount - 1 inner nodes, heap order
+  std::vector<BvhNode> nodes;            // root first; Lbvh: max(1, paddedCount - 1), Ploc: max(1, n - 1)
+  uint32_t height = 0;                   // edges from the root to the deepest instance
+  uint32_t plocRounds = 0;               // Ploc: rounds of clustering until one cluster was left
 };
 
 // Scale that maps a centroid extent into the 1024 Morton cells of an axis: the power of two
@@ -45,6 +65,15 @@ uint32_t nextPowerOfTwo(uint32_t n);
 
 // `objectToWorld[i]` places an object whose bounds are `objectBounds[i]`. Throws rtwave::Error over
 // kMaxInstances or for no instance.
-TlasBuild buildTlas(std::span<const Mat3x4> objectToWorld, std::span<const Aabb> objectBounds);
+TlasBuild buildTlas(std::span<const Mat3x4> objectToWorld, std::span<const Aabb> objectBounds,
+                    TlasBuilder builder = TlasBuilder::Ploc);
+
+// The PLOC merge cost of a box: its half surface area from extents truncated to 12 significant bits
+// (and at least 2^-60), so that every product is exact and a GPU that fuses a multiply into an add
+// computes the same float. Empty boxes are (kEmptyLo, kEmptyHi) triples as in BvhNode.
+float plocCost(const float lo[3], const float hi[3]);
+// "lbvh" or "ploc"; parseTlasBuilder throws rtwave::Error naming the choices for anything else.
+const char* tlasBuilderName(TlasBuilder builder);
+TlasBuilder parseTlasBuilder(const std::string& name);
 
 }  // namespace rtwave

@@ -2,7 +2,7 @@
 // data), and the TLAS build that refreshes its TLAS part every frame (src/accel/tlas_build.wgsl).
 //
 // Buffers (all rows are 16 bytes, read as vec4<u32> and bitcast):
-//   accel:     TLAS inner nodes (4 rows each, heap order) | leaf instance ids (4 per row) |
+//   accel:     TLAS nodes (4 rows each, BvhNode, root first) |
 //              instance records (7 rows each, InstanceRecord) | BLAS nodes (4 rows each, BvhNode)
 //   triangles: BvhTriangle, 3 rows each
 //   sceneData: u32 words: mesh records | indices | positions | normals | uvs | colours | tangents |
@@ -26,7 +26,7 @@ namespace rtwave {
 
 // Mirrors struct RtSceneInfo in src/trace/rt_scene.wgsl, field for field (16-byte rows).
 struct GpuSceneInfo {
-  uint32_t instanceCount, tlasPaddedCount, tlasDepth, leafRow;
+  uint32_t instanceCount, tlasPaddedCount, tlasDepth, tlasBuilder;  // TlasBuilder
   uint32_t instanceRow, blasRow, meshWord, indexWord;
   uint32_t normalWord, uvWord, triangleMaterialWord, materialWord;
   uint32_t textureWord, texelWord, materialCount, textureCount;
@@ -57,8 +57,7 @@ inline constexpr uint32_t kMaxTextureMips = 16;
 struct GpuTlas {
   std::vector<uint32_t> sortedCodes, sortedInstances;  // paddedCount each
   std::vector<Aabb> worldBounds;                        // per instance
-  std::vector<BvhNode> nodes;                           // paddedCount - 1
-  std::vector<uint32_t> leafInstances;                  // paddedCount, from the leaf rows
+  std::vector<BvhNode> nodes;                           // as many as TlasBuild::nodes
 };
 
 class GpuScene {
@@ -96,12 +95,13 @@ class GpuScene {
   const gpu::Device* device_;
   GpuSceneInfo info_{};
   uint32_t meshCount_ = 0;
+  uint32_t tlasNodeCount_ = 0;  // TLAS nodes at the start of the accel buffer
   gpu::Buffer infoBuffer_, accel_, triangles_, sceneData_;
   gpu::Buffer work_, centroidBounds_, buildParams_;
   gpu::BindGroupLayoutHandle layout_, buildLayout_;
   gpu::BindGroupHandle group_, buildGroup_;
   gpu::ShaderModuleHandle buildModule_;
-  gpu::ComputePipelineHandle reset_, bounds_, morton_, sort_, sortLocal_, refit_, leaves_;
+  gpu::ComputePipelineHandle reset_, bounds_, morton_, sort_, sortLocal_, refit_, ploc_;
   std::vector<Step> steps_;
   std::vector<uint32_t> meshRoots_;  // BLAS root node per mesh
   std::vector<bool> meshAlphaTested_;
