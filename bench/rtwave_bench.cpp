@@ -5,6 +5,7 @@
 //   2b. path tracing (atrium, depth 8): the multi-bounce workload, wavefront vs megakernel;
 //   3. scaling: TRACE against instances, triangles and resolution; TLAS build against instances;
 //      BLAS build against triangles;
+//   3b. the two TLAS builders (PLOC, LBVH): build time and TRACE time on the trees they make;
 //   4. per-ray work (BVH nodes and triangles visited, from the CPU twin of the same traversal).
 // Figures are medians over frames after a warm-up, with min..max; every comparison is a ratio of two
 // figures measured in this run. Writes OUT/results.md, OUT/results.json and, where gnuplot is
@@ -45,7 +46,7 @@ struct Options {
   uint32_t warmup = 2;
   bool quick = false;
   std::string adapter;
-  std::string only;  // one section: embree, megakernel, pathtracing, scaling or work
+  std::string only;  // one section: embree, megakernel, pathtracing, scaling, tlas or work
 };
 
 using bench::measureCpu;
@@ -88,21 +89,21 @@ struct Prepared {
   std::unique_ptr<GpuScene> gpuScene;
 };
 
-Prepared prepare(const gpu::Device& device, const std::string& sceneName) {
+Prepared prepare(const gpu::Device& device, const std::string& sceneName, TlasBuilder tlas = TlasBuilder::Ploc) {
   Prepared p{loadScene(sceneName), {}, nullptr};
-  p.accel = buildSceneAccel(p.scene);
+  p.accel = buildSceneAccel(p.scene, {}, tlas);
   p.gpuScene = std::make_unique<GpuScene>(device, p.scene, p.accel);
   return p;
 }
 
 // cubes:N shrunk to the extent of cubes:8 (positions and cube sizes scaled by 8/N) and seen from
 // cubes:8's camera: the view and the screen it covers stay the same while the instances grow.
-Prepared prepareFixedViewCubes(const gpu::Device& device, int n) {
+Prepared prepareFixedViewCubes(const gpu::Device& device, int n, TlasBuilder tlas = TlasBuilder::Ploc) {
   Prepared p{loadScene("cubes:" + std::to_string(n)), {}, nullptr};
   const float f = 8.0f / float(n);
   for (Instance& i : p.scene.instances) i.objectToWorld = Mat3x4::scale({f, f, f}) * i.objectToWorld;
   p.scene.camera = loadScene("cubes:8").camera;
-  p.accel = buildSceneAccel(p.scene);
+  p.accel = buildSceneAccel(p.scene, {}, tlas);
   p.gpuScene = std::make_unique<GpuScene>(device, p.scene, p.accel);
   return p;
 }
@@ -374,23 +375,57 @@ void scaling(Session& s) {
   s.results["scaling"] = scalingJson;
 }
 
+// 3b. The two GPU TLAS builders side by side: build time and the TRACE time of the tree they make.
+void tlasBuilders(Session& s) {
+  struct Case {
+    std::string label;
+    std::function<Prepared(TlasBuilder)> make;
+  };
+  const std::vector<Case> cases = {
+      {"atrium (888 instances)", [&](TlasBuilder b) { return prepare(s.device, "atrium", b); }},
+      {"cubes:8 (512)", [&](TlasBuilder b) { return prepare(s.device, "cubes:8", b); }},
+      {"cubes:20 (8000)", [&](TlasBuilder b) { return prepare(s.device, "cubes:20", b); }},
+      {"cubes:40 (64000), cubes:8's view", [&](TlasBuilder b) { return prepareFixedViewCubes(s.device, 40, b); }},
+  };
+  s.md << "## TLAS builders: PLOC (default) vs the Morton sweep tree (LBVH), stress program, 640x360\n\n"
+       << "| scene | builder | TLAS build ms | TRACE ms (all rounds) | TLAS height | TRACE LBVH / PLOC |\n|---|---|---|---|---|---|\n";
+  json rows = json::array();
+  for (const Case& c : cases) {
+    double trace[2] = {0, 0};
+    for (TlasBuilder b : {TlasBuilder::Ploc, TlasBuilder::Lbvh}) {
+      Prepared p = c.make(b);
+      const FrameTimings t = timeFrames(s, p, "stress", 640, 360);
+      const PassStat tr = passSum(t, "TRACE"), tb = passSum(t, "TLAS");
+      trace[int(b)] = tr.medianUs;
+      s.md << "| " << c.label << " | " << tlasBuilderName(b) << " | " << spread(tb) << " | " << spread(tr) << " | "
+           << p.accel.tlas.height << " | " << (b == TlasBuilder::Lbvh ? fmt("%.2f", trace[1] / trace[0]) + "x" : "") << " |\n";
+      rows.push_back({{"scene", c.label}, {"builder", tlasBuilderName(b)}, {"tlas_build_ms", tb.medianUs / 1e3},
+                      {"trace_ms", tr.medianUs / 1e3}, {"height", p.accel.tlas.height}});
+    }
+  }
+  s.md << "\n";
+  s.results["tlas_builders"] = rows;
+}
+
 // 4. Per-ray work of the same traversal (the CPU twin visits exactly what the GPU does).
 void workCounters(Session& s) {
   s.md << "## Per-ray work (primary rays, 640x360; the CPU twin of the GPU traversal, identical hits)\n\n"
-       << "| scene | nodes / ray | of which TLAS | instances / ray | triangles / ray | bytes / ray (nodes x 64 + triangles x 48) |\n|---|---|---|---|---|---|\n";
+       << "| scene | TLAS | nodes / ray | of which TLAS | instances / ray | triangles / ray | bytes / ray (nodes x 64 + triangles x 48) |\n"
+       << "|---|---|---|---|---|---|---|\n";
   json rows = json::array();
-  for (const char* name : {"cubes:8", "cubes:16", "atrium"}) {
+  for (auto [name, builder] : {std::pair{"cubes:8", TlasBuilder::Ploc}, std::pair{"cubes:16", TlasBuilder::Ploc},
+                               std::pair{"atrium", TlasBuilder::Ploc}, std::pair{"atrium", TlasBuilder::Lbvh}}) {
     const Scene scene = loadScene(name);
-    const SceneAccel accel = buildSceneAccel(scene);
+    const SceneAccel accel = buildSceneAccel(scene, {}, builder);
     cpu::TraceCounters c;
     const uint32_t w = 640, h = 360;
     for (uint32_t y = 0; y < h; ++y)
       for (uint32_t x = 0; x < w; ++x) cpu::traceClosest(accel, primaryRay(scene.camera, x, y, w, h), 0xFF, &c);
     const double rays = double(w) * h, nodes = c.nodes / rays, tris = c.triangles / rays;
     const double tlasNodes = c.tlasNodes / rays, instances = c.instances / rays;
-    s.md << "| " << name << " | " << fmt("%.1f", nodes) << " | " << fmt("%.1f", tlasNodes) << " | " << fmt("%.1f", instances) << " | "
+    s.md << "| " << name << " | " << tlasBuilderName(builder) << " | " << fmt("%.1f", nodes) << " | " << fmt("%.1f", tlasNodes) << " | " << fmt("%.1f", instances) << " | "
          << fmt("%.1f", tris) << " | " << fmt("%.0f", nodes * 64 + tris * 48) << " |\n";
-    rows.push_back({{"scene", name}, {"nodes_per_ray", nodes}, {"tlas_nodes_per_ray", tlasNodes},
+    rows.push_back({{"scene", name}, {"tlas", tlasBuilderName(builder)}, {"nodes_per_ray", nodes}, {"tlas_nodes_per_ray", tlasNodes},
                     {"instances_per_ray", instances}, {"triangles_per_ray", tris}});
   }
   s.md << "\n";
@@ -443,7 +478,7 @@ int main(int argc, char** argv) {
     using Section = void (*)(Session&);
     const std::pair<const char*, Section> sections[] = {
         {"embree", embreeComparison}, {"megakernel", megakernelComparison}, {"pathtracing", pathTracing},
-        {"scaling", scaling}, {"work", workCounters}};
+        {"scaling", scaling}, {"tlas", tlasBuilders}, {"work", workCounters}};
     for (auto [title, section] : sections) {
       if (!o.only.empty() && o.only != title) continue;
       std::cerr << "rtwave-bench: " << title << "...\n";

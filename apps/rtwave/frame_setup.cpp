@@ -190,6 +190,10 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
                                     "megakernel (one kernel per pixel, for A/B comparisons)")
       ->capture_default_str()
       ->check(CLI::IsMember({"wavefront", "megakernel"}));
+  cmd->add_option("--tlas", o.tlas, "how the GPU builds the TLAS every frame: ploc (clustering, the better tree) or lbvh "
+                                    "(Morton sweep tree, for A/B comparisons)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"ploc", "lbvh"}));
   cmd->add_option("--env", o.env,
                   "environment: R,G,B (uniform radiance, linear) or an equirectangular Radiance .hdr file (importance-"
                   "sampled); replaces the scene's sky and ambient (default: the scene's)")
@@ -273,7 +277,7 @@ FrameSetup prepareFrame(const FrameOptions& o, StatusLine& status, const std::st
   applyLighting(o, s.scene);
   status.set("building the BVHs of " + std::to_string(s.scene.meshes.size()) + " meshes (" +
              std::to_string(s.scene.meshTriangleCount()) + " triangles)");
-  s.accel = buildSceneAccel(s.scene);
+  s.accel = buildSceneAccel(s.scene, {}, parseTlasBuilder(o.tlas));
   status.set("uploading the scene");
   s.gpuScene = std::make_unique<GpuScene>(s.device, s.scene, s.accel);
   if (!s.gpuScene->notes().empty()) StatusLine::clear();

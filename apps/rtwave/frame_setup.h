@@ -23,6 +23,7 @@ struct FrameOptions {
   float focusDistance = 0;  // 0: the distance from the eye to the camera's target
   std::string adapter;
   std::string mode = "wavefront";  // or "megakernel" (ExecutionMode)
+  std::string tlas = "ploc";       // or "lbvh" (TlasBuilder)
   // Lighting (SPEC §7). Empty: the scene's own.
   std::string env;                 // "R,G,B" (uniform radiance, linear) or an equirectangular .hdr file
   float envIntensity = 1.0f;       // multiplies the environment, the scene's or --env's
@@ -36,7 +37,7 @@ struct FrameOptions {
 };
 
 // Registers the shared options on `cmd` (SCENE positional, --program, --size, --camera, --max-depth,
-// --mode, --env, --env-intensity, --sun, --sun-angle, --aperture, --focus-distance, --adapter,
+// --mode, --tlas, --env, --env-intensity, --sun, --sun-angle, --aperture, --focus-distance, --adapter,
 // --gpu-timeout).
 void addFrameOptions(CLI::App* cmd, FrameOptions& options);
 
