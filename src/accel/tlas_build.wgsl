@@ -8,7 +8,10 @@
 //   tlasSort    nPadded/2       one (k, j) pass with j >= 512, in global memory
 //   then the tree over the sorted instances (TlasBuilder in tlas.h), written as explicit BvhNodes:
 //   tlasRefit   2^level threads Lbvh: one level of the complete tree, bottom up
-//   tlasPloc    one workgroup   Ploc: every round of the clustering (a round's merges depend on the last)
+//   tlasPlocInit n threads      Ploc: the sorted instances as clusters
+//   tlasPlocNearest n threads   Ploc: every cluster's nearest neighbour, for one round of tlasPloc
+//   tlasPloc    one workgroup   Ploc: rounds of merging (each depends on the last): the first rounds one
+//                               at a time after a tlasPlocNearest, then the rest in one dispatch
 
 const GROUP_SIZE: u32 = 256u;
 const SENTINEL: u32 = 0xFFFFFFFFu;
@@ -24,6 +27,10 @@ struct BuildPass {
   clusterWord: u32,// tlasPloc: first work word of its clusters (two arrays of 8 words each) and neighbours
   instanceRow: u32,// first accel row of the instance records
   heightCap: u32,  // tlasPloc: the highest node a merge may make (kMaxTlasDepth - ceil(log2(n)))
+  plocRounds: u32, // tlasPloc: rounds to run (0: until one cluster is left)
+  nearestDone: u32,// tlasPloc: the first round's neighbours were found by tlasPlocNearest
+  _pad0: u32,
+  _pad1: u32,
 }
 
 @group(0) @binding(0) var<uniform> build: BuildPass;
@@ -329,6 +336,8 @@ var<workgroup> plocKept: array<u32, GROUP_SIZE>;    // clusters each thread writ
 var<workgroup> plocMerged: array<u32, GROUP_SIZE>;  // nodes each thread makes, then its first rank
 var<workgroup> plocTotals: vec2u;
 
+// The clustering's state between dispatches, after the neighbours: count, nodes left, sweep, parity.
+fn plocStateWord() -> u32 { return build.clusterWord + 17u * build.instanceCount; }
 fn clusterWordOf(parity: u32, i: u32) -> u32 { return build.clusterWord + (parity * build.instanceCount + i) * 8u; }
 fn nearestWordOf(i: u32) -> u32 { return build.clusterWord + 16u * build.instanceCount + i; }
 
@@ -366,55 +375,79 @@ fn plocPartner(parity: u32, count: u32, sweep: bool, i: u32) -> u32 {
   return select(j, i, max(hi, hj) + 1u > build.heightCap);
 }
 
+// Cluster i's neighbour within PLOC_RADIUS places whose union with it costs least, ties to the lower
+// place; the nearest neighbour in order starts the search (the CPU starts from infinity: the same pick,
+// as no cost is NaN).
+fn plocNearest(parity: u32, count: u32, i: u32) -> u32 {
+  let c = loadCluster(parity, i);
+  let first = select(0u, i - PLOC_RADIUS, i > PLOC_RADIUS);
+  let last = min(count - 1u, i + PLOC_RADIUS);
+  var bestJ = select(first, i + 1u, i == first);
+  let start = loadCluster(parity, bestJ);
+  var best = plocCost(min(c.lo, start.lo), max(c.hi, start.hi));
+  for (var j = bestJ + 1u; j <= last; j++) {
+    if (j == i) {
+      continue;
+    }
+    let o = loadCluster(parity, j);
+    let cost = plocCost(min(c.lo, o.lo), max(c.hi, o.hi));
+    if (cost < best) {
+      best = cost;
+      bestJ = j;
+    }
+  }
+  return bestJ;
+}
+
+@compute @workgroup_size(GROUP_SIZE)
+fn tlasPlocInit(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let i = linearId(gid, groups);
+  let n = build.instanceCount;
+  if (i >= n) {
+    return;
+  }
+  if (n == 1u) {
+    makeNode(0u, leafCluster(work[valuesAt()]), emptyCluster());
+  }
+  storeCluster(0u, i, leafCluster(work[valuesAt() + i]));
+  if (i == 0u) {
+    work[plocStateWord()] = n;
+    work[plocStateWord() + 1u] = n - 1u;
+    work[plocStateWord() + 2u] = 0u;
+    work[plocStateWord() + 3u] = 0u;
+  }
+}
+
+@compute @workgroup_size(GROUP_SIZE)
+fn tlasPlocNearest(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let i = linearId(gid, groups);
+  let count = work[plocStateWord()];
+  if (i >= count || count <= 1u || work[plocStateWord() + 2u] != 0u) {
+    return;
+  }
+  work[nearestWordOf(i)] = plocNearest(work[plocStateWord() + 3u], count, i);
+}
+
 @compute @workgroup_size(GROUP_SIZE)
 fn tlasPloc(@builtin(local_invocation_id) lid: vec3u) {
   let t = lid.x;
-  let n = build.instanceCount;
-  if (n == 1u) {
-    if (t == 0u) {
-      makeNode(0u, leafCluster(work[valuesAt()]), emptyCluster());
-    }
-    return;
-  }
-  for (var i = t; i < n; i += GROUP_SIZE) {
-    storeCluster(0u, i, leafCluster(work[valuesAt() + i]));
-  }
   if (t == 0u) {
-    plocCount = n;
-    plocNodesLeft = n - 1u;
-    plocSweep = 0u;
-    plocParity = 0u;
+    plocCount = work[plocStateWord()];
+    plocNodesLeft = work[plocStateWord() + 1u];
+    plocSweep = work[plocStateWord() + 2u];
+    plocParity = work[plocStateWord() + 3u];
   }
-  storageBarrier();
+  var round = 0u;
   loop {
     let count = workgroupUniformLoad(&plocCount);
-    if (count <= 1u) {
+    if (count <= 1u || (build.plocRounds != 0u && round == build.plocRounds)) {
       break;
     }
     let sweep = workgroupUniformLoad(&plocSweep) != 0u;
     let parity = plocParity;
-    if (!sweep) {
+    if (!sweep && !(round == 0u && build.nearestDone != 0u)) {
       for (var i = t; i < count; i += GROUP_SIZE) {
-        let c = loadCluster(parity, i);
-        let first = select(0u, i - PLOC_RADIUS, i > PLOC_RADIUS);
-        let last = min(count - 1u, i + PLOC_RADIUS);
-        // The least cost, ties to the lower place; the nearest neighbour in order starts the search
-        // (the CPU starts from infinity: the same pick, as no cost is NaN).
-        var bestJ = select(first, i + 1u, i == first);
-        let start = loadCluster(parity, bestJ);
-        var best = plocCost(min(c.lo, start.lo), max(c.hi, start.hi));
-        for (var j = bestJ + 1u; j <= last; j++) {
-          if (j == i) {
-            continue;
-          }
-          let o = loadCluster(parity, j);
-          let cost = plocCost(min(c.lo, o.lo), max(c.hi, o.hi));
-          if (cost < best) {
-            best = cost;
-            bestJ = j;
-          }
-        }
-        work[nearestWordOf(i)] = bestJ;
+        work[nearestWordOf(i)] = plocNearest(parity, count, i);
       }
     }
     storageBarrier();
@@ -473,5 +506,12 @@ fn tlasPloc(@builtin(local_invocation_id) lid: vec3u) {
       }
       plocParity = 1u - parity;
     }
+    round++;
+  }
+  if (t == 0u) {
+    work[plocStateWord()] = plocCount;
+    work[plocStateWord() + 1u] = plocNodesLeft;
+    work[plocStateWord() + 2u] = plocSweep;
+    work[plocStateWord() + 3u] = plocParity;
   }
 }

@@ -23,7 +23,14 @@ constexpr uint32_t kNodeRows = 4;
 // Mirrors struct BuildPass in tlas_build.wgsl.
 struct BuildPassParams {
   uint32_t instanceCount, paddedCount, k, j, level, clusterWord, instanceRow, heightCap;
+  uint32_t plocRounds, nearestDone, pad0, pad1;
 };
+
+// PLOC rounds recorded one at a time, each after a tlasPlocNearest spread over the device, before one
+// workgroup runs the rest: the first rounds hold most of the clusters (and nearly all the neighbour
+// searches), the later ones few. Below kPlocSpreadMinimum instances one workgroup does everything.
+constexpr uint32_t kPlocSpreadRounds = 8;
+constexpr uint32_t kPlocSpreadMinimum = 2048;
 
 uint32_t floatBits(float f) {
   uint32_t u;
@@ -342,7 +349,7 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   std::vector<uint32_t> work(2 * size_t(padded) + 8 * size_t(n), kPoison);
   for (size_t m = 0; m < scene.meshes.size(); ++m) appendBox(work, accel.blas[m].bounds);
   const uint32_t clusterWord = uint32_t(work.size());
-  if (tlas.builder == TlasBuilder::Ploc) work.resize(work.size() + 17 * size_t(n), kPoison);
+  if (tlas.builder == TlasBuilder::Ploc) work.resize(work.size() + 17 * size_t(n) + 4, kPoison);
   checkBinding(device, work.size() * 4, "TLAS build work");
   work_ = Buffer::create(device, work.size() * 4, storage, "tlas work");
   uploadArray<uint32_t>(device, work_, work);
@@ -353,7 +360,7 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   std::vector<BuildPassParams> params;
   uint32_t log2n = 0;
   while ((1ull << log2n) < n) ++log2n;
-  const BuildPassParams base{n, padded, 0, 0, 0, clusterWord, info_.instanceRow, kMaxTlasDepth - log2n};
+  const BuildPassParams base{n, padded, 0, 0, 0, clusterWord, info_.instanceRow, kMaxTlasDepth - log2n, 0, 0, 0, 0};
   paramStride_ = std::max<uint32_t>(sizeof(BuildPassParams), device.limits().minUniformBufferOffsetAlignment);
 
   buildModule_ = createShaderModule(device, wgsl::tlas_build, "tlas_build.wgsl");
@@ -370,6 +377,8 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   sortLocal_ = createComputePipeline(device, buildModule_.get(), "tlasSortLocal", layouts, "tlasSortLocal");
   refit_ = createComputePipeline(device, buildModule_.get(), "tlasRefit", layouts, "tlasRefit");
   ploc_ = createComputePipeline(device, buildModule_.get(), "tlasPloc", layouts, "tlasPloc");
+  plocInit_ = createComputePipeline(device, buildModule_.get(), "tlasPlocInit", layouts, "tlasPlocInit");
+  plocNearest_ = createComputePipeline(device, buildModule_.get(), "tlasPlocNearest", layouts, "tlasPlocNearest");
 
   steps_.push_back({reset_.get(), 1, 1, 0});
   params.push_back(base);
@@ -393,6 +402,18 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
     params.push_back(p);
   }
   if (tlas.builder == TlasBuilder::Ploc) {
+    steps_.push_back({plocInit_.get(), n, kGroupSize, 0});
+    if (n >= kPlocSpreadMinimum) {
+      BuildPassParams p = base;
+      p.plocRounds = 1;
+      p.nearestDone = 1;
+      const uint32_t oneRound = uint32_t(params.size());
+      params.push_back(p);
+      for (uint32_t r = 0; r < kPlocSpreadRounds; ++r) {
+        steps_.push_back({plocNearest_.get(), n, kGroupSize, 0});
+        steps_.push_back({ploc_.get(), kGroupSize, kGroupSize, oneRound});
+      }
+    }
     steps_.push_back({ploc_.get(), kGroupSize, kGroupSize, 0});  // one workgroup: the rounds depend on each other
   } else {
     for (int level = std::max(int(tlas.depth) - 1, 0); level >= 0; --level) {  // one level for a single instance
