@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include "rtwave/accel/scene_accel.h"
@@ -200,7 +201,7 @@ TEST(Tlas, PlocHeightStaysWithinTheStacks) {
     const TlasBuild t = buildTlas(xf, bounds, TlasBuilder::Ploc);
     expectValidTlasTree(t);
     EXPECT_LE(t.height, kMaxTlasDepth) << n;
-    EXPECT_GT(t.height, kMaxTlasDepth - 30) << n << ": the input is meant to reach the cap";
+    EXPECT_GE(t.height, kMaxTlasDepth - uint32_t(std::ceil(std::log2(double(n))))) << n << ": the input is meant to reach the cap";
   }
 }
 

@@ -1,6 +1,7 @@
 // GPU TLAS build == CPU twin, bit for bit: the same Morton codes and leaf order, the same bounds.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <random>
 
@@ -89,6 +90,21 @@ TEST(GpuTlasBuild, OverflowingInstancesAreEmptyOnBothSides) {
   scene.instances[3].objectToWorld = Mat3x4::translation({-3e38f, 0, 0});
   scene.instances[4].objectToWorld = Mat3x4::translation({3e38f, 0, 0});
   for (TlasBuilder builder : {TlasBuilder::Ploc, TlasBuilder::Lbvh}) expectGpuMatchesTwin(scene, builder);
+}
+
+// Nested cubes each twice the last: PLOC reaches its height cap and pairs the rest in order (the
+// sweep rounds); the GPU makes the same tree. 5000 instances also take the spread rounds.
+TEST(GpuTlasBuild, PlocAtItsHeightCapMatchesTheTwin) {
+  for (uint32_t n : {300u, 5000u}) {
+    Scene scene = randomInstances(n, 3);
+    for (uint32_t i = 0; i < n; ++i) {
+      const float size = std::ldexp(1.0f, int(i % 60) - 30);  // determinants within the non-singular range
+      scene.instances[i].objectToWorld = Mat3x4::translation({float(i / 60), 0, 0}) * Mat3x4::scale({size, size, size});
+    }
+    const uint32_t cap = kMaxTlasDepth - uint32_t(std::ceil(std::log2(double(n))));
+    ASSERT_GE(buildSceneAccel(scene).tlas.height, cap) << "the input is meant to reach the cap";
+    expectGpuMatchesTwin(scene, TlasBuilder::Ploc);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(InstanceCounts, GpuTlasBuild,
