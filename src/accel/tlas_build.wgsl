@@ -9,9 +9,12 @@
 //   then the tree over the sorted instances (TlasBuilder in tlas.h), written as explicit BvhNodes:
 //   tlasRefit   2^level threads Lbvh: one level of the complete tree, bottom up
 //   tlasPlocInit n threads      Ploc: the sorted instances as clusters
-//   tlasPlocNearest n threads   Ploc: every cluster's nearest neighbour, for one round of tlasPloc
-//   tlasPloc    one workgroup   Ploc: rounds of merging (each depends on the last): the first rounds one
-//                               at a time after a tlasPlocNearest, then the rest in one dispatch
+//   a spread round (while many clusters are left; each round depends on the last):
+//     tlasPlocNearest n threads          every cluster's nearest neighbour
+//     tlasPlocCount   n/2048 workgroups  clusters kept and nodes made per block
+//     tlasPlocScan    1 thread           the blocks' offsets; the next state
+//     tlasPlocWrite   n/2048 workgroups  the surviving clusters and the new nodes
+//   tlasPloc    one workgroup   Ploc: the remaining rounds, until one cluster is left
 
 const GROUP_SIZE: u32 = 256u;
 const SENTINEL: u32 = 0xFFFFFFFFu;
@@ -27,10 +30,10 @@ struct BuildPass {
   clusterWord: u32,// tlasPloc: first work word of its clusters (two arrays of 8 words each) and neighbours
   instanceRow: u32,// first accel row of the instance records
   heightCap: u32,  // tlasPloc: the highest node a merge may make (kMaxTlasDepth - ceil(log2(n)))
-  plocRounds: u32, // tlasPloc: rounds to run (0: until one cluster is left)
-  nearestDone: u32,// tlasPloc: the first round's neighbours were found by tlasPlocNearest
+  plocSlot: u32,   // tlasPloc*: the state slot the round reads (plocStateWord)
   _pad0: u32,
   _pad1: u32,
+  _pad2: u32,
 }
 
 @group(0) @binding(0) var<uniform> build: BuildPass;
@@ -328,16 +331,37 @@ const PLOC_RADIUS: u32 = 16u;      // kPlocRadius
 const PLOC_PER_THREAD: u32 = 8u;   // consecutive clusters a thread handles in a merge step
 const PLOC_CHUNK: u32 = GROUP_SIZE * PLOC_PER_THREAD;
 
-var<workgroup> plocCount: u32;
-var<workgroup> plocNodesLeft: u32;
-var<workgroup> plocSweep: u32;
-var<workgroup> plocParity: u32;
+// The state of the clustering, in two slots of 4 words after the neighbours: cluster count, nodes
+// left to number, sweep (no mergeable pair was left: pair neighbours in order), parity (which cluster
+// array holds the clusters). A spread round reads slot build.plocSlot and tlasPlocScan writes the other.
+struct PlocState {
+  count: u32,
+  nodesLeft: u32,
+  sweep: u32,
+  parity: u32,
+}
+
+var<workgroup> plocState: PlocState;
 var<workgroup> plocKept: array<u32, GROUP_SIZE>;    // clusters each thread writes, then its first place
 var<workgroup> plocMerged: array<u32, GROUP_SIZE>;  // nodes each thread makes, then its first rank
 var<workgroup> plocTotals: vec2u;
 
-// The clustering's state between dispatches, after the neighbours: count, nodes left, sweep, parity.
-fn plocStateWord() -> u32 { return build.clusterWord + 17u * build.instanceCount; }
+fn plocStateWord(slot: u32) -> u32 { return build.clusterWord + 17u * build.instanceCount + slot * 4u; }
+// Per block of PLOC_CHUNK clusters: clusters kept and nodes made, then (tlasPlocScan) their offsets.
+fn plocBlockWord(block: u32) -> u32 { return build.clusterWord + 17u * build.instanceCount + 8u + block * 2u; }
+
+fn loadPlocState(slot: u32) -> PlocState {
+  let w = plocStateWord(slot);
+  return PlocState(work[w], work[w + 1u], work[w + 2u], work[w + 3u]);
+}
+
+fn storePlocState(slot: u32, state: PlocState) {
+  let w = plocStateWord(slot);
+  work[w] = state.count;
+  work[w + 1u] = state.nodesLeft;
+  work[w + 2u] = state.sweep;
+  work[w + 3u] = state.parity;
+}
 fn clusterWordOf(parity: u32, i: u32) -> u32 { return build.clusterWord + (parity * build.instanceCount + i) * 8u; }
 fn nearestWordOf(i: u32) -> u32 { return build.clusterWord + 16u * build.instanceCount + i; }
 
@@ -399,6 +423,54 @@ fn plocNearest(parity: u32, count: u32, i: u32) -> u32 {
   return bestJ;
 }
 
+// One merge step over the PLOC_PER_THREAD clusters from `first`: how many the thread keeps (merged
+// or not) and how many nodes it makes.
+fn plocThreadCounts(state: PlocState, first: u32) -> vec2u {
+  var counts = vec2u(0u);
+  for (var i = first; i < min(first + PLOC_PER_THREAD, state.count); i++) {
+    let j = plocPartner(state.parity, state.count, state.sweep != 0u, i);
+    counts += vec2u(select(0u, 1u, j >= i), select(0u, 1u, j > i));
+  }
+  return counts;
+}
+
+// Writes those clusters from place `place` and their nodes from rank `rank` (node nodesLeft - 1 - rank).
+fn plocThreadWrite(state: PlocState, first: u32, firstPlace: u32, firstRank: u32) {
+  var place = firstPlace;
+  var rank = firstRank;
+  for (var i = first; i < min(first + PLOC_PER_THREAD, state.count); i++) {
+    let j = plocPartner(state.parity, state.count, state.sweep != 0u, i);
+    if (j == i) {
+      storeCluster(1u - state.parity, place, loadCluster(state.parity, i));
+      place++;
+    } else if (i < j) {
+      let node = makeNode(state.nodesLeft - 1u - rank, loadCluster(state.parity, i), loadCluster(state.parity, j));
+      storeCluster(1u - state.parity, place, node);
+      place++;
+      rank++;
+    }
+  }
+}
+
+// Thread 0: the workgroup's counts turned into exclusive prefix sums, in thread order (places and
+// ranks must not depend on timing); returns the totals.
+fn plocScanThreads() -> vec2u {
+  var sum = vec2u(0u);
+  for (var k = 0u; k < GROUP_SIZE; k++) {
+    let here = vec2u(plocKept[k], plocMerged[k]);
+    plocKept[k] = sum.x;
+    plocMerged[k] = sum.y;
+    sum += here;
+  }
+  return sum;
+}
+
+// The state after a round that kept `kept` clusters and made `merged` nodes.
+fn plocNextState(state: PlocState, totals: vec2u) -> PlocState {
+  let stuck = state.sweep == 0u && totals.y == 0u;
+  return PlocState(totals.x, state.nodesLeft - totals.y, select(state.sweep, 1u, stuck), 1u - state.parity);
+}
+
 @compute @workgroup_size(GROUP_SIZE)
 fn tlasPlocInit(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
   let i = linearId(gid, groups);
@@ -411,107 +483,120 @@ fn tlasPlocInit(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgrou
   }
   storeCluster(0u, i, leafCluster(work[valuesAt() + i]));
   if (i == 0u) {
-    work[plocStateWord()] = n;
-    work[plocStateWord() + 1u] = n - 1u;
-    work[plocStateWord() + 2u] = 0u;
-    work[plocStateWord() + 3u] = 0u;
+    storePlocState(0u, PlocState(n, n - 1u, 0u, 0u));
   }
 }
 
+// A spread round, 1 of 4: every cluster's nearest neighbour.
 @compute @workgroup_size(GROUP_SIZE)
 fn tlasPlocNearest(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
   let i = linearId(gid, groups);
-  let count = work[plocStateWord()];
-  if (i >= count || count <= 1u || work[plocStateWord() + 2u] != 0u) {
+  let state = loadPlocState(build.plocSlot);
+  if (i >= state.count || state.count <= 1u || state.sweep != 0u) {
     return;
   }
-  work[nearestWordOf(i)] = plocNearest(work[plocStateWord() + 3u], count, i);
+  work[nearestWordOf(i)] = plocNearest(state.parity, state.count, i);
 }
 
+// 2 of 4: clusters kept and nodes made per block of PLOC_CHUNK clusters (one workgroup each).
+@compute @workgroup_size(GROUP_SIZE)
+fn tlasPlocCount(@builtin(local_invocation_id) lid: vec3u, @builtin(workgroup_id) wid: vec3u) {
+  let t = lid.x;
+  if (t == 0u) {
+    plocState = loadPlocState(build.plocSlot);
+  }
+  let state = workgroupUniformLoad(&plocState);
+  if (state.count <= 1u || wid.x * PLOC_CHUNK >= state.count) {
+    return;
+  }
+  let counts = plocThreadCounts(state, wid.x * PLOC_CHUNK + t * PLOC_PER_THREAD);
+  plocKept[t] = counts.x;
+  plocMerged[t] = counts.y;
+  workgroupBarrier();
+  if (t == 0u) {
+    let totals = plocScanThreads();
+    work[plocBlockWord(wid.x)] = totals.x;
+    work[plocBlockWord(wid.x) + 1u] = totals.y;
+  }
+}
+
+// 3 of 4 (one thread): the blocks' offsets, in order, and the next state into the other slot.
+@compute @workgroup_size(1)
+fn tlasPlocScan() {
+  let state = loadPlocState(build.plocSlot);
+  if (state.count <= 1u) {
+    storePlocState(1u - build.plocSlot, state);
+    return;
+  }
+  var sum = vec2u(0u);
+  for (var b = 0u; b * PLOC_CHUNK < state.count; b++) {
+    let here = vec2u(work[plocBlockWord(b)], work[plocBlockWord(b) + 1u]);
+    work[plocBlockWord(b)] = sum.x;
+    work[plocBlockWord(b) + 1u] = sum.y;
+    sum += here;
+  }
+  storePlocState(1u - build.plocSlot, plocNextState(state, sum));
+}
+
+// 4 of 4: every block writes its clusters and nodes from its offsets.
+@compute @workgroup_size(GROUP_SIZE)
+fn tlasPlocWrite(@builtin(local_invocation_id) lid: vec3u, @builtin(workgroup_id) wid: vec3u) {
+  let t = lid.x;
+  if (t == 0u) {
+    plocState = loadPlocState(build.plocSlot);
+  }
+  let state = workgroupUniformLoad(&plocState);
+  if (state.count <= 1u || wid.x * PLOC_CHUNK >= state.count) {
+    return;
+  }
+  let first = wid.x * PLOC_CHUNK + t * PLOC_PER_THREAD;
+  let counts = plocThreadCounts(state, first);
+  plocKept[t] = counts.x;
+  plocMerged[t] = counts.y;
+  workgroupBarrier();
+  if (t == 0u) {
+    plocScanThreads();
+  }
+  workgroupBarrier();
+  plocThreadWrite(state, first, work[plocBlockWord(wid.x)] + plocKept[t], work[plocBlockWord(wid.x) + 1u] + plocMerged[t]);
+}
+
+// The remaining rounds in one workgroup, until one cluster is left (rounds with few clusters are
+// cheaper here than as four dispatches each).
 @compute @workgroup_size(GROUP_SIZE)
 fn tlasPloc(@builtin(local_invocation_id) lid: vec3u) {
   let t = lid.x;
   if (t == 0u) {
-    plocCount = work[plocStateWord()];
-    plocNodesLeft = work[plocStateWord() + 1u];
-    plocSweep = work[plocStateWord() + 2u];
-    plocParity = work[plocStateWord() + 3u];
+    plocState = loadPlocState(build.plocSlot);
   }
-  var round = 0u;
   loop {
-    let count = workgroupUniformLoad(&plocCount);
-    if (count <= 1u || (build.plocRounds != 0u && round == build.plocRounds)) {
+    let state = workgroupUniformLoad(&plocState);
+    if (state.count <= 1u) {
       break;
     }
-    let sweep = workgroupUniformLoad(&plocSweep) != 0u;
-    let parity = plocParity;
-    if (!sweep && !(round == 0u && build.nearestDone != 0u)) {
-      for (var i = t; i < count; i += GROUP_SIZE) {
-        work[nearestWordOf(i)] = plocNearest(parity, count, i);
+    if (state.sweep == 0u) {
+      for (var i = t; i < state.count; i += GROUP_SIZE) {
+        work[nearestWordOf(i)] = plocNearest(state.parity, state.count, i);
       }
     }
     storageBarrier();
-    let nodesLeft = plocNodesLeft;
-    var placeBase = 0u;
-    var rankBase = 0u;
-    for (var chunk = 0u; chunk < count; chunk += PLOC_CHUNK) {
+    var base = vec2u(0u);
+    for (var chunk = 0u; chunk < state.count; chunk += PLOC_CHUNK) {
       let first = chunk + t * PLOC_PER_THREAD;
-      var kept = 0u;
-      var merged = 0u;
-      for (var i = first; i < min(first + PLOC_PER_THREAD, count); i++) {
-        let j = plocPartner(parity, count, sweep, i);
-        kept += select(0u, 1u, j >= i);
-        merged += select(0u, 1u, j > i);
-      }
-      plocKept[t] = kept;
-      plocMerged[t] = merged;
+      let counts = plocThreadCounts(state, first);
+      plocKept[t] = counts.x;
+      plocMerged[t] = counts.y;
       workgroupBarrier();
-      if (t == 0u) {  // exclusive prefix sums, in order (ranks and places must not depend on timing)
-        var sumKept = 0u;
-        var sumMerged = 0u;
-        for (var k = 0u; k < GROUP_SIZE; k++) {
-          let a = plocKept[k];
-          let b = plocMerged[k];
-          plocKept[k] = sumKept;
-          plocMerged[k] = sumMerged;
-          sumKept += a;
-          sumMerged += b;
-        }
-        plocTotals = vec2u(sumKept, sumMerged);
+      if (t == 0u) {
+        plocTotals = plocScanThreads();
       }
       workgroupBarrier();
-      var place = placeBase + plocKept[t];
-      var rank = rankBase + plocMerged[t];
-      for (var i = first; i < min(first + PLOC_PER_THREAD, count); i++) {
-        let j = plocPartner(parity, count, sweep, i);
-        if (j == i) {
-          storeCluster(1u - parity, place, loadCluster(parity, i));
-          place++;
-        } else if (i < j) {
-          storeCluster(1u - parity, place, makeNode(nodesLeft - 1u - rank, loadCluster(parity, i), loadCluster(parity, j)));
-          place++;
-          rank++;
-        }
-      }
-      let totals = workgroupUniformLoad(&plocTotals);
-      placeBase += totals.x;
-      rankBase += totals.y;
+      plocThreadWrite(state, first, base.x + plocKept[t], base.y + plocMerged[t]);
+      base += workgroupUniformLoad(&plocTotals);
     }
     storageBarrier();
     if (t == 0u) {
-      plocCount = placeBase;
-      plocNodesLeft = nodesLeft - rankBase;
-      if (!sweep && rankBase == 0u) {
-        plocSweep = 1u;
-      }
-      plocParity = 1u - parity;
+      plocState = plocNextState(state, base);
     }
-    round++;
-  }
-  if (t == 0u) {
-    work[plocStateWord()] = plocCount;
-    work[plocStateWord() + 1u] = plocNodesLeft;
-    work[plocStateWord() + 2u] = plocSweep;
-    work[plocStateWord() + 3u] = plocParity;
   }
 }

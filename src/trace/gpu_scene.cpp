@@ -23,14 +23,20 @@ constexpr uint32_t kNodeRows = 4;
 // Mirrors struct BuildPass in tlas_build.wgsl.
 struct BuildPassParams {
   uint32_t instanceCount, paddedCount, k, j, level, clusterWord, instanceRow, heightCap;
-  uint32_t plocRounds, nearestDone, pad0, pad1;
+  uint32_t plocSlot, pad0, pad1, pad2;
 };
 
-// PLOC rounds recorded one at a time, each after a tlasPlocNearest spread over the device, before one
-// workgroup runs the rest: the first rounds hold most of the clusters (and nearly all the neighbour
-// searches), the later ones few. Below kPlocSpreadMinimum instances one workgroup does everything.
-constexpr uint32_t kPlocSpreadRounds = 8;
-constexpr uint32_t kPlocSpreadMinimum = 2048;
+constexpr uint32_t kPlocChunk = 2048;  // PLOC_CHUNK in tlas_build.wgsl
+
+// PLOC rounds spread over the device (four dispatches each) before one workgroup runs the rest: as
+// many as it takes, at the ~15% of the clusters a round merges (measured on the built-in scenes,
+// 0.80-0.85 kept per round), to come down to one block. Fewer or more only move work between the two
+// ways; the tree is the same.
+uint32_t plocSpreadRounds(uint32_t n) {
+  uint32_t rounds = 0;
+  for (double count = n; count > kPlocChunk && rounds < 64; count *= 0.85) ++rounds;
+  return rounds;
+}
 
 uint32_t floatBits(float f) {
   uint32_t u;
@@ -349,7 +355,7 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   std::vector<uint32_t> work(2 * size_t(padded) + 8 * size_t(n), kPoison);
   for (size_t m = 0; m < scene.meshes.size(); ++m) appendBox(work, accel.blas[m].bounds);
   const uint32_t clusterWord = uint32_t(work.size());
-  if (tlas.builder == TlasBuilder::Ploc) work.resize(work.size() + 17 * size_t(n) + 4, kPoison);
+  if (tlas.builder == TlasBuilder::Ploc) work.resize(work.size() + 17 * size_t(n) + 8 + 2 * gpu::groupsFor(n, kPlocChunk), kPoison);
   checkBinding(device, work.size() * 4, "TLAS build work");
   work_ = Buffer::create(device, work.size() * 4, storage, "tlas work");
   uploadArray<uint32_t>(device, work_, work);
@@ -379,6 +385,9 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   ploc_ = createComputePipeline(device, buildModule_.get(), "tlasPloc", layouts, "tlasPloc");
   plocInit_ = createComputePipeline(device, buildModule_.get(), "tlasPlocInit", layouts, "tlasPlocInit");
   plocNearest_ = createComputePipeline(device, buildModule_.get(), "tlasPlocNearest", layouts, "tlasPlocNearest");
+  plocCount_ = createComputePipeline(device, buildModule_.get(), "tlasPlocCount", layouts, "tlasPlocCount");
+  plocScan_ = createComputePipeline(device, buildModule_.get(), "tlasPlocScan", layouts, "tlasPlocScan");
+  plocWrite_ = createComputePipeline(device, buildModule_.get(), "tlasPlocWrite", layouts, "tlasPlocWrite");
 
   steps_.push_back({reset_.get(), 1, 1, 0});
   params.push_back(base);
@@ -403,18 +412,21 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   }
   if (tlas.builder == TlasBuilder::Ploc) {
     steps_.push_back({plocInit_.get(), n, kGroupSize, 0});
-    if (n >= kPlocSpreadMinimum) {
+    const uint32_t spread = plocSpreadRounds(n), blocks = gpu::groupsFor(n, kPlocChunk);
+    for (uint32_t slot = 0; slot < 2; ++slot) {
       BuildPassParams p = base;
-      p.plocRounds = 1;
-      p.nearestDone = 1;
-      const uint32_t oneRound = uint32_t(params.size());
+      p.plocSlot = slot;
       params.push_back(p);
-      for (uint32_t r = 0; r < kPlocSpreadRounds; ++r) {
-        steps_.push_back({plocNearest_.get(), n, kGroupSize, 0});
-        steps_.push_back({ploc_.get(), kGroupSize, kGroupSize, oneRound});
-      }
     }
-    steps_.push_back({ploc_.get(), kGroupSize, kGroupSize, 0});  // one workgroup: the rounds depend on each other
+    const uint32_t slotEntry[2] = {uint32_t(params.size()) - 2, uint32_t(params.size()) - 1};
+    for (uint32_t r = 0; r < spread; ++r) {
+      const uint32_t entry = slotEntry[r % 2];
+      steps_.push_back({plocNearest_.get(), n, kGroupSize, entry});
+      steps_.push_back({plocCount_.get(), blocks * kGroupSize, kGroupSize, entry});
+      steps_.push_back({plocScan_.get(), 1, 1, entry});
+      steps_.push_back({plocWrite_.get(), blocks * kGroupSize, kGroupSize, entry});
+    }
+    steps_.push_back({ploc_.get(), kGroupSize, kGroupSize, slotEntry[spread % 2]});  // one workgroup
   } else {
     for (int level = std::max(int(tlas.depth) - 1, 0); level >= 0; --level) {  // one level for a single instance
       BuildPassParams p = base;

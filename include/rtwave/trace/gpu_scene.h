@@ -101,7 +101,8 @@ class GpuScene {
   gpu::BindGroupLayoutHandle layout_, buildLayout_;
   gpu::BindGroupHandle group_, buildGroup_;
   gpu::ShaderModuleHandle buildModule_;
-  gpu::ComputePipelineHandle reset_, bounds_, morton_, sort_, sortLocal_, refit_, ploc_, plocInit_, plocNearest_;
+  gpu::ComputePipelineHandle reset_, bounds_, morton_, sort_, sortLocal_, refit_, ploc_, plocInit_, plocNearest_,
+      plocCount_, plocScan_, plocWrite_;
   std::vector<Step> steps_;
   std::vector<uint32_t> meshRoots_;  // BLAS root node per mesh
   std::vector<bool> meshAlphaTested_;
