@@ -327,9 +327,10 @@ fn tlasRefit(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups)
   makeNode(k, sweepCluster(2u * k + 1u), sweepCluster(2u * k + 2u));
 }
 
-const PLOC_RADIUS: u32 = 16u;      // kPlocRadius
-const PLOC_PER_THREAD: u32 = 8u;   // consecutive clusters a thread handles in a merge step
-const PLOC_CHUNK: u32 = GROUP_SIZE * PLOC_PER_THREAD;
+const PLOC_RADIUS: u32 = 8u;      // kPlocRadius
+const PLOC_GROUP: u32 = 64u;       // threads of the merging workgroups (kPlocGroup)
+const PLOC_PER_THREAD: u32 = 32u;  // consecutive clusters a thread handles in a merge step
+const PLOC_CHUNK: u32 = PLOC_GROUP * PLOC_PER_THREAD;
 
 // The state of the clustering, in two slots of 4 words after the neighbours: cluster count, nodes
 // left to number, sweep (no mergeable pair was left: pair neighbours in order), parity (which cluster
@@ -342,8 +343,8 @@ struct PlocState {
 }
 
 var<workgroup> plocState: PlocState;
-var<workgroup> plocKept: array<u32, GROUP_SIZE>;    // clusters each thread writes, then its first place
-var<workgroup> plocMerged: array<u32, GROUP_SIZE>;  // nodes each thread makes, then its first rank
+var<workgroup> plocKept: array<u32, PLOC_GROUP>;    // clusters each thread writes, then its first place
+var<workgroup> plocMerged: array<u32, PLOC_GROUP>;  // nodes each thread makes, then its first rank
 var<workgroup> plocTotals: vec2u;
 
 fn plocStateWord(slot: u32) -> u32 { return build.clusterWord + 17u * build.instanceCount + slot * 4u; }
@@ -456,7 +457,7 @@ fn plocThreadWrite(state: PlocState, first: u32, firstPlace: u32, firstRank: u32
 // ranks must not depend on timing); returns the totals.
 fn plocScanThreads() -> vec2u {
   var sum = vec2u(0u);
-  for (var k = 0u; k < GROUP_SIZE; k++) {
+  for (var k = 0u; k < PLOC_GROUP; k++) {
     let here = vec2u(plocKept[k], plocMerged[k]);
     plocKept[k] = sum.x;
     plocMerged[k] = sum.y;
@@ -499,7 +500,7 @@ fn tlasPlocNearest(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workg
 }
 
 // 2 of 4: clusters kept and nodes made per block of PLOC_CHUNK clusters (one workgroup each).
-@compute @workgroup_size(GROUP_SIZE)
+@compute @workgroup_size(PLOC_GROUP)
 fn tlasPlocCount(@builtin(local_invocation_id) lid: vec3u, @builtin(workgroup_id) wid: vec3u) {
   let t = lid.x;
   if (t == 0u) {
@@ -539,7 +540,7 @@ fn tlasPlocScan() {
 }
 
 // 4 of 4: every block writes its clusters and nodes from its offsets.
-@compute @workgroup_size(GROUP_SIZE)
+@compute @workgroup_size(PLOC_GROUP)
 fn tlasPlocWrite(@builtin(local_invocation_id) lid: vec3u, @builtin(workgroup_id) wid: vec3u) {
   let t = lid.x;
   if (t == 0u) {
@@ -563,7 +564,7 @@ fn tlasPlocWrite(@builtin(local_invocation_id) lid: vec3u, @builtin(workgroup_id
 
 // The remaining rounds in one workgroup, until one cluster is left (rounds with few clusters are
 // cheaper here than as four dispatches each).
-@compute @workgroup_size(GROUP_SIZE)
+@compute @workgroup_size(PLOC_GROUP)
 fn tlasPloc(@builtin(local_invocation_id) lid: vec3u) {
   let t = lid.x;
   if (t == 0u) {
@@ -575,7 +576,7 @@ fn tlasPloc(@builtin(local_invocation_id) lid: vec3u) {
       break;
     }
     if (state.sweep == 0u) {
-      for (var i = t; i < state.count; i += GROUP_SIZE) {
+      for (var i = t; i < state.count; i += PLOC_GROUP) {
         work[nearestWordOf(i)] = plocNearest(state.parity, state.count, i);
       }
     }

@@ -26,7 +26,8 @@ struct BuildPassParams {
   uint32_t plocSlot, pad0, pad1, pad2;
 };
 
-constexpr uint32_t kPlocChunk = 2048;  // PLOC_CHUNK in tlas_build.wgsl
+constexpr uint32_t kPlocGroup = 64;    // PLOC_GROUP in tlas_build.wgsl
+constexpr uint32_t kPlocChunk = 2048;  // PLOC_CHUNK
 
 // PLOC rounds spread over the device (four dispatches each) before one workgroup runs the rest: as
 // many as it takes, at the ~15% of the clusters a round merges (measured on the built-in scenes,
@@ -422,11 +423,11 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
     for (uint32_t r = 0; r < spread; ++r) {
       const uint32_t entry = slotEntry[r % 2];
       steps_.push_back({plocNearest_.get(), n, kGroupSize, entry});
-      steps_.push_back({plocCount_.get(), blocks * kGroupSize, kGroupSize, entry});
+      steps_.push_back({plocCount_.get(), blocks * kPlocGroup, kPlocGroup, entry});
       steps_.push_back({plocScan_.get(), 1, 1, entry});
-      steps_.push_back({plocWrite_.get(), blocks * kGroupSize, kGroupSize, entry});
+      steps_.push_back({plocWrite_.get(), blocks * kPlocGroup, kPlocGroup, entry});
     }
-    steps_.push_back({ploc_.get(), kGroupSize, kGroupSize, slotEntry[spread % 2]});  // one workgroup
+    steps_.push_back({ploc_.get(), kPlocGroup, kPlocGroup, slotEntry[spread % 2]});  // one workgroup
   } else {
     for (int level = std::max(int(tlas.depth) - 1, 0); level >= 0; --level) {  // one level for a single instance
       BuildPassParams p = base;

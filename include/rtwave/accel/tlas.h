@@ -28,8 +28,9 @@ namespace rtwave {
 
 inline constexpr uint32_t kSentinel = 0xFFFFFFFFu;  // sort key and instance of a padding leaf
 inline constexpr uint32_t kMortonBitsPerAxis = 10;
-// Neighbours searched on each side in the PLOC build (the paper's r; 16 is its quality/speed balance).
-inline constexpr uint32_t kPlocRadius = 16;
+// Neighbours searched on each side in the PLOC build (the paper's r). 8 builds the atrium in half the time
+// of 16 for the same TRACE time (BENCHMARKS.md).
+inline constexpr uint32_t kPlocRadius = 8;
 // The deepest TLAS the traversal stacks hold (CPU and GPU), in edges from the root to a leaf. PLOC
 // merges only up to kMaxTlasDepth - ceil(log2(n)) and, when no pair is left within that, pairs the
 // remaining clusters in order, so no input makes a deeper tree.
