@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 namespace rtwave {
 
@@ -24,6 +25,45 @@ struct Bin {
 uint32_t binOf(float scaled, uint32_t bins) {
   if (!(scaled >= 0.0f)) return 0;
   return scaled < float(bins - 1) ? uint32_t(scaled) : bins - 1;
+}
+
+// The grid of one axis: the smallest power-of-two step whose origin (a multiple of it, at or below lo)
+// reaches hi in 255 steps and keeps origin + q * step exact in float (|origin / step| + 255 < 2^24).
+// Steps from 2^-100 up: a flat axis gets the smallest.
+int gridExponent(double lo, double hi, double& origin) {
+  for (int e = -100; e < 127; ++e) {
+    const double step = std::ldexp(1.0, e);
+    origin = std::floor(lo / step) * step;
+    if ((hi - origin) / step <= 255.0 && std::abs(origin / step) + 255.0 < 16777216.0) return e;
+  }
+  origin = std::floor(lo / std::ldexp(1.0, 127)) * std::ldexp(1.0, 127);
+  return 127;
+}
+
+BvhWideNode makeWideNode(const Aabb boxes[kBlasWidth], const uint8_t meta[kBlasWidth], const uint32_t refs[kBlasWidth]) {
+  BvhWideNode node{};
+  Aabb all;
+  for (uint32_t c = 0; c < kBlasWidth; ++c)
+    if (meta[c] != kWideEmpty) all.grow(boxes[c]);
+  if (all.empty()) all = {{0, 0, 0}, {0, 0, 0}};
+  for (int a = 0; a < 3; ++a) {
+    double origin = 0;
+    const int e = gridExponent(all.lo[a], all.hi[a], origin);
+    const double step = std::ldexp(1.0, e);
+    node.origin[a] = float(origin);
+    node.exponent[a] = uint8_t(e + 127);
+    for (uint32_t c = 0; c < kBlasWidth; ++c) {
+      const bool empty = meta[c] == kWideEmpty;
+      // Outwards: floor below, ceil above; an empty child's box is inverted (255 .. 0).
+      node.qlo[a][c] = empty ? 255 : uint8_t(std::clamp(std::floor((double(boxes[c].lo[a]) - origin) / step), 0.0, 255.0));
+      node.qhi[a][c] = empty ? 0 : uint8_t(std::clamp(std::ceil((double(boxes[c].hi[a]) - origin) / step), 0.0, 255.0));
+    }
+  }
+  for (uint32_t c = 0; c < kBlasWidth; ++c) {
+    node.meta[c] = meta[c];
+    node.ref[c] = refs[c];
+  }
+  return node;
 }
 
 class Builder {
@@ -96,6 +136,7 @@ class Builder {
       tri.primitive = t;
       tri.pad1 = tri.pad2 = 0;
     }
+    measure(out);
     emit(out);
     return out;
   }
@@ -186,46 +227,82 @@ class Builder {
     return result;
   }
 
-  // Writes the GPU nodes (two siblings' subtrees allocated together) and the SAH cost.
-  void emit(Blas& out) {
-    const BuildNode& root = nodes_[0];
-    const float rootArea = std::max(root.bounds.area(), 1e-30f);
-    if (root.leaf) {
-      BvhNode node{};
-      setChild(node, 0, root.bounds, root.count ? root.first : kEmptyChild, root.count);
-      setChild(node, 1, Aabb{}, kEmptyChild, 0);
-      out.nodes.push_back(node);
-      out.leafCount = root.count ? 1 : 0;
-      out.sahCost = s_.traversalCost + s_.intersectionCost * root.count;
-      return;
+  // The SAH cost of the binary tree, and the height of every build node (edges to its deepest leaf).
+  void measure(Blas& out) {
+    const float rootArea = std::max(nodes_[0].bounds.area(), 1e-30f);
+    heights_.assign(nodes_.size(), 0);
+    double cost = 0;
+    // Children come after their parents, so a reverse sweep sees children first.
+    for (size_t k = nodes_.size(); k-- > 0;) {
+      const BuildNode& b = nodes_[k];
+      if (b.leaf) {
+        cost += s_.intersectionCost * b.count * b.bounds.area() / rootArea;
+        if (b.count > 0) ++out.leafCount;
+        continue;
+      }
+      cost += s_.traversalCost * b.bounds.area() / rootArea;
+      heights_[k] = std::max(heights_[b.left], heights_[b.right]) + 1;
     }
+    if (nodes_[0].leaf) cost += s_.traversalCost;  // the root node a one-leaf mesh still has
+    out.sahCost = cost;
+  }
+
+  // Collapses the binary tree into kBlasWidth-wide nodes: each node takes its two children and keeps
+  // opening the inner child of largest area while it has room, as long as the traversal stack stays
+  // within kStackLimit: a path that already holds `pushed` entries when it enters a node pushes at most
+  // (children - 1) there and, below an inner child c, no more than the binary tree would (heights_[c]).
+  void emit(Blas& out) {
+    constexpr uint32_t kStackLimit = 64;  // kMaxBlasDepth, the traversal stacks' size
     struct Item {
-      uint32_t build, gpu;
+      uint32_t build, gpu, pushed;
     };
     out.nodes.push_back({});
-    std::vector<Item> stack{{0, 0}};
-    double cost = 0;
+    std::vector<Item> stack{{0, 0, 0}};
     while (!stack.empty()) {
       const Item item = stack.back();
       stack.pop_back();
-      const BuildNode& b = nodes_[item.build];
-      cost += s_.traversalCost * b.bounds.area() / rootArea;
-      const uint32_t children[2] = {b.left, b.right};
-      for (int side = 0; side < 2; ++side) {
-        const BuildNode& c = nodes_[children[side]];
-        if (c.leaf) {
-          setChild(out.nodes[item.gpu], side, c.bounds, c.first, c.count);
-          cost += s_.intersectionCost * c.count * c.bounds.area() / rootArea;
-          ++out.leafCount;
+      std::vector<uint32_t> children;
+      if (nodes_[item.build].leaf) children = {item.build};
+      else children = {nodes_[item.build].left, nodes_[item.build].right};
+      while (children.size() < kBlasWidth) {
+        int open = -1;
+        for (size_t c = 0; c < children.size(); ++c) {
+          const BuildNode& b = nodes_[children[c]];
+          if (b.leaf || (open >= 0 && !(b.bounds.area() > nodes_[children[open]].bounds.area()))) continue;
+          // Opening c: one child more at this node, c's children in its place.
+          uint32_t deepest = std::max(heights_[b.left], heights_[b.right]);
+          for (size_t o = 0; o < children.size(); ++o)
+            if (o != c) deepest = std::max(deepest, heights_[children[o]]);
+          if (item.pushed + uint32_t(children.size()) + deepest <= kStackLimit) open = int(c);
+        }
+        if (open < 0) break;
+        const BuildNode& b = nodes_[children[open]];
+        children[open] = b.left;
+        children.insert(children.begin() + open + 1, b.right);
+      }
+      Aabb boxes[kBlasWidth];
+      uint8_t meta[kBlasWidth];
+      uint32_t refs[kBlasWidth];
+      const uint32_t pushed = item.pushed + uint32_t(children.size()) - 1;
+      for (uint32_t c = 0; c < kBlasWidth; ++c) {
+        meta[c] = kWideEmpty;
+        refs[c] = kEmptyChild;
+        if (c >= children.size()) continue;
+        const BuildNode& b = nodes_[children[c]];
+        if (b.leaf && b.count == 0) continue;  // an empty mesh's root
+        boxes[c] = b.bounds;
+        if (b.leaf) {
+          meta[c] = uint8_t(b.count);
+          refs[c] = b.first;
         } else {
-          const uint32_t gpu = uint32_t(out.nodes.size());
+          meta[c] = 0;
+          refs[c] = uint32_t(out.nodes.size());
           out.nodes.push_back({});
-          setChild(out.nodes[item.gpu], side, c.bounds, gpu, 0);
-          stack.push_back({children[side], gpu});
+          stack.push_back({children[c], refs[c], pushed});
         }
       }
+      out.nodes[item.gpu] = makeWideNode(boxes, meta, refs);
     }
-    out.sahCost = cost;
   }
 
   const Mesh& mesh_;
@@ -235,6 +312,7 @@ class Builder {
   std::vector<uint32_t> order_;
   std::vector<BuildNode> nodes_;
   std::array<std::array<Bin, 64>, 3> bins_;
+  std::vector<uint32_t> heights_;
 };
 
 }  // namespace

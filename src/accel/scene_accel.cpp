@@ -65,11 +65,9 @@ SceneAccel buildSceneAccel(const Scene& scene, const BlasBuildSettings& settings
     const uint32_t nodeBase = uint32_t(accel.nodes.size()), triBase = uint32_t(accel.triangles.size());
     accel.meshNodeOffset[m] = nodeBase;
     accel.meshTriangleOffset[m] = triBase;
-    for (BvhNode node : blas.nodes) {
-      for (auto [ref, count] : {std::pair{&node.leftRef, node.leftCount}, std::pair{&node.rightRef, node.rightCount}}) {
-        if (*ref == kEmptyChild) continue;
-        *ref += count == 0 ? nodeBase : triBase;
-      }
+    for (BvhWideNode node : blas.nodes) {
+      for (uint32_t c = 0; c < kBlasWidth; ++c)
+        if (node.meta[c] != kWideEmpty) node.ref[c] += node.meta[c] == 0 ? nodeBase : triBase;
       accel.nodes.push_back(node);
     }
     accel.triangles.insert(accel.triangles.end(), blas.triangles.begin(), blas.triangles.end());

@@ -61,6 +61,35 @@ class Traversal {
     return true;
   }
 
+  // The same for a BLAS node: the children hit in order of entry distance (ties: the lower slot), or
+  // for an any-hit query in slot order (any hit ends it; the GPU skips the sort too); the first
+  // becomes (cur, curCount), the others are pushed last first.
+  bool visitWide(const BvhWideNode& node, const BoxRay& boxRay, StackEntry* stack, int& sp, uint32_t& cur,
+                 uint32_t& curCount) const {
+    float hitT[kBlasWidth];
+    uint32_t hitSlot[kBlasWidth];
+    uint32_t hits = 0;
+    for (uint32_t c = 0; c < kBlasWidth; ++c) {
+      if (node.meta[c] == kWideEmpty) continue;
+      float lo[3], hi[3];
+      wideChildBounds(node, c, lo, hi);
+      const float t = intersectBox(boxRay, lo, hi, best_.t);
+      if (t == kInf) continue;
+      uint32_t k = hits++;  // insertion: a later slot goes after an equal distance
+      for (; !AnyHit && k > 0 && hitT[k - 1] > t; --k) {
+        hitT[k] = hitT[k - 1];
+        hitSlot[k] = hitSlot[k - 1];
+      }
+      hitT[k] = t;
+      hitSlot[k] = c;
+    }
+    if (hits == 0) return false;
+    for (uint32_t k = hits; k-- > 1;) stack[sp++] = {node.ref[hitSlot[k]], node.meta[hitSlot[k]], hitT[k]};
+    cur = node.ref[hitSlot[0]];
+    curCount = node.meta[hitSlot[0]];
+    return true;
+  }
+
   bool pop(const StackEntry* stack, int& sp, uint32_t& cur, uint32_t* countOut = nullptr) const {
     while (sp > 0) {
       const StackEntry& e = stack[--sp];
@@ -102,7 +131,7 @@ class Traversal {
         }
       } else {
         count(counters_ ? &counters_->nodes : nullptr);
-        descended = visit(a_.nodes[cur], boxRay, stack, sp, cur, curCount);
+        descended = visitWide(a_.nodes[cur], boxRay, stack, sp, cur, curCount);
       }
       if (descended) continue;
       if (!pop(stack, sp, cur, &curCount)) return false;

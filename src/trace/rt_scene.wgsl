@@ -4,7 +4,7 @@
 // rounding the tests state.
 // Names starting with "rt" are rtwave's; user code must not declare them.
 
-// Set to false for the unordered traversal (left child first): the same hits, more work.
+// Set to false for the unordered traversal (children in stored order): the same hits, more work.
 override RT_ORDERED: bool = true;
 
 const RT_FAR: f32 = 3.0e38;           // "no hit" distance; ray tMax values are clamped to it
@@ -12,6 +12,7 @@ const RT_BOX_WIDEN: f32 = 1.0000003576; // 1 + 2 gamma(3), see kBoxWiden
 const RT_NO_HIT: u32 = 0xFFFFFFFFu;
 const RT_SENTINEL: u32 = 0xFFFFFFFFu;
 const RT_EMPTY_CHILD: u32 = 0xFFFFFFFFu;
+const RT_WIDE_EMPTY: u32 = 0xFFu;     // kWideEmpty
 const RT_TLAS_STACK: u32 = 64u;       // kMaxTlasDepth
 const RT_BLAS_STACK: u32 = 64u;       // kMaxBlasDepth
 const RT_INSTANCE_ROWS: u32 = 7u;
@@ -229,6 +230,28 @@ fn rtTransformVector(m: mat3x4f, v: vec3f) -> vec3f {
                m[2].x * v.x + m[2].y * v.y + m[2].z * v.z);
 }
 
+// Orders entries i and j of a wide node's hits by (distance, slot), the CPU's order.
+struct RtWideHits {
+  t: array<f32, 4>,
+  child: array<u32, 4>,  // (ref << 4) | meta
+  slot: array<u32, 4>,
+}
+
+fn rtSortPair(h: ptr<function, RtWideHits>, i: u32, j: u32) {
+  let ti = (*h).t[i];
+  let tj = (*h).t[j];
+  if (tj < ti || (tj == ti && (*h).slot[j] < (*h).slot[i])) {
+    (*h).t[i] = tj;
+    (*h).t[j] = ti;
+    let c = (*h).child[i];
+    (*h).child[i] = (*h).child[j];
+    (*h).child[j] = c;
+    let k = (*h).slot[i];
+    (*h).slot[i] = (*h).slot[j];
+    (*h).slot[j] = k;
+  }
+}
+
 // Traverses one instance's BLAS, tightening `best`. Returns true when an any-hit query may stop.
 fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<function, RtHitRecord>) -> bool {
   let info = rtInstanceInfo(instance);
@@ -264,23 +287,62 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
         }
       }
     } else {
+      // A BvhWideNode (bvh_layout.h): decode each child's grid box, test it, keep the hits in order
+      // of entry distance (ties: the lower slot), descend the nearest, push the others farthest first.
       let row = rtScene.blasRow + cur * 4u;
       let r0 = rtAccel[row];
       let r1 = rtAccel[row + 1u];
       let r2 = rtAccel[row + 2u];
       let r3 = rtAccel[row + 3u];
-      let tl = rtIntersectBox(o, inv, bitcast<vec3f>(r0.xyz), bitcast<vec3f>(r1.xyz), ray.tMin, (*best).t);
-      let tr = rtIntersectBox(o, inv, bitcast<vec3f>(r2.xyz), bitcast<vec3f>(r3.xyz), ray.tMin, (*best).t);
-      if (tl < RT_FAR || tr < RT_FAR) {
-        let leftFirst = select(tl < RT_FAR, tl <= tr, RT_ORDERED);
-        let tFar = select(tl, tr, leftFirst);  // the child not taken
-        if (tFar < RT_FAR && sp < RT_BLAS_STACK) {
-          stackChild[sp] = select((r0.w << 4u) | r1.w, (r2.w << 4u) | r3.w, leftFirst);
-          stackT[sp] = tFar;
+      // The four children side by side (lane c of each vec4 is child c): the slab test of
+      // rtIntersectBox, axis by axis in the same order.
+      let shifts = vec4u(0u, 8u, 16u, 24u);
+      let childMeta = (vec4u(r0.w) >> shifts) & vec4u(0xFFu);
+      let steps = bitcast<vec3f>(((r2.zzz >> vec3u(0u, 8u, 16u)) & vec3u(0xFFu)) << vec3u(23u));
+      var tNear = vec4f(ray.tMin);
+      var tFar = vec4f((*best).t);
+      for (var a = 0u; a < 3u; a++) {
+        let qlo = vec4f((vec4u(r1[a]) >> shifts) & vec4u(0xFFu));
+        let qhi = vec4f((vec4u(select(r2[a - 1u], r1.w, a == 0u)) >> shifts) & vec4u(0xFFu));
+        let origin = bitcast<f32>(r0[a]);
+        let lo = origin + qlo * steps[a];
+        let hi = origin + qhi * steps[a];
+        let positive = inv[a] >= 0.0;
+        let nearPlane = select(hi, lo, positive);
+        let farPlane = select(lo, hi, positive);
+        tNear = max(tNear, (nearPlane - o[a]) * inv[a]);
+        tFar = min(tFar, (farPlane - o[a]) * inv[a] * RT_BOX_WIDEN);
+      }
+      let hit = (tNear <= tFar) & (childMeta != vec4u(RT_WIDE_EMPTY));
+      // Sorted by (entry distance, slot) with a network of five compare-exchanges (misses last);
+      // unordered: slot order, hits first (the slot is the key).
+      var h = RtWideHits(array<f32, 4>(select(RT_FAR, tNear.x, hit.x), select(RT_FAR, tNear.y, hit.y),
+                                       select(RT_FAR, tNear.z, hit.z), select(RT_FAR, tNear.w, hit.w)),
+                         array<u32, 4>((r3.x << 4u) | childMeta.x, (r3.y << 4u) | childMeta.y,
+                                       (r3.z << 4u) | childMeta.z, (r3.w << 4u) | childMeta.w),
+                         array<u32, 4>(0u, 1u, 2u, 3u));
+      // An any-hit query takes the children in slot order too: any hit ends it, the nearest is not
+      // worth the sort (the CPU twin does the same).
+      let ordered = RT_ORDERED && !anyHit;
+      if (!ordered) {
+        for (var c = 0u; c < 4u; c++) {
+          h.t[c] = select(RT_FAR, f32(c), hit[c]);  // the slot as the key
+        }
+      }
+      rtSortPair(&h, 0u, 1u);
+      rtSortPair(&h, 2u, 3u);
+      rtSortPair(&h, 0u, 2u);
+      rtSortPair(&h, 1u, 3u);
+      rtSortPair(&h, 1u, 2u);
+      let hits = u32(hit.x) + u32(hit.y) + u32(hit.z) + u32(hit.w);
+      if (hits > 0u) {
+        for (var k = hits - 1u; k > 0u && sp < RT_BLAS_STACK; k--) {
+          stackChild[sp] = h.child[k];
+          stackT[sp] = select(h.t[k], tNear[h.slot[k]], !ordered);
           sp++;
         }
-        cur = select(r2.w, r0.w, leftFirst);
-        curCount = select(r3.w, r1.w, leftFirst);
+        cur = h.child[0] >> 4u;
+        curCount = h.child[0] & 15u;
         descended = true;
       }
     }

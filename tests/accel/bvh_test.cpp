@@ -37,16 +37,26 @@ void checkBlas(const Blas& blas, const Mesh& mesh, const std::string& what) {
     const Item item = stack.back();
     stack.pop_back();
     ASSERT_LT(item.node, blas.nodes.size()) << what;
-    const BvhNode& node = blas.nodes[item.node];
-    for (int side = 0; side < 2; ++side) {
-      const uint32_t ref = side == 0 ? node.leftRef : node.rightRef;
-      const uint32_t count = side == 0 ? node.leftCount : node.rightCount;
-      const Aabb box = childBounds(node, side);
-      if (ref == kEmptyChild) {
-        ASSERT_TRUE(box.empty()) << what << ": an empty child with bounds";
+    const BvhWideNode& node = blas.nodes[item.node];
+    for (uint32_t c = 0; c < kBlasWidth; ++c) {
+      const uint32_t ref = node.ref[c], count = node.meta[c];
+      float lo[3], hi[3];
+      wideChildBounds(node, c, lo, hi);
+      const bool inverted = lo[0] > hi[0] || lo[1] > hi[1] || lo[2] > hi[2];
+      if (node.meta[c] == kWideEmpty) {
+        ASSERT_TRUE(inverted) << what << ": an empty child with a box";
         continue;
       }
-      ASSERT_TRUE(inside(box, item.box)) << what << ": node " << item.node << " child " << side << " pokes out of its parent";
+      ASSERT_FALSE(inverted) << what;
+      const Aabb box{{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}};
+      // Grid boxes round outwards, so a child pokes out of its parent's grid box by at most one step.
+      Aabb parent = item.box;
+      for (int a = 0; a < 3; ++a) {
+        parent.lo[a] -= wideStep(node.exponent[a]);
+        parent.hi[a] += wideStep(node.exponent[a]);
+      }
+      ASSERT_TRUE(inside(box, parent)) << what << ": node " << item.node << " child " << c << " pokes out of its parent";
+      ASSERT_LE(count, kMaxLeafTriangles) << what;
       if (count > 0) {
         ++leaves;
         ASSERT_LE(size_t(ref) + count, n) << what;

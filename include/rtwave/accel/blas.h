@@ -25,18 +25,19 @@ struct BlasBuildSettings {
 };
 
 struct Blas {
-  // nodes[0] is the root; a mesh that fits one leaf has a root whose right child is empty.
-  std::vector<BvhNode> nodes;
+  // nodes[0] is the root; a mesh that fits one leaf has a root with that leaf as its only child.
+  std::vector<BvhWideNode> nodes;
   std::vector<BvhTriangle> triangles;  // in leaf order
   Aabb bounds;                         // of the whole mesh, object space, padded (padBounds)
   // Expected cost of a random ray that hits the root box: sum over inner nodes of
   // traversalCost * area / rootArea, plus over leaves of intersectionCost * count * area / rootArea.
   double sahCost = 0;
   uint32_t leafCount = 0;
-  uint32_t maxDepth = 0;  // edges from the root to the deepest leaf
+  uint32_t maxDepth = 0;  // edges from the root to the deepest leaf, in the binary tree
 };
 
-// Builds the BVH of `mesh`. A mesh with no triangles gives a root with two empty children.
+// Builds the BVH of `mesh` (binary, binned SAH) and collapses it into kBlasWidth-wide nodes. A mesh
+// with no triangles gives a root without children.
 Blas buildBlas(const Mesh& mesh, const BlasBuildSettings& settings = {});
 
 }  // namespace rtwave

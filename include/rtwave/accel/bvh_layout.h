@@ -3,15 +3,15 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 
 #include "rtwave/math.h"
 
 namespace rtwave {
 
-// One BVH node holds the bounds of BOTH its children, so one 64-byte fetch decides which to visit.
-// BLAS child reference: count == 0 -> ref is an inner node index; count > 0 -> a leaf of `count`
-// triangles starting at triangle `ref`; ref == kEmptyChild -> no child (bounds inverted, never hit).
-// TLAS nodes use the same record with the children implicit (heap order) and ref / count unused.
+// A TLAS node holds the bounds of BOTH its children, so one 64-byte fetch decides which to visit.
+// Child reference (tlas.h): count == 0 -> ref is an inner node index; count == 1 -> ref is an
+// instance; ref == kEmptyChild -> no child (bounds inverted, never hit).
 struct BvhNode {
   float leftLo[3];
   uint32_t leftRef;
@@ -27,6 +27,46 @@ static_assert(sizeof(BvhNode) == 64);
 inline constexpr uint32_t kEmptyChild = 0xFFFFFFFFu;
 // Bounds of an empty child: inverted and finite, so the slab test rejects them without NaNs.
 inline constexpr float kEmptyLo = 1e30f, kEmptyHi = -1e30f;
+
+// A BLAS node: up to kBlasWidth children, collapsed from the binned-SAH binary tree, in 64 bytes (a
+// binary node of the same size held two). Child bounds are 8-bit steps on a grid of the node's own:
+// per axis a power-of-two step 2^(exponent - 127) and an origin that is a multiple of it, so that
+// origin + q * step is an exact float for every q (wideChildBounds): the CPU and any GPU decode the
+// same planes, whatever they fuse. Planes are rounded outwards, so a child's grid box holds its box.
+//   row 0: origin.xyz, meta[4]    row 1: qlo[x][4], qlo[y][4], qlo[z][4], qhi[x][4]
+//   row 2: qhi[y][4], qhi[z][4], exponent[3], 0, 0    row 3: ref[4]
+// meta[c]: 0 -> ref[c] is an inner node; 1..15 -> a leaf of that many triangles from triangle ref[c];
+// kWideEmpty -> no child (its grid box is inverted too).
+inline constexpr uint32_t kBlasWidth = 4;
+inline constexpr uint8_t kWideEmpty = 0xFF;
+
+struct BvhWideNode {
+  float origin[3];
+  uint8_t meta[kBlasWidth];
+  uint8_t qlo[3][kBlasWidth];
+  uint8_t qhi[3][kBlasWidth];
+  uint8_t exponent[3];
+  uint8_t pad0 = 0;
+  uint32_t pad1 = 0;
+  uint32_t ref[kBlasWidth];
+};
+static_assert(sizeof(BvhWideNode) == 64);
+
+inline float wideStep(uint8_t exponent) {
+  const uint32_t bits = uint32_t(exponent) << 23;
+  float step;
+  std::memcpy(&step, &bits, 4);
+  return step;
+}
+
+// The grid box of child c, as the traversal tests it (the same expression as rt_scene.wgsl).
+inline void wideChildBounds(const BvhWideNode& node, uint32_t c, float lo[3], float hi[3]) {
+  for (int a = 0; a < 3; ++a) {
+    const float step = wideStep(node.exponent[a]);
+    lo[a] = node.origin[a] + float(node.qlo[a][c]) * step;
+    hi[a] = node.origin[a] + float(node.qhi[a][c]) * step;
+  }
+}
 
 // A triangle in leaf order: its three vertices in object space; v0w carries the triangle's index in
 // its mesh (bit pattern of a u32), the other w lanes are zero.

@@ -35,7 +35,7 @@ InstanceRecord makeInstanceRecord(const Instance& instance, uint32_t blasRoot, b
 
 struct SceneAccel {
   std::vector<Blas> blas;              // per mesh (node refs local to that mesh)
-  std::vector<BvhNode> nodes;          // all BLAS nodes; refs rebased to these global arrays
+  std::vector<BvhWideNode> nodes;      // all BLAS nodes; refs rebased to these global arrays
   std::vector<BvhTriangle> triangles;  // all BLAS triangles in leaf order
   std::vector<uint32_t> meshNodeOffset, meshTriangleOffset;
   std::vector<InstanceRecord> instances;
