@@ -57,6 +57,7 @@ add_library(rtwave_core STATIC
   src/accel/blas.cpp
   src/accel/scene_accel.cpp
   src/accel/tlas.cpp
+  src/accel/wide_node.cpp
   src/cpu/reference_tracer.cpp
   src/image/display.cpp
   src/image/image_io.cpp

@@ -27,45 +27,6 @@ uint32_t binOf(float scaled, uint32_t bins) {
   return scaled < float(bins - 1) ? uint32_t(scaled) : bins - 1;
 }
 
-// The grid of one axis: the smallest power-of-two step whose origin (a multiple of it, at or below lo)
-// reaches hi in 255 steps and keeps origin + q * step exact in float (|origin / step| + 255 < 2^24).
-// Steps from 2^-100 up: a flat axis gets the smallest.
-int gridExponent(double lo, double hi, double& origin) {
-  for (int e = -100; e < 127; ++e) {
-    const double step = std::ldexp(1.0, e);
-    origin = std::floor(lo / step) * step;
-    if ((hi - origin) / step <= 255.0 && std::abs(origin / step) + 255.0 < 16777216.0) return e;
-  }
-  origin = std::floor(lo / std::ldexp(1.0, 127)) * std::ldexp(1.0, 127);
-  return 127;
-}
-
-BvhWideNode makeWideNode(const Aabb boxes[kBlasWidth], const uint8_t meta[kBlasWidth], const uint32_t refs[kBlasWidth]) {
-  BvhWideNode node{};
-  Aabb all;
-  for (uint32_t c = 0; c < kBlasWidth; ++c)
-    if (meta[c] != kWideEmpty) all.grow(boxes[c]);
-  if (all.empty()) all = {{0, 0, 0}, {0, 0, 0}};
-  for (int a = 0; a < 3; ++a) {
-    double origin = 0;
-    const int e = gridExponent(all.lo[a], all.hi[a], origin);
-    const double step = std::ldexp(1.0, e);
-    node.origin[a] = float(origin);
-    node.exponent[a] = uint8_t(e + 127);
-    for (uint32_t c = 0; c < kBlasWidth; ++c) {
-      const bool empty = meta[c] == kWideEmpty;
-      // Outwards: floor below, ceil above; an empty child's box is inverted (255 .. 0).
-      node.qlo[a][c] = empty ? 255 : uint8_t(std::clamp(std::floor((double(boxes[c].lo[a]) - origin) / step), 0.0, 255.0));
-      node.qhi[a][c] = empty ? 0 : uint8_t(std::clamp(std::ceil((double(boxes[c].hi[a]) - origin) / step), 0.0, 255.0));
-    }
-  }
-  for (uint32_t c = 0; c < kBlasWidth; ++c) {
-    node.meta[c] = meta[c];
-    node.ref[c] = refs[c];
-  }
-  return node;
-}
-
 class Builder {
  public:
   Builder(const Mesh& mesh, const BlasBuildSettings& s) : mesh_(mesh), s_(s) {

@@ -170,6 +170,40 @@ void buildPlocTree(TlasBuild& t) {
   t.height = clusters[0].height;
 }
 
+// Wide node k over binary node k's children, an inner child replaced by its two (tlasWiden on the GPU).
+void widen(TlasBuild& t) {
+  t.wideNodes.resize(t.nodes.size());
+  for (size_t k = 0; k < t.nodes.size(); ++k) {
+    Aabb boxes[kBlasWidth];
+    uint8_t meta[kBlasWidth];
+    uint32_t refs[kBlasWidth];
+    uint32_t slots = 0;
+    auto add = [&](const BvhNode& node, int side) {
+      const uint32_t ref = side == 0 ? node.leftRef : node.rightRef, count = side == 0 ? node.leftCount : node.rightCount;
+      const Aabb box = childBounds(node, side);
+      if (ref == kEmptyChild || box.empty()) return;  // no child, or an instance without bounds
+      boxes[slots] = box;
+      meta[slots] = count == 0 ? 0 : 1;
+      refs[slots++] = ref;
+    };
+    for (int side = 0; side < 2; ++side) {
+      const BvhNode& node = t.nodes[k];
+      const uint32_t ref = side == 0 ? node.leftRef : node.rightRef, count = side == 0 ? node.leftCount : node.rightCount;
+      if (ref != kEmptyChild && count == 0 && !childBounds(node, side).empty()) {
+        add(t.nodes[ref], 0);
+        add(t.nodes[ref], 1);
+      } else {
+        add(node, side);
+      }
+    }
+    for (uint32_t c = slots; c < kBlasWidth; ++c) {
+      meta[c] = kWideEmpty;
+      refs[c] = kEmptyChild;
+    }
+    t.wideNodes[k] = makeWideNode(boxes, meta, refs);
+  }
+}
+
 }  // namespace
 
 float plocCost(const float lo[3], const float hi[3]) {
@@ -259,6 +293,7 @@ TlasBuild buildTlas(std::span<const Mat3x4> objectToWorld, std::span<const Aabb>
 
   if (builder == TlasBuilder::Lbvh) buildSweepTree(t);
   else buildPlocTree(t);
+  widen(t);
   return t;
 }
 

@@ -15,6 +15,7 @@
 //     tlasPlocScan    1 thread           the blocks' offsets; the next state
 //     tlasPlocWrite   n/2048 workgroups  the surviving clusters and the new nodes
 //   tlasPloc    one workgroup   Ploc: the remaining rounds, until one cluster is left
+//   tlasWiden   a thread per node  the wide node of every binary node (what the traversal reads)
 
 const GROUP_SIZE: u32 = 256u;
 const SENTINEL: u32 = 0xFFFFFFFFu;
@@ -31,9 +32,9 @@ struct BuildPass {
   instanceRow: u32,// first accel row of the instance records
   heightCap: u32,  // tlasPloc: the highest node a merge may make (kMaxTlasDepth - ceil(log2(n)))
   plocSlot: u32,   // tlasPloc*: the state slot the round reads (plocStateWord)
+  nodeCount: u32,  // tlasWiden: binary nodes (and wide nodes), the wide ones from row wideRow
+  wideRow: u32,
   _pad0: u32,
-  _pad1: u32,
-  _pad2: u32,
 }
 
 @group(0) @binding(0) var<uniform> build: BuildPass;
@@ -600,4 +601,143 @@ fn tlasPloc(@builtin(local_invocation_id) lid: vec3u) {
       plocState = plocNextState(state, base);
     }
   }
+}
+
+// ---- The widened tree (widen in tlas.cpp, makeWideNode in wide_node.cpp) ----
+
+struct GridAxis {
+  origin: f32,
+  e: i32,
+}
+
+fn powerOfTwo(e: i32) -> f32 { return ldexp(1.0, e); }
+
+// gridOf in wide_node.cpp: only exact operations decide the grid.
+fn gridOf(lo: f32, hi: f32) -> GridAxis {
+  var e = -100;
+  let extent = hi - lo;
+  if (extent > 0.0 && !notFinite(extent)) {
+    e = max(e, frexp(extent).exp - 1 - 8);
+  }
+  loop {
+    let step = powerOfTwo(e);
+    let scaled = lo * powerOfTwo(-e);
+    var k = floor(scaled);
+    if (abs(scaled) < 1.0) {
+      k = select(0.0, -1.0, lo < 0.0);
+    }
+    // A zero origin as +0 from the bits: a driver free to ignore the sign of zero (lavapipe is) may
+    // make -0 of 0 * step.
+    let origin = select(k * step, 0.0, (bitcast<u32>(k * step) & 0x7FFFFFFFu) == 0u);
+    if (e >= 126 || (abs(k) + 255.0 < 16777216.0 && origin + 255.0 * step >= hi)) {
+      return GridAxis(origin, e);
+    }
+    e++;
+  }
+  return GridAxis(0.0, 0);  // not reached
+}
+
+struct WideSlots {
+  lo: array<vec3f, 4>,
+  hi: array<vec3f, 4>,
+  kind: array<u32, 4>,  // 0: a node, 1: an instance
+  child: array<u32, 4>,
+  count: u32,
+}
+
+fn childEmpty(lo: vec3f, hi: vec3f) -> bool { return lo.x > hi.x; }  // childBounds in bvh_layout.h
+
+fn addSlot(slots: ptr<function, WideSlots>, row: u32) {
+  let lo = bitcast<vec3f>(accel[row].xyz);
+  let hi = bitcast<vec3f>(accel[row + 1u].xyz);
+  let child = accel[row].w;
+  if (child == SENTINEL || childEmpty(lo, hi)) {
+    return;
+  }
+  let k = (*slots).count;
+  (*slots).lo[k] = lo;
+  (*slots).hi[k] = hi;
+  (*slots).kind[k] = select(1u, 0u, accel[row + 1u].w == 0u);
+  (*slots).child[k] = child;
+  (*slots).count = k + 1u;
+}
+
+fn packBytes(b: vec4u) -> u32 { return b.x | (b.y << 8u) | (b.z << 16u) | (b.w << 24u); }
+
+@compute @workgroup_size(GROUP_SIZE)
+fn tlasWiden(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
+  let k = linearId(gid, groups);
+  if (k >= build.nodeCount) {
+    return;
+  }
+  var slots: WideSlots;
+  slots.count = 0u;
+  for (var side = 0u; side < 2u; side++) {
+    let row = k * 4u + side * 2u;
+    let child = accel[row].w;
+    if (child != SENTINEL && accel[row + 1u].w == 0u &&
+        !childEmpty(bitcast<vec3f>(accel[row].xyz), bitcast<vec3f>(accel[row + 1u].xyz))) {
+      addSlot(&slots, child * 4u);
+      addSlot(&slots, child * 4u + 2u);
+    } else {
+      addSlot(&slots, row);
+    }
+  }
+  var allLo = vec3f(0.0);
+  var allHi = vec3f(0.0);
+  if (slots.count > 0u) {
+    allLo = slots.lo[0];
+    allHi = slots.hi[0];
+    for (var c = 1u; c < slots.count; c++) {
+      allLo = min(allLo, slots.lo[c]);
+      allHi = max(allHi, slots.hi[c]);
+    }
+  }
+  var origin: vec3f;
+  var exponents = vec4u(0u);
+  var qlo: array<vec4u, 3>;
+  var qhi: array<vec4u, 3>;
+  for (var a = 0u; a < 3u; a++) {
+    let grid = gridOf(allLo[a], allHi[a]);
+    origin[a] = grid.origin;
+    exponents[a] = u32(grid.e + 127);
+    let step = powerOfTwo(grid.e);
+    let inverse = powerOfTwo(-grid.e);
+    for (var c = 0u; c < 4u; c++) {
+      if (c >= slots.count) {
+        qlo[a][c] = 255u;
+        qhi[a][c] = 0u;
+        continue;
+      }
+      let lo = slots.lo[c][a];
+      let hi = slots.hi[c][a];
+      var ql = i32(clamp(floor((lo - grid.origin) * inverse), 0.0, 255.0));
+      while (ql > 0 && grid.origin + f32(ql) * step > lo) {
+        ql--;
+      }
+      while (ql < 255 && grid.origin + f32(ql + 1) * step <= lo) {
+        ql++;
+      }
+      var qh = i32(clamp(ceil((hi - grid.origin) * inverse), 0.0, 255.0));
+      while (qh < 255 && grid.origin + f32(qh) * step < hi) {
+        qh++;
+      }
+      while (qh > 0 && grid.origin + f32(qh - 1) * step >= hi) {
+        qh--;
+      }
+      qlo[a][c] = u32(ql);
+      qhi[a][c] = u32(qh);
+    }
+  }
+  var metas = vec4u(0xFFu);
+  var refs = vec4u(SENTINEL);
+  for (var c = 0u; c < slots.count; c++) {
+    metas[c] = slots.kind[c];
+    refs[c] = slots.child[c];
+  }
+  let row = build.wideRow + k * 4u;
+  accel[row] = vec4u(bitcast<vec3u>(origin), packBytes(metas));
+  accel[row + 1u] = vec4u(packBytes(qlo[0]), packBytes(qlo[1]), packBytes(qlo[2]), packBytes(qhi[0]));
+  accel[row + 2u] = vec4u(packBytes(qhi[1]), packBytes(qhi[2]), packBytes(exponents), 0u);
+  accel[row + 3u] = refs;
 }

@@ -30,10 +30,9 @@ class Traversal {
       if (curCount > 0) {
         if (traceInstance(cur)) return best_;
       } else {
-        const BvhNode& node = a_.tlas.nodes[cur];
         count(counters_ ? &counters_->nodes : nullptr);
         count(counters_ ? &counters_->tlasNodes : nullptr);
-        descended = visit(node, boxRay, stack, sp, cur, curCount);
+        descended = visitWide(a_.tlas.wideNodes[cur], boxRay, stack, sp, cur, curCount);
       }
       if (descended) continue;
       if (!pop(stack, sp, cur, &curCount)) return best_;
@@ -45,23 +44,8 @@ class Traversal {
     if (c != nullptr) ++*c;
   }
 
-  // Ordered descent into a node's children (TLAS and BLAS alike): the nearer child hit becomes
-  // (cur, curCount), the farther one hit is pushed. False when neither is hit.
-  bool visit(const BvhNode& node, const BoxRay& boxRay, StackEntry* stack, int& sp, uint32_t& cur,
-             uint32_t& curCount) const {
-    const float tl = intersectBox(boxRay, node.leftLo, node.leftHi, best_.t);
-    const float tr = intersectBox(boxRay, node.rightLo, node.rightHi, best_.t);
-    if (tl == kInf && tr == kInf) return false;
-    const bool leftFirst = tl <= tr;
-    const float tFar = leftFirst ? tr : tl;
-    if (tFar != kInf)
-      stack[sp++] = leftFirst ? StackEntry{node.rightRef, node.rightCount, tFar} : StackEntry{node.leftRef, node.leftCount, tFar};
-    cur = leftFirst ? node.leftRef : node.rightRef;
-    curCount = leftFirst ? node.leftCount : node.rightCount;
-    return true;
-  }
-
-  // The same for a BLAS node: the children hit in order of entry distance (ties: the lower slot), or
+  // Descent into a wide node's children (TLAS and BLAS alike): those hit in order of entry distance
+  // (ties: the lower slot), or
   // for an any-hit query in slot order (any hit ends it; the GPU skips the sort too); the first
   // becomes (cur, curCount), the others are pushed last first.
   bool visitWide(const BvhWideNode& node, const BoxRay& boxRay, StackEntry* stack, int& sp, uint32_t& cur,

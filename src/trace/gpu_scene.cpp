@@ -23,7 +23,7 @@ constexpr uint32_t kNodeRows = 4;
 // Mirrors struct BuildPass in tlas_build.wgsl.
 struct BuildPassParams {
   uint32_t instanceCount, paddedCount, k, j, level, clusterWord, instanceRow, heightCap;
-  uint32_t plocSlot, pad0, pad1, pad2;
+  uint32_t plocSlot, nodeCount, wideRow, pad0;
 };
 
 constexpr uint32_t kPlocGroup = 64;    // PLOC_GROUP in tlas_build.wgsl
@@ -314,9 +314,9 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   info_.instanceCount = n;
   info_.tlasPaddedCount = padded;
   info_.tlasDepth = tlas.depth;
-  info_.tlasBuilder = uint32_t(tlas.builder);
   tlasNodeCount_ = uint32_t(tlas.nodes.size());
-  info_.instanceRow = tlasNodeCount_ * kNodeRows;
+  info_.tlasWideRow = tlasNodeCount_ * kNodeRows;
+  info_.instanceRow = 2 * tlasNodeCount_ * kNodeRows;
   info_.blasRow = info_.instanceRow + n * kInstanceRows;
   const Vec3 sun = normalize(scene.sun.direction);
   const float sunDir[3] = {sun.x, sun.y, sun.z};
@@ -367,7 +367,7 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   std::vector<BuildPassParams> params;
   uint32_t log2n = 0;
   while ((1ull << log2n) < n) ++log2n;
-  const BuildPassParams base{n, padded, 0, 0, 0, clusterWord, info_.instanceRow, kMaxTlasDepth - log2n, 0, 0, 0, 0};
+  const BuildPassParams base{n, padded, 0, 0, 0, clusterWord, info_.instanceRow, kMaxTlasDepth - log2n, 0, tlasNodeCount_, info_.tlasWideRow, 0};
   paramStride_ = std::max<uint32_t>(sizeof(BuildPassParams), device.limits().minUniformBufferOffsetAlignment);
 
   buildModule_ = createShaderModule(device, wgsl::tlas_build, "tlas_build.wgsl");
@@ -389,6 +389,7 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   plocCount_ = createComputePipeline(device, buildModule_.get(), "tlasPlocCount", layouts, "tlasPlocCount");
   plocScan_ = createComputePipeline(device, buildModule_.get(), "tlasPlocScan", layouts, "tlasPlocScan");
   plocWrite_ = createComputePipeline(device, buildModule_.get(), "tlasPlocWrite", layouts, "tlasPlocWrite");
+  widen_ = createComputePipeline(device, buildModule_.get(), "tlasWiden", layouts, "tlasWiden");
 
   steps_.push_back({reset_.get(), 1, 1, 0});
   params.push_back(base);
@@ -436,6 +437,7 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
       params.push_back(p);
     }
   }
+  steps_.push_back({widen_.get(), tlasNodeCount_, kGroupSize, 0});
 
   std::vector<std::byte> ring(params.size() * paramStride_);
   for (size_t i = 0; i < params.size(); ++i) std::memcpy(ring.data() + i * paramStride_, &params[i], sizeof(BuildPassParams));
@@ -490,6 +492,8 @@ GpuTlas GpuScene::readTlas() const {
   const auto rows = readArray<uint32_t>(*device_, accel_, size_t(info_.instanceRow) * 4);
   out.nodes.resize(tlasNodeCount_);
   std::memcpy(out.nodes.data(), rows.data(), out.nodes.size() * sizeof(BvhNode));
+  out.wideNodes.resize(tlasNodeCount_);
+  std::memcpy(out.wideNodes.data(), rows.data() + size_t(info_.tlasWideRow) * 4, out.wideNodes.size() * sizeof(BvhWideNode));
   return out;
 }
 

@@ -25,7 +25,7 @@ struct RtSceneInfo {
   instanceCount: u32,
   tlasPaddedCount: u32,
   tlasDepth: u32,
-  tlasBuilder: u32,
+  tlasWideRow: u32,   // the widened TLAS, root first (tlas.h)
   instanceRow: u32,
   blasRow: u32,
   meshWord: u32,
@@ -252,6 +252,63 @@ fn rtSortPair(h: ptr<function, RtWideHits>, i: u32, j: u32) {
   }
 }
 
+// One wide node (BvhWideNode, bvh_layout.h), TLAS or BLAS: each child's grid box decoded and tested
+// side by side (lane c of each vec4 is child c; the slab test of rtIntersectBox, axis by axis in the
+// same order), the hits ordered by (entry distance, slot) or, unordered, by slot (an any-hit query
+// takes slot order: any hit ends it, the nearest is not worth the sort; the CPU twin does the same).
+struct RtWideVisit {
+  hits: RtWideHits,
+  count: u32,
+  t: vec4f,  // entry distance of each slot
+}
+
+fn rtVisitWide(row: u32, o: vec3f, inv: vec3f, tMin: f32, tMax: f32, ordered: bool) -> RtWideVisit {
+  let r0 = rtAccel[row];
+  let r1 = rtAccel[row + 1u];
+  let r2 = rtAccel[row + 2u];
+  let r3 = rtAccel[row + 3u];
+  // The four children side by side (lane c of each vec4 is child c): the slab test of
+  // rtIntersectBox, axis by axis in the same order.
+  let shifts = vec4u(0u, 8u, 16u, 24u);
+  let childMeta = (vec4u(r0.w) >> shifts) & vec4u(0xFFu);
+  let steps = bitcast<vec3f>(((r2.zzz >> vec3u(0u, 8u, 16u)) & vec3u(0xFFu)) << vec3u(23u));
+  let qloWords = r1.xyz;
+  let qhiWords = vec3u(r1.w, r2.x, r2.y);
+  var tNear = vec4f(tMin);
+  var tFar = vec4f(tMax);
+  for (var a = 0u; a < 3u; a++) {
+    let qlo = vec4f((vec4u(qloWords[a]) >> shifts) & vec4u(0xFFu));
+    let qhi = vec4f((vec4u(qhiWords[a]) >> shifts) & vec4u(0xFFu));
+    let origin = bitcast<f32>(r0[a]);
+    let lo = origin + qlo * steps[a];
+    let hi = origin + qhi * steps[a];
+    let positive = inv[a] >= 0.0;
+    let nearPlane = select(hi, lo, positive);
+    let farPlane = select(lo, hi, positive);
+    tNear = max(tNear, (nearPlane - o[a]) * inv[a]);
+    tFar = min(tFar, (farPlane - o[a]) * inv[a] * RT_BOX_WIDEN);
+  }
+  let hit = (tNear <= tFar) & (childMeta != vec4u(RT_WIDE_EMPTY));
+  // Sorted by (entry distance, slot) with a network of five compare-exchanges (misses last);
+  // unordered: slot order, hits first (the slot is the key).
+  var h = RtWideHits(array<f32, 4>(select(RT_FAR, tNear.x, hit.x), select(RT_FAR, tNear.y, hit.y),
+                                   select(RT_FAR, tNear.z, hit.z), select(RT_FAR, tNear.w, hit.w)),
+                     array<u32, 4>((r3.x << 4u) | childMeta.x, (r3.y << 4u) | childMeta.y,
+                                   (r3.z << 4u) | childMeta.z, (r3.w << 4u) | childMeta.w),
+                     array<u32, 4>(0u, 1u, 2u, 3u));
+  if (!ordered) {
+    for (var c = 0u; c < 4u; c++) {
+      h.t[c] = select(RT_FAR, f32(c), hit[c]);  // the slot as the key
+    }
+  }
+  rtSortPair(&h, 0u, 1u);
+  rtSortPair(&h, 2u, 3u);
+  rtSortPair(&h, 0u, 2u);
+  rtSortPair(&h, 1u, 3u);
+  rtSortPair(&h, 1u, 2u);
+  return RtWideVisit(h, u32(hit.x) + u32(hit.y) + u32(hit.z) + u32(hit.w), tNear);
+}
+
 // Traverses one instance's BLAS, tightening `best`. Returns true when an any-hit query may stop.
 fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<function, RtHitRecord>) -> bool {
   let info = rtInstanceInfo(instance);
@@ -287,58 +344,13 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
         }
       }
     } else {
-      // A BvhWideNode (bvh_layout.h): decode each child's grid box, test it, keep the hits in order
-      // of entry distance (ties: the lower slot), descend the nearest, push the others farthest first.
-      let row = rtScene.blasRow + cur * 4u;
-      let r0 = rtAccel[row];
-      let r1 = rtAccel[row + 1u];
-      let r2 = rtAccel[row + 2u];
-      let r3 = rtAccel[row + 3u];
-      // The four children side by side (lane c of each vec4 is child c): the slab test of
-      // rtIntersectBox, axis by axis in the same order.
-      let shifts = vec4u(0u, 8u, 16u, 24u);
-      let childMeta = (vec4u(r0.w) >> shifts) & vec4u(0xFFu);
-      let steps = bitcast<vec3f>(((r2.zzz >> vec3u(0u, 8u, 16u)) & vec3u(0xFFu)) << vec3u(23u));
-      var tNear = vec4f(ray.tMin);
-      var tFar = vec4f((*best).t);
-      for (var a = 0u; a < 3u; a++) {
-        let qlo = vec4f((vec4u(r1[a]) >> shifts) & vec4u(0xFFu));
-        let qhi = vec4f((vec4u(select(r2[a - 1u], r1.w, a == 0u)) >> shifts) & vec4u(0xFFu));
-        let origin = bitcast<f32>(r0[a]);
-        let lo = origin + qlo * steps[a];
-        let hi = origin + qhi * steps[a];
-        let positive = inv[a] >= 0.0;
-        let nearPlane = select(hi, lo, positive);
-        let farPlane = select(lo, hi, positive);
-        tNear = max(tNear, (nearPlane - o[a]) * inv[a]);
-        tFar = min(tFar, (farPlane - o[a]) * inv[a] * RT_BOX_WIDEN);
-      }
-      let hit = (tNear <= tFar) & (childMeta != vec4u(RT_WIDE_EMPTY));
-      // Sorted by (entry distance, slot) with a network of five compare-exchanges (misses last);
-      // unordered: slot order, hits first (the slot is the key).
-      var h = RtWideHits(array<f32, 4>(select(RT_FAR, tNear.x, hit.x), select(RT_FAR, tNear.y, hit.y),
-                                       select(RT_FAR, tNear.z, hit.z), select(RT_FAR, tNear.w, hit.w)),
-                         array<u32, 4>((r3.x << 4u) | childMeta.x, (r3.y << 4u) | childMeta.y,
-                                       (r3.z << 4u) | childMeta.z, (r3.w << 4u) | childMeta.w),
-                         array<u32, 4>(0u, 1u, 2u, 3u));
-      // An any-hit query takes the children in slot order too: any hit ends it, the nearest is not
-      // worth the sort (the CPU twin does the same).
-      let ordered = RT_ORDERED && !anyHit;
-      if (!ordered) {
-        for (var c = 0u; c < 4u; c++) {
-          h.t[c] = select(RT_FAR, f32(c), hit[c]);  // the slot as the key
-        }
-      }
-      rtSortPair(&h, 0u, 1u);
-      rtSortPair(&h, 2u, 3u);
-      rtSortPair(&h, 0u, 2u);
-      rtSortPair(&h, 1u, 3u);
-      rtSortPair(&h, 1u, 2u);
-      let hits = u32(hit.x) + u32(hit.y) + u32(hit.z) + u32(hit.w);
+      let v = rtVisitWide(rtScene.blasRow + cur * 4u, o, inv, ray.tMin, (*best).t, RT_ORDERED && !anyHit);
+      let hits = v.count;
+      let h = v.hits;
       if (hits > 0u) {
         for (var k = hits - 1u; k > 0u && sp < RT_BLAS_STACK; k--) {
           stackChild[sp] = h.child[k];
-          stackT[sp] = select(h.t[k], tNear[h.slot[k]], !ordered);
+          stackT[sp] = v.t[h.slot[k]];
           sp++;
         }
         cur = h.child[0] >> 4u;
@@ -370,7 +382,7 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
 fn rtTraverse(ray: RtRayDesc, anyHit: bool) -> RtHitRecord {
   var best = rtMissRecord(min(ray.tMax, RT_FAR));
   let inv = rtSafeInverse(ray.direction);
-  // A child as ref | count << 31: count 1 is an instance, 0 a node (TLAS children, tlas.h).
+  // A child as (ref << 4) | meta: meta 1 is an instance, 0 a wide node (tlas.h).
   var stackChild: array<u32, RT_TLAS_STACK>;
   var stackT: array<f32, RT_TLAS_STACK>;
   var sp = 0u;
@@ -383,23 +395,15 @@ fn rtTraverse(ray: RtRayDesc, anyHit: bool) -> RtHitRecord {
         return best;
       }
     } else {
-      let row = cur * 4u;
-      let r0 = rtAccel[row];
-      let r1 = rtAccel[row + 1u];
-      let r2 = rtAccel[row + 2u];
-      let r3 = rtAccel[row + 3u];
-      let tl = rtIntersectBox(ray.origin, inv, bitcast<vec3f>(r0.xyz), bitcast<vec3f>(r1.xyz), ray.tMin, best.t);
-      let tr = rtIntersectBox(ray.origin, inv, bitcast<vec3f>(r2.xyz), bitcast<vec3f>(r3.xyz), ray.tMin, best.t);
-      if (tl < RT_FAR || tr < RT_FAR) {
-        let leftFirst = select(tl < RT_FAR, tl <= tr, RT_ORDERED);
-        let tFar = select(tl, tr, leftFirst);  // the child not taken
-        if (tFar < RT_FAR && sp < RT_TLAS_STACK) {
-          stackChild[sp] = select(r0.w | (r1.w << 31u), r2.w | (r3.w << 31u), leftFirst);
-          stackT[sp] = tFar;
+      let v = rtVisitWide(rtScene.tlasWideRow + cur * 4u, ray.origin, inv, ray.tMin, best.t, RT_ORDERED && !anyHit);
+      if (v.count > 0u) {
+        for (var k = v.count - 1u; k > 0u && sp < RT_TLAS_STACK; k--) {
+          stackChild[sp] = v.hits.child[k];
+          stackT[sp] = v.t[v.hits.slot[k]];
           sp++;
         }
-        cur = select(r2.w, r0.w, leftFirst);
-        curCount = select(r3.w, r1.w, leftFirst);
+        cur = v.hits.child[0] >> 4u;
+        curCount = v.hits.child[0] & 15u;
         descended = true;
       }
     }
@@ -410,8 +414,8 @@ fn rtTraverse(ray: RtRayDesc, anyHit: bool) -> RtHitRecord {
     while (sp > 0u) {
       sp--;
       if (stackT[sp] <= best.t) {
-        cur = stackChild[sp] & 0x7FFFFFFFu;
-        curCount = stackChild[sp] >> 31u;
+        cur = stackChild[sp] >> 4u;
+        curCount = stackChild[sp] & 15u;
         popped = true;
         break;
       }

@@ -34,6 +34,17 @@ Scene randomInstances(uint32_t n, uint32_t seed) {
   return scene;
 }
 
+// "byte 17: 3 vs 4, ..." for two records of the same type.
+template <typename T>
+std::string differingBytes(const T& got, const T& want) {
+  std::string out;
+  const auto* g = reinterpret_cast<const uint8_t*>(&got);
+  const auto* w = reinterpret_cast<const uint8_t*>(&want);
+  for (size_t i = 0; i < sizeof(T); ++i)
+    if (g[i] != w[i]) out += "byte " + std::to_string(i) + ": " + std::to_string(g[i]) + " vs " + std::to_string(w[i]) + ", ";
+  return out;
+}
+
 uint32_t bits(float f) {
   uint32_t u;
   std::memcpy(&u, &f, 4);
@@ -68,6 +79,10 @@ void expectGpuMatchesTwin(const Scene& scene, TlasBuilder builder) {
   ASSERT_EQ(got.nodes.size(), want.nodes.size());
   for (size_t k = 0; k < want.nodes.size(); ++k)
     ASSERT_EQ(std::memcmp(&got.nodes[k], &want.nodes[k], sizeof(BvhNode)), 0) << "node " << k;
+  ASSERT_EQ(got.wideNodes.size(), want.wideNodes.size());
+  for (size_t k = 0; k < want.wideNodes.size(); ++k)
+    ASSERT_EQ(std::memcmp(&got.wideNodes[k], &want.wideNodes[k], sizeof(BvhWideNode)), 0)
+        << "wide node " << k << ": " << differingBytes(got.wideNodes[k], want.wideNodes[k]);
   device.throwIfError();
 }
 
@@ -130,6 +145,8 @@ TEST(GpuTlasBuild, RebuildAfterMovingInstances) {
   EXPECT_EQ(got.sortedInstances, accel.tlas.sortedInstances);
   ASSERT_EQ(got.nodes.size(), accel.tlas.nodes.size());
   EXPECT_EQ(std::memcmp(got.nodes.data(), accel.tlas.nodes.data(), got.nodes.size() * sizeof(BvhNode)), 0);
+  ASSERT_EQ(got.wideNodes.size(), accel.tlas.wideNodes.size());
+  EXPECT_EQ(std::memcmp(got.wideNodes.data(), accel.tlas.wideNodes.data(), got.wideNodes.size() * sizeof(BvhWideNode)), 0);
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <cstring>
 
-#include "rtwave/math.h"
+#include "rtwave/math.h"  // Aabb
 
 namespace rtwave {
 
@@ -46,8 +46,8 @@ struct BvhWideNode {
   uint8_t qlo[3][kBlasWidth];
   uint8_t qhi[3][kBlasWidth];
   uint8_t exponent[3];
-  uint8_t pad0 = 0;
-  uint32_t pad1 = 0;
+  uint8_t pad0;
+  uint32_t pad1;
   uint32_t ref[kBlasWidth];
 };
 static_assert(sizeof(BvhWideNode) == 64);
@@ -67,6 +67,10 @@ inline void wideChildBounds(const BvhWideNode& node, uint32_t c, float lo[3], fl
     hi[a] = node.origin[a] + float(node.qhi[a][c]) * step;
   }
 }
+
+// A node over up to kBlasWidth children (meta[c] == kWideEmpty: none), its grid fitted to their
+// union (src/accel/wide_node.cpp; the GPU TLAS build fits its nodes the same way).
+BvhWideNode makeWideNode(const Aabb boxes[kBlasWidth], const uint8_t meta[kBlasWidth], const uint32_t refs[kBlasWidth]);
 
 // A triangle in leaf order: its three vertices in object space; v0w carries the triangle's index in
 // its mesh (bit pattern of a u32), the other w lanes are zero.

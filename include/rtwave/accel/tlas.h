@@ -10,9 +10,12 @@
 //   - TlasBuilder::Lbvh: the complete binary "sweep" tree of depth log2(paddedCount) over the sorted
 //     leaves (heap order: inner node k has children 2k+1 and 2k+2, heap index h >= paddedCount - 1 is
 //     leaf slot h - (paddedCount - 1)), refitted bottom up.
-// Both write the same explicit nodes, root first: a child with count 0 is the inner node `ref`, with
-// count 1 the instance `ref`, with ref kEmptyChild nothing. One instance gives one root whose right
-// child is empty (the single-instance LBVH still has paddedCount = 1 and depth 0).
+// Both write the same explicit binary nodes, root first: a child with count 0 is the inner node `ref`,
+// with count 1 the instance `ref`, with ref kEmptyChild nothing. One instance gives one root whose
+// right child is empty (the single-instance LBVH still has paddedCount = 1 and depth 0).
+// The traversal reads the tree widened: wide node k holds binary node k's children, an inner child
+// replaced by its own two (so every other level is skipped), in the BLAS's quantized BvhWideNode
+// (meta 0: wide node `ref`, 1: instance `ref`); only the nodes at even depths are ever reached.
 #pragma once
 
 #include <cstdint>
@@ -31,10 +34,11 @@ inline constexpr uint32_t kMortonBitsPerAxis = 10;
 // Neighbours searched on each side in the PLOC build (the paper's r). 8 builds the atrium in half the time
 // of 16 for the same TRACE time (BENCHMARKS.md).
 inline constexpr uint32_t kPlocRadius = 8;
-// The deepest TLAS the traversal stacks hold (CPU and GPU), in edges from the root to a leaf. PLOC
-// merges only up to kMaxTlasDepth - ceil(log2(n)) and, when no pair is left within that, pairs the
-// remaining clusters in order, so no input makes a deeper tree.
-inline constexpr uint32_t kMaxTlasDepth = 64;
+// The deepest binary TLAS, in edges from the root to a leaf: its widened form pushes at most 3 entries
+// per two levels, 63 in all, within the traversal stacks' 64. PLOC merges only up to
+// kMaxTlasDepth - ceil(log2(n)) and, when no pair is left within that, pairs the remaining clusters in
+// order, so no input makes a deeper tree.
+inline constexpr uint32_t kMaxTlasDepth = 42;
 
 enum class TlasBuilder : uint32_t { Ploc = 0, Lbvh = 1 };
 
@@ -51,6 +55,7 @@ struct TlasBuild {
   std::vector<uint32_t> sortedCodes;     // paddedCount; kSentinel past instanceCount
   std::vector<uint32_t> sortedInstances; // paddedCount; kSentinel past instanceCount
   std::vector<BvhNode> nodes;            // root first; Lbvh: max(1, paddedCount - 1), Ploc: max(1, n - 1)
+  std::vector<BvhWideNode> wideNodes;    // one per binary node, what the traversal reads
   uint32_t height = 0;                   // edges from the root to the deepest instance
   uint32_t plocRounds = 0;               // Ploc: rounds of clustering until one cluster was left
 };

@@ -2,7 +2,7 @@
 // data), and the TLAS build that refreshes its TLAS part every frame (src/accel/tlas_build.wgsl).
 //
 // Buffers (all rows are 16 bytes, read as vec4<u32> and bitcast):
-//   accel:     TLAS nodes (4 rows each, BvhNode, root first) |
+//   accel:     TLAS nodes (4 rows each, BvhNode, root first) | the same widened (BvhWideNode) |
 //              instance records (7 rows each, InstanceRecord) | BLAS nodes (4 rows each, BvhNode)
 //   triangles: BvhTriangle, 3 rows each
 //   sceneData: u32 words: mesh records | indices | positions | normals | uvs | colours | tangents |
@@ -26,7 +26,7 @@ namespace rtwave {
 
 // Mirrors struct RtSceneInfo in src/trace/rt_scene.wgsl, field for field (16-byte rows).
 struct GpuSceneInfo {
-  uint32_t instanceCount, tlasPaddedCount, tlasDepth, tlasBuilder;  // TlasBuilder
+  uint32_t instanceCount, tlasPaddedCount, tlasDepth, tlasWideRow;
   uint32_t instanceRow, blasRow, meshWord, indexWord;
   uint32_t normalWord, uvWord, triangleMaterialWord, materialWord;
   uint32_t textureWord, texelWord, materialCount, textureCount;
@@ -58,6 +58,7 @@ struct GpuTlas {
   std::vector<uint32_t> sortedCodes, sortedInstances;  // paddedCount each
   std::vector<Aabb> worldBounds;                        // per instance
   std::vector<BvhNode> nodes;                           // as many as TlasBuild::nodes
+  std::vector<BvhWideNode> wideNodes;                   // as many again
 };
 
 class GpuScene {
@@ -102,7 +103,7 @@ class GpuScene {
   gpu::BindGroupHandle group_, buildGroup_;
   gpu::ShaderModuleHandle buildModule_;
   gpu::ComputePipelineHandle reset_, bounds_, morton_, sort_, sortLocal_, refit_, ploc_, plocInit_, plocNearest_,
-      plocCount_, plocScan_, plocWrite_;
+      plocCount_, plocScan_, plocWrite_, widen_;
   std::vector<Step> steps_;
   std::vector<uint32_t> meshRoots_;  // BLAS root node per mesh
   std::vector<bool> meshAlphaTested_;
