@@ -45,9 +45,7 @@ class Traversal {
   }
 
   // Descent into a wide node's children (TLAS and BLAS alike): those hit in order of entry distance
-  // (ties: the lower slot), or
-  // for an any-hit query in slot order (any hit ends it; the GPU skips the sort too); the first
-  // becomes (cur, curCount), the others are pushed last first.
+  // (ties: the lower slot); the nearest becomes (cur, curCount), the others are pushed farthest first.
   bool visitWide(const BvhWideNode& node, const BoxRay& boxRay, StackEntry* stack, int& sp, uint32_t& cur,
                  uint32_t& curCount) const {
     float hitT[kBlasWidth];
@@ -60,7 +58,7 @@ class Traversal {
       const float t = intersectBox(boxRay, lo, hi, best_.t);
       if (t == kInf) continue;
       uint32_t k = hits++;  // insertion: a later slot goes after an equal distance
-      for (; !AnyHit && k > 0 && hitT[k - 1] > t; --k) {
+      for (; k > 0 && hitT[k - 1] > t; --k) {
         hitT[k] = hitT[k - 1];
         hitSlot[k] = hitSlot[k - 1];
       }

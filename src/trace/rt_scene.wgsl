@@ -10,8 +10,6 @@ override RT_ORDERED: bool = true;
 const RT_FAR: f32 = 3.0e38;           // "no hit" distance; ray tMax values are clamped to it
 const RT_BOX_WIDEN: f32 = 1.0000003576; // 1 + 2 gamma(3), see kBoxWiden
 const RT_NO_HIT: u32 = 0xFFFFFFFFu;
-const RT_SENTINEL: u32 = 0xFFFFFFFFu;
-const RT_EMPTY_CHILD: u32 = 0xFFFFFFFFu;
 const RT_WIDE_EMPTY: u32 = 0xFFu;     // kWideEmpty
 const RT_TLAS_STACK: u32 = 64u;       // kMaxTlasDepth
 const RT_BLAS_STACK: u32 = 64u;       // kMaxBlasDepth
@@ -112,18 +110,6 @@ fn rtBeats(t: f32, instance: u32, primitive: u32, best: RtHitRecord) -> bool {
 fn rtSafeInverse(d: vec3f) -> vec3f {
   let tiny = bitcast<vec3f>((bitcast<vec3u>(d) & vec3u(0x80000000u)) | vec3u(bitcast<u32>(1e-30f)));
   return 1.0 / select(tiny, d, abs(d) > vec3f(1e-30));
-}
-
-// Entry distance into the box, or RT_FAR when missed within [tMin, tMax] (see intersectBox).
-fn rtIntersectBox(o: vec3f, inv: vec3f, lo: vec3f, hi: vec3f, tMin: f32, tMax: f32) -> f32 {
-  let positive = inv >= vec3f(0.0);
-  let nearPlane = select(hi, lo, positive);
-  let farPlane = select(lo, hi, positive);
-  let tn = (nearPlane - o) * inv;
-  let tf = (farPlane - o) * inv * RT_BOX_WIDEN;
-  let tNear = max(max(max(tMin, tn.x), tn.y), tn.z);
-  let tFar = min(min(min(tMax, tf.x), tf.y), tf.z);
-  return select(RT_FAR, tNear, tNear <= tFar);
 }
 
 // Woop, Benthin, Wald 2013 watertight test; the ray's permutation and shear are prepared once.
@@ -253,22 +239,21 @@ fn rtSortPair(h: ptr<function, RtWideHits>, i: u32, j: u32) {
 }
 
 // One wide node (BvhWideNode, bvh_layout.h), TLAS or BLAS: each child's grid box decoded and tested
-// side by side (lane c of each vec4 is child c; the slab test of rtIntersectBox, axis by axis in the
-// same order), the hits ordered by (entry distance, slot) or, unordered, by slot (an any-hit query
-// takes slot order: any hit ends it, the nearest is not worth the sort; the CPU twin does the same).
+// side by side (lane c of each vec4 is child c; the slab test of intersectBox in cpu/intersect.h, axis
+// by axis in the same order: the entry distance, or a miss when tNear > tFar within [tMin, tMax]);
+// the hits ordered by (entry distance, slot), or by slot with RT_ORDERED off. (Slot order for any-hit
+// queries, which saves the sort, measured no faster on the atrium's shadow rays.)
 struct RtWideVisit {
   hits: RtWideHits,
   count: u32,
   t: vec4f,  // entry distance of each slot
 }
 
-fn rtVisitWide(row: u32, o: vec3f, inv: vec3f, tMin: f32, tMax: f32, ordered: bool) -> RtWideVisit {
+fn rtVisitWide(row: u32, o: vec3f, inv: vec3f, tMin: f32, tMax: f32) -> RtWideVisit {
   let r0 = rtAccel[row];
   let r1 = rtAccel[row + 1u];
   let r2 = rtAccel[row + 2u];
   let r3 = rtAccel[row + 3u];
-  // The four children side by side (lane c of each vec4 is child c): the slab test of
-  // rtIntersectBox, axis by axis in the same order.
   let shifts = vec4u(0u, 8u, 16u, 24u);
   let childMeta = (vec4u(r0.w) >> shifts) & vec4u(0xFFu);
   let steps = bitcast<vec3f>(((r2.zzz >> vec3u(0u, 8u, 16u)) & vec3u(0xFFu)) << vec3u(23u));
@@ -296,7 +281,7 @@ fn rtVisitWide(row: u32, o: vec3f, inv: vec3f, tMin: f32, tMax: f32, ordered: bo
                      array<u32, 4>((r3.x << 4u) | childMeta.x, (r3.y << 4u) | childMeta.y,
                                    (r3.z << 4u) | childMeta.z, (r3.w << 4u) | childMeta.w),
                      array<u32, 4>(0u, 1u, 2u, 3u));
-  if (!ordered) {
+  if (!RT_ORDERED) {
     for (var c = 0u; c < 4u; c++) {
       h.t[c] = select(RT_FAR, f32(c), hit[c]);  // the slot as the key
     }
@@ -344,7 +329,7 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
         }
       }
     } else {
-      let v = rtVisitWide(rtScene.blasRow + cur * 4u, o, inv, ray.tMin, (*best).t, RT_ORDERED && !anyHit);
+      let v = rtVisitWide(rtScene.blasRow + cur * 4u, o, inv, ray.tMin, (*best).t);
       let hits = v.count;
       let h = v.hits;
       if (hits > 0u) {
@@ -395,7 +380,7 @@ fn rtTraverse(ray: RtRayDesc, anyHit: bool) -> RtHitRecord {
         return best;
       }
     } else {
-      let v = rtVisitWide(rtScene.tlasWideRow + cur * 4u, ray.origin, inv, ray.tMin, best.t, RT_ORDERED && !anyHit);
+      let v = rtVisitWide(rtScene.tlasWideRow + cur * 4u, ray.origin, inv, ray.tMin, best.t);
       if (v.count > 0u) {
         for (var k = v.count - 1u; k > 0u && sp < RT_TLAS_STACK; k--) {
           stackChild[sp] = v.hits.child[k];
