@@ -61,7 +61,10 @@ inline size_t ownLines(const std::string& out) {
   size_t n = 0, start = 0;
   while (start < out.size()) {
     const size_t end = out.find('\n', start);
-    const std::string line = out.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    std::string line = out.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    // As a terminal shows it: a status line drawn and cleared with carriage returns (a slow host,
+    // such as a sanitized build, reaches the first second) leaves only what follows the last one.
+    if (const size_t cr = line.rfind('\r'); cr != std::string::npos) line.erase(0, cr + 1);
     if (line.rfind("rtwave:", 0) == 0) ++n;
     start = end == std::string::npos ? out.size() : end + 1;
   }
