@@ -11,8 +11,7 @@ const RT_FAR: f32 = 3.0e38;           // "no hit" distance; ray tMax values are 
 const RT_BOX_WIDEN: f32 = 1.0000003576; // 1 + 2 gamma(3), see kBoxWiden
 const RT_NO_HIT: u32 = 0xFFFFFFFFu;
 const RT_WIDE_EMPTY: u32 = 0xFFu;     // kWideEmpty
-const RT_TLAS_STACK: u32 = 64u;       // kMaxTlasDepth
-const RT_BLAS_STACK: u32 = 64u;       // kMaxBlasDepth
+const RT_STACK: u32 = 64u;            // entries of the TLAS and the BLAS stacks (kMaxBlasDepth; tlas.h)
 const RT_INSTANCE_ROWS: u32 = 7u;
 const RT_MESH_WORDS: u32 = 8u;
 const RT_MATERIAL_WORDS: u32 = 48u;
@@ -294,6 +293,27 @@ fn rtVisitWide(row: u32, o: vec3f, inv: vec3f, tMin: f32, tMax: f32) -> RtWideVi
   return RtWideVisit(h, u32(hit.x) + u32(hit.y) + u32(hit.z) + u32(hit.w), tNear);
 }
 
+// Pushes a visit's hits after the nearest, farthest first. Constant indices: a loop over a dynamic one
+// kept the hit arrays in memory instead of registers.
+fn rtPushWide(v: RtWideVisit, stackChild: ptr<function, array<u32, RT_STACK>>, stackT: ptr<function, array<f32, RT_STACK>>,
+              sp: ptr<function, u32>) {
+  if (v.count > 3u && *sp < RT_STACK) {
+    (*stackChild)[*sp] = v.hits.child[3];
+    (*stackT)[*sp] = v.t[v.hits.slot[3]];
+    *sp += 1u;
+  }
+  if (v.count > 2u && *sp < RT_STACK) {
+    (*stackChild)[*sp] = v.hits.child[2];
+    (*stackT)[*sp] = v.t[v.hits.slot[2]];
+    *sp += 1u;
+  }
+  if (v.count > 1u && *sp < RT_STACK) {
+    (*stackChild)[*sp] = v.hits.child[1];
+    (*stackT)[*sp] = v.t[v.hits.slot[1]];
+    *sp += 1u;
+  }
+}
+
 // Traverses one instance's BLAS, tightening `best`. Returns true when an any-hit query may stop.
 fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<function, RtHitRecord>) -> bool {
   let info = rtInstanceInfo(instance);
@@ -307,8 +327,8 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
   let inv = rtSafeInverse(d);
   let triRay = rtPrepareTriangleRay(o, d);
   // A child as (node or first triangle) << 4 | triangle count: leaves hold at most 15 triangles.
-  var stackChild: array<u32, RT_BLAS_STACK>;
-  var stackT: array<f32, RT_BLAS_STACK>;
+  var stackChild: array<u32, RT_STACK>;
+  var stackT: array<f32, RT_STACK>;
   var sp = 0u;
   var cur = info.x;
   var curCount = 0u;
@@ -333,11 +353,7 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
       let hits = v.count;
       let h = v.hits;
       if (hits > 0u) {
-        for (var k = hits - 1u; k > 0u && sp < RT_BLAS_STACK; k--) {
-          stackChild[sp] = h.child[k];
-          stackT[sp] = v.t[h.slot[k]];
-          sp++;
-        }
+        rtPushWide(v, &stackChild, &stackT, &sp);
         cur = h.child[0] >> 4u;
         curCount = h.child[0] & 15u;
         descended = true;
@@ -368,8 +384,8 @@ fn rtTraverse(ray: RtRayDesc, anyHit: bool) -> RtHitRecord {
   var best = rtMissRecord(min(ray.tMax, RT_FAR));
   let inv = rtSafeInverse(ray.direction);
   // A child as (ref << 4) | meta: meta 1 is an instance, 0 a wide node (tlas.h).
-  var stackChild: array<u32, RT_TLAS_STACK>;
-  var stackT: array<f32, RT_TLAS_STACK>;
+  var stackChild: array<u32, RT_STACK>;
+  var stackT: array<f32, RT_STACK>;
   var sp = 0u;
   var cur = 0u;  // the root node
   var curCount = 0u;
@@ -382,11 +398,7 @@ fn rtTraverse(ray: RtRayDesc, anyHit: bool) -> RtHitRecord {
     } else {
       let v = rtVisitWide(rtScene.tlasWideRow + cur * 4u, ray.origin, inv, ray.tMin, best.t);
       if (v.count > 0u) {
-        for (var k = v.count - 1u; k > 0u && sp < RT_TLAS_STACK; k--) {
-          stackChild[sp] = v.hits.child[k];
-          stackT[sp] = v.t[v.hits.slot[k]];
-          sp++;
-        }
+        rtPushWide(v, &stackChild, &stackT, &sp);
         cur = v.hits.child[0] >> 4u;
         curCount = v.hits.child[0] & 15u;
         descended = true;
