@@ -414,7 +414,9 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   }
   if (tlas.builder == TlasBuilder::Ploc) {
     steps_.push_back({plocInit_.get(), n, kGroupSize, 0});
-    const uint32_t spread = plocSpreadRounds(n), blocks = gpu::groupsFor(n, kPlocChunk);
+    // One workgroup per block of kPlocChunk clusters (at most 512: the kernels read the block from
+    // workgroup_id.x alone, which holds it below the 65535 groups of one dimension).
+    const uint32_t spread = plocSpreadRounds(n), plocBlocks = gpu::groupsFor(n, kPlocChunk);
     for (uint32_t slot = 0; slot < 2; ++slot) {
       BuildPassParams p = base;
       p.plocSlot = slot;
@@ -424,9 +426,9 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
     for (uint32_t r = 0; r < spread; ++r) {
       const uint32_t entry = slotEntry[r % 2];
       steps_.push_back({plocNearest_.get(), n, kGroupSize, entry});
-      steps_.push_back({plocCount_.get(), blocks * kPlocGroup, kPlocGroup, entry});
+      steps_.push_back({plocCount_.get(), plocBlocks * kPlocGroup, kPlocGroup, entry});
       steps_.push_back({plocScan_.get(), 1, 1, entry});
-      steps_.push_back({plocWrite_.get(), blocks * kPlocGroup, kPlocGroup, entry});
+      steps_.push_back({plocWrite_.get(), plocBlocks * kPlocGroup, kPlocGroup, entry});
     }
     steps_.push_back({ploc_.get(), kPlocGroup, kPlocGroup, slotEntry[spread % 2]});  // one workgroup
   } else {
