@@ -199,7 +199,9 @@ TEST_F(Cli, LongRendersShowProgressWithinASecondAndShortOnesStayQuiet) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_EQ(quick.exitCode, 0) << quick.output;
   // Only a run that finished within the quiet second can be held to silence (a loaded host is slower).
-  if (seconds < 0.9) EXPECT_EQ(quick.output.find('\r'), std::string::npos) << quick.output;
+  if (seconds < 0.9) {
+    EXPECT_EQ(quick.output.find('\r'), std::string::npos) << quick.output;
+  }
 }
 
 TEST_F(Cli, HelpListsEveryOptionWithItsDefault) {
@@ -404,6 +406,18 @@ TEST_F(Cli, WavefrontAndMegakernelModesRenderTheSamePathTracedImage) {
   const Result b = run(options + "--mode megakernel -o " + path("m.pfm"));
   ASSERT_EQ(b.exitCode, 0) << b.output;
   EXPECT_EQ(readAll(path("w.pfm")), readAll(path("m.pfm")));
+}
+
+// The two TLAS builders make different trees over the same instances; the tie rule makes the closest
+// hit independent of the order a traversal meets triangles in, so the image is the same to the bit.
+TEST_F(Cli, BothTlasBuildersRenderTheSameImage) {
+  const std::string options = "render atrium --size 32x18 --spp 2 --max-depth 4 ";
+  const Result a = run(options + "--tlas ploc -o " + path("p.pfm"));
+  ASSERT_EQ(a.exitCode, 0) << a.output;
+  const Result b = run(options + "--tlas lbvh -o " + path("l.pfm"));
+  ASSERT_EQ(b.exitCode, 0) << b.output;
+  EXPECT_EQ(readAll(path("p.pfm")), readAll(path("l.pfm")));
+  EXPECT_NE(run("render triangle --tlas bvh -o " + path("x.png")).exitCode, 0);
 }
 
 TEST_F(Cli, LightingOptionsAreChecked) {
