@@ -473,6 +473,28 @@ fn plocNextState(state: PlocState, totals: vec2u) -> PlocState {
   return PlocState(totals.x, state.nodesLeft - totals.y, select(state.sweep, 1u, stuck), 1u - state.parity);
 }
 
+// The state of this dispatch's slot, the same in every thread of the workgroup.
+fn plocSharedState(t: u32) -> PlocState {
+  if (t == 0u) {
+    plocState = loadPlocState(build.plocSlot);
+  }
+  return workgroupUniformLoad(&plocState);
+}
+
+// The counting half of a merge step over one block, by the whole workgroup: every thread's counts, then
+// (thread 0) each thread's first place and rank in plocKept / plocMerged and the block's totals in
+// plocTotals.
+fn plocScanBlock(state: PlocState, t: u32, first: u32) {
+  let counts = plocThreadCounts(state, first);
+  plocKept[t] = counts.x;
+  plocMerged[t] = counts.y;
+  workgroupBarrier();
+  if (t == 0u) {
+    plocTotals = plocScanThreads();
+  }
+  workgroupBarrier();
+}
+
 @compute @workgroup_size(GROUP_SIZE)
 fn tlasPlocInit(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
   let i = linearId(gid, groups);
@@ -504,21 +526,14 @@ fn tlasPlocNearest(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workg
 @compute @workgroup_size(PLOC_GROUP)
 fn tlasPlocCount(@builtin(local_invocation_id) lid: vec3u, @builtin(workgroup_id) wid: vec3u) {
   let t = lid.x;
-  if (t == 0u) {
-    plocState = loadPlocState(build.plocSlot);
-  }
-  let state = workgroupUniformLoad(&plocState);
+  let state = plocSharedState(t);
   if (state.count <= 1u || wid.x * PLOC_CHUNK >= state.count) {
     return;
   }
-  let counts = plocThreadCounts(state, wid.x * PLOC_CHUNK + t * PLOC_PER_THREAD);
-  plocKept[t] = counts.x;
-  plocMerged[t] = counts.y;
-  workgroupBarrier();
+  plocScanBlock(state, t, wid.x * PLOC_CHUNK + t * PLOC_PER_THREAD);
   if (t == 0u) {
-    let totals = plocScanThreads();
-    work[plocBlockWord(wid.x)] = totals.x;
-    work[plocBlockWord(wid.x) + 1u] = totals.y;
+    work[plocBlockWord(wid.x)] = plocTotals.x;
+    work[plocBlockWord(wid.x) + 1u] = plocTotals.y;
   }
 }
 
@@ -544,22 +559,12 @@ fn tlasPlocScan() {
 @compute @workgroup_size(PLOC_GROUP)
 fn tlasPlocWrite(@builtin(local_invocation_id) lid: vec3u, @builtin(workgroup_id) wid: vec3u) {
   let t = lid.x;
-  if (t == 0u) {
-    plocState = loadPlocState(build.plocSlot);
-  }
-  let state = workgroupUniformLoad(&plocState);
+  let state = plocSharedState(t);
   if (state.count <= 1u || wid.x * PLOC_CHUNK >= state.count) {
     return;
   }
   let first = wid.x * PLOC_CHUNK + t * PLOC_PER_THREAD;
-  let counts = plocThreadCounts(state, first);
-  plocKept[t] = counts.x;
-  plocMerged[t] = counts.y;
-  workgroupBarrier();
-  if (t == 0u) {
-    plocScanThreads();
-  }
-  workgroupBarrier();
+  plocScanBlock(state, t, first);
   plocThreadWrite(state, first, work[plocBlockWord(wid.x)] + plocKept[t], work[plocBlockWord(wid.x) + 1u] + plocMerged[t]);
 }
 
@@ -585,14 +590,7 @@ fn tlasPloc(@builtin(local_invocation_id) lid: vec3u) {
     var base = vec2u(0u);
     for (var chunk = 0u; chunk < state.count; chunk += PLOC_CHUNK) {
       let first = chunk + t * PLOC_PER_THREAD;
-      let counts = plocThreadCounts(state, first);
-      plocKept[t] = counts.x;
-      plocMerged[t] = counts.y;
-      workgroupBarrier();
-      if (t == 0u) {
-        plocTotals = plocScanThreads();
-      }
-      workgroupBarrier();
+      plocScanBlock(state, t, first);
       plocThreadWrite(state, first, base.x + plocKept[t], base.y + plocMerged[t]);
       base += workgroupUniformLoad(&plocTotals);
     }

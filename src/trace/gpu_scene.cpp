@@ -377,19 +377,12 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
                                    {3, WGPUBufferBindingType_Storage}};
   buildLayout_ = createBindGroupLayout(device, buildSlots, "tlas build");
   const WGPUBindGroupLayout layouts[] = {buildLayout_.get()};
-  reset_ = createComputePipeline(device, buildModule_.get(), "tlasReset", layouts, "tlasReset");
-  bounds_ = createComputePipeline(device, buildModule_.get(), "tlasBounds", layouts, "tlasBounds");
-  morton_ = createComputePipeline(device, buildModule_.get(), "tlasMorton", layouts, "tlasMorton");
-  sort_ = createComputePipeline(device, buildModule_.get(), "tlasSort", layouts, "tlasSort");
-  sortLocal_ = createComputePipeline(device, buildModule_.get(), "tlasSortLocal", layouts, "tlasSortLocal");
-  refit_ = createComputePipeline(device, buildModule_.get(), "tlasRefit", layouts, "tlasRefit");
-  ploc_ = createComputePipeline(device, buildModule_.get(), "tlasPloc", layouts, "tlasPloc");
-  plocInit_ = createComputePipeline(device, buildModule_.get(), "tlasPlocInit", layouts, "tlasPlocInit");
-  plocNearest_ = createComputePipeline(device, buildModule_.get(), "tlasPlocNearest", layouts, "tlasPlocNearest");
-  plocCount_ = createComputePipeline(device, buildModule_.get(), "tlasPlocCount", layouts, "tlasPlocCount");
-  plocScan_ = createComputePipeline(device, buildModule_.get(), "tlasPlocScan", layouts, "tlasPlocScan");
-  plocWrite_ = createComputePipeline(device, buildModule_.get(), "tlasPlocWrite", layouts, "tlasPlocWrite");
-  widen_ = createComputePipeline(device, buildModule_.get(), "tlasWiden", layouts, "tlasWiden");
+  for (auto [pipeline, entry] : {std::pair{&reset_, "tlasReset"}, {&bounds_, "tlasBounds"}, {&morton_, "tlasMorton"},
+                                 {&sort_, "tlasSort"}, {&sortLocal_, "tlasSortLocal"}, {&refit_, "tlasRefit"},
+                                 {&ploc_, "tlasPloc"}, {&plocInit_, "tlasPlocInit"}, {&plocNearest_, "tlasPlocNearest"},
+                                 {&plocCount_, "tlasPlocCount"}, {&plocScan_, "tlasPlocScan"}, {&plocWrite_, "tlasPlocWrite"},
+                                 {&widen_, "tlasWiden"}})
+    *pipeline = createComputePipeline(device, buildModule_.get(), entry, layouts, entry);
 
   steps_.push_back({reset_.get(), 1, 1, 0});
   params.push_back(base);
