@@ -388,7 +388,8 @@ void tlasBuilders(Session& s) {
       {"cubes:40 (64000), cubes:8's view", [&](TlasBuilder b) { return prepareFixedViewCubes(s.device, 40, b); }},
   };
   s.md << "## TLAS builders: PLOC (default) vs the Morton sweep tree (LBVH), stress program, 640x360\n\n"
-       << "| scene | builder | TLAS build ms | TRACE ms (all rounds) | TLAS height | TRACE LBVH / PLOC |\n|---|---|---|---|---|---|\n";
+       << "| scene | builder | TLAS build ms | TRACE ms (all rounds) | TLAS height | PLOC rounds | TRACE LBVH / PLOC |\n"
+       << "|---|---|---|---|---|---|---|\n";
   json rows = json::array();
   for (const Case& c : cases) {
     double trace[2] = {0, 0};
@@ -398,9 +399,11 @@ void tlasBuilders(Session& s) {
       const PassStat tr = passSum(t, "TRACE"), tb = passSum(t, "TLAS");
       trace[int(b)] = tr.medianUs;
       s.md << "| " << c.label << " | " << tlasBuilderName(b) << " | " << spread(tb) << " | " << spread(tr) << " | "
-           << p.accel.tlas.height << " | " << (b == TlasBuilder::Lbvh ? fmt("%.2f", trace[1] / trace[0]) + "x" : "") << " |\n";
+           << p.accel.tlas.height << " | " << (b == TlasBuilder::Ploc ? std::to_string(p.accel.tlas.plocRounds) : "-") << " | "
+           << (b == TlasBuilder::Lbvh ? fmt("%.2f", trace[1] / trace[0]) + "x" : "") << " |\n";
       rows.push_back({{"scene", c.label}, {"builder", tlasBuilderName(b)}, {"tlas_build_ms", tb.medianUs / 1e3},
-                      {"trace_ms", tr.medianUs / 1e3}, {"height", p.accel.tlas.height}});
+                      {"trace_ms", tr.medianUs / 1e3}, {"height", p.accel.tlas.height},
+                      {"ploc_rounds", p.accel.tlas.plocRounds}});
     }
   }
   s.md << "\n";

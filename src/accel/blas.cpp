@@ -210,10 +210,9 @@ class Builder {
 
   // Collapses the binary tree into kBlasWidth-wide nodes: each node takes its two children and keeps
   // opening the inner child of largest area while it has room, as long as the traversal stack stays
-  // within kStackLimit: a path that already holds `pushed` entries when it enters a node pushes at most
+  // within kMaxBlasDepth: a path that already holds `pushed` entries when it enters a node pushes at most
   // (children - 1) there and, below an inner child c, no more than the binary tree would (heights_[c]).
   void emit(Blas& out) {
-    constexpr uint32_t kStackLimit = 64;  // kMaxBlasDepth, the traversal stacks' size
     struct Item {
       uint32_t build, gpu, pushed;
     };
@@ -234,7 +233,7 @@ class Builder {
           uint32_t deepest = std::max(heights_[b.left], heights_[b.right]);
           for (size_t o = 0; o < children.size(); ++o)
             if (o != c) deepest = std::max(deepest, heights_[children[o]]);
-          if (item.pushed + uint32_t(children.size()) + deepest <= kStackLimit) open = int(c);
+          if (item.pushed + uint32_t(children.size()) + deepest <= kMaxBlasDepth) open = int(c);
         }
         if (open < 0) break;
         const BuildNode& b = nodes_[children[open]];

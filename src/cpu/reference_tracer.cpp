@@ -35,7 +35,7 @@ class Traversal {
         descended = visitWide(a_.tlas.wideNodes[cur], boxRay, stack, sp, cur, curCount);
       }
       if (descended) continue;
-      if (!pop(stack, sp, cur, &curCount)) return best_;
+      if (!pop(stack, sp, cur, curCount)) return best_;
     }
   }
 
@@ -72,12 +72,12 @@ class Traversal {
     return true;
   }
 
-  bool pop(const StackEntry* stack, int& sp, uint32_t& cur, uint32_t* countOut = nullptr) const {
+  bool pop(const StackEntry* stack, int& sp, uint32_t& cur, uint32_t& curCount) const {
     while (sp > 0) {
       const StackEntry& e = stack[--sp];
       if (e.t <= best_.t) {
         cur = e.ref;
-        if (countOut != nullptr) *countOut = e.count;
+        curCount = e.count;
         return true;
       }
     }
@@ -116,7 +116,7 @@ class Traversal {
         descended = visitWide(a_.nodes[cur], boxRay, stack, sp, cur, curCount);
       }
       if (descended) continue;
-      if (!pop(stack, sp, cur, &curCount)) return false;
+      if (!pop(stack, sp, cur, curCount)) return false;
     }
   }
 

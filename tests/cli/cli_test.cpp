@@ -399,24 +399,26 @@ TEST_F(Cli, ViewScreenshotIsWhatItsExtensionSays) {
   EXPECT_EQ(ownLines(r.output), 1u) << r.output;
 }
 
+// Renders `common` with each of two option sets into files `outA` and `outB` and expects the same
+// bytes.
+void expectSameRender(const std::string& common, const std::string& a, const std::string& b, const std::string& outA,
+                      const std::string& outB) {
+  const Result ra = run(common + " " + a + " -o " + outA);
+  ASSERT_EQ(ra.exitCode, 0) << ra.output;
+  const Result rb = run(common + " " + b + " -o " + outB);
+  ASSERT_EQ(rb.exitCode, 0) << rb.output;
+  EXPECT_EQ(readAll(outA), readAll(outB)) << a << " vs " << b;
+}
+
 TEST_F(Cli, WavefrontAndMegakernelModesRenderTheSamePathTracedImage) {
-  const std::string options = "render atrium --size 32x18 --spp 2 --max-depth 4 ";
-  const Result a = run(options + "--mode wavefront -o " + path("w.pfm"));
-  ASSERT_EQ(a.exitCode, 0) << a.output;
-  const Result b = run(options + "--mode megakernel -o " + path("m.pfm"));
-  ASSERT_EQ(b.exitCode, 0) << b.output;
-  EXPECT_EQ(readAll(path("w.pfm")), readAll(path("m.pfm")));
+  expectSameRender("render atrium --size 32x18 --spp 2 --max-depth 4", "--mode wavefront", "--mode megakernel", path("w.pfm"),
+                   path("m.pfm"));
 }
 
 // The two TLAS builders make different trees over the same instances; the tie rule makes the closest
 // hit independent of the order a traversal meets triangles in, so the image is the same to the bit.
 TEST_F(Cli, BothTlasBuildersRenderTheSameImage) {
-  const std::string options = "render atrium --size 32x18 --spp 2 --max-depth 4 ";
-  const Result a = run(options + "--tlas ploc -o " + path("p.pfm"));
-  ASSERT_EQ(a.exitCode, 0) << a.output;
-  const Result b = run(options + "--tlas lbvh -o " + path("l.pfm"));
-  ASSERT_EQ(b.exitCode, 0) << b.output;
-  EXPECT_EQ(readAll(path("p.pfm")), readAll(path("l.pfm")));
+  expectSameRender("render atrium --size 32x18 --spp 2 --max-depth 4", "--tlas ploc", "--tlas lbvh", path("p.pfm"), path("l.pfm"));
   EXPECT_NE(run("render triangle --tlas bvh -o " + path("x.png")).exitCode, 0);
 }
 

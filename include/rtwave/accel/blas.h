@@ -13,6 +13,10 @@
 
 namespace rtwave {
 
+// The entries of the traversal stacks (CPU and GPU). A binary tree deeper than this is rejected at
+// build time; the collapse to wide nodes keeps every path's pushes within it.
+inline constexpr uint32_t kMaxBlasDepth = 64;
+
 struct BlasBuildSettings {
   // Most triangles in one leaf. 4 balances node fetches against triangle tests on GPUs; a node with
   // more is always split, one with fewer becomes a leaf when splitting would not lower the cost.

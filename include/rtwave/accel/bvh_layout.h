@@ -84,18 +84,6 @@ struct BvhTriangle {
 };
 static_assert(sizeof(BvhTriangle) == 48);
 
-inline void setChild(BvhNode& node, int side, const Aabb& box, uint32_t ref, uint32_t count) {
-  float* lo = side == 0 ? node.leftLo : node.rightLo;
-  float* hi = side == 0 ? node.leftHi : node.rightHi;
-  const bool empty = box.empty();
-  for (int a = 0; a < 3; ++a) {
-    lo[a] = empty ? kEmptyLo : box.lo[a];
-    hi[a] = empty ? kEmptyHi : box.hi[a];
-  }
-  (side == 0 ? node.leftRef : node.rightRef) = ref;
-  (side == 0 ? node.leftCount : node.rightCount) = count;
-}
-
 inline Aabb childBounds(const BvhNode& node, int side) {
   const float* lo = side == 0 ? node.leftLo : node.rightLo;
   const float* hi = side == 0 ? node.leftHi : node.rightHi;

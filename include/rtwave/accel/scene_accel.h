@@ -12,8 +12,6 @@
 
 namespace rtwave {
 
-// The deepest BLAS the traversal stacks hold (CPU and GPU); deeper trees are rejected at build time.
-inline constexpr uint32_t kMaxBlasDepth = 64;
 // The GPU stack packs a BLAS child as (node or first triangle) << 4 | triangle count.
 inline constexpr uint32_t kMaxLeafTriangles = 15;
 inline constexpr uint32_t kMaxBlasRefs = 1u << 28;  // nodes, and triangles, over all meshes
