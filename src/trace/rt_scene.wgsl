@@ -350,12 +350,10 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
       }
     } else {
       let v = rtVisitWide(rtScene.blasRow + cur * 4u, o, inv, ray.tMin, (*best).t);
-      let hits = v.count;
-      let h = v.hits;
-      if (hits > 0u) {
+      if (v.count > 0u) {
         rtPushWide(v, &stackChild, &stackT, &sp);
-        cur = h.child[0] >> 4u;
-        curCount = h.child[0] & 15u;
+        cur = v.hits.child[0] >> 4u;
+        curCount = v.hits.child[0] & 15u;
         descended = true;
       }
     }
