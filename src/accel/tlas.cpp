@@ -178,20 +178,21 @@ void widen(TlasBuild& t) {
     uint8_t meta[kBlasWidth];
     uint32_t refs[kBlasWidth];
     uint32_t slots = 0;
+    // No child, or an instance without bounds, takes no slot.
+    auto present = [](const BvhNode& node, int side) {
+      return childRef(node, side) != kEmptyChild && !childBounds(node, side).empty();
+    };
     auto add = [&](const BvhNode& node, int side) {
-      const uint32_t ref = side == 0 ? node.leftRef : node.rightRef, count = side == 0 ? node.leftCount : node.rightCount;
-      const Aabb box = childBounds(node, side);
-      if (ref == kEmptyChild || box.empty()) return;  // no child, or an instance without bounds
-      boxes[slots] = box;
-      meta[slots] = count == 0 ? 0 : 1;
-      refs[slots++] = ref;
+      if (!present(node, side)) return;
+      boxes[slots] = childBounds(node, side);
+      meta[slots] = childCount(node, side) == 0 ? 0 : 1;
+      refs[slots++] = childRef(node, side);
     };
     for (int side = 0; side < 2; ++side) {
       const BvhNode& node = t.nodes[k];
-      const uint32_t ref = side == 0 ? node.leftRef : node.rightRef, count = side == 0 ? node.leftCount : node.rightCount;
-      if (ref != kEmptyChild && count == 0 && !childBounds(node, side).empty()) {
-        add(t.nodes[ref], 0);
-        add(t.nodes[ref], 1);
+      if (present(node, side) && childCount(node, side) == 0) {  // an inner child: its two instead
+        add(t.nodes[childRef(node, side)], 0);
+        add(t.nodes[childRef(node, side)], 1);
       } else {
         add(node, side);
       }

@@ -104,7 +104,7 @@ void expectValidTlasTree(const TlasBuild& t) {
     stack.pop_back();
     const BvhNode& node = t.nodes[item.node];
     for (int side = 0; side < 2; ++side) {
-      const uint32_t ref = side == 0 ? node.leftRef : node.rightRef, count = side == 0 ? node.leftCount : node.rightCount;
+      const uint32_t ref = childRef(node, side), count = childCount(node, side);
       const Aabb got = childBounds(node, side);
       Aabb expect;
       if (ref == kEmptyChild) {
@@ -170,7 +170,7 @@ TEST_P(BvhInvariants, TlasIsASortedTreeOverEveryInstance) {
       const uint32_t inner = t.paddedCount - 1;
       for (uint32_t k = 0; k < inner; ++k) {
         for (int side = 0; side < 2; ++side) {
-          const uint32_t child = 2 * k + 1 + side, ref = side == 0 ? t.nodes[k].leftRef : t.nodes[k].rightRef;
+          const uint32_t child = 2 * k + 1 + side, ref = childRef(t.nodes[k], side);
           const uint32_t want = child < inner ? child
                                 : t.sortedInstances[child - inner] == kSentinel ? kEmptyChild
                                                                                 : t.sortedInstances[child - inner];

@@ -84,6 +84,9 @@ struct BvhTriangle {
 };
 static_assert(sizeof(BvhTriangle) == 48);
 
+inline uint32_t childRef(const BvhNode& node, int side) { return side == 0 ? node.leftRef : node.rightRef; }
+inline uint32_t childCount(const BvhNode& node, int side) { return side == 0 ? node.leftCount : node.rightCount; }
+
 inline Aabb childBounds(const BvhNode& node, int side) {
   const float* lo = side == 0 ? node.leftLo : node.rightLo;
   const float* hi = side == 0 ? node.leftHi : node.rightHi;
