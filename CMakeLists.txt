@@ -32,6 +32,7 @@ endif()
 
 include(GNUInstallDirs)
 include(cmake/EmbedWgsl.cmake)
+include(cmake/Sources.cmake)
 
 # ---- warnings ----
 add_library(rtwave_warnings INTERFACE)
@@ -52,25 +53,7 @@ find_package(draco REQUIRED)          # KHR_draco_mesh_compression
 find_package(meshoptimizer REQUIRED)  # EXT_meshopt_compression
 
 # ---- the CPU core: scenes, loaders, acceleration structures, the CPU reference ----
-add_library(rtwave_core STATIC
-  src/accel/alpha_coverage.cpp
-  src/accel/blas.cpp
-  src/accel/scene_accel.cpp
-  src/accel/tlas.cpp
-  src/accel/wide_node.cpp
-  src/cpu/reference_tracer.cpp
-  src/image/display.cpp
-  src/image/image_io.cpp
-  src/math/math.cpp
-  src/scene/camera.cpp
-  src/scene/gltf_compression.cpp
-  src/scene/gltf_loader.cpp
-  src/scene/mesh_builder.cpp
-  src/scene/mesh_utils.cpp
-  src/scene/obj_loader.cpp
-  src/scene/procedural.cpp
-  src/scene/scene.cpp
-)
+add_library(rtwave_core STATIC ${RTWAVE_CORE_PORTABLE_SOURCES} ${RTWAVE_CORE_NATIVE_SOURCES})
 # Users see include/ only; src/ holds the internals, which rtwave's own tools, tests and benchmarks
 # reach through rtwave_internal.
 target_include_directories(rtwave_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
@@ -101,36 +84,8 @@ set(CMAKE_BUILD_RPATH "${RTWAVE_WEBGPU_DIR}")
 
 
 # ---- the library: the GPU layer and the wavefront pipeline over the core ----
-add_library(rtwave STATIC
-  src/gpu/buffer.cpp
-  src/gpu/commands.cpp
-  src/gpu/device.cpp
-  src/gpu/pipeline.cpp
-  src/gpu/shader.cpp
-  src/gpu/strings.cpp
-  src/gpu/timestamps.cpp
-  src/trace/gpu_scene.cpp
-  src/trace/module_source.cpp
-  src/trace/program_checks.cpp
-  src/trace/ray_query.cpp
-  src/trace/wavefront.cpp
-  src/trace/frame_timing.cpp
-  src/programs/builtin_programs.cpp
-)
-rtwave_embed_wgsl(rtwave NAMESPACE rtwave::wgsl FILES
-  src/accel/tlas_build.wgsl
-  src/trace/rt_scene.wgsl
-  src/trace/rt_materials.wgsl
-  src/trace/rt_stages.wgsl
-  src/trace/rt_lights.wgsl
-  src/trace/wavefront.wgsl
-  src/trace/megakernel.wgsl
-  examples/triangle/triangle.wgsl
-  examples/stress/stress.wgsl
-  examples/sponza/sponza.wgsl
-  examples/pathtracer/pathtracer.wgsl
-  src/programs/aov.wgsl
-)
+add_library(rtwave STATIC ${RTWAVE_GPU_PORTABLE_SOURCES} ${RTWAVE_GPU_NATIVE_SOURCES})
+rtwave_embed_wgsl(rtwave NAMESPACE rtwave::wgsl FILES ${RTWAVE_WGSL_FILES})
 target_include_directories(rtwave PRIVATE src)
 target_link_libraries(rtwave PUBLIC rtwave_core $<BUILD_INTERFACE:rtwave_webgpu> $<INSTALL_INTERFACE:rtwave::webgpu> ${CMAKE_DL_LIBS}
                              PRIVATE $<BUILD_INTERFACE:rtwave_warnings>)

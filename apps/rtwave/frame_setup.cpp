@@ -222,11 +222,6 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
 
 namespace {
 
-std::string defaultProgramFor(const std::string& scene) {
-  if (scene == "triangle") return "triangle";
-  if (scene.rfind("cubes:", 0) == 0) return "stress";
-  return "pathtracer";
-}
 
 }  // namespace
 

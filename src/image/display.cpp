@@ -79,4 +79,13 @@ std::vector<uint8_t> toDisplayRgba8(const std::vector<float>& rgba, const Displa
   return out;
 }
 
+std::vector<uint8_t> toRgba8(const std::vector<float>& rgba) {
+  std::vector<uint8_t> out(rgba.size());
+  for (size_t i = 0; i < rgba.size(); ++i) {
+    const float v = rgba[i];
+    out[i] = uint8_t(std::lround((v > 0 ? (v < 1 ? v : 1.0f) : 0.0f) * 255.0f));
+  }
+  return out;
+}
+
 }  // namespace rtwave

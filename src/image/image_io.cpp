@@ -68,15 +68,6 @@ void writeJpeg(const std::filesystem::path& file, uint32_t width, uint32_t heigh
     throw Error(file.string() + ": cannot write the JPEG file");
 }
 
-std::vector<uint8_t> toRgba8(const std::vector<float>& rgba) {
-  std::vector<uint8_t> out(rgba.size());
-  for (size_t i = 0; i < rgba.size(); ++i) {
-    const float v = rgba[i];
-    out[i] = uint8_t(std::lround((v > 0 ? (v < 1 ? v : 1.0f) : 0.0f) * 255.0f));
-  }
-  return out;
-}
-
 }  // namespace rtwave
 
 #include <fstream>

@@ -33,6 +33,12 @@ std::optional<Aov> parseAov(std::string_view name) {
   return std::nullopt;
 }
 
+std::string defaultProgramFor(std::string_view scene) {
+  if (scene == "triangle") return "triangle";
+  if (scene.rfind("cubes:", 0) == 0) return "stress";
+  return "pathtracer";
+}
+
 std::string_view aovProgramSource() { return wgsl::aov; }
 
 }  // namespace rtwave

@@ -18,6 +18,9 @@ struct BuiltinProgram {
 // "triangle", "stress", "sponza", "pathtracer".
 [[nodiscard]] const std::vector<BuiltinProgram>& builtinPrograms();
 [[nodiscard]] std::optional<BuiltinProgram> findBuiltinProgram(std::string_view name);
+// The program a scene renders with when none is named: triangle for the triangle, stress for cubes:N,
+// the path tracer for everything else.
+[[nodiscard]] std::string defaultProgramFor(std::string_view scene);
 
 }  // namespace rtwave
 

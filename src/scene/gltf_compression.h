@@ -14,6 +14,7 @@
 
 namespace tinygltf {
 class Model;
+class Value;
 }
 
 namespace rtwave {
@@ -41,6 +42,12 @@ struct DecodedMesh {
 // gives; `normalized` says which of them the file's accessors declare as normalized integers.
 DecodedMesh decodeDracoMesh(std::span<const uint8_t> bytes, const std::map<std::string, int>& attributeIds,
                             const std::map<std::string, bool>& normalized);
+
+// The EXT_meshopt_compression (or KHR_meshopt_compression) extension object of a glTF object (a
+// buffer or buffer view), or nullptr.
+const nlohmann::json* meshoptExtension(const nlohmann::json& object);
+// The same, from a parsed buffer view's extensions (a tinygltf::ExtensionMap).
+const tinygltf::Value* meshoptExtension(const std::map<std::string, tinygltf::Value>& extensions);
 
 // Rewrites what tinygltf (which knows neither extension) would refuse in a compressed file: buffers
 // that only exist as EXT_meshopt_compression fallbacks (no uri) get a 4-byte data uri, and Draco

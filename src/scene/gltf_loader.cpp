@@ -19,6 +19,7 @@
 #include "rtwave/loaders.h"
 #include "scene/checked_size.h"
 #include "scene/gltf_compression.h"
+#include "scene/gltf_loader.h"
 #include "scene/mesh_utils.h"
 
 namespace rtwave {
@@ -912,6 +913,8 @@ tinygltf::FsCallbacks noFileAccess() {
   return fs;
 }
 
+}  // namespace
+
 // `baseDir` empty: external buffers and images are refused.
 Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const std::string& baseDir, LoadWarnings* warnings) {
   if (bytes.size() > UINT_MAX) throw SceneError(name + ": larger than 4 GiB, the most tinygltf reads");
@@ -956,14 +959,6 @@ Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const s
   return scene;
 }
 
-}  // namespace
-
-Scene loadGltf(const std::filesystem::path& file, LoadWarnings* warnings) {
-  const std::string bytes = readSceneFile(file);
-  std::string baseDir = file.parent_path().string();
-  if (baseDir.empty()) baseDir = ".";
-  return parseGltf({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()}, file.string(), baseDir, warnings);
-}
 
 Scene loadGltfFromMemory(std::span<const uint8_t> bytes, const std::string& name, LoadWarnings* warnings) {
   return parseGltf(bytes, name, "", warnings);

@@ -1,23 +1,11 @@
 #include "scene/mesh_utils.h"
 
 #include <cmath>
-#include <fstream>
 #include <iterator>
 
 #include "rtwave/error.h"
 
 namespace rtwave {
-
-std::string readSceneFile(const std::filesystem::path& file) {
-  const std::string name = file.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) throw SceneError(name + ": no such file");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw SceneError(name + ": cannot be read");
-  std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (in.bad()) throw SceneError(name + ": cannot be read");
-  return bytes;
-}
 
 std::vector<Vec3> computeVertexNormals(const Mesh& mesh) {
   std::vector<Vec3> sum(mesh.positions.size(), Vec3{0, 0, 0});

@@ -481,14 +481,4 @@ Scene makeProceduralScene(std::string_view name) {
                    "or .obj file");
 }
 
-Scene loadScene(std::string_view nameOrPath, LoadWarnings* warnings) {
-  if (isProceduralScene(nameOrPath)) return makeProceduralScene(nameOrPath);
-  const std::filesystem::path path(nameOrPath);
-  std::string ext = path.extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".gltf" || ext == ".glb") return loadGltf(path, warnings);
-  if (ext == ".obj") return loadObj(path, warnings);
-  return makeProceduralScene(nameOrPath);  // throws the "unknown scene" message
-}
-
 }  // namespace rtwave

@@ -31,4 +31,8 @@ struct DisplayTransform {
 // Linear float RGBA to sRGB-encoded RGBA8 through `transform`; alpha is clamped, not encoded.
 [[nodiscard]] std::vector<uint8_t> toDisplayRgba8(const std::vector<float>& rgba, const DisplayTransform& transform);
 
+// Float RGBA (as Renderer::readImage returns) to RGBA8, clamped to [0, 1], unencoded: for programs
+// whose resolve stage writes display values. Linear radiance goes through toDisplayRgba8.
+std::vector<uint8_t> toRgba8(const std::vector<float>& rgba);
+
 }  // namespace rtwave

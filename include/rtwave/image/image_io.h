@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "rtwave/image/display.h"  // toRgba8, which writers of display values use
 #include "rtwave/scene.h"
 
 namespace rtwave {
@@ -31,9 +32,6 @@ void writePng(const std::filesystem::path& file, uint32_t width, uint32_t height
 void writeJpeg(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<uint8_t>& rgba,
                int quality = 95);
 
-// Float RGBA (as Renderer::readImage returns) to RGBA8, clamped to [0, 1], unencoded: for programs
-// whose resolve stage writes display values. Linear radiance goes through toDisplayRgba8 (display.h).
-std::vector<uint8_t> toRgba8(const std::vector<float>& rgba);
 
 }  // namespace rtwave
 

@@ -1,0 +1,62 @@
+# The source lists the native build (CMakeLists.txt) and the browser build (web/CMakeLists.txt) share.
+# *_PORTABLE compile for both; *_NATIVE need what the browser lacks (files, dlopen, threads, Draco,
+# meshoptimizer, OpenEXR), and the browser build has its own files for the few functions they hold.
+set(RTWAVE_ROOT "${CMAKE_CURRENT_LIST_DIR}/..")
+
+set(RTWAVE_CORE_PORTABLE_SOURCES
+  src/accel/alpha_coverage.cpp
+  src/accel/blas.cpp
+  src/accel/scene_accel.cpp
+  src/accel/tlas.cpp
+  src/accel/wide_node.cpp
+  src/cpu/reference_tracer.cpp
+  src/image/display.cpp
+  src/math/math.cpp
+  src/scene/camera.cpp
+  src/scene/gltf_compression.cpp
+  src/scene/gltf_loader.cpp
+  src/scene/mesh_builder.cpp
+  src/scene/mesh_utils.cpp
+  src/scene/procedural.cpp
+  src/scene/scene.cpp
+)
+set(RTWAVE_CORE_NATIVE_SOURCES
+  src/image/image_io.cpp
+  src/scene/draco_decode.cpp
+  src/scene/meshopt_decode.cpp
+  src/scene/obj_loader.cpp
+  src/scene/scene_files.cpp
+)
+set(RTWAVE_GPU_PORTABLE_SOURCES
+  src/gpu/buffer.cpp
+  src/gpu/commands.cpp
+  src/gpu/device.cpp
+  src/gpu/pipeline.cpp
+  src/gpu/shader.cpp
+  src/gpu/strings.cpp
+  src/gpu/timestamps.cpp
+  src/trace/gpu_scene.cpp
+  src/trace/module_source.cpp
+  src/trace/program_checks.cpp
+  src/trace/ray_query.cpp
+  src/trace/wavefront.cpp
+  src/trace/frame_timing.cpp
+  src/programs/builtin_programs.cpp
+)
+set(RTWAVE_GPU_NATIVE_SOURCES
+  src/gpu/platform_native.cpp
+)
+set(RTWAVE_WGSL_FILES
+  src/accel/tlas_build.wgsl
+  src/trace/rt_scene.wgsl
+  src/trace/rt_materials.wgsl
+  src/trace/rt_stages.wgsl
+  src/trace/rt_lights.wgsl
+  src/trace/wavefront.wgsl
+  src/trace/megakernel.wgsl
+  examples/triangle/triangle.wgsl
+  examples/stress/stress.wgsl
+  examples/sponza/sponza.wgsl
+  examples/pathtracer/pathtracer.wgsl
+  src/programs/aov.wgsl
+)
