@@ -99,7 +99,6 @@ find_package(glfw3 REQUIRED)
 add_executable(rtwave_cli apps/rtwave/main.cpp apps/rtwave/info_command.cpp apps/rtwave/render_command.cpp
                           apps/rtwave/bench_command.cpp apps/rtwave/view_command.cpp apps/rtwave/frame_setup.cpp
                           apps/rtwave/window_surface.cpp apps/rtwave/status_line.cpp)
-rtwave_embed_wgsl(rtwave_cli NAMESPACE rtwave::cli::wgsl FILES apps/rtwave/present.wgsl)
 set_target_properties(rtwave_cli PROPERTIES OUTPUT_NAME rtwave RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
 target_link_libraries(rtwave_cli PRIVATE rtwave rtwave_internal CLI11::CLI11 nlohmann_json::nlohmann_json glfw rtwave_warnings)
 # Installed, the tool finds Dawn where the package puts it: lib/rtwave beside the libraries.

@@ -41,6 +41,7 @@ set(RTWAVE_GPU_PORTABLE_SOURCES
   src/trace/ray_query.cpp
   src/trace/wavefront.cpp
   src/trace/frame_timing.cpp
+  src/trace/frame_present.cpp
   src/programs/builtin_programs.cpp
 )
 set(RTWAVE_GPU_NATIVE_SOURCES
@@ -59,4 +60,5 @@ set(RTWAVE_WGSL_FILES
   examples/sponza/sponza.wgsl
   examples/pathtracer/pathtracer.wgsl
   src/programs/aov.wgsl
+  src/trace/present.wgsl
 )

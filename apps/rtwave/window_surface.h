@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "rtwave/gpu/buffer.h"
 #include "rtwave/gpu/device.h"
 #include "rtwave/gpu/handle.h"
 #include "rtwave/image/display.h"
+#include "rtwave/trace/frame_present.h"
 #include "rtwave/trace/wavefront.h"
 
 struct GLFWwindow;
@@ -36,16 +36,7 @@ class WindowSurface {
   GLFWwindow* window_ = nullptr;
   gpu::SurfaceHandle surface_;
   WGPUTextureFormat format_ = WGPUTextureFormat_Undefined;
-  uint32_t width_, height_, rowWords_;
-  gpu::Buffer rows_, params_;
-  gpu::BindGroupLayoutHandle layout_;
-  gpu::ShaderModuleHandle module_;
-  gpu::ComputePipelineHandle pipeline_;
-  std::optional<DisplayTransform> display_;
-  // Bind groups and parameters for the frame tiles last presented; rebuilt when the tiles change.
-  std::vector<WGPUBuffer> tileFrames_;
-  std::vector<gpu::BindGroupHandle> groups_;
-  uint32_t paramStride_ = 256;
+  std::optional<FramePresenter> presenter_;
 };
 
 }  // namespace rtwave::cli

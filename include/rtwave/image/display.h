@@ -1,5 +1,5 @@
 // The display transform of `.png` output and the viewer: exposure, a tone curve, then sRGB encoding.
-// Linear outputs (.pfm, .exr) and AOVs never go through it. present.wgsl (apps/rtwave) is its GPU twin.
+// Linear outputs (.pfm, .exr) and AOVs never go through it. present.wgsl (src/trace, FramePresenter) is its GPU twin.
 #pragma once
 
 #include <cstdint>
