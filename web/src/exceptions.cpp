@@ -10,20 +10,20 @@
 
 extern "C" {
 
-__attribute__((import_module("rtwave"), import_name("throw_error"))) [[noreturn]] void rtwaveThrowToJavaScript(
+[[noreturn]] __attribute__((import_module("rtwave"), import_name("throw_error"))) void rtwaveThrowToJavaScript(
     const char* message, size_t length);
-
-// libc++abi's, given the object's own type as its static type: an upcast to std::exception.
-void* __dynamic_cast(const void* object, const std::type_info* objectType, const std::type_info* target,
-                     std::ptrdiff_t hint);
 
 void* __cxa_allocate_exception(size_t size) noexcept { return std::malloc(size); }
 void __cxa_free_exception(void* object) noexcept { std::free(object); }
 
-[[noreturn]] void __cxa_throw(void* object, std::type_info* type, void (*destroy)(void*)) {
+// On WebAssembly, C++ destructors return `this` (as on 32-bit ARM): the destructor's type says so, or
+// the indirect call traps on a signature mismatch.
+[[noreturn]] void __cxa_throw(void* object, std::type_info* type, void* (*destroy)(void*)) {
   static std::string message;  // outlives the unwound frames, until the next throw
-  const auto* e = static_cast<const std::exception*>(__dynamic_cast(object, type, &typeid(std::exception), -1));
-  message = e != nullptr ? e->what() : std::string("an exception of type ") + type->name();
+  // Everything rtwave, the JSON parser and libc++ throw derives from std::exception alone, so the
+  // object starts with its std::exception part.
+  message = static_cast<const std::exception*>(object)->what();
+  (void)type;
   if (destroy != nullptr) destroy(object);
   std::free(object);
   rtwaveThrowToJavaScript(message.data(), message.size());

@@ -1,0 +1,298 @@
+// The browser build's entry points: what web/js/rtwave.js calls. One renderer at a time: a scene, a
+// program and a size, rebuilt when any of them changes. Strings go in as UTF-8 pointers; what comes
+// back (JSON, pixels) stays valid until the next call. Errors are C++ throws, which reach JavaScript
+// with their message (exceptions.cpp).
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "gpu/strings.h"
+#include "programs/builtin_programs.h"
+#include "rtwave/rtwave.h"
+#include "rtwave/trace/frame_present.h"
+#include "trace/frame_timing.h"
+
+#define RTWAVE_EXPORT(name) extern "C" __attribute__((export_name(#name)))
+
+namespace rtwave::web {
+namespace {
+
+struct Session {
+  std::optional<gpu::Device> device;
+  std::string sceneName;
+  Scene scene;
+  SceneAccel accel;
+  std::unique_ptr<GpuScene> gpuScene;
+  std::string programFile;
+  std::unique_ptr<WavefrontProgram> program;
+  std::unique_ptr<Renderer> renderer;
+  std::optional<FramePresenter> presenter;
+  WGPUTextureFormat presentFormat = WGPUTextureFormat_Undefined;
+  Camera camera;
+  uint32_t width = 640, height = 360;
+  DisplayTransform display;
+  std::vector<std::string> warnings;
+  std::string text;               // the last string returned
+  std::vector<uint8_t> pixels;    // the last image returned
+};
+
+Session& session() {
+  static Session s;
+  return s;
+}
+
+const char* give(std::string text) {
+  session().text = std::move(text);
+  return session().text.c_str();
+}
+
+gpu::Device& device() {
+  Session& s = session();
+  if (!s.device) throw Error("rtw_open was not called: there is no WebGPU device yet");
+  return *s.device;
+}
+
+void dropRenderer() {
+  session().renderer.reset();
+  session().presenter.reset();
+}
+
+void useScene(Scene scene, const std::string& name) {
+  Session& s = session();
+  dropRenderer();
+  s.gpuScene.reset();
+  s.scene = std::move(scene);
+  s.sceneName = name;
+  s.accel = buildSceneAccel(s.scene);
+  s.gpuScene = std::make_unique<GpuScene>(device(), s.scene, s.accel);
+  for (const std::string& note : s.gpuScene->notes()) s.warnings.push_back("note: " + note);
+  s.camera = s.scene.camera;
+}
+
+Renderer& renderer() {
+  Session& s = session();
+  if (!s.gpuScene) throw Error("no scene is loaded (rtw_load_builtin or rtw_load_gltf)");
+  if (!s.program) throw Error("no program is set (rtw_set_program)");
+  if (!s.renderer) s.renderer = std::make_unique<Renderer>(device(), *s.program, *s.gpuScene, RenderTargetDesc{s.width, s.height});
+  return *s.renderer;
+}
+
+nlohmann::json vec(Vec3 v) { return {v.x, v.y, v.z}; }
+
+}  // namespace
+}  // namespace rtwave::web
+
+using namespace rtwave;
+using namespace rtwave::web;
+
+// Opens the device on the browser's adapter (navigator.gpu). Returns the adapter's name.
+RTWAVE_EXPORT(rtw_open) const char* rtwOpen() {
+  Session& s = session();
+  if (!s.device) s.device.emplace(gpu::Device::create({}));
+  return give(s.device->adapterInfo().name());
+}
+
+// The adapter and device: name, type, limits that matter to rtwave, timestamp support.
+RTWAVE_EXPORT(rtw_adapter_json) const char* rtwAdapterJson() {
+  const gpu::Device& d = device();
+  const gpu::AdapterInfo& a = d.adapterInfo();
+  nlohmann::json j = {{"name", a.name()},
+                      {"vendor", a.vendor},
+                      {"architecture", a.architecture},
+                      {"description", a.description},
+                      {"type", std::string(gpu::adapterTypeName(a.type))},
+                      {"timestamps", d.hasFeature(WGPUFeatureName_TimestampQuery)},
+                      {"maxStorageBufferBindingSize", d.limits().maxStorageBufferBindingSize},
+                      {"maxBufferSize", d.limits().maxBufferSize},
+                      {"maxStorageBuffersPerShaderStage", d.limits().maxStorageBuffersPerShaderStage},
+                      {"limitNotes", d.limitNotes()}};
+  return give(j.dump());
+}
+
+// triangle, cubes:N, atrium, atrium:N.
+RTWAVE_EXPORT(rtw_load_builtin) void rtwLoadBuiltin(const char* name) {
+  if (!isProceduralScene(name)) makeProceduralScene(name);  // throws the message naming the built-in scenes
+  useScene(makeProceduralScene(name), name);
+}
+
+// A .gltf (with embedded or data: buffers) or .glb file's bytes; `name` stands for the file in messages.
+RTWAVE_EXPORT(rtw_load_gltf) void rtwLoadGltf(const uint8_t* bytes, size_t size, const char* name) {
+  LoadWarnings warnings;
+  Scene scene = loadGltfFromMemory(std::span<const uint8_t>(bytes, size), name, &warnings);
+  for (const std::string& w : warnings.messages) session().warnings.push_back("warning: " + w);
+  useScene(std::move(scene), name);
+}
+
+// The program a scene renders with when none is named (triangle, stress or pathtracer).
+RTWAVE_EXPORT(rtw_default_program) const char* rtwDefaultProgram(const char* scene) {
+  return give(defaultProgramFor(scene));
+}
+
+// A built-in program by name (source null), or the user's WGSL `source`, messages naming `file`.
+// `maxDepth` 0: the program's own.
+RTWAVE_EXPORT(rtw_set_program) void rtwSetProgram(const char* name, const char* source, const char* file, uint32_t maxDepth) {
+  Session& s = session();
+  ProgramDesc desc;
+  if (source == nullptr) {
+    const auto builtin = findBuiltinProgram(name);
+    if (!builtin) {
+      std::string names;
+      for (const BuiltinProgram& p : builtinPrograms()) names += (names.empty() ? "" : ", ") + p.name;
+      throw Error(std::string("program ") + name + ": not a built-in program (" + names + ")");
+    }
+    desc.source = std::string(builtin->source);
+    desc.file = builtin->name + ".wgsl";
+  } else {
+    desc.source = source;
+    desc.file = file;
+    desc.maxDepth = maxDepth;
+  }
+  dropRenderer();
+  s.program.reset();
+  s.program = std::make_unique<WavefrontProgram>(device(), desc);
+  s.programFile = desc.file;
+}
+
+RTWAVE_EXPORT(rtw_set_size) void rtwSetSize(uint32_t width, uint32_t height) {
+  Session& s = session();
+  if (width == 0 || height == 0 || width > 8192 || height > 8192)
+    throw Error("size " + std::to_string(width) + "x" + std::to_string(height) + ": each side must be 1 to 8192");
+  if (width == s.width && height == s.height) return;
+  dropRenderer();
+  s.width = width;
+  s.height = height;
+}
+
+// eye, target, up (3 floats each), then the vertical field of view in degrees. Restarts accumulation.
+RTWAVE_EXPORT(rtw_set_camera) void rtwSetCamera(const float* v) {
+  Session& s = session();
+  s.camera.eye = {v[0], v[1], v[2]};
+  s.camera.target = {v[3], v[4], v[5]};
+  s.camera.up = {v[6], v[7], v[8]};
+  s.camera.fovYDegrees = v[9];
+  if (s.renderer) s.renderer->resetAccumulation();
+}
+
+// The scene: its name, camera, bounds (for the fly camera's speed), mesh and triangle counts.
+RTWAVE_EXPORT(rtw_scene_json) const char* rtwSceneJson() {
+  const Session& s = session();
+  const Aabb b = s.scene.worldBounds();
+  nlohmann::json j = {{"name", s.sceneName},
+                      {"eye", vec(s.camera.eye)},
+                      {"target", vec(s.camera.target)},
+                      {"up", vec(s.camera.up)},
+                      {"fov", s.camera.fovYDegrees},
+                      {"boundsMin", vec(b.lo)},
+                      {"boundsMax", vec(b.hi)},
+                      {"meshes", s.scene.meshes.size()},
+                      {"instances", s.scene.instances.size()},
+                      {"triangles", s.scene.meshTriangleCount()},
+                      {"program", s.programFile}};
+  return give(j.dump());
+}
+
+// Tone curve (0 none, 1 reinhard, 2 aces, 3 agx) and exposure in stops, for pixels and presents.
+RTWAVE_EXPORT(rtw_set_display) void rtwSetDisplay(uint32_t tonemap, float exposureEv) {
+  if (tonemap > 3) throw Error("tone curve " + std::to_string(tonemap) + ": 0 none, 1 reinhard, 2 aces, 3 agx");
+  session().display = {Tonemap(tonemap), exposureEv};
+}
+
+// Renders `frames` more samples (accumulated) and waits for them. Returns the samples so far.
+RTWAVE_EXPORT(rtw_render) uint32_t rtwRender(uint32_t frames) {
+  Renderer& r = renderer();
+  for (uint32_t i = 0; i < frames; ++i) {
+    r.renderFrame(session().camera);
+    r.waitFrame();
+  }
+  return r.samples();
+}
+
+// Submits one more sample without waiting (the viewer's frames; present and timings follow it).
+RTWAVE_EXPORT(rtw_render_async) uint32_t rtwRenderAsync() {
+  Renderer& r = renderer();
+  r.renderFrame(session().camera);
+  return r.samples();
+}
+
+RTWAVE_EXPORT(rtw_reset) void rtwReset() {
+  if (session().renderer) session().renderer->resetAccumulation();
+}
+
+// The accumulated image as RGBA8 (width x height x 4 bytes), as the CLI writes its PNG.
+RTWAVE_EXPORT(rtw_pixels) const uint8_t* rtwPixels() {
+  Session& s = session();
+  Renderer& r = renderer();
+  r.waitFrame();
+  const std::vector<float> image = r.readImage();
+  s.pixels = s.program->hasResolve() ? toRgba8(image) : toDisplayRgba8(image, s.display);
+  return s.pixels.data();
+}
+
+// The accumulated image as linear RGBA floats (width x height x 4), as the CLI writes its .pfm.
+RTWAVE_EXPORT(rtw_image) const float* rtwImage() {
+  Session& s = session();
+  Renderer& r = renderer();
+  r.waitFrame();
+  static std::vector<float> image;
+  image = r.readImage();
+  (void)s;
+  return image.data();
+}
+
+// The rays the last frame lost, as the CLI warns about them.
+RTWAVE_EXPORT(rtw_stats_json) const char* rtwStatsJson() {
+  const FrameStats st = renderer().readStats();
+  nlohmann::json j = {{"primary", st.primary},   {"secondary", st.secondary},       {"shadow", st.shadow},
+                      {"traced", st.traced},     {"overflowed", st.overflowed},     {"pastMaxDepth", st.pastMaxDepth},
+                      {"samples", renderer().samples()}};
+  return give(j.dump());
+}
+
+// Copies the last frame into a canvas texture (a handle from webgpu.js) of the session's size.
+RTWAVE_EXPORT(rtw_present) void rtwPresent(WGPUTexture texture, uint32_t bgra) {
+  Session& s = session();
+  Renderer& r = renderer();
+  const WGPUTextureFormat format = bgra != 0 ? WGPUTextureFormat_BGRA8Unorm : WGPUTextureFormat_RGBA8Unorm;
+  if (!s.presenter || s.presentFormat != format) {
+    s.presenter.reset();
+    s.presenter.emplace(device(), s.width, s.height, format);
+    s.presentFormat = format;
+  }
+  s.presenter->present(r, s.program->hasResolve() ? std::nullopt : std::optional(s.display), texture);
+}
+
+// Per-pass GPU times (the same measurement as `rtwave bench`): `warmup` frames, then the medians of
+// `frames` frames, as JSON {timestamps, passes: [{name, medianMs, minMs, maxMs}], totalMs, wallMs, rays}.
+RTWAVE_EXPORT(rtw_bench_json) const char* rtwBenchJson(uint32_t warmup, uint32_t frames) {
+  Session& s = session();
+  const FrameTimings t = measureFrames(renderer(), s.camera, warmup, frames);
+  nlohmann::json passes = nlohmann::json::array();
+  for (const PassStat& p : t.passes)
+    passes.push_back({{"name", p.name}, {"medianMs", p.medianUs / 1000}, {"minMs", p.minUs / 1000}, {"maxMs", p.maxUs / 1000}});
+  nlohmann::json j = {{"timestamps", t.timestamps},
+                      {"frames", t.frames},
+                      {"passes", passes},
+                      {"totalMs", t.total.medianUs / 1000},
+                      {"wallMs", t.wallSecondsPerFrame * 1000},
+                      {"untimedPasses", t.untimedPasses},
+                      {"rays", t.rays.traced}};
+  return give(j.dump());
+}
+
+// Warnings and notes gathered since the last call (loader warnings, shrunk textures), one per line.
+RTWAVE_EXPORT(rtw_take_warnings) const char* rtwTakeWarnings() {
+  std::string text;
+  for (const std::string& w : session().warnings) text += w + "\n";
+  session().warnings.clear();
+  return give(text);
+}
+
+// Memory for JavaScript to pass bytes and strings in.
+RTWAVE_EXPORT(rtw_alloc) void* rtwAlloc(size_t size) { return std::malloc(size); }
+RTWAVE_EXPORT(rtw_free) void rtwFree(void* p) { std::free(p); }
