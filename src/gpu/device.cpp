@@ -391,6 +391,11 @@ void Device::pushScopes() const {
 }
 
 void Device::popScopes(std::string_view what) const {
+  const std::string first = popScopesMessage();
+  if (!first.empty()) throw GpuError(std::string(what) + ": " + first);
+}
+
+std::string Device::popScopesMessage() const {
   std::string first;
   for (int i = 0; i < 2; ++i) {
     std::string message;
@@ -405,7 +410,7 @@ void Device::popScopes(std::string_view what) const {
     wait(wgpuDevicePopErrorScope(state_->device.get(), callback));
     if (first.empty()) first = std::move(message);
   }
-  if (!first.empty()) throw GpuError(std::string(what) + ": " + first);
+  return first;
 }
 
 }  // namespace rtwave::gpu

@@ -92,16 +92,11 @@ ShaderModuleHandle createShaderModule(const Device& device, std::string_view wgs
   // The compilation info carries the located messages; the error scope keeps Dawn's own, unlocated
   // copy of the error out of the uncaptured-error queue (it is used only if the info has none).
   ShaderModuleHandle module;
-  std::string scopeError;
-  try {
-    device.scoped("compiling " + std::string(label), [&] {
-      module = ShaderModuleHandle(wgpuDeviceCreateShaderModule(device.get(), &desc));
-      device.wait(wgpuShaderModuleGetCompilationInfo(module.get(), callback));
-      return 0;
-    });
-  } catch (const GpuError& e) {
-    scopeError = e.what();
-  }
+  const std::string scopeError = device.scopedError([&] {
+    module = ShaderModuleHandle(wgpuDeviceCreateShaderModule(device.get(), &desc));
+    device.wait(wgpuShaderModuleGetCompilationInfo(module.get(), callback));
+  });
+  const std::string scopeText = scopeError.empty() ? "" : "compiling " + std::string(label) + ": " + scopeError;
 
   std::vector<ShaderMessage> errors;
   for (auto& m : collected.messages) {
@@ -113,7 +108,7 @@ ShaderModuleHandle createShaderModule(const Device& device, std::string_view wgs
   if (errors.empty() && !scopeError.empty()) {
     ShaderMessage m;
     m.file = std::string(label);
-    m.text = scopeError;
+    m.text = scopeText;
     errors.push_back(std::move(m));
   }
   if (!errors.empty()) {

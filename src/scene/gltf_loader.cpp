@@ -915,11 +915,43 @@ tinygltf::FsCallbacks noFileAccess() {
 
 }  // namespace
 
+namespace {
+
+// Why `text` is not JSON, in nlohmann's words (as tinygltf reports it natively), found without
+// exceptions: the browser build cannot catch them.
+std::string jsonSyntaxError(std::string_view text) {
+  struct Syntax : nlohmann::json::json_sax_t {
+    std::string error;
+    bool null() override { return true; }
+    bool boolean(bool) override { return true; }
+    bool number_integer(number_integer_t) override { return true; }
+    bool number_unsigned(number_unsigned_t) override { return true; }
+    bool number_float(number_float_t, const string_t&) override { return true; }
+    bool string(string_t&) override { return true; }
+    bool binary(binary_t&) override { return true; }
+    bool start_object(std::size_t) override { return true; }
+    bool key(string_t&) override { return true; }
+    bool end_object() override { return true; }
+    bool start_array(std::size_t) override { return true; }
+    bool end_array() override { return true; }
+    bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) override {
+      error = e.what();
+      return false;
+    }
+  } syntax;
+  nlohmann::json::sax_parse(text, &syntax);
+  return syntax.error;
+}
+
+}  // namespace
+
 // `baseDir` empty: external buffers and images are refused.
 Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const std::string& baseDir, LoadWarnings* warnings) {
   if (bytes.size() > UINT_MAX) throw SceneError(name + ": larger than 4 GiB, the most tinygltf reads");
   const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
   nlohmann::json doc = nlohmann::json::parse(gltfJson(bytes, binary), nullptr, /*allow_exceptions=*/false);
+  if (doc.is_discarded())
+    if (const std::string error = jsonSyntaxError(gltfJson(bytes, binary)); !error.empty()) throw SceneError(name + ": " + error);
   rejectGltf1(doc, bytes, binary, name);
   checkImageViews(doc, name);
   std::vector<uint8_t> rewritten;  // the file as tinygltf can read it, when it is compressed

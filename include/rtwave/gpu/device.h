@@ -126,12 +126,21 @@ class Device {
     popScopes(what);
     return result;
   }
+  // The same, returning the first error's text ("" when none) instead of throwing it: for callers
+  // that have a better message to give (the browser build cannot catch).
+  template <typename F>
+  std::string scopedError(F&& make) const {
+    pushScopes();
+    make();
+    return popScopesMessage();
+  }
 
  private:
   struct State;
   explicit Device(std::unique_ptr<State> state) noexcept;
   void pushScopes() const;
   void popScopes(std::string_view what) const;
+  std::string popScopesMessage() const;
   // False on a timeout, after which the device counts as hung; throws GpuError if WaitAny fails.
   bool waitWithinTimeout(WGPUFuture future) const;
   std::unique_ptr<State> state_;

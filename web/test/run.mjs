@@ -1,0 +1,155 @@
+// The browser tests (CTest label `browser`): serves build-web/site on 127.0.0.1, drives headless
+// Chromium and Firefox through puppeteer-core, renders scenes in the page and compares each image
+// with the native build's render of the same scene on the CPU adapter (lavapipe), and checks that a
+// bad glTF and a bad WGSL program fail with the native build's messages. Prints "N passed, N failed".
+//   node web/test/run.mjs --site build-web/site --native build/rtwave [--browser chromium|firefox|all]
+import { execFileSync, spawnSync } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import puppeteer from 'puppeteer-core';
+import { serve } from './serve.mjs';
+
+const args = Object.fromEntries(process.argv.slice(2).reduce((out, a, i, all) => (a.startsWith('--') ? [...out, [a.slice(2), all[i + 1]]] : out), []));
+const site = path.resolve(args.site ?? 'build-web/site');
+const native = path.resolve(args.native ?? 'build/rtwave');
+const browsers = (args.browser ?? 'all') === 'all' ? ['chromium', 'firefox'] : [args.browser];
+const work = fs.mkdtempSync(path.join(os.tmpdir(), 'rtwave-browser-'));
+
+// Each scene at a small size; `tolerance` bounds the mean absolute difference per channel of the
+// linear images (different adapters round differently, and a path tracer's paths then part).
+const scenes = [
+  { scene: 'triangle', size: [96, 54], spp: 1, tolerance: 1e-3, maxBadPixels: 0.002 },
+  { scene: 'cubes:8', size: [96, 54], spp: 1, tolerance: 2e-3, maxBadPixels: 0.01 },
+  { scene: 'atrium', size: [96, 54], spp: 16, tolerance: 0.01, maxBadPixels: 0.02 },
+];
+
+function readPfm(file) {
+  const data = fs.readFileSync(file);
+  let pos = 0;
+  const token = () => {
+    while (/\s/.test(String.fromCharCode(data[pos]))) ++pos;
+    const start = pos;
+    while (!/\s/.test(String.fromCharCode(data[pos]))) ++pos;
+    return data.subarray(start, pos).toString();
+  };
+  const kind = token(), width = Number(token()), height = Number(token()), scale = Number(token());
+  ++pos;
+  const channels = kind === 'PF' ? 3 : 1;
+  const floats = new Float32Array(data.buffer.slice(data.byteOffset + pos, data.byteOffset + pos + width * height * channels * 4));
+  if (scale >= 0) throw new Error(`${file}: big-endian PFM`);
+  const rgb = new Float32Array(width * height * 3);
+  for (let y = 0; y < height; ++y)  // PFM rows run bottom to top
+    for (let x = 0; x < width; ++x)
+      for (let c = 0; c < 3; ++c) rgb[(y * width + x) * 3 + c] = floats[((height - 1 - y) * width + x) * channels + (channels === 3 ? c : 0)];
+  return { width, height, rgb };
+}
+
+function nativeRender({ scene, size, spp }) {
+  const out = path.join(work, `${scene.replace(':', '_')}.pfm`);
+  execFileSync(native, ['render', scene, '--size', `${size[0]}x${size[1]}`, '--spp', String(spp), '--adapter', 'cpu', '-o', out], { stdio: 'pipe' });
+  return readPfm(out);
+}
+
+// The native build's one-line message for a failing render (its stderr, without "rtwave: ").
+function nativeError(renderArgs) {
+  const r = spawnSync(native, ['render', ...renderArgs, '--size', '32x18', '--adapter', 'cpu', '-o', path.join(work, 'unused.png')], { encoding: 'utf8' });
+  if (r.status === 0) throw new Error(`native render ${renderArgs.join(' ')} succeeded; it should fail`);
+  return r.stderr.split('\n').filter((l) => l.trim() && !l.startsWith('\r')).map((l) => l.replace(/^.*\r/, '').replace(/^rtwave: (error: )?/, '')).join('\n');
+}
+
+function compare(browser, ref, { tolerance, maxBadPixels }) {
+  let sum = 0, bad = 0, nan = 0, undefinedInReference = 0;
+  const pixels = ref.width * ref.height;
+  for (let i = 0; i < pixels; ++i) {
+    let worst = 0;
+    for (let c = 0; c < 3; ++c) {
+      const b = browser[i * 4 + c], r = ref.rgb[i * 3 + c];
+      if (!Number.isFinite(b)) { ++nan; continue; }
+      // Compared where the native image is defined (lavapipe leaves NaNs in some cubes:8 pixels).
+      if (!Number.isFinite(r)) { ++undefinedInReference; continue; }
+      const d = Math.abs(b - r);
+      sum += d;
+      worst = Math.max(worst, d);
+    }
+    if (worst > 0.05) ++bad;
+  }
+  const mean = sum / (pixels * 3 - undefinedInReference);
+  const ok = nan === 0 && mean <= tolerance && bad / pixels <= maxBadPixels;
+  return { ok, text: `mean |difference| ${mean.toExponential(2)} (at most ${tolerance}), ${(100 * bad / pixels).toFixed(2)}% of pixels off by > 0.05 (at most ${100 * maxBadPixels}%), ${nan} non-finite, ${undefinedInReference} channels non-finite in the native image` };
+}
+
+async function launch(name) {
+  if (name === 'chromium')
+    return puppeteer.launch({ executablePath: '/usr/bin/chromium', headless: true, args: ['--headless=new', '--no-sandbox', '--enable-unsafe-webgpu'] });
+  return puppeteer.launch({ browser: 'firefox', executablePath: '/usr/bin/firefox-esr', headless: true, protocolTimeout: 600000,
+                            extraPrefsFirefox: { 'dom.webgpu.enabled': true, 'gfx.webgpu.ignore-blocklist': true } });
+}
+
+let passed = 0, failed = 0;
+function report(ok, what, detail) {
+  console.log(`${ok ? 'PASS' : 'FAIL'} ${what}${detail ? `: ${detail}` : ''}`);
+  if (ok) ++passed; else ++failed;
+}
+
+const { server, url } = await serve(site);
+const references = new Map(scenes.map((s) => [s.scene, nativeRender(s)]));
+const badGltf = '{"asset": {"version": "2.0"}, "meshes": [{"primitives": [{"attributes": {"POSITION": 7}}]}], "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}]';
+fs.writeFileSync(path.join(work, 'bad.gltf'), badGltf);
+const badWgsl = fs.readFileSync(new URL('./bad_program.wgsl', import.meta.url), 'utf8');
+fs.writeFileSync(path.join(work, 'bad_program.wgsl'), badWgsl);
+const nativeGltfError = nativeError([path.join(work, 'bad.gltf')]).replaceAll(path.join(work, 'bad.gltf'), 'bad.gltf');
+const nativeWgslError = nativeError(['triangle', '--program', path.join(work, 'bad_program.wgsl')]).replaceAll(path.join(work, 'bad_program.wgsl'), 'bad_program.wgsl');
+
+for (const name of browsers) {
+  let browser;
+  try {
+    const start = Date.now();
+    browser = await launch(name);
+    const page = await browser.newPage();
+    const log = [];
+    page.on('console', (m) => log.push(m.text()));
+    await page.goto(`${url}/test.html`);
+    const ready = await page.evaluate(() => window.rtwaveReady);
+    report(!ready.error, `${name}: rtwave loads and opens a device`, ready.error ?? `${ready.adapter}, ${((Date.now() - start) / 1000).toFixed(0)} s`);
+    if (ready.error) continue;
+    for (const s of scenes) {
+      const result = await page.evaluate(async ({ scene, size, spp }) => {
+        try {
+          const rt = window.rtwave;
+          await rt.loadBuiltin(scene);
+          await rt.setProgram(await rt.defaultProgram(scene));
+          await rt.setSize(size[0], size[1]);
+          await rt.reset();
+          const t0 = performance.now();
+          await rt.render(spp);
+          const ms = performance.now() - t0;
+          return { image: Array.from(await rt.image(size[0], size[1])), ms };
+        } catch (e) { return { error: e.message }; }
+      }, s);
+      if (result.error) { report(false, `${name}: ${s.scene}`, result.error); continue; }
+      const c = compare(result.image, references.get(s.scene), s);
+      report(c.ok, `${name}: ${s.scene} ${s.size.join('x')} ${s.spp} spp matches the native CPU render`, `${c.text}; ${result.ms.toFixed(0)} ms`);
+    }
+    const gltf = await page.evaluate(async (text) => {
+      try { await window.rtwave.loadGltf(new TextEncoder().encode(text), 'bad.gltf'); return 'loaded'; } catch (e) { return e.message; }
+    }, badGltf);
+    report(gltf === nativeGltfError, `${name}: a bad glTF fails with the native message`, gltf === nativeGltfError ? gltf : `browser "${gltf}", native "${nativeGltfError}"`);
+    const wgsl = await page.evaluate(async (source) => {
+      try { await window.rtwave.loadBuiltin('triangle'); await window.rtwave.setProgramSource(source, 'bad_program.wgsl'); return 'compiled'; } catch (e) { return e.message; }
+    }, badWgsl);
+    // The compilers differ (Chromium's Tint, Firefox's Naga), so the message's wording may; where it
+    // points must not: the user's file, line and column, as natively.
+    const where = (m) => (m.match(/bad_program\.wgsl:\d+:\d+/) ?? [''])[0];
+    report(where(wgsl) !== '' && where(wgsl) === where(nativeWgslError), `${name}: a bad WGSL program is reported at the native line and column`,
+           `browser "${wgsl.split('\n')[0]}", native "${nativeWgslError.split('\n')[0]}"`);
+  } catch (e) {
+    report(false, `${name}: the browser run`, e.message);
+  } finally {
+    await browser?.close();
+  }
+}
+server.close();
+fs.rmSync(work, { recursive: true, force: true });
+console.log(`${passed} passed, ${failed} failed`);
+process.exit(failed === 0 ? 0 : 1);
