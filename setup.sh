@@ -6,8 +6,8 @@
 #   ./setup.sh --no-install build only (the packages are already there)
 #
 # Steps: apt packages (deps/apt-packages.txt, pinned) -> the bookworm-backports suite and Mesa's
-# lavapipe from it (bookworm's own Mesa 22.3 is rejected by Dawn) -> npm ci (the pinned Dawn build)
-# -> cmake configure + build.
+# lavapipe from it (bookworm's own Mesa 22.3 is rejected by Dawn) -> npm ci (the pinned Dawn build and
+# puppeteer-core) -> cmake configure + build -> the browser build (web/, build-web/site).
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -74,7 +74,7 @@ if [[ $install == 1 ]]; then
   major=$(dpkg-query -W -f='${Version}' mesa-vulkan-drivers | cut -d. -f1)
   (( major >= 24 )) || fail "mesa-vulkan-drivers $(dpkg-query -W -f='${Version}' mesa-vulkan-drivers) is older than 24: Dawn rejects it"
 
-  step "npm ci (Dawn: bun-webgpu-linux-x64, pinned in package-lock.json)"
+  step "npm ci (Dawn: bun-webgpu-linux-x64; puppeteer-core for the browser tests; pinned in package-lock.json)"
   npm ci --no-audit --no-fund || fail "npm ci"
 fi
 
@@ -87,11 +87,15 @@ cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release || fail "cmake configure
 step "cmake build"
 cmake --build build --parallel "$(nproc)" || fail "cmake build"
 
+step "browser build (web/: wasm32-wasi, build-web/site)"
+cmake -S web -B build-web -G Ninja -DCMAKE_TOOLCHAIN_FILE="$PWD/cmake/wasm32-wasi.cmake" || fail "cmake configure of web/"
+cmake --build build-web --parallel "$(nproc)" || fail "browser build"
+
 # Every program the tests and benchmarks run: a package that installed without it (a recommends
 # left out) would otherwise show up as a failing test on a fresh machine.
 step "programs the tests run"
 missing=()
-for tool in cmake ninja clang++-14 xvfb-run xauth gnuplot timeout; do
+for tool in cmake ninja clang++-14 clang++-19 wasm-ld-19 xvfb-run xauth gnuplot timeout chromium firefox-esr node; do
   command -v "$tool" >/dev/null || missing+=("$tool")
 done
 (( ${#missing[@]} == 0 )) || fail "not on PATH: ${missing[*]} (deps/apt-packages.txt lists the packages that provide them)"

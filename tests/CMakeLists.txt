@@ -143,3 +143,12 @@ if(NOT RTWAVE_SANITIZE)
   set_tests_properties(install.out_of_tree_consumer PROPERTIES ENVIRONMENT "XDG_RUNTIME_DIR=/tmp" TIMEOUT 300
                        PASS_REGULAR_EXPRESSION "consumer: ok.*consumer: ok.*wrote .*cli.png")
 endif()
+
+# The browser build (build-web/site, which setup.sh makes) in headless Chromium and Firefox: scenes
+# against the native CPU render, and the native error messages (web/test/run.mjs).
+set(RTWAVE_WEB_SITE "${PROJECT_SOURCE_DIR}/build-web/site" CACHE PATH "The browser build's site (cmake -S web -B build-web)")
+foreach(browser chromium firefox)
+  add_test(NAME browser.${browser}
+           COMMAND node ${PROJECT_SOURCE_DIR}/web/test/run.mjs --site ${RTWAVE_WEB_SITE} --native $<TARGET_FILE:rtwave_cli> --browser ${browser})
+  set_tests_properties(browser.${browser} PROPERTIES LABELS browser TIMEOUT 900)
+endforeach()
