@@ -18,12 +18,11 @@ void __cxa_free_exception(void* object) noexcept { std::free(object); }
 
 // On WebAssembly, C++ destructors return `this` (as on 32-bit ARM): the destructor's type says so, or
 // the indirect call traps on a signature mismatch.
-[[noreturn]] void __cxa_throw(void* object, std::type_info* type, void* (*destroy)(void*)) {
+[[noreturn]] void __cxa_throw(void* object, std::type_info*, void* (*destroy)(void*)) {
   static std::string message;  // outlives the unwound frames, until the next throw
   // Everything rtwave, the JSON parser and libc++ throw derives from std::exception alone, so the
   // object starts with its std::exception part.
   message = static_cast<const std::exception*>(object)->what();
-  (void)type;
   if (destroy != nullptr) destroy(object);
   std::free(object);
   rtwaveThrowToJavaScript(message.data(), message.size());

@@ -236,12 +236,10 @@ RTWAVE_EXPORT(rtw_pixels) const uint8_t* rtwPixels() {
 
 // The accumulated image as linear RGBA floats (width x height x 4), as the CLI writes its .pfm.
 RTWAVE_EXPORT(rtw_image) const float* rtwImage() {
-  Session& s = session();
   Renderer& r = renderer();
   r.waitFrame();
   static std::vector<float> image;
   image = r.readImage();
-  (void)s;
   return image.data();
 }
 

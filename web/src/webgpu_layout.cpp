@@ -11,11 +11,10 @@ namespace {
 
 std::string layoutJson() {
   std::string out = "{\"structs\":{";
-  bool firstStruct = true, firstField = true;
+  bool firstStruct = true;
   auto beginStruct = [&](const char* name, size_t size) {
     out += (firstStruct ? "\"" : "}, \"") + std::string(name) + "\":{\"$size\":" + std::to_string(size);
     firstStruct = false;
-    firstField = false;
   };
   auto field = [&](const char* name, size_t offset, size_t size) {
     out += ",\"" + std::string(name) + "\":[" + std::to_string(offset) + "," + std::to_string(size) + "]";
@@ -110,7 +109,6 @@ std::string layoutJson() {
 #undef CALLBACK_INFO
 #undef F
 #undef S
-  (void)firstField;
   out += "}},\"enums\":{";
   bool firstEnum = true;
   auto value = [&](const char* name, unsigned long long v) {

@@ -32,7 +32,6 @@ void writePng(const std::filesystem::path& file, uint32_t width, uint32_t height
 void writeJpeg(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<uint8_t>& rgba,
                int quality = 95);
 
-
 }  // namespace rtwave
 
 namespace rtwave {
