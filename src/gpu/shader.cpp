@@ -21,6 +21,18 @@ std::string lineOf(std::string_view text, uint64_t line) {
   return std::string(text.substr(start, end == std::string_view::npos ? text.size() - start : end - start));
 }
 
+// A compiler message's first non-empty line. Tint's are one line; Naga's (Firefox) open with a newline
+// and go on with its own excerpt of the generated module, whose line numbers are not the user's (the
+// message's location, mapped, stands for them).
+std::string firstLine(std::string_view text) {
+  const size_t start = text.find_first_not_of(" \t\r\n");
+  if (start == std::string_view::npos) return {};
+  text = text.substr(start);
+  text = text.substr(0, text.find('\n'));
+  while (!text.empty() && (text.back() == ' ' || text.back() == '\r')) text.remove_suffix(1);
+  return std::string(text);
+}
+
 ShaderMessage::Kind kindOf(WGPUCompilationMessageType type) {
   switch (type) {
     case WGPUCompilationMessageType_Warning: return ShaderMessage::Kind::Warning;
@@ -72,7 +84,7 @@ ShaderModuleHandle createShaderModule(const Device& device, std::string_view wgs
       const WGPUCompilationMessage& raw = info->messages[i];
       ShaderMessage m;
       m.kind = kindOf(raw.type);
-      m.text = toString(raw.message);
+      m.text = firstLine(toString(raw.message));
       m.column = raw.linePos;
       if (raw.lineNum > 0 && *c->mapper) {
         SourceLocation where = (*c->mapper)(raw.lineNum);

@@ -138,11 +138,14 @@ for (const name of browsers) {
     const wgsl = await page.evaluate(async (source) => {
       try { await window.rtwave.loadBuiltin('triangle'); await window.rtwave.setProgramSource(source, 'bad_program.wgsl'); return 'compiled'; } catch (e) { return e.message; }
     }, badWgsl);
-    // The compilers differ (Chromium's Tint, Firefox's Naga), so the message's wording may; where it
-    // points must not: the user's file, line and column, as natively.
-    const where = (m) => (m.match(/bad_program\.wgsl:\d+:\d+/) ?? [''])[0];
-    report(where(wgsl) !== '' && where(wgsl) === where(nativeWgslError), `${name}: a bad WGSL program is reported at the native line and column`,
-           `browser "${wgsl.split('\n')[0]}", native "${nativeWgslError.split('\n')[0]}"`);
+    // Chromium compiles with Tint, as Dawn does natively: the same message, word for word. Firefox
+    // compiles with Naga, whose words differ; where it points must not: the user's file, line and
+    // column, as natively, with a message after it.
+    const first = (m) => m.split('\n')[0];
+    const where = (m) => (m.match(/bad_program\.wgsl:\d+:\d+: error: (?=\S)/) ?? [''])[0];
+    const sameWgsl = name === 'chromium' ? first(wgsl) === first(nativeWgslError) : where(wgsl) !== '' && where(wgsl) === where(nativeWgslError);
+    report(sameWgsl, `${name}: a bad WGSL program is reported ${name === 'chromium' ? 'as natively' : 'at the native line and column'}`,
+           `browser "${first(wgsl)}", native "${first(nativeWgslError)}"`);
   } catch (e) {
     report(false, `${name}: the browser run`, e.message);
   } finally {
