@@ -50,22 +50,6 @@ struct FlyCamera {
   }
 };
 
-// The HUD line from the newest timings: GENERATE, TRACE (all rounds), SHADE (all rounds), total, rays/s.
-std::string hudLine(const std::vector<std::string>& names, const gpu::PassTimings& t, uint64_t rays) {
-  double generate = 0, trace = 0, shade = 0, total = 0;
-  for (size_t i = 0; i < t.microseconds.size() && i < names.size(); ++i) {
-    const double us = t.microseconds[i];
-    total += us;
-    if (names[i].rfind("GENERATE", 0) == 0) generate += us;
-    if (names[i].rfind("TRACE", 0) == 0) trace += us;
-    if (names[i].rfind("SHADE", 0) == 0) shade += us;
-  }
-  char buf[200];
-  std::snprintf(buf, sizeof buf, "GENERATE %.2f ms | TRACE %.2f ms | SHADE %.2f ms | total %.2f ms | %.1f Mrays/s",
-                generate / 1000, trace / 1000, shade / 1000, total / 1000, total > 0 ? rays / total : 0.0);
-  return buf;
-}
-
 // Turns every instance about its own centre, `seconds` into the animation.
 std::vector<Instance> animated(const Scene& scene, float seconds) {
   std::vector<Instance> out = scene.instances;

@@ -35,4 +35,8 @@ FrameTimings measureFrames(Renderer& renderer, const Camera& camera, uint32_t wa
 // Sum of the medians of passes whose name starts with `prefix` ("TRACE" -> every TRACE round).
 double medianOf(const FrameTimings& t, const std::string& prefix);
 
+// The HUD line (the CLI's view, the web viewer) from a frame's timings: GENERATE, TRACE (all
+// rounds), SHADE (all rounds), total, rays/s.
+std::string hudLine(const std::vector<std::string>& names, const gpu::PassTimings& t, uint64_t rays);
+
 }  // namespace rtwave

@@ -143,6 +143,7 @@ export class Rtwave {
   async reset() { await this.invoke('rtw_reset'); }
   async stats() { return this.json('rtw_stats_json'); }
   async bench(warmup, frames) { return this.json('rtw_bench_json', warmup, frames); }
+  async hudLine() { return this.string(await this.invoke('rtw_hud_line')); }
   async warnings() { return this.string(await this.invoke('rtw_take_warnings')).split('\n').filter((l) => l); }
   // The accumulated image, RGBA8, as the CLI's PNG would hold it.
   async pixels(width, height) {

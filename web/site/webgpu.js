@@ -210,7 +210,7 @@ export class WebGpuImports {
   }
   texelCopyTexture(p) {
     const S = 'WGPUTexelCopyTextureInfo', o = p + this.off(S, 'origin');
-    return { texture: this.get(this.field(p, S, 'texture')), mipLevel: this.field(p, S, 'mipLevel'),
+    return { texture: this.get(this.field(p, S, 'texture')).texture, mipLevel: this.field(p, S, 'mipLevel'),
              origin: { x: this.u32(o), y: this.u32(o + 4), z: this.u32(o + 8) }, aspect: this.enumTo.textureAspect.get(this.field(p, S, 'aspect')) };
   }
   texelCopyLayout(p) {

@@ -283,6 +283,15 @@ RTWAVE_EXPORT(rtw_bench_json) const char* rtwBenchJson(uint32_t warmup, uint32_t
   return give(j.dump());
 }
 
+// The HUD: the newest frame's pass times as one line (hudLine, as `rtwave view` prints it), or ""
+// while none has arrived since the last call (timestamps come back a frame or more late; "" always
+// when the adapter has no timestamp-query).
+RTWAVE_EXPORT(rtw_hud_line) const char* rtwHudLine() {
+  Renderer& r = renderer();
+  const std::optional<gpu::PassTimings> t = r.timer().poll();
+  return give(t ? hudLine(r.passNames(), *t, r.readStats().traced) : std::string());
+}
+
 // Warnings and notes gathered since the last call (loader warnings, shrunk textures), one per line.
 RTWAVE_EXPORT(rtw_take_warnings) const char* rtwTakeWarnings() {
   std::string text;
