@@ -15,7 +15,7 @@ for (const id of ['scene', 'program', 'size', 'spp', 'tonemap'])
   }
 
 // What the tests and the screenshot read: samples so far, the HUD line, the last error.
-window.viewer = { samples: 0, hud: '', error: null, ready: false, display: null };
+window.viewer = { samples: 0, hud: '', error: null, ready: false, display: null, scene: null, moved: 0 };
 
 function fail(text) {
   message.textContent = text;
@@ -74,6 +74,7 @@ async function main() {
     const chosen = $('program').value || await rt.defaultProgram(sceneName);
     await rt.setProgram(chosen);
     const scene = await rt.scene();
+    window.viewer.scene = scene.name;
     fly = new FlyCamera(scene);
     for (const w of await rt.warnings()) console.warn(w);
     dirty = true;
@@ -121,6 +122,7 @@ async function main() {
         const step = fly.speed * dt * (keys.has('shift') ? 4 : 1);
         for (const [key, dir] of [['w', f], ['s', f.map((x) => -x)], ['d', r], ['a', r.map((x) => -x)], ['e', fly.up], ['q', fly.up.map((x) => -x)]])
           if (keys.has(key)) { fly.eye = fly.eye.map((x, i) => x + dir[i] * step); dirty = true; }
+        if (dirty) ++window.viewer.moved;
       }
       if (fly && dirty) {
         await rt.setCamera(fly.eye, fly.target(), fly.up, fly.fov);  // restarts accumulation
@@ -137,7 +139,7 @@ async function main() {
         if (line) hudText = line;
         window.viewer.hud = hudText;
       }
-      hud.textContent = `${adapter} | ${(await rt.scene()).name} | ${window.viewer.samples} spp | ${display} canvas\n${hudText || 'pass times: waiting for timestamps'}`;
+      hud.textContent = `${adapter} | ${window.viewer.scene} | ${window.viewer.samples} spp | ${display} canvas\n${hudText || 'pass times: waiting for timestamps'}`;
     } catch (e) {
       fail(e.message);
     }

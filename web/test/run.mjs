@@ -9,6 +9,7 @@ import os from 'node:os';
 import path from 'node:path';
 import puppeteer from 'puppeteer-core';
 import { serve } from '../serve.mjs';
+import { launch } from './browsers.mjs';
 
 const args = Object.fromEntries(process.argv.slice(2).reduce((out, a, i, all) => (a.startsWith('--') ? [...out, [a.slice(2), all[i + 1]]] : out), []));
 const site = path.resolve(args.site ?? 'build-web/site');
@@ -79,11 +80,31 @@ function compare(browser, ref, { tolerance, maxBadPixels }) {
   return { ok, text: `mean |difference| ${mean.toExponential(2)} (at most ${tolerance}), ${(100 * bad / pixels).toFixed(2)}% of pixels off by > 0.05 (at most ${100 * maxBadPixels}%), ${undefinedInReference} channels non-finite in either image (left out)` };
 }
 
-async function launch(name) {
-  if (name === 'chromium')
-    return puppeteer.launch({ executablePath: '/usr/bin/chromium', headless: true, args: ['--headless=new', '--no-sandbox', '--enable-unsafe-webgpu'] });
-  return puppeteer.launch({ browser: 'firefox', executablePath: '/usr/bin/firefox-esr', headless: true, protocolTimeout: 600000,
-                            extraPrefsFirefox: { 'dom.webgpu.enabled': true, 'gfx.webgpu.ignore-blocklist': true } });
+
+// The viewer page: it accumulates to the asked samples with the HUD's pass times, loads a glTF from
+// the file picker, and the fly camera's W key moves the eye (which restarts accumulation).
+async function viewerChecks(name, browser) {
+  const page = await browser.newPage();
+  await page.goto(`${url}/?scene=cubes:8&size=96x54&spp=3`);
+  const settle = (samples) => page.waitForFunction((n) => window.viewer.error || (window.viewer.samples >= n && window.viewer.hud), { timeout: 300000, polling: 200 }, samples);
+  await settle(3);
+  let v = await page.evaluate(() => window.viewer);
+  report(!v.error && v.samples === 3 && /TRACE [0-9.]+ ms/.test(v.hud), `${name}: the viewer accumulates 3 samples with pass times on the HUD`,
+         v.error ?? `${v.display} canvas, HUD "${v.hud}"`);
+  await page.focus('body');
+  await page.keyboard.down('w');
+  await page.waitForFunction(() => window.viewer.moved > 0, { timeout: 60000, polling: 100 });
+  await page.keyboard.up('w');
+  await settle(3);
+  v = await page.evaluate(() => window.viewer);
+  report(!v.error && v.moved > 0 && v.samples === 3, `${name}: W moves the fly camera and accumulation starts over`, v.error ?? `moved ${v.moved} frames`);
+  const input = await page.$('#file');
+  await input.uploadFile(box);
+  await page.waitForFunction(() => window.viewer.error || window.viewer.scene === 'BoxTextured.glb', { timeout: 120000, polling: 200 });
+  await settle(3);
+  v = await page.evaluate(() => window.viewer);
+  report(!v.error && v.scene === 'BoxTextured.glb', `${name}: the viewer loads a glTF from the file picker`, v.error ?? `${v.scene}, ${v.samples} spp`);
+  await page.close();
 }
 
 let passed = 0, failed = 0;
@@ -93,6 +114,7 @@ function report(ok, what, detail) {
 }
 
 const { server, url } = await serve(site);
+const box = '/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb';
 const references = new Map(scenes.map((s) => [s.scene, nativeRender(s)]));
 const badGltf = '{"asset": {"version": "2.0"}, "meshes": [{"primitives": [{"attributes": {"POSITION": 7}}]}], "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}]';
 fs.writeFileSync(path.join(work, 'bad.gltf'), badGltf);
@@ -105,7 +127,7 @@ for (const name of browsers) {
   let browser;
   try {
     const start = Date.now();
-    browser = await launch(name);
+    browser = await launch(puppeteer, name);
     const page = await browser.newPage();
     const log = [];
     page.on('console', (m) => log.push(m.text()));
@@ -146,6 +168,7 @@ for (const name of browsers) {
     const sameWgsl = name === 'chromium' ? first(wgsl) === first(nativeWgslError) : where(wgsl) !== '' && where(wgsl) === where(nativeWgslError);
     report(sameWgsl, `${name}: a bad WGSL program is reported ${name === 'chromium' ? 'as natively' : 'at the native line and column'}`,
            `browser "${first(wgsl)}", native "${first(nativeWgslError)}"`);
+    await viewerChecks(name, browser);
   } catch (e) {
     report(false, `${name}: the browser run`, e.message);
   } finally {
