@@ -20,7 +20,9 @@ fn palette(i: u32) -> vec3f {
   x *= 0x85EBCA77u;
   x ^= x >> 13u;
   let h = f32(x >> 8u) / 16777216.0;
-  return 0.4 + 0.5 * cos(6.2831853 * (h + vec3f(0.0, 0.33, 0.67)));
+  // In [0, 0.9]: an albedo above 1 would add energy, one below 0 gives negative radiance (whose pow
+  // in resolve is NaN).
+  return 0.45 + 0.45 * cos(6.2831853 * (h + vec3f(0.0, 0.33, 0.67)));
 }
 
 fn closesthit(payload: Payload, hit: RtHit) {

@@ -60,24 +60,22 @@ function nativeError(renderArgs) {
 }
 
 function compare(browser, ref, { tolerance, maxBadPixels }) {
-  let sum = 0, bad = 0, undefinedInReference = 0;
+  let sum = 0, bad = 0, nonFinite = 0;
   const pixels = ref.width * ref.height;
   for (let i = 0; i < pixels; ++i) {
     let worst = 0;
     for (let c = 0; c < 3; ++c) {
       const b = browser[i * 4 + c], r = ref.rgb[i * 3 + c];
-      // lavapipe leaves NaNs in some cubes:8 pixels, not always the same run to run, natively and in
-      // Firefox (whose adapter it is): counted and shown, and left out of the comparison.
-      if (!Number.isFinite(r) || !Number.isFinite(b)) { ++undefinedInReference; continue; }
+      if (!Number.isFinite(r) || !Number.isFinite(b)) { ++nonFinite; continue; }
       const d = Math.abs(b - r);
       sum += d;
       worst = Math.max(worst, d);
     }
     if (worst > 0.05) ++bad;
   }
-  const mean = sum / (pixels * 3 - undefinedInReference);
-  const ok = mean <= tolerance && bad / pixels <= maxBadPixels;
-  return { ok, text: `mean |difference| ${mean.toExponential(2)} (at most ${tolerance}), ${(100 * bad / pixels).toFixed(2)}% of pixels off by > 0.05 (at most ${100 * maxBadPixels}%), ${undefinedInReference} channels non-finite in either image (left out)` };
+  const mean = sum / (pixels * 3);
+  const ok = nonFinite === 0 && mean <= tolerance && bad / pixels <= maxBadPixels;
+  return { ok, text: `mean |difference| ${mean.toExponential(2)} (at most ${tolerance}), ${(100 * bad / pixels).toFixed(2)}% of pixels off by > 0.05 (at most ${100 * maxBadPixels}%), ${nonFinite} channels non-finite in either image (must be none)` };
 }
 
 
