@@ -262,7 +262,7 @@ export class WebGpuImports {
           if (self.field(options, S, 'forceFallbackAdapter')) opts.forceFallbackAdapter = true;
         }
         const work = (navigator.gpu ? navigator.gpu.requestAdapter(opts) : Promise.reject(new Error('navigator.gpu is missing'))).then(
-          (adapter) => () => self.withStringView(adapter ? '' : 'the browser offered no adapter for these options', (msg) =>
+          (adapter) => () => self.withStringView('', (msg) =>
             self.fn(cb.callback)(adapter ? E().WGPURequestAdapterStatus_Success : E().WGPURequestAdapterStatus_Unavailable, adapter ? self.add({ adapter }) : 0, msg, cb.ud1, cb.ud2)),
           (error) => () => self.withStringView(String(error.message ?? error), (msg) => self.fn(cb.callback)(E().WGPURequestAdapterStatus_Error, 0, msg, cb.ud1, cb.ud2)));
         return self.future(work);

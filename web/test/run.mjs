@@ -173,6 +173,22 @@ for (const name of browsers) {
     await browser?.close();
   }
 }
+// Chromium without --enable-unsafe-webgpu has navigator.gpu but no adapter on Linux: the viewer says
+// what to do instead of failing silently.
+if (browsers.includes('chromium')) {
+  const browser = await launch(puppeteer, 'chromium', { webgpu: false });
+  try {
+    const page = await browser.newPage();
+    await page.goto(`${url}/`);
+    await page.waitForFunction(() => window.viewer.error, { timeout: 120000, polling: 200 });
+    const shown = await page.evaluate(() => document.getElementById('message').textContent);
+    report(/no WebGPU adapter/.test(shown) && shown.includes('--enable-unsafe-webgpu'), 'chromium without WebGPU: the viewer says why and what to do', shown);
+  } catch (e) {
+    report(false, 'chromium without WebGPU: the viewer says why', e.message);
+  } finally {
+    await browser.close();
+  }
+}
 server.close();
 fs.rmSync(work, { recursive: true, force: true });
 console.log(`${passed} passed, ${failed} failed`);
