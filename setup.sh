@@ -43,16 +43,21 @@ apt_install_pinned() {
 }
 
 if [[ $install == 1 ]]; then
-  step "bookworm-backports apt source"
-  src=/etc/apt/sources.list.d/rtwave-backports.sources
-  if ! grep -rqs "bookworm-backports" /etc/apt/sources.list /etc/apt/sources.list.d/; then
-    # Reuse the mirror this machine already uses for bookworm, so no host is hard-coded here.
-    mirror=$(awk '/^URIs:/{print $2; exit}' /etc/apt/sources.list.d/debian.sources 2>/dev/null || true)
-    [[ -n "$mirror" ]] || mirror=$(awk '$1=="deb" && $3=="bookworm"{print $2; exit}' /etc/apt/sources.list 2>/dev/null || true)
-    [[ -n "$mirror" ]] || fail "could not find this machine's Debian mirror to add bookworm-backports"
-    printf 'Types: deb\nURIs: %s\nSuites: bookworm-backports\nComponents: main\nSigned-By: /usr/share/keyrings/debian-archive-keyring.gpg\n' \
-      "$mirror" | $SUDO tee "$src" >/dev/null || fail "writing $src"
-  fi
+  step "bookworm-backports and bookworm-security apt sources"
+  # Reuse the mirror this machine already uses for bookworm, so no host is hard-coded here.
+  mirror=$(awk '/^URIs:/{print $2; exit}' /etc/apt/sources.list.d/debian.sources 2>/dev/null || true)
+  [[ -n "$mirror" ]] || mirror=$(awk '$1=="deb" && $3=="bookworm"{print $2; exit}' /etc/apt/sources.list 2>/dev/null || true)
+  add_suite() {  # suite, base URI, file
+    grep -rqs "$1" /etc/apt/sources.list /etc/apt/sources.list.d/ && return 0
+    [[ -n "$2" ]] || fail "could not find this machine's Debian mirror to add $1"
+    printf 'Types: deb\nURIs: %s\nSuites: %s\nComponents: main\nSigned-By: /usr/share/keyrings/debian-archive-keyring.gpg\n' \
+      "$2" "$1" | $SUDO tee "$3" >/dev/null || fail "writing $3"
+  }
+  add_suite bookworm-backports "$mirror" /etc/apt/sources.list.d/rtwave-backports.sources
+  # The browsers the browser tests drive (Chromium >= 137, Firefox ESR >= 139: WebGPU and JSPI) are
+  # bookworm security updates; a minimal bookworm may lack that suite. Debian serves it beside the
+  # main archive, as debian-security.
+  add_suite bookworm-security "${mirror%/}-security" /etc/apt/sources.list.d/rtwave-security.sources
 
   step "apt-get update"
   $SUDO apt-get update -qq || fail "apt-get update"
@@ -93,6 +98,12 @@ cmake --build build-web --parallel "$(nproc)" || fail "browser build"
 
 # Every program the tests and benchmarks run: a package that installed without it (a recommends
 # left out) would otherwise show up as a failing test on a fresh machine.
+step "browsers the browser tests drive"
+chromium_major=$(chromium --version 2>/dev/null | grep -oE '[0-9]+' | head -1 || true)
+firefox_major=$(firefox-esr --version 2>/dev/null | grep -oE '[0-9]+' | head -1 || true)
+(( ${chromium_major:-0} >= 137 )) || fail "chromium ${chromium_major:-missing} is older than 137 (no JSPI): it comes from bookworm-security"
+(( ${firefox_major:-0} >= 139 )) || fail "firefox-esr ${firefox_major:-missing} is older than 139 (no JSPI): it comes from bookworm-security"
+
 step "programs the tests run"
 missing=()
 for tool in cmake ninja clang++-14 clang++-19 wasm-ld-19 xvfb-run xauth gnuplot timeout chromium firefox-esr node; do
