@@ -113,6 +113,16 @@ void buildSweepTree(TlasBuild& t) {
   }
 }
 
+// Among neighbours of equal cost, the nearer in order wins, and of the two at the same distance the
+// one cluster i would pair with in a sweep (i ^ 1). Coincident instances (a glTF node graph can place
+// 2^20 on one spot) then pair off two by two; the lower place always winning made chains in which
+// few pairs were mutual, a round merged almost nothing, and 2^20 of them took 23 rounds over all the
+// clusters before the height cap forced the sweep.
+uint32_t plocTieRank(uint32_t i, uint32_t j) {
+  const uint32_t distance = i > j ? i - j : j - i;
+  return 2 * distance - (j == (i ^ 1u) ? 1 : 0);
+}
+
 // PLOC over the sorted instances, in rounds exactly as tlasPloc in tlas_build.wgsl runs them. Nodes
 // are numbered from the end, so the last merge is node 0, the root.
 void buildPlocTree(TlasBuild& t) {
@@ -141,7 +151,7 @@ void buildPlocTree(TlasBuild& t) {
           float lo[3], hi[3];
           unite(clusters[i], clusters[j], lo, hi);
           const float cost = plocCost(lo, hi);
-          if (cost < best) {
+          if (cost < best || (cost == best && plocTieRank(i, j) < plocTieRank(i, bestJ))) {
             best = cost;
             bestJ = j;
           }

@@ -401,9 +401,16 @@ fn plocPartner(parity: u32, count: u32, sweep: bool, i: u32) -> u32 {
   return select(j, i, max(hi, hj) + 1u > build.heightCap);
 }
 
-// Cluster i's neighbour within PLOC_RADIUS places whose union with it costs least, ties to the lower
-// place; the nearest neighbour in order starts the search (the CPU starts from infinity: the same pick,
-// as no cost is NaN).
+// Among neighbours of equal cost: the nearer in order, then the sweep partner i ^ 1 (plocTieRank in
+// tlas.cpp says why).
+fn plocTieRank(i: u32, j: u32) -> u32 {
+  let distance = select(j - i, i - j, i > j);
+  return 2u * distance - select(0u, 1u, j == (i ^ 1u));
+}
+
+// Cluster i's neighbour within PLOC_RADIUS places whose union with it costs least, ties as
+// plocTieRank orders them; the nearest neighbour in order starts the search (the CPU starts from
+// infinity: the same pick, as no cost is NaN).
 fn plocNearest(parity: u32, count: u32, i: u32) -> u32 {
   let c = loadCluster(parity, i);
   let first = select(0u, i - PLOC_RADIUS, i > PLOC_RADIUS);
@@ -417,7 +424,7 @@ fn plocNearest(parity: u32, count: u32, i: u32) -> u32 {
     }
     let o = loadCluster(parity, j);
     let cost = plocCost(min(c.lo, o.lo), max(c.hi, o.hi));
-    if (cost < best) {
+    if (cost < best || (cost == best && plocTieRank(i, j) < plocTieRank(i, bestJ))) {
       best = cost;
       bestJ = j;
     }

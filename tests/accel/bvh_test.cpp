@@ -215,6 +215,21 @@ TEST(Tlas, PlocHeightStaysWithinTheStacks) {
   }
 }
 
+// Coincident instances (a glTF node graph places 2^20 copies on one spot in a few bytes) cost the
+// same to merge with any neighbour: the ties pair them off two by two, a complete tree in log2(n)
+// rounds, not chains that merge a few clusters a round until the height cap forces the sweep.
+TEST(Tlas, CoincidentInstancesPairOffInLogRounds) {
+  for (uint32_t n : {2u, 3u, 1000u, 65536u}) {
+    const std::vector<Mat3x4> xf(n, Mat3x4::identity());
+    const std::vector<Aabb> bounds(n, Aabb{{0, 0, 0}, {1, 1, 0}});
+    const TlasBuild t = buildTlas(xf, bounds, TlasBuilder::Ploc);
+    expectValidTlasTree(t);
+    const uint32_t log2n = uint32_t(std::ceil(std::log2(double(n))));
+    EXPECT_EQ(t.height, log2n) << n;
+    EXPECT_EQ(t.plocRounds, log2n) << n;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Scenes, BvhInvariants, ::testing::ValuesIn(test::testSceneNames()), test::SceneParamName());
 
 TEST(Tlas, PaddedCountsAndDepths) {

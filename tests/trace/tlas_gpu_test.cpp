@@ -122,6 +122,16 @@ TEST(GpuTlasBuild, PlocAtItsHeightCapMatchesTheTwin) {
   }
 }
 
+// Coincident instances: every merge costs the same, so the ties decide the tree; the GPU breaks them
+// as the twin does (5000 also take the spread rounds).
+TEST(GpuTlasBuild, CoincidentInstancesMatchTheTwin) {
+  for (uint32_t n : {300u, 5000u}) {
+    Scene scene = randomInstances(n, 3);
+    for (Instance& instance : scene.instances) instance.objectToWorld = Mat3x4::identity();
+    expectGpuMatchesTwin(scene, TlasBuilder::Ploc);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(InstanceCounts, GpuTlasBuild,
                          ::testing::Combine(::testing::Values(1u, 2u, 3u, 512u, 4097u, 8000u, 65536u),
                                             ::testing::Values(TlasBuilder::Ploc, TlasBuilder::Lbvh)),

@@ -43,7 +43,6 @@ export class WebGpuImports {
       powerPreference: table('WGPUPowerPreference_', { LowPower: 'low-power', HighPerformance: 'high-performance' }),
       queryType: table('WGPUQueryType_', { Occlusion: 'occlusion', Timestamp: 'timestamp' }),
       textureAspect: table('WGPUTextureAspect_', { Undefined: 'all', All: 'all', StencilOnly: 'stencil-only', DepthOnly: 'depth-only' }),
-      textureDimension: table('WGPUTextureDimension_', { Undefined: '2d', '1D': '1d', '2D': '2d', '3D': '3d' }),
       viewDimension: table('WGPUTextureViewDimension_', { '1D': '1d', '2D': '2d', '2DArray': '2d-array', Cube: 'cube', CubeArray: 'cube-array', '3D': '3d' }),
       textureFormat: table('WGPUTextureFormat_', { R32Float: 'r32float', RGBA8Unorm: 'rgba8unorm', RGBA8UnormSrgb: 'rgba8unorm-srgb', BGRA8Unorm: 'bgra8unorm', BGRA8UnormSrgb: 'bgra8unorm-srgb', RGBA16Float: 'rgba16float', RGBA32Float: 'rgba32float' }),
     };
@@ -226,7 +225,7 @@ export class WebGpuImports {
     const status = (ok) => ok ? E().WGPUStatus_Success : E().WGPUStatus_Error;
     const releasers = {};
     for (const kind of ['Adapter', 'BindGroup', 'BindGroupLayout', 'Buffer', 'CommandBuffer', 'CommandEncoder', 'ComputePassEncoder',
-                        'ComputePipeline', 'Device', 'Instance', 'PipelineLayout', 'QuerySet', 'Queue', 'ShaderModule', 'Texture', 'TextureView'])
+                        'ComputePipeline', 'Device', 'Instance', 'PipelineLayout', 'QuerySet', 'Queue', 'ShaderModule'])
       releasers[`wgpu${kind}Release`] = (h) => self.release(h);
     return {
       ...releasers,
@@ -297,7 +296,6 @@ export class WebGpuImports {
         self.setU32(p + self.off('WGPUSupportedFeatures', 'features'), list);
       },
       wgpuSupportedFeaturesFreeMembers: (p) => self.wasm.rtw_free(self.u32(p + self.off('WGPUSupportedFeatures', 'features'))),
-      wgpuAdapterHasFeature: (h, f) => self.get(h).adapter.features.has(self.enumTo.feature.get(f)) ? 1 : 0,
       wgpuAdapterRequestDevice: (h, desc, info) => {
         const { adapter } = self.get(h);
         const cb = self.callbackInfo(info, 'WGPURequestDeviceCallbackInfo');
@@ -329,8 +327,6 @@ export class WebGpuImports {
       },
       wgpuDeviceGetQueue: (h) => self.add({ queue: self.get(h).queue }),
       wgpuDeviceGetLimits: (h, p) => { self.limitsFrom(self.get(h).device.limits, p); return E().WGPUStatus_Success; },
-      wgpuDeviceHasFeature: (h, f) => self.get(h).device.features.has(self.enumTo.feature.get(f)) ? 1 : 0,
-      wgpuDeviceDestroy: (h) => self.get(h).device.destroy(),
       wgpuDevicePushErrorScope: (h, filter) => self.get(h).device.pushErrorScope(self.enumTo.errorFilter.get(filter)),
       wgpuDevicePopErrorScope: (h, info) => {
         const cb = self.callbackInfo(info, 'WGPUPopErrorScopeCallbackInfo');
@@ -348,8 +344,6 @@ export class WebGpuImports {
                                                          mappedAtCreation: self.field(desc, S, 'mappedAtCreation') !== 0 });
         return self.add({ buffer, ranges: [] });
       },
-      wgpuBufferGetSize: (h) => BigInt(self.get(h).buffer.size),
-      wgpuBufferDestroy: (h) => self.get(h).buffer.destroy(),
       wgpuBufferMapAsync: (h, mode, offset, size, info) => {
         const cb = self.callbackInfo(info, 'WGPUBufferMapCallbackInfo');
         const m = Number(mode);  // WGPUMapMode is 64-bit: a BigInt here
@@ -443,29 +437,9 @@ export class WebGpuImports {
           compute: { module: self.get(self.field(c, C, 'module')).module, entryPoint: self.stringView(c + self.off(C, 'entryPoint')), constants } });
         return self.add({ pipeline });
       },
-      wgpuComputePipelineGetBindGroupLayout: (h, index) => self.add({ layout: self.get(h).pipeline.getBindGroupLayout(index) }),
       wgpuDeviceCreateQuerySet: (h, desc) => {
         const S = 'WGPUQuerySetDescriptor';
         return self.add({ querySet: self.get(h).device.createQuerySet({ label: self.label(desc, S), type: self.enumTo.queryType.get(self.field(desc, S, 'type')), count: self.field(desc, S, 'count') }) });
-      },
-      wgpuQuerySetDestroy: (h) => self.get(h).querySet.destroy(),
-      wgpuDeviceCreateTexture: (h, desc) => {
-        const S = 'WGPUTextureDescriptor';
-        return self.add({ texture: self.get(h).device.createTexture({
-          label: self.label(desc, S), usage: self.field(desc, S, 'usage'), dimension: self.enumTo.textureDimension.get(self.field(desc, S, 'dimension')),
-          size: self.extent(desc + self.off(S, 'size')), format: self.enumTo.textureFormat.get(self.field(desc, S, 'format')),
-          mipLevelCount: self.field(desc, S, 'mipLevelCount'), sampleCount: self.field(desc, S, 'sampleCount') }) });
-      },
-      wgpuTextureDestroy: (h) => self.get(h).texture.destroy(),
-      wgpuTextureCreateView: (h, desc) => {
-        const S = 'WGPUTextureViewDescriptor';
-        const d = desc === 0 ? undefined : { label: self.label(desc, S), format: self.enumTo.textureFormat.get(self.field(desc, S, 'format')),
-          dimension: self.enumTo.viewDimension.get(self.field(desc, S, 'dimension')), baseMipLevel: self.field(desc, S, 'baseMipLevel'),
-          mipLevelCount: self.field(desc, S, 'mipLevelCount') === U32_MAX ? undefined : self.field(desc, S, 'mipLevelCount'),
-          baseArrayLayer: self.field(desc, S, 'baseArrayLayer'),
-          arrayLayerCount: self.field(desc, S, 'arrayLayerCount') === U32_MAX ? undefined : self.field(desc, S, 'arrayLayerCount'),
-          aspect: self.enumTo.textureAspect.get(self.field(desc, S, 'aspect')) };
-        return self.add({ view: self.get(h).texture.createView(d) });
       },
       wgpuDeviceCreateCommandEncoder: (h, desc) => self.add({ encoder: self.get(h).device.createCommandEncoder({ label: self.label(desc, 'WGPUCommandEncoderDescriptor') }) }),
       wgpuCommandEncoderBeginComputePass: (h, desc) => {
@@ -489,11 +463,6 @@ export class WebGpuImports {
         self.get(h).encoder.copyBufferToTexture({ buffer: self.get(self.field(src, S, 'buffer')).buffer, ...self.texelCopyLayout(src + self.off(S, 'layout')) },
                                                 self.texelCopyTexture(dst), self.extent(size));
       },
-      wgpuCommandEncoderCopyTextureToBuffer: (h, src, dst, size) => {
-        const S = 'WGPUTexelCopyBufferInfo';
-        self.get(h).encoder.copyTextureToBuffer(self.texelCopyTexture(src),
-                                                { buffer: self.get(self.field(dst, S, 'buffer')).buffer, ...self.texelCopyLayout(dst + self.off(S, 'layout')) }, self.extent(size));
-      },
       wgpuCommandEncoderResolveQuerySet: (h, querySet, first, count, dst, offset) =>
         self.get(h).encoder.resolveQuerySet(self.get(querySet).querySet, first, count, self.get(dst).buffer, Number(offset)),
       wgpuCommandEncoderFinish: (h, desc) => self.add({ commands: self.get(h).encoder.finish({ label: self.label(desc, 'WGPUCommandBufferDescriptor') }) }),
@@ -509,8 +478,6 @@ export class WebGpuImports {
       wgpuQueueSubmit: (h, count, list) => self.get(h).queue.submit(self.handles(list, count).map((o) => o.commands)),
       wgpuQueueWriteBuffer: (h, buffer, offset, data, size) =>
         self.get(h).queue.writeBuffer(self.get(buffer).buffer, Number(offset), self.wasm.memory.buffer, data, size),
-      wgpuQueueWriteTexture: (h, dst, data, size, layout, extent) =>
-        self.get(h).queue.writeTexture(self.texelCopyTexture(dst), new Uint8Array(self.wasm.memory.buffer, data, size), self.texelCopyLayout(layout), self.extent(extent)),
       wgpuQueueOnSubmittedWorkDone: (h, info) => {
         const cb = self.callbackInfo(info, 'WGPUQueueWorkDoneCallbackInfo');
         const work = self.get(h).queue.onSubmittedWorkDone().then(() => () => self.fn(cb.callback)(E().WGPUQueueWorkDoneStatus_Success, cb.ud1, cb.ud2),

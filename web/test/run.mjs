@@ -133,6 +133,16 @@ for (const name of browsers) {
     const ready = await page.evaluate(() => window.rtwaveReady);
     report(!ready.error, `${name}: rtwave loads and opens a device`, ready.error ?? `${ready.adapter}, ${((Date.now() - start) / 1000).toFixed(0)} s`);
     if (ready.error) continue;
+    // webgpu.js implements exactly what the module imports: nothing missing, nothing no one calls.
+    const imports = await page.evaluate(async () => {
+      const { WebGpuImports } = await import('./webgpu.js');
+      const implemented = Object.keys(new WebGpuImports().functions());
+      const wanted = WebAssembly.Module.imports(await WebAssembly.compileStreaming(fetch('./rtwave.wasm')))
+        .filter((i) => i.module === 'env').map((i) => i.name);
+      return { missing: wanted.filter((n) => !implemented.includes(n)), unused: implemented.filter((n) => !wanted.includes(n)), count: wanted.length };
+    });
+    report(imports.missing.length === 0 && imports.unused.length === 0, `${name}: webgpu.js implements exactly the module's ${imports.count} wgpu imports`,
+           `missing [${imports.missing.join(', ')}], not imported [${imports.unused.join(', ')}]`);
     for (const s of scenes) {
       const result = await page.evaluate(async ({ scene, size, spp }) => {
         try {
