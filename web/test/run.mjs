@@ -22,7 +22,7 @@ const work = fs.mkdtempSync(path.join(os.tmpdir(), 'rtwave-browser-'));
 const scenes = [
   { scene: 'triangle', size: [96, 54], spp: 1, tolerance: 1e-3, maxBadPixels: 0.002 },
   { scene: 'cubes:8', size: [96, 54], spp: 1, tolerance: 2e-3, maxBadPixels: 0.01 },
-  { scene: 'atrium', size: [96, 54], spp: 16, tolerance: 0.01, maxBadPixels: 0.02 },
+  { scene: 'atrium', size: [96, 54], spp: 4, tolerance: 0.01, maxBadPixels: 0.02 },
 ];
 
 function readPfm(file) {
