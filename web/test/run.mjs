@@ -79,27 +79,27 @@ function compare(browser, ref, { tolerance, maxBadPixels }) {
 }
 
 
-// The viewer page: it accumulates to the asked samples with the HUD's pass times, loads a glTF from
+// The viewer page: it renders the atrium to the asked samples with the HUD's pass times, loads a glTF from
 // the file picker, and the fly camera's W key moves the eye (which restarts accumulation).
 async function viewerChecks(name, browser) {
   const page = await browser.newPage();
-  await page.goto(`${url}/?scene=cubes:8&size=96x54&spp=3`);
+  await page.goto(`${url}/?scene=atrium&size=64x36&spp=2`);
   const settle = (samples) => page.waitForFunction((n) => window.viewer.error || (window.viewer.samples >= n && window.viewer.hud), { timeout: 300000, polling: 200 }, samples);
-  await settle(3);
+  await settle(2);
   let v = await page.evaluate(() => window.viewer);
-  report(!v.error && v.samples === 3 && /TRACE [0-9.]+ ms/.test(v.hud), `${name}: the viewer accumulates 3 samples with pass times on the HUD`,
+  report(!v.error && v.samples === 2 && /TRACE [0-9.]+ ms/.test(v.hud), `${name}: the viewer renders the atrium, 2 samples, with pass times on the HUD`,
          v.error ?? `${v.display} canvas, HUD "${v.hud}"`);
   await page.focus('body');
   await page.keyboard.down('w');
   await page.waitForFunction(() => window.viewer.moved > 0, { timeout: 60000, polling: 100 });
   await page.keyboard.up('w');
-  await settle(3);
+  await settle(2);
   v = await page.evaluate(() => window.viewer);
-  report(!v.error && v.moved > 0 && v.samples === 3, `${name}: W moves the fly camera and accumulation starts over`, v.error ?? `moved ${v.moved} frames`);
+  report(!v.error && v.moved > 0 && v.samples === 2, `${name}: W moves the fly camera and accumulation starts over`, v.error ?? `moved ${v.moved} frames`);
   const input = await page.$('#file');
   await input.uploadFile(box);
   await page.waitForFunction(() => window.viewer.error || window.viewer.scene === 'BoxTextured.glb', { timeout: 120000, polling: 200 });
-  await settle(3);
+  await settle(2);
   v = await page.evaluate(() => window.viewer);
   report(!v.error && v.scene === 'BoxTextured.glb', `${name}: the viewer loads a glTF from the file picker`, v.error ?? `${v.scene}, ${v.samples} spp`);
   await page.close();
