@@ -31,7 +31,7 @@ fn rtPush(ray: RtRayDesc, payload: Payload, depth: u32, kindCounter: u32) {
     return;
   }
   rtStack[rtStacked] = RtQueued(RtRayState(ray.origin, ray.tMin, ray.direction, min(ray.tMax, RT_FAR), rtPixel, ray.flags,
-                                           ray.mask, 0.0, RT_NO_HIT, RT_NO_HIT, 0.0, 0.0), payload, depth);
+                                           ray.mask), payload, depth);
   rtStacked++;
   atomicAdd(&rtCounters[kindCounter], 1u);
 }
@@ -62,20 +62,15 @@ fn rtMegakernel(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgrou
   var traced = 0u;
   while (rtStacked > 0u) {
     rtStacked--;
-    var ray = rtStack[rtStacked].ray;
+    let ray = rtStack[rtStacked].ray;
     let payload = rtStack[rtStacked].payload;
     rtDepth = rtStack[rtStacked].depth;
     let hit = rtTraverse(rtDescOf(ray), (ray.flags & RT_FLAG_TERMINATE_ON_FIRST_HIT) != 0u);
     traced++;
-    ray.hitT = hit.t;
-    ray.hitInstance = hit.instance;
-    ray.hitPrimitive = hit.primitive;
-    ray.hitB1 = hit.b1;
-    ray.hitB2 = hit.b2;
-    if (ray.hitInstance == RT_NO_HIT) {
+    if (hit.instance == RT_NO_HIT) {
       miss(payload, rtDescOf(ray));
     } else if ((ray.flags & RT_FLAG_SKIP_CLOSEST_HIT) == 0u) {
-      closesthit(payload, rtMakeHit(ray));
+      closesthit(payload, rtMakeHit(ray, hit));
     }
   }
   atomicAdd(&rtCounters[RT_TRACED], traced);

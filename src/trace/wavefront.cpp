@@ -146,20 +146,27 @@ Renderer::Renderer(const gpu::Device& device, const WavefrontProgram& program, G
                                                   : device.limits().maxStorageBufferBindingSize;
   const uint64_t maxBuffer = device.limits().maxBufferSize;
   const uint64_t limit = std::min(binding, maxBuffer);
-  // Bytes per pixel of each binding: A/B rays, A/B payloads, the frame.
-  // The megakernel keeps its rays in registers: only the frame is per pixel.
+  // Bytes per pixel of each binding (the rays' with their hits, the payloads', the frame's), and of
+  // the ray state in all, which also counts the ray sorts' two orders in the counters. The megakernel
+  // keeps its rays in registers: only the frame is per pixel.
   const bool wavefront = program.mode() == ExecutionMode::Wavefront;
-  const uint64_t perPixel = wavefront ? std::max({uint64_t{2} * rpp * kRayStateBytes, uint64_t{2} * rpp * program.payloadStride(),
-                                                  uint64_t{kFrameWordsPerPixel} * 4})
-                                      : uint64_t{kFrameWordsPerPixel} * 4;
+  const uint64_t raysPerPixel = uint64_t{rpp} * (2 * kRayStateBytes + kHitStateBytes);
+  const uint64_t payloadsPerPixel = uint64_t{2} * rpp * program.payloadStride();
+  const uint64_t framePerPixel = uint64_t{kFrameWordsPerPixel} * 4;
+  const uint64_t perPixel = wavefront ? std::max({raysPerPixel, payloadsPerPixel, framePerPixel}) : framePerPixel;
   uint64_t tile = std::min<uint64_t>(pixels, limit / perPixel);
+  if (wavefront && target.maxRayStateBytes > 0)
+    tile = std::min<uint64_t>(tile, target.maxRayStateBytes / (raysPerPixel + payloadsPerPixel + uint64_t{8} * rpp));
   if (tile < pixels) tile = tile / kGroupSize * kGroupSize;
-  if (tile == 0) throw Error("render target: one tile of 64 pixels needs more than the binding limit of " + std::to_string(limit) + " bytes");
+  if (tile == 0)
+    throw Error("render target: one tile of 64 pixels needs more than the binding limit of " + std::to_string(limit) +
+                " bytes or the ray-state bound of " + std::to_string(target.maxRayStateBytes) + " bytes");
   tilePixels_ = uint32_t(tile);
   capacity_ = wavefront ? tilePixels_ * rpp : 1;
   paramStride_ = std::max<uint32_t>(sizeof(WavefrontParams), device.limits().minUniformBufferOffsetAlignment);
 
-  rays_ = Buffer::create(device, uint64_t{2} * capacity_ * kRayStateBytes, WGPUBufferUsage_Storage | WGPUBufferUsage_CopySrc, "rays A/B");
+  rays_ = Buffer::create(device, uint64_t{capacity_} * (2 * kRayStateBytes + kHitStateBytes), WGPUBufferUsage_Storage | WGPUBufferUsage_CopySrc,
+                         "rays A/B and hits");
   payloads_ = Buffer::create(device, uint64_t{2} * capacity_ * program.payloadStride(), WGPUBufferUsage_Storage, "payloads A/B");
   // The counter words, then the ray sorts' counts and cursors and the two orders of path rays.
   counters_ = Buffer::create(device, (uint64_t{kCounterWords} + 2 * kSortBins + (wavefront ? 2 * uint64_t{capacity_} : 0)) * 4,
@@ -441,9 +448,9 @@ std::vector<Ray> Renderer::readRays(uint32_t buffer, uint32_t count, RayKind kin
   waitFrame();
   count = std::min(count, capacity_);
   const uint64_t first = uint64_t(buffer) * capacity_ + (kind == RayKind::Shadow ? capacity_ - count : 0);
-  struct RayState {
+  struct RayState {  // struct RtRayState as rtStoreRay writes it
     float origin[3], tMin, direction[3], tMax;
-    uint32_t pixel, flags, mask, hitT, hitInstance, hitPrimitive, hitB1, hitB2;
+    uint32_t pixel, flags, mask, spare;
   };
   static_assert(sizeof(RayState) == kRayStateBytes);
   const std::vector<RayState> states =
@@ -456,6 +463,11 @@ std::vector<Ray> Renderer::readRays(uint32_t buffer, uint32_t count, RayKind kin
     out[i].tMax = states[i].tMax;
   }
   return out;
+}
+
+uint64_t Renderer::rayStateBytes() const noexcept {
+  if (program_.mode() != ExecutionMode::Wavefront) return 0;
+  return rays_.size() + payloads_.size() + uint64_t{8} * capacity_;
 }
 
 std::vector<Renderer::FrameTile> Renderer::frameTiles() const {

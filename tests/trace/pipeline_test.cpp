@@ -241,6 +241,26 @@ TEST(Pipeline, TilesRenderTheSameImage) {
   tiled.renderFrame(f.scene.camera);
   const auto pieces = tiled.readImage();
   EXPECT_EQ(std::memcmp(whole.data(), pieces.data(), whole.size() * 4), 0);
+  // The same from a bound on the ray state instead of the bindings.
+  RenderTargetDesc bounded{96, 54, 2, 0, 200 * 1024};
+  Renderer small(f.device, program, *f.gpuScene, bounded);
+  EXPECT_GT(small.tileCount(), 1u);
+  EXPECT_LE(small.rayStateBytes(), bounded.maxRayStateBytes);
+  small.renderFrame(f.scene.camera);
+  const auto bits = small.readImage();
+  EXPECT_EQ(std::memcmp(whole.data(), bits.data(), whole.size() * 4), 0);
+}
+
+// A 1080p frame keeps its rays, hits and payloads within the default bound, whatever the payload.
+TEST(Pipeline, RayStateAt1080pStaysWithinTheDefaultBound) {
+  Fixture f("triangle");
+  WavefrontProgram program(f.device, ProgramDesc{kShadingProgram, "test.wgsl", 2, true});
+  Renderer r(f.device, program, *f.gpuScene, {1920, 1080});
+  EXPECT_LE(r.rayStateBytes(), kDefaultRayStateBytes);
+  EXPECT_GT(r.rayStateBytes(), kDefaultRayStateBytes * 3 / 4);  // the bound is used, not wasted
+  EXPECT_GE(uint64_t(r.tilePixels()) * r.tileCount(), 1920u * 1080u);
+  Renderer unbounded(f.device, program, *f.gpuScene, {1920, 1080, 2, 0, 0});
+  EXPECT_LT(unbounded.tileCount(), r.tileCount());
 }
 
 // 21 tiles x (GENERATE + 64 rounds of 3 + RESOLVE) = 4075 passes, more than a query set's 4096

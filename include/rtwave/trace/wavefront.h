@@ -39,7 +39,11 @@ struct WavefrontParams {
 };
 static_assert(sizeof(WavefrontParams) == 112);
 
-inline constexpr uint32_t kRayStateBytes = 64;     // struct RtRayState
+inline constexpr uint32_t kRayStateBytes = 48;     // struct RtRayState, as stored (RT_RAY_VEC4S vec4u)
+inline constexpr uint32_t kHitStateBytes = 16;     // a hit's instance, primitive, b1, b2 (once per slot, not A/B)
+// Ray state a renderer keeps by default (rays, hits, their sort orders and payloads): a frame whose
+// rays would need more is traced in tiles. 128 MiB holds about 300k pixels of a path tracer's rays.
+inline constexpr uint64_t kDefaultRayStateBytes = uint64_t{128} << 20;
 inline constexpr uint32_t kFrameWordsPerPixel = 13; // RT_FRAME_WORDS
 inline constexpr uint32_t kFrameOutputWord = 9;     // RT_FRAME_OUTPUT_WORD: the RGBA output floats
 inline constexpr uint32_t kCounterWords = 12;     // rtCounters (rt_stages.wgsl)
@@ -123,6 +127,9 @@ struct RenderTargetDesc {
   // Largest buffer binding to use; 0: the device's maxStorageBufferBindingSize. A frame whose ray
   // buffers would need more is rendered in tiles (row-major pixel ranges), all in one submit.
   uint64_t maxBindingBytes = 0;
+  // Most bytes of ray state (Renderer::rayStateBytes) to keep; 0: no bound but the bindings'. Tiles
+  // bound it too: fewer pixels per tile, more passes per frame.
+  uint64_t maxRayStateBytes = kDefaultRayStateBytes;
 };
 
 class Renderer {
@@ -176,6 +183,8 @@ class Renderer {
   [[nodiscard]] uint32_t height() const noexcept { return target_.height; }
   [[nodiscard]] uint32_t tilePixels() const noexcept { return tilePixels_; }
   [[nodiscard]] uint32_t rayCapacity() const noexcept { return capacity_; }
+  // Bytes of ray state allocated: the A/B ray records and payloads, the hits and the ray sorts' orders.
+  [[nodiscard]] uint64_t rayStateBytes() const noexcept;
   // Timestamps of every pass of a frame, in the order of passNames().
   [[nodiscard]] gpu::PassTimer& timer() noexcept { return *timer_; }
   [[nodiscard]] const std::vector<std::string>& passNames() const noexcept { return passNames_; }
