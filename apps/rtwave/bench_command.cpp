@@ -35,7 +35,7 @@ std::string utcNow() {
 int runBench(const BenchOptions& o) {
   std::optional<StatusLine> status(std::in_place);
   FrameSetup s = prepareFrame(o.frame, *status);
-  Renderer renderer(s.device, *s.program, *s.gpuScene, {s.width, s.height});
+  Renderer renderer(s.device, *s.program, *s.gpuScene, s.target());
   // The driver compiles the pipelines in the first frame: before anything is timed.
   renderFirstFrame(renderer, s.camera, *status, "first frame (not measured)");
   const FrameTimings t = measureFrames(renderer, s.camera, o.warmup, o.frames, [&](uint32_t frame, bool warmup) {
@@ -49,6 +49,11 @@ int runBench(const BenchOptions& o) {
             << "scene: " << o.frame.scene << " (" << s.scene.instances.size() << " instances, "
             << s.scene.instancedTriangleCount() << " triangles), program " << s.programName << ", " << o.frame.size
             << ", " << o.frames << " frames after " << o.warmup << " warm-up frames\n";
+  if (s.program->mode() == ExecutionMode::Wavefront)
+    std::cout << "ray state: " << std::fixed << std::setprecision(1) << double(renderer.rayStateBytes()) / (1 << 20) << " MiB ("
+              << renderer.rayCapacity() << " slots per buffer, payload " << s.program->payloadStride() << " bytes), "
+              << renderer.tileCount() << (renderer.tileCount() == 1 ? " tile" : " tiles") << " of up to "
+              << renderer.tilePixels() << " pixels\n";
   const double traceUs = medianOf(t, "TRACE");
   if (!t.timestamps) {
     std::cout << "timestamp-query is not available on this adapter: no per-pass times; " << std::fixed << std::setprecision(2)
@@ -86,6 +91,8 @@ int runBench(const BenchOptions& o) {
     j["warmup"] = o.warmup;
     j["timestamps"] = t.timestamps;
     j["untimed_passes"] = t.untimedPasses;
+    j["ray_state"] = {{"bytes", renderer.rayStateBytes()}, {"tiles", renderer.tileCount()}, {"tile_pixels", renderer.tilePixels()},
+                      {"payload_bytes", s.program->payloadStride()}};
     nlohmann::json passes = nlohmann::json::array();
     for (const PassStat& p : t.passes) passes.push_back({{"name", p.name}, {"median_us", p.medianUs}, {"min_us", p.minUs}, {"max_us", p.maxUs}});
     j["passes"] = passes;

@@ -24,6 +24,7 @@ struct FrameOptions {
   std::string adapter;
   std::string mode = "wavefront";  // or "megakernel" (ExecutionMode)
   std::string tlas = "ploc";       // or "lbvh" (TlasBuilder)
+  uint32_t rayStateMib = uint32_t(kDefaultRayStateBytes >> 20);  // RenderTargetDesc::maxRayStateBytes; 0: unbounded
   // Lighting (SPEC §7). Empty: the scene's own.
   std::string env;                 // "R,G,B" (uniform radiance, linear) or an equirectangular .hdr file
   float envIntensity = 1.0f;       // multiplies the environment, the scene's or --env's
@@ -37,7 +38,7 @@ struct FrameOptions {
 };
 
 // Registers the shared options on `cmd` (SCENE positional, --program, --size, --camera, --max-depth,
-// --mode, --tlas, --env, --env-intensity, --sun, --sun-angle, --aperture, --focus-distance, --adapter,
+// --mode, --tlas, --ray-state-mb, --env, --env-intensity, --sun, --sun-angle, --aperture, --focus-distance, --adapter,
 // --gpu-timeout).
 void addFrameOptions(CLI::App* cmd, FrameOptions& options);
 
@@ -56,6 +57,12 @@ struct FrameSetup {
   std::string programName;
   Camera camera;
   uint32_t width = 0, height = 0;
+  uint64_t maxRayStateBytes = kDefaultRayStateBytes;
+
+  // The frame's render target: its size and ray-state bound, `raysPerPixel` slots per pixel.
+  [[nodiscard]] RenderTargetDesc target(uint32_t raysPerPixel = 2) const {
+    return {width, height, raysPerPixel, 0, maxRayStateBytes};
+  }
 };
 
 // Loads the scene, builds its structures, compiles the program (or `sourceOverride`, at the depth it

@@ -66,8 +66,8 @@ int runRender(const RenderOptions& o) {
     if (bytes > s.device.limits().maxBufferSize)
       throw Error("--aov at " + o.frame.size + " needs a buffer of " + std::to_string(bytes) + " bytes, over the device's maxBufferSize " +
                   std::to_string(s.device.limits().maxBufferSize));
-    // Bound per tile: a tile's 16 bytes per pixel fit a binding, since its ray state (128) does.
-    Renderer renderer(s.device, *s.program, *s.gpuScene, {s.width, s.height, 1, 0});
+    // Bound per tile: a tile's 16 bytes per pixel fit a binding, since its rays and hits (112) do.
+    Renderer renderer(s.device, *s.program, *s.gpuScene, s.target(1));
     gpu::Buffer out = gpu::Buffer::create(s.device, bytes, WGPUBufferUsage_Storage | WGPUBufferUsage_CopySrc | WGPUBufferUsage_CopyDst, "aov");
     const uint32_t k[4] = {uint32_t(kind), 0, 0, 0};
     gpu::uploadArray<uint32_t>(s.device, params, k);
@@ -83,7 +83,7 @@ int runRender(const RenderOptions& o) {
                [kind](const std::vector<float>& v) { return aovToPng(kind, v); });
   } else {
     FrameSetup s = prepareFrame(o.frame, status);
-    Renderer renderer(s.device, *s.program, *s.gpuScene, {s.width, s.height});
+    Renderer renderer(s.device, *s.program, *s.gpuScene, s.target());
     showStageProgress(renderer, status);
     const auto start = std::chrono::steady_clock::now();
     for (uint32_t i = 0; i < o.spp; ++i) {

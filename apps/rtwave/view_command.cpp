@@ -66,7 +66,7 @@ std::vector<Instance> animated(const Scene& scene, float seconds) {
 int runView(const ViewOptions& o) {
   std::optional<StatusLine> status(std::in_place);
   FrameSetup s = prepareFrame(o.frame, *status);
-  Renderer renderer(s.device, *s.program, *s.gpuScene, {s.width, s.height});
+  Renderer renderer(s.device, *s.program, *s.gpuScene, s.target());
   renderFirstFrame(renderer, s.camera, *status, "first frame");
   status.reset();  // from here the HUD reports, once a second
   WindowSurface window(s.device, s.width, s.height, "rtwave " + o.frame.scene);

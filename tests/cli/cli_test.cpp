@@ -85,6 +85,20 @@ TEST_F(Cli, BenchJsonHasEveryPass) {
   EXPECT_EQ(j["rays"]["primary"], 32 * 32);
 }
 
+// --ray-state-mb bounds the ray state by tracing in tiles; the image is the same as in one tile.
+TEST_F(Cli, RayStateBoundTilesTheFrame) {
+  const Result r = run("bench triangle --size 256x256 --frames 1 --warmup 0 --ray-state-mb 2 --json " + path("bounded.json"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(readAll(path("bounded.json")));
+  EXPECT_LE(j["ray_state"]["bytes"].get<uint64_t>(), uint64_t{2} << 20);
+  EXPECT_GT(j["ray_state"]["tiles"].get<uint32_t>(), 1u);
+  EXPECT_EQ(j["rays"]["primary"], 256 * 256);
+  EXPECT_NE(r.output.find("ray state: "), std::string::npos) << r.output;
+  ASSERT_EQ(run("render triangle --size 256x256 --ray-state-mb 2 -o " + path("bounded.pfm")).exitCode, 0);
+  ASSERT_EQ(run("render triangle --size 256x256 --ray-state-mb 0 -o " + path("whole.pfm")).exitCode, 0);
+  EXPECT_EQ(readAll(path("bounded.pfm")), readAll(path("whole.pfm")));
+}
+
 TEST_F(Cli, BadArgumentsExitTwoWithOneLine) {
   for (const char* args : {"render", "render triangle --size 10", "render triangle --spp 0", "render triangle --aov colour",
                            "render triangle --camera 1,2,3", "render triangle --no-such-option", "frobnicate"}) {
