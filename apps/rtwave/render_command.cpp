@@ -66,7 +66,7 @@ int runRender(const RenderOptions& o) {
     if (bytes > s.device.limits().maxBufferSize)
       throw Error("--aov at " + o.frame.size + " needs a buffer of " + std::to_string(bytes) + " bytes, over the device's maxBufferSize " +
                   std::to_string(s.device.limits().maxBufferSize));
-    // Bound per tile: a tile's 16 bytes per pixel fit a binding, since its rays and hits (112) do.
+    // Bound per tile: a tile's 16 bytes per pixel fit a binding, since its rays (128) do.
     Renderer renderer(s.device, *s.program, *s.gpuScene, s.target(1));
     gpu::Buffer out = gpu::Buffer::create(s.device, bytes, WGPUBufferUsage_Storage | WGPUBufferUsage_CopySrc | WGPUBufferUsage_CopyDst, "aov");
     const uint32_t k[4] = {uint32_t(kind), 0, 0, 0};

@@ -31,7 +31,7 @@ fn rtPush(ray: RtRayDesc, payload: Payload, depth: u32, kindCounter: u32) {
     return;
   }
   rtStack[rtStacked] = RtQueued(RtRayState(ray.origin, ray.tMin, ray.direction, min(ray.tMax, RT_FAR), rtPixel, ray.flags,
-                                           ray.mask), payload, depth);
+                                           ray.mask, 0.0, RT_NO_HIT, RT_NO_HIT, 0.0, 0.0), payload, depth);
   rtStacked++;
   atomicAdd(&rtCounters[kindCounter], 1u);
 }
@@ -62,15 +62,20 @@ fn rtMegakernel(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgrou
   var traced = 0u;
   while (rtStacked > 0u) {
     rtStacked--;
-    let ray = rtStack[rtStacked].ray;
+    var ray = rtStack[rtStacked].ray;
     let payload = rtStack[rtStacked].payload;
     rtDepth = rtStack[rtStacked].depth;
     let hit = rtTraverse(rtDescOf(ray), (ray.flags & RT_FLAG_TERMINATE_ON_FIRST_HIT) != 0u);
     traced++;
-    if (hit.instance == RT_NO_HIT) {
+    ray.hitT = hit.t;
+    ray.hitInstance = hit.instance;
+    ray.hitPrimitive = hit.primitive;
+    ray.hitB1 = hit.b1;
+    ray.hitB2 = hit.b2;
+    if (ray.hitInstance == RT_NO_HIT) {
       miss(payload, rtDescOf(ray));
     } else if ((ray.flags & RT_FLAG_SKIP_CLOSEST_HIT) == 0u) {
-      closesthit(payload, rtMakeHit(ray, hit));
+      closesthit(payload, rtMakeHit(ray));
     }
   }
   atomicAdd(&rtCounters[RT_TRACED], traced);

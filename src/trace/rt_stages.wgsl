@@ -50,10 +50,7 @@ struct RtParams {
   cameraFocusDistance: f32, // of the plane in focus, along forward
 }
 
-// A ray in flight: 44 bytes, stored as three vec4u (RT_RAY_VEC4S; the last word spare). After TRACE
-// its tMax holds the hit distance: for a miss that is tMax itself, so miss() sees the ray as emitted,
-// and closesthit() sees no tMax. The rest of the hit is kept apart, once per slot of a ray buffer
-// rather than in both: TRACE writes it and SHADE reads it within one round.
+// A ray in flight and, after TRACE, what it hit (64 bytes).
 struct RtRayState {
   origin: vec3f,
   tMin: f32,
@@ -62,54 +59,20 @@ struct RtRayState {
   pixel: u32,
   flags: u32,
   mask: u32,
+  hitT: f32,
+  hitInstance: u32,
+  hitPrimitive: u32,
+  hitB1: f32,
+  hitB2: f32,
 }
 
-const RT_RAY_VEC4S: u32 = 3u;
-
 @group(0) @binding(0) var<uniform> rtParams: RtParams;
-// Rays A (rayCapacity records), rays B, then one hit (instance, primitive, b1, b2) per slot: one
-// binding, so that group 0 holds four storage buffers and WebGPU's default eight per stage leave
-// room for the scene and a user buffer.
-@group(0) @binding(1) var<storage, read_write> rtRays: array<vec4u>;
-@group(0) @binding(2) var<storage, read_write> rtPayloads: array<Payload>; // indexed like the rays
+@group(0) @binding(1) var<storage, read_write> rtRays: array<RtRayState>;  // buffer A, then buffer B
+@group(0) @binding(2) var<storage, read_write> rtPayloads: array<Payload>; // indexed like rtRays
 @group(0) @binding(3) var<storage, read_write> rtCounters: array<atomic<u32>>;
 @group(0) @binding(4) var<storage, read_write> rtFrame: array<atomic<u32>>; // this tile's pixels
 
 var<private> rtPixel: u32;  // the pixel the current thread works for
-
-// Ray `index` counts A's slots, then B's.
-fn rtLoadRay(index: u32) -> RtRayState {
-  let a = rtRays[RT_RAY_VEC4S * index];
-  let b = rtRays[RT_RAY_VEC4S * index + 1u];
-  let c = rtRays[RT_RAY_VEC4S * index + 2u];
-  return RtRayState(bitcast<vec3f>(a.xyz), bitcast<f32>(a.w), bitcast<vec3f>(b.xyz), bitcast<f32>(b.w), c.x, c.y, c.z);
-}
-
-fn rtStoreRay(index: u32, ray: RtRayState) {
-  rtRays[RT_RAY_VEC4S * index] = vec4u(bitcast<vec3u>(ray.origin), bitcast<u32>(ray.tMin));
-  rtRays[RT_RAY_VEC4S * index + 1u] = vec4u(bitcast<vec3u>(ray.direction), bitcast<u32>(ray.tMax));
-  rtRays[RT_RAY_VEC4S * index + 2u] = vec4u(ray.pixel, ray.flags, ray.mask, 0u);
-}
-
-fn rtRayDirection(index: u32) -> vec3f {
-  return bitcast<vec3f>(rtRays[RT_RAY_VEC4S * index + 1u].xyz);
-}
-
-// The hit of ray `index` of the current buffer.
-fn rtHitAt(index: u32) -> u32 {
-  return 2u * RT_RAY_VEC4S * rtParams.rayCapacity + index - rtParams.current * rtParams.rayCapacity;
-}
-
-fn rtStoreHit(index: u32, hit: RtHitRecord) {
-  rtRays[RT_RAY_VEC4S * index + 1u].w = bitcast<u32>(hit.t);
-  rtRays[rtHitAt(index)] = vec4u(hit.instance, hit.primitive, bitcast<u32>(hit.b1), bitcast<u32>(hit.b2));
-}
-
-// The hit TRACE stored for ray `index`, whose record holds the hit distance as its tMax.
-fn rtLoadHit(index: u32, ray: RtRayState) -> RtHitRecord {
-  let h = rtRays[rtHitAt(index)];
-  return RtHitRecord(ray.tMax, h.x, h.y, bitcast<f32>(h.z), bitcast<f32>(h.w));
-}
 
 // ---- API for user stages ----
 
@@ -296,20 +259,20 @@ fn rtNormalToWorld(w2o: mat3x4f, n: vec3f) -> vec3f {
                          w2o[0].z * n.x + w2o[1].z * n.y + w2o[2].z * n.z));
 }
 
-fn rtMakeHit(ray: RtRayState, hit: RtHitRecord) -> RtHit {
-  let info = rtInstanceInfo(hit.instance);
+fn rtMakeHit(ray: RtRayState) -> RtHit {
+  let info = rtInstanceInfo(ray.hitInstance);
   let mesh = info.y;
   let m = rtScene.meshWord + mesh * RT_MESH_WORDS;
   let hasNormals = rtSceneData[m + 2u] != 0u;
   let hasUvs = rtSceneData[m + 3u] != 0u;
   let triangleBase = rtSceneData[m + 4u];
-  let tri = hit.primitive;
+  let tri = ray.hitPrimitive;
   let i = rtTriangleVertices(m, tri);
-  let w = vec3f(1.0 - hit.b1 - hit.b2, hit.b1, hit.b2);
+  let w = vec3f(1.0 - ray.hitB1 - ray.hitB2, ray.hitB1, ray.hitB2);
   let p0 = rtWordVec3(rtScene.positionWord + 3u * i.x);
   let p1 = rtWordVec3(rtScene.positionWord + 3u * i.y);
   let p2 = rtWordVec3(rtScene.positionWord + 3u * i.z);
-  let w2o = rtWorldToObject(hit.instance);
+  let w2o = rtWorldToObject(ray.hitInstance);
   let ng = rtNormalToWorld(w2o, cross(p1 - p0, p2 - p0));
   var n = ng;
   let pObject = w.x * p0 + w.y * p1 + w.z * p2;
@@ -329,7 +292,7 @@ fn rtMakeHit(ray: RtRayState, hit: RtHitRecord) -> RtHit {
     smoothObject = pObject - w.x * min(0.0, dot(pObject - p0, s0)) * s0 - w.y * min(0.0, dot(pObject - p1, s1)) * s1 -
                    w.z * min(0.0, dot(pObject - p2, s2)) * s2;
   }
-  var uv = vec2f(hit.b1, hit.b2);
+  var uv = vec2f(ray.hitB1, ray.hitB2);
   if (hasUvs) {
     uv = w.x * rtVertexUv(i.x) + w.y * rtVertexUv(i.y) + w.z * rtVertexUv(i.z);
   }
@@ -341,7 +304,7 @@ fn rtMakeHit(ray: RtRayState, hit: RtHitRecord) -> RtHit {
                                   rtSceneData[t + 4u * i.x + 3u]));
     let t1 = bitcast<vec3f>(vec3u(rtSceneData[t + 4u * i.y], rtSceneData[t + 4u * i.y + 1u], rtSceneData[t + 4u * i.y + 2u]));
     let t2 = bitcast<vec3f>(vec3u(rtSceneData[t + 4u * i.z], rtSceneData[t + 4u * i.z + 1u], rtSceneData[t + 4u * i.z + 2u]));
-    let tw = rtTransformVector(rtObjectToWorld(hit.instance), w.x * t0.xyz + w.y * t1 + w.z * t2);
+    let tw = rtTransformVector(rtObjectToWorld(ray.hitInstance), w.x * t0.xyz + w.y * t1 + w.z * t2);
     if (dot(tw, tw) > 0.0) {
       tangent = vec4f(normalize(tw), select(-1.0, 1.0, t0.w >= 0.0));
     }
@@ -357,13 +320,13 @@ fn rtMakeHit(ray: RtRayState, hit: RtHitRecord) -> RtHit {
                                        rtSceneData[c + 4u * i.z + 3u]));
   }
   let material = rtSceneData[rtScene.triangleMaterialWord + triangleBase + tri];
-  let position = ray.origin + ray.direction * hit.t;
+  let position = ray.origin + ray.direction * ray.hitT;
   var smoothPosition = position;
   if (hasNormals) {
     // The offset in world space added to the traced position (exact on the surface up to rounding).
-    smoothPosition = position + rtTransformVector(rtObjectToWorld(hit.instance), smoothObject - pObject);
+    smoothPosition = position + rtTransformVector(rtObjectToWorld(ray.hitInstance), smoothObject - pObject);
   }
-  return RtHit(hit.t, hit.instance, tri, info.z, mesh, material, vec2f(hit.b1, hit.b2), position,
+  return RtHit(ray.hitT, ray.hitInstance, tri, info.z, mesh, material, vec2f(ray.hitB1, ray.hitB2), position,
                dot(ng, ray.direction) < 0.0, ng, n, uv, ray.origin, ray.direction, ray.flags, color, smoothPosition,
                tangent);
 }

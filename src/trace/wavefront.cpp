@@ -146,11 +146,11 @@ Renderer::Renderer(const gpu::Device& device, const WavefrontProgram& program, G
                                                   : device.limits().maxStorageBufferBindingSize;
   const uint64_t maxBuffer = device.limits().maxBufferSize;
   const uint64_t limit = std::min(binding, maxBuffer);
-  // Bytes per pixel of each binding (the rays' with their hits, the payloads', the frame's), and of
-  // the ray state in all, which also counts the ray sorts' two orders in the counters. The megakernel
+  // Bytes per pixel of each binding (the rays', the payloads', the frame's), and of the ray state in
+  // all, which also counts the ray sorts' two orders in the counters. The megakernel
   // keeps its rays in registers: only the frame is per pixel.
   const bool wavefront = program.mode() == ExecutionMode::Wavefront;
-  const uint64_t raysPerPixel = uint64_t{rpp} * (2 * kRayStateBytes + kHitStateBytes);
+  const uint64_t raysPerPixel = uint64_t{2} * rpp * kRayStateBytes;
   const uint64_t payloadsPerPixel = uint64_t{2} * rpp * program.payloadStride();
   const uint64_t framePerPixel = uint64_t{kFrameWordsPerPixel} * 4;
   const uint64_t perPixel = wavefront ? std::max({raysPerPixel, payloadsPerPixel, framePerPixel}) : framePerPixel;
@@ -165,8 +165,7 @@ Renderer::Renderer(const gpu::Device& device, const WavefrontProgram& program, G
   capacity_ = wavefront ? tilePixels_ * rpp : 1;
   paramStride_ = std::max<uint32_t>(sizeof(WavefrontParams), device.limits().minUniformBufferOffsetAlignment);
 
-  rays_ = Buffer::create(device, uint64_t{capacity_} * (2 * kRayStateBytes + kHitStateBytes), WGPUBufferUsage_Storage | WGPUBufferUsage_CopySrc,
-                         "rays A/B and hits");
+  rays_ = Buffer::create(device, uint64_t{2} * capacity_ * kRayStateBytes, WGPUBufferUsage_Storage | WGPUBufferUsage_CopySrc, "rays A/B");
   payloads_ = Buffer::create(device, uint64_t{2} * capacity_ * program.payloadStride(), WGPUBufferUsage_Storage, "payloads A/B");
   // The counter words, then the ray sorts' counts and cursors and the two orders of path rays.
   counters_ = Buffer::create(device, (uint64_t{kCounterWords} + 2 * kSortBins + (wavefront ? 2 * uint64_t{capacity_} : 0)) * 4,
@@ -448,9 +447,9 @@ std::vector<Ray> Renderer::readRays(uint32_t buffer, uint32_t count, RayKind kin
   waitFrame();
   count = std::min(count, capacity_);
   const uint64_t first = uint64_t(buffer) * capacity_ + (kind == RayKind::Shadow ? capacity_ - count : 0);
-  struct RayState {  // struct RtRayState as rtStoreRay writes it
+  struct RayState {
     float origin[3], tMin, direction[3], tMax;
-    uint32_t pixel, flags, mask, spare;
+    uint32_t pixel, flags, mask, hitT, hitInstance, hitPrimitive, hitB1, hitB2;
   };
   static_assert(sizeof(RayState) == kRayStateBytes);
   const std::vector<RayState> states =

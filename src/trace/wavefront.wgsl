@@ -24,7 +24,8 @@ fn rtCanEmit() -> bool {
 }
 
 fn rtWriteRay(index: u32, ray: RtRayDesc, payload: Payload) {
-  rtStoreRay(index, RtRayState(ray.origin, ray.tMin, ray.direction, min(ray.tMax, RT_FAR), rtPixel, ray.flags, ray.mask));
+  rtRays[index] = RtRayState(ray.origin, ray.tMin, ray.direction, min(ray.tMax, RT_FAR), rtPixel, ray.flags,
+                             ray.mask, 0.0, RT_NO_HIT, RT_NO_HIT, 0.0, 0.0);
   rtPayloads[index] = payload;
 }
 
@@ -102,12 +103,12 @@ fn rtDirectionBin(d: vec3f) -> u32 {
 
 // What SHADE will run for the traced path ray in `slot`: 0 for a miss, 1 + material % 15 for a hit.
 fn rtShadeBin(slot: u32) -> u32 {
-  let hit = rtRays[rtHitAt(rtParams.current * rtParams.rayCapacity + slot)];  // instance, primitive
-  if (hit.x == RT_NO_HIT) {
+  let ray = rtRays[rtParams.current * rtParams.rayCapacity + slot];
+  if (ray.hitInstance == RT_NO_HIT) {
     return 0u;
   }
-  let m = rtScene.meshWord + rtInstanceInfo(hit.x).y * RT_MESH_WORDS;
-  let material = rtSceneData[rtScene.triangleMaterialWord + rtSceneData[m + 4u] + hit.y];
+  let m = rtScene.meshWord + rtInstanceInfo(ray.hitInstance).y * RT_MESH_WORDS;
+  let material = rtSceneData[rtScene.triangleMaterialWord + rtSceneData[m + 4u] + ray.hitPrimitive];
   return 1u + material % (RT_SHADE_BINS - 1u);
 }
 
@@ -165,7 +166,13 @@ fn rtPrep() {
 }
 
 fn rtTraceRay(index: u32, anyHit: bool) {
-  rtStoreHit(index, rtTraverse(rtDescOf(rtLoadRay(index)), anyHit));
+  let ray = rtRays[index];
+  let hit = rtTraverse(rtDescOf(ray), anyHit);
+  rtRays[index].hitT = hit.t;
+  rtRays[index].hitInstance = hit.instance;
+  rtRays[index].hitPrimitive = hit.primitive;
+  rtRays[index].hitB1 = hit.b1;
+  rtRays[index].hitB2 = hit.b2;
 }
 
 // The counting sorts: count per bin, first place per bin (one thread), then each slot to its place.
@@ -173,7 +180,7 @@ fn rtTraceRay(index: u32, anyHit: bool) {
 fn rtSortForTraceCount(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
   let i = rtThreadIndex(gid, groups);
   if (i < rtPathRays()) {
-    atomicAdd(&rtCounters[RT_BIN_COUNTS + rtDirectionBin(rtRayDirection(rtParams.current * rtParams.rayCapacity + i))], 1u);
+    atomicAdd(&rtCounters[RT_BIN_COUNTS + rtDirectionBin(rtRays[rtParams.current * rtParams.rayCapacity + i].direction)], 1u);
   }
 }
 
@@ -181,7 +188,7 @@ fn rtSortForTraceCount(@builtin(global_invocation_id) gid: vec3u, @builtin(num_w
 fn rtSortForTraceScatter(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
   let i = rtThreadIndex(gid, groups);
   if (i < rtPathRays()) {
-    let bin = rtDirectionBin(rtRayDirection(rtParams.current * rtParams.rayCapacity + i));
+    let bin = rtDirectionBin(rtRays[rtParams.current * rtParams.rayCapacity + i].direction);
     atomicStore(&rtCounters[RT_TRACE_ORDER + atomicAdd(&rtCounters[RT_BIN_CURSORS + bin], 1u)], i);
   }
 }
@@ -243,13 +250,12 @@ fn rtShade(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) g
   let path = rtPathRays();
   let index = rtParams.current * rtParams.rayCapacity +
               select(rtParams.rayCapacity - 1u - (i - path), rtShadeSlot(i), i < path);
-  let ray = rtLoadRay(index);
-  let hit = rtLoadHit(index, ray);
+  let ray = rtRays[index];
   let payload = rtPayloads[index];
   rtPixel = ray.pixel;
-  if (hit.instance == RT_NO_HIT) {
+  if (ray.hitInstance == RT_NO_HIT) {
     miss(payload, rtDescOf(ray));
   } else if ((ray.flags & RT_FLAG_SKIP_CLOSEST_HIT) == 0u) {
-    closesthit(payload, rtMakeHit(ray, hit));
+    closesthit(payload, rtMakeHit(ray));
   }
 }

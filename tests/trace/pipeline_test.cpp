@@ -251,7 +251,7 @@ TEST(Pipeline, TilesRenderTheSameImage) {
   EXPECT_EQ(std::memcmp(whole.data(), bits.data(), whole.size() * 4), 0);
 }
 
-// A 1080p frame keeps its rays, hits and payloads within the default bound, whatever the payload.
+// A 1080p frame keeps its rays and payloads within the default bound.
 TEST(Pipeline, RayStateAt1080pStaysWithinTheDefaultBound) {
   Fixture f("triangle");
   WavefrontProgram program(f.device, ProgramDesc{kShadingProgram, "test.wgsl", 2, true});

@@ -39,10 +39,12 @@ struct WavefrontParams {
 };
 static_assert(sizeof(WavefrontParams) == 112);
 
-inline constexpr uint32_t kRayStateBytes = 48;     // struct RtRayState, as stored (RT_RAY_VEC4S vec4u)
-inline constexpr uint32_t kHitStateBytes = 16;     // a hit's instance, primitive, b1, b2 (once per slot, not A/B)
-// Ray state a renderer keeps by default (rays, hits, their sort orders and payloads): a frame whose
-// rays would need more is traced in tiles. 128 MiB holds about 300k pixels of a path tracer's rays.
+// struct RtRayState: a ray and, after TRACE, its hit, in one 64-byte line. (A 48-byte ray with the hit
+// kept apart, 112 instead of 128 bytes per slot, traced 6% slower on lavapipe, the ray and its hit in
+// two lines, and moves as many 32-byte sectors on a GPU; BENCHMARKS.md.)
+inline constexpr uint32_t kRayStateBytes = 64;
+// Ray state a renderer keeps by default (rays, their sort orders and payloads): a frame whose rays
+// would need more is traced in tiles. 128 MiB holds about 290k pixels of a path tracer's rays.
 inline constexpr uint64_t kDefaultRayStateBytes = uint64_t{128} << 20;
 inline constexpr uint32_t kFrameWordsPerPixel = 13; // RT_FRAME_WORDS
 inline constexpr uint32_t kFrameOutputWord = 9;     // RT_FRAME_OUTPUT_WORD: the RGBA output floats
@@ -183,7 +185,7 @@ class Renderer {
   [[nodiscard]] uint32_t height() const noexcept { return target_.height; }
   [[nodiscard]] uint32_t tilePixels() const noexcept { return tilePixels_; }
   [[nodiscard]] uint32_t rayCapacity() const noexcept { return capacity_; }
-  // Bytes of ray state allocated: the A/B ray records and payloads, the hits and the ray sorts' orders.
+  // Bytes of ray state allocated: the A/B ray records and payloads and the ray sorts' orders.
   [[nodiscard]] uint64_t rayStateBytes() const noexcept;
   // Timestamps of every pass of a frame, in the order of passNames().
   [[nodiscard]] gpu::PassTimer& timer() noexcept { return *timer_; }
