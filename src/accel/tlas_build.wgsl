@@ -3,9 +3,9 @@
 //   tlasReset   1 thread        centroid bounds to "empty"
 //   tlasBounds  n threads       padded world bounds of every instance; centroid bounds by atomics
 //   tlasMorton  nPadded threads 30-bit codes; padding slots get the sentinel (which sorts last)
-//   tlasSortLocal  one workgroup per 512 keys: the bitonic passes whose pairs lie inside a block, in
-//                  workgroup memory (all of them for k <= 512; the j < 512 tail of each larger k)
-//   tlasSort    nPadded/2       one (k, j) pass with j >= 512, in global memory
+//   tlasSortLocal  one workgroup per 2048 keys: the bitonic passes whose pairs lie inside a block, in
+//                  workgroup memory (all of them for k <= 2048; the j < 2048 tail of each larger k)
+//   tlasSort    nPadded/2       one (k, j) pass with j >= 2048, in global memory
 //   then the tree over the sorted instances (TlasBuilder in tlas.h), written as explicit BvhNodes:
 //   tlasRefit   2^level threads Lbvh: one level of the complete tree, bottom up
 //   tlasPlocInit n threads      Ploc: the sorted instances as clusters
@@ -212,13 +212,18 @@ fn tlasSort(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) 
   }
 }
 
-const SORT_BLOCK: u32 = 512u;  // keys per workgroup in tlasSortLocal (4 KiB of workgroup memory)
+// Keys per workgroup in tlasSortLocal (16 KiB of workgroup memory, WebGPU's default limit), sorted by
+// SORT_GROUP threads taking SORT_BLOCK / 2 / SORT_GROUP pairs each per pass. Against 512 keys and 256
+// threads this built the TLAS of 8000 instances ~25% faster on lavapipe: a third of the global passes,
+// and at every barrier a CPU driver switches between a quarter of the SIMD batches.
+const SORT_BLOCK: u32 = 2048u;
+const SORT_GROUP: u32 = 64u;
 
 var<workgroup> blockKeys: array<u32, SORT_BLOCK>;
 var<workgroup> blockValues: array<u32, SORT_BLOCK>;
 
 // Pass `k` of the merge for every j < SORT_BLOCK, or (k == 0) the whole sort of each block.
-@compute @workgroup_size(GROUP_SIZE)
+@compute @workgroup_size(SORT_GROUP)
 fn tlasSortLocal(@builtin(local_invocation_id) lid: vec3u, @builtin(workgroup_id) wid: vec3u,
                  @builtin(num_workgroups) groups: vec3u) {
   let base = (wid.x + wid.y * groups.x) * SORT_BLOCK;
@@ -227,7 +232,7 @@ fn tlasSortLocal(@builtin(local_invocation_id) lid: vec3u, @builtin(workgroup_id
   }
   let size = min(SORT_BLOCK, build.paddedCount);
   let t = lid.x;
-  for (var e = t; e < size; e += GROUP_SIZE) {
+  for (var e = t; e < size; e += SORT_GROUP) {
     blockKeys[e] = work[keysAt() + base + e];
     blockValues[e] = work[valuesAt() + base + e];
   }
@@ -242,8 +247,8 @@ fn tlasSortLocal(@builtin(local_invocation_id) lid: vec3u, @builtin(workgroup_id
   for (var k = kFirst; k <= kLast; k <<= 1u) {
     var j = select(jFirst, k >> 1u, build.k == 0u);
     for (; j > 0u; j >>= 1u) {
-      if (t < size / 2u) {
-        let a = ((t & ~(j - 1u)) << 1u) | (t & (j - 1u));
+      for (var pair = t; pair < size / 2u; pair += SORT_GROUP) {
+        let a = ((pair & ~(j - 1u)) << 1u) | (pair & (j - 1u));
         let b = a | j;
         // The direction comes from the global position, as in tlasSort.
         let ascending = ((base + a) & k) == 0u;
@@ -262,7 +267,7 @@ fn tlasSortLocal(@builtin(local_invocation_id) lid: vec3u, @builtin(workgroup_id
       workgroupBarrier();
     }
   }
-  for (var e = t; e < size; e += GROUP_SIZE) {
+  for (var e = t; e < size; e += SORT_GROUP) {
     work[keysAt() + base + e] = blockKeys[e];
     work[valuesAt() + base + e] = blockValues[e];
   }

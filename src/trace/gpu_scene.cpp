@@ -16,7 +16,8 @@ namespace rtwave {
 namespace {
 
 constexpr uint32_t kGroupSize = 256;  // GROUP_SIZE in tlas_build.wgsl
-constexpr uint32_t kSortBlock = 512;  // SORT_BLOCK in tlas_build.wgsl
+constexpr uint32_t kSortBlock = 2048;  // SORT_BLOCK in tlas_build.wgsl
+constexpr uint32_t kSortGroup = 64;    // SORT_GROUP
 constexpr uint32_t kInstanceRows = 7;
 constexpr uint32_t kNodeRows = 4;
 
@@ -391,7 +392,7 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   // Bitonic sort: every pass whose pairs lie within a block of kSortBlock keys runs in workgroup memory
   // (one dispatch sorts all blocks; one finishes each larger merge), the rest one dispatch per pass.
   const uint32_t blocks = (padded + kSortBlock - 1) / kSortBlock;
-  steps_.push_back({sortLocal_.get(), blocks * kGroupSize, kGroupSize, 0});
+  steps_.push_back({sortLocal_.get(), blocks * kSortGroup, kSortGroup, 0});
   for (uint32_t k = kSortBlock * 2; k <= padded; k <<= 1) {
     for (uint32_t j = k >> 1; j >= kSortBlock; j >>= 1) {
       BuildPassParams p = base;
@@ -402,7 +403,7 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
     }
     BuildPassParams p = base;
     p.k = k;
-    steps_.push_back({sortLocal_.get(), blocks * kGroupSize, kGroupSize, uint32_t(params.size())});
+    steps_.push_back({sortLocal_.get(), blocks * kSortGroup, kSortGroup, uint32_t(params.size())});
     params.push_back(p);
   }
   if (tlas.builder == TlasBuilder::Ploc) {
