@@ -6,6 +6,7 @@
 //   3. scaling: TRACE against instances, triangles and resolution; TLAS build against instances;
 //      BLAS build against triangles;
 //   3b. the two TLAS builders (PLOC, LBVH): build time and TRACE time on the trees they make;
+//   3c. ray state at 1920x1080 with the default bound and without, and the frame time of each;
 //   4. per-ray work (BVH nodes and triangles visited, from the CPU twin of the same traversal).
 // Figures are medians over frames after a warm-up, with min..max; every comparison is a ratio of two
 // figures measured in this run. Writes OUT/results.md, OUT/results.json and, where gnuplot is
@@ -110,10 +111,11 @@ Prepared prepareFixedViewCubes(const gpu::Device& device, int n, TlasBuilder tla
 
 FrameTimings timeFrames(Session& s, Prepared& p, const std::string& programName, uint32_t width, uint32_t height,
                         ExecutionMode mode = ExecutionMode::Wavefront, Renderer** keep = nullptr,
-                        std::unique_ptr<Renderer>* owner = nullptr, std::unique_ptr<WavefrontProgram>* programOwner = nullptr) {
+                        std::unique_ptr<Renderer>* owner = nullptr, std::unique_ptr<WavefrontProgram>* programOwner = nullptr,
+                        uint64_t maxRayStateBytes = kDefaultRayStateBytes) {
   const BuiltinProgram b = *findBuiltinProgram(programName);
   auto program = std::make_unique<WavefrontProgram>(s.device, ProgramDesc{std::string(b.source), b.name + ".wgsl", 0, true, mode});
-  auto renderer = std::make_unique<Renderer>(s.device, *program, *p.gpuScene, RenderTargetDesc{width, height});
+  auto renderer = std::make_unique<Renderer>(s.device, *program, *p.gpuScene, RenderTargetDesc{width, height, 2, 0, maxRayStateBytes});
   FrameTimings t = measureFrames(*renderer, p.scene.camera, s.options.warmup, s.options.frames);
   if (keep != nullptr) {
     *keep = renderer.get();
@@ -410,6 +412,40 @@ void tlasBuilders(Session& s) {
   s.results["tlas_builders"] = rows;
 }
 
+// 3c. Ray state at 1920x1080: what each built-in program keeps with the default bound and without one
+// (the bindings' limit alone), and what the bound's extra tiles cost a frame (stress, primary + shadow).
+void rayState(Session& s) {
+  const uint32_t w = 1920, h = 1080;
+  Prepared p = prepare(s.device, "atrium");
+  s.md << "## Ray state at 1920x1080 (atrium; ray records of " << kRayStateBytes
+       << " B and payloads in A and B, sort orders 8 B; 2 slots per pixel)\n\n"
+       << "| program | payload B | bound | ray state MiB | tiles | frame ms (stress: all passes) | TRACE ms |\n|---|---|---|---|---|---|---|\n";
+  json rows = json::array();
+  for (const char* name : {"stress", "sponza", "pathtracer"}) {
+    const BuiltinProgram b = *findBuiltinProgram(name);
+    WavefrontProgram program(s.device, ProgramDesc{std::string(b.source), b.name + ".wgsl", 0, true});
+    for (uint64_t bound : {kDefaultRayStateBytes, uint64_t{0}}) {
+      const Renderer r(s.device, program, *p.gpuScene, {w, h, 2, 0, bound});
+      const std::string boundText = bound ? fmt("%.0f MiB", double(bound) / (1 << 20)) : "none (bindings)";
+      std::string frameMs = "-", traceMs = "-";
+      json row = {{"program", name}, {"payload_bytes", program.payloadStride()}, {"bound_bytes", bound},
+                  {"ray_state_bytes", r.rayStateBytes()}, {"tiles", r.tileCount()}};
+      if (std::string(name) == "stress") {  // the others take ~15 s a frame at 1080p on lavapipe
+        const FrameTimings t = timeFrames(s, p, name, w, h, ExecutionMode::Wavefront, nullptr, nullptr, nullptr, bound);
+        frameMs = spread(t.total);
+        traceMs = spread(passSum(t, "TRACE"));
+        row["frame_ms"] = t.total.medianUs / 1e3;
+      }
+      s.md << "| " << name << " | " << program.payloadStride() << " | " << boundText << " | "
+           << fmt("%.1f", double(r.rayStateBytes()) / (1 << 20)) << " | " << r.tileCount() << " | " << frameMs << " | " << traceMs
+           << " |\n";
+      rows.push_back(row);
+    }
+  }
+  s.md << "\n";
+  s.results["ray_state"] = rows;
+}
+
 // 4. Per-ray work of the same traversal (the CPU twin visits exactly what the GPU does).
 void workCounters(Session& s) {
   s.md << "## Per-ray work (primary rays, 640x360; the CPU twin of the GPU traversal, identical hits)\n\n"
@@ -481,7 +517,7 @@ int main(int argc, char** argv) {
     using Section = void (*)(Session&);
     const std::pair<const char*, Section> sections[] = {
         {"embree", embreeComparison}, {"megakernel", megakernelComparison}, {"pathtracing", pathTracing},
-        {"scaling", scaling}, {"tlas", tlasBuilders}, {"work", workCounters}};
+        {"scaling", scaling}, {"tlas", tlasBuilders}, {"raystate", rayState}, {"work", workCounters}};
     for (auto [title, section] : sections) {
       if (!o.only.empty() && o.only != title) continue;
       std::cerr << "rtwave-bench: " << title << "...\n";
