@@ -294,22 +294,29 @@ fn rtVisitWide(row: u32, o: vec3f, inv: vec3f, tMin: f32, tMax: f32) -> RtWideVi
 }
 
 // Pushes a visit's hits after the nearest, farthest first. Constant indices: a loop over a dynamic one
-// kept the hit arrays in memory instead of registers.
-fn rtPushWide(v: RtWideVisit, stackChild: ptr<function, array<u32, RT_STACK>>, stackT: ptr<function, array<f32, RT_STACK>>,
-              sp: ptr<function, u32>) {
+// kept the hit arrays in memory instead of registers. Any-hit queries keep no entry distances: until
+// they stop, the closest distance stays tMax, which every pushed entry is within, so no pop is culled.
+fn rtPushWide(v: RtWideVisit, anyHit: bool, stackChild: ptr<function, array<u32, RT_STACK>>,
+              stackT: ptr<function, array<f32, RT_STACK>>, sp: ptr<function, u32>) {
   if (v.count > 3u && *sp < RT_STACK) {
     (*stackChild)[*sp] = v.hits.child[3];
-    (*stackT)[*sp] = v.t[v.hits.slot[3]];
+    if (!anyHit) {
+      (*stackT)[*sp] = v.t[v.hits.slot[3]];
+    }
     *sp += 1u;
   }
   if (v.count > 2u && *sp < RT_STACK) {
     (*stackChild)[*sp] = v.hits.child[2];
-    (*stackT)[*sp] = v.t[v.hits.slot[2]];
+    if (!anyHit) {
+      (*stackT)[*sp] = v.t[v.hits.slot[2]];
+    }
     *sp += 1u;
   }
   if (v.count > 1u && *sp < RT_STACK) {
     (*stackChild)[*sp] = v.hits.child[1];
-    (*stackT)[*sp] = v.t[v.hits.slot[1]];
+    if (!anyHit) {
+      (*stackT)[*sp] = v.t[v.hits.slot[1]];
+    }
     *sp += 1u;
   }
 }
@@ -351,7 +358,7 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
     } else {
       let v = rtVisitWide(rtScene.blasRow + cur * 4u, o, inv, ray.tMin, (*best).t);
       if (v.count > 0u) {
-        rtPushWide(v, &stackChild, &stackT, &sp);
+        rtPushWide(v, anyHit, &stackChild, &stackT, &sp);
         cur = v.hits.child[0] >> 4u;
         curCount = v.hits.child[0] & 15u;
         descended = true;
@@ -363,7 +370,7 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
     var popped = false;
     while (sp > 0u) {
       sp--;
-      if (stackT[sp] <= (*best).t) {
+      if (anyHit || stackT[sp] <= (*best).t) {
         cur = stackChild[sp] >> 4u;
         curCount = stackChild[sp] & 15u;
         popped = true;
@@ -396,7 +403,7 @@ fn rtTraverse(ray: RtRayDesc, anyHit: bool) -> RtHitRecord {
     } else {
       let v = rtVisitWide(rtScene.tlasWideRow + cur * 4u, ray.origin, inv, ray.tMin, best.t);
       if (v.count > 0u) {
-        rtPushWide(v, &stackChild, &stackT, &sp);
+        rtPushWide(v, anyHit, &stackChild, &stackT, &sp);
         cur = v.hits.child[0] >> 4u;
         curCount = v.hits.child[0] & 15u;
         descended = true;
@@ -408,7 +415,7 @@ fn rtTraverse(ray: RtRayDesc, anyHit: bool) -> RtHitRecord {
     var popped = false;
     while (sp > 0u) {
       sp--;
-      if (stackT[sp] <= best.t) {
+      if (anyHit || stackT[sp] <= best.t) {
         cur = stackChild[sp] >> 4u;
         curCount = stackChild[sp] & 15u;
         popped = true;
