@@ -293,11 +293,19 @@ fn rtVisitWide(row: u32, o: vec3f, inv: vec3f, tMin: f32, tMax: f32) -> RtWideVi
   return RtWideVisit(h, u32(hit.x) + u32(hit.y) + u32(hit.z) + u32(hit.w), tNear);
 }
 
+// The traversal stacks: module-scope, so that they are zeroed once per invocation (WGSL zeroes every
+// variable), not on every BLAS an instance enters. Traversals never nest, so one pair per level serves
+// every call. Entries are children as (ref << 4) | meta or count, and their entry distances.
+var<private> rtTlasStackChild: array<u32, RT_STACK>;
+var<private> rtTlasStackT: array<f32, RT_STACK>;
+var<private> rtBlasStackChild: array<u32, RT_STACK>;
+var<private> rtBlasStackT: array<f32, RT_STACK>;
+
 // Pushes a visit's hits after the nearest, farthest first. Constant indices: a loop over a dynamic one
 // kept the hit arrays in memory instead of registers. Any-hit queries keep no entry distances: until
 // they stop, the closest distance stays tMax, which every pushed entry is within, so no pop is culled.
-fn rtPushWide(v: RtWideVisit, anyHit: bool, stackChild: ptr<function, array<u32, RT_STACK>>,
-              stackT: ptr<function, array<f32, RT_STACK>>, sp: ptr<function, u32>) {
+fn rtPushWide(v: RtWideVisit, anyHit: bool, stackChild: ptr<private, array<u32, RT_STACK>>,
+              stackT: ptr<private, array<f32, RT_STACK>>, sp: ptr<function, u32>) {
   if (v.count > 3u && *sp < RT_STACK) {
     (*stackChild)[*sp] = v.hits.child[3];
     if (!anyHit) {
@@ -334,8 +342,6 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
   let inv = rtSafeInverse(d);
   let triRay = rtPrepareTriangleRay(o, d);
   // A child as (node or first triangle) << 4 | triangle count: leaves hold at most 15 triangles.
-  var stackChild: array<u32, RT_STACK>;
-  var stackT: array<f32, RT_STACK>;
   var sp = 0u;
   var cur = info.x;
   var curCount = 0u;
@@ -358,7 +364,7 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
     } else {
       let v = rtVisitWide(rtScene.blasRow + cur * 4u, o, inv, ray.tMin, (*best).t);
       if (v.count > 0u) {
-        rtPushWide(v, anyHit, &stackChild, &stackT, &sp);
+        rtPushWide(v, anyHit, &rtBlasStackChild, &rtBlasStackT, &sp);
         cur = v.hits.child[0] >> 4u;
         curCount = v.hits.child[0] & 15u;
         descended = true;
@@ -370,9 +376,9 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
     var popped = false;
     while (sp > 0u) {
       sp--;
-      if (anyHit || stackT[sp] <= (*best).t) {
-        cur = stackChild[sp] >> 4u;
-        curCount = stackChild[sp] & 15u;
+      if (anyHit || rtBlasStackT[sp] <= (*best).t) {
+        cur = rtBlasStackChild[sp] >> 4u;
+        curCount = rtBlasStackChild[sp] & 15u;
         popped = true;
         break;
       }
@@ -389,8 +395,6 @@ fn rtTraverse(ray: RtRayDesc, anyHit: bool) -> RtHitRecord {
   var best = rtMissRecord(min(ray.tMax, RT_FAR));
   let inv = rtSafeInverse(ray.direction);
   // A child as (ref << 4) | meta: meta 1 is an instance, 0 a wide node (tlas.h).
-  var stackChild: array<u32, RT_STACK>;
-  var stackT: array<f32, RT_STACK>;
   var sp = 0u;
   var cur = 0u;  // the root node
   var curCount = 0u;
@@ -403,7 +407,7 @@ fn rtTraverse(ray: RtRayDesc, anyHit: bool) -> RtHitRecord {
     } else {
       let v = rtVisitWide(rtScene.tlasWideRow + cur * 4u, ray.origin, inv, ray.tMin, best.t);
       if (v.count > 0u) {
-        rtPushWide(v, anyHit, &stackChild, &stackT, &sp);
+        rtPushWide(v, anyHit, &rtTlasStackChild, &rtTlasStackT, &sp);
         cur = v.hits.child[0] >> 4u;
         curCount = v.hits.child[0] & 15u;
         descended = true;
@@ -415,9 +419,9 @@ fn rtTraverse(ray: RtRayDesc, anyHit: bool) -> RtHitRecord {
     var popped = false;
     while (sp > 0u) {
       sp--;
-      if (anyHit || stackT[sp] <= best.t) {
-        cur = stackChild[sp] >> 4u;
-        curCount = stackChild[sp] & 15u;
+      if (anyHit || rtTlasStackT[sp] <= best.t) {
+        cur = rtTlasStackChild[sp] >> 4u;
+        curCount = rtTlasStackChild[sp] & 15u;
         popped = true;
         break;
       }
