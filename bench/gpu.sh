@@ -22,7 +22,8 @@ if [[ "${1:-}" == "--bundle" ]]; then
 fi
 
 adapter=gpu
-if [[ "${1:-}" == "--cpu" ]]; then adapter=cpu; shift; fi
+slow=1  # the timeouts below are sized for an H100; the CPU adapter takes several times as long
+if [[ "${1:-}" == "--cpu" ]]; then adapter=cpu; slow=4; shift; fi
 out="${1:-${OUT:-gpu-results}}"
 mkdir -p "$out"
 log() { echo "== $*" | tee -a "$out/gpu.log"; }
@@ -49,16 +50,16 @@ filter="*"
 status=0
 for t in rtwave_gpu_tests rtwave_trace_tests; do
   log "$t"
-  timeout 240 "build/tests/$t" --gtest_filter="$filter" > "$out/$t.txt" 2>&1 || status=1
+  timeout $((240 * slow)) "build/tests/$t" --gtest_filter="$filter" > "$out/$t.txt" 2>&1 || status=1
   tail -3 "$out/$t.txt" | tee -a "$out/gpu.log"
 done
 
 log "benchmark suite"
-timeout 300 build/bench/rtwave-bench --adapter "$adapter" --out "$out" > "$out/suite.txt" 2>&1 || status=1
+timeout $((300 * slow)) build/bench/rtwave-bench --adapter "$adapter" --out "$out" > "$out/suite.txt" 2>&1 || status=1
 tail -5 "$out/suite.txt" | tee -a "$out/gpu.log"
 log "per-pass tables"
 for scene in cubes:8 cubes:16 atrium; do
-  timeout 60 build/rtwave bench "$scene" --adapter "$adapter" --frames 20 --json "$out/bench-${scene/:/_}.json" \
+  timeout $((60 * slow)) build/rtwave bench "$scene" --adapter "$adapter" --frames 20 --json "$out/bench-${scene/:/_}.json" \
     > "$out/bench-${scene/:/_}.txt" 2>&1 || status=1
 done
 log "done: tables in $out (status $status)"
