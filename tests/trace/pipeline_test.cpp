@@ -261,6 +261,13 @@ TEST(Pipeline, RayStateAt1080pStaysWithinTheDefaultBound) {
   EXPECT_GE(uint64_t(r.tilePixels()) * r.tileCount(), 1920u * 1080u);
   Renderer unbounded(f.device, program, *f.gpuScene, {1920, 1080, 2, 0, 0});
   EXPECT_LT(unbounded.tileCount(), r.tileCount());
+  // A bound below one tile of 64 pixels is refused, naming it.
+  try {
+    Renderer tiny(f.device, program, *f.gpuScene, {1920, 1080, 2, 0, 4096});
+    ADD_FAILURE() << "a 4096-byte ray-state bound was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("ray-state bound of 4096 bytes"), std::string::npos) << e.what();
+  }
 }
 
 // 21 tiles x (GENERATE + 64 rounds of 3 + RESOLVE) = 4075 passes, more than a query set's 4096
