@@ -419,14 +419,14 @@ void rayState(Session& s) {
   Prepared p = prepare(s.device, "atrium");
   s.md << "## Ray state at 1920x1080 (atrium; ray records of " << kRayStateBytes
        << " B and payloads in A and B, sort orders 8 B; 2 slots per pixel)\n\n"
-       << "| program | payload B | bound | ray state MiB | tiles | frame ms (stress: all passes) | TRACE ms |\n|---|---|---|---|---|---|---|\n";
+       << "| program | payload B | bound | ray state MB | tiles | frame ms (stress: all passes) | TRACE ms |\n|---|---|---|---|---|---|---|\n";
   json rows = json::array();
   for (const char* name : {"stress", "sponza", "pathtracer"}) {
     const BuiltinProgram b = *findBuiltinProgram(name);
     WavefrontProgram program(s.device, ProgramDesc{std::string(b.source), b.name + ".wgsl", 0, true});
     for (uint64_t bound : {kDefaultRayStateBytes, uint64_t{0}}) {
       const Renderer r(s.device, program, *p.gpuScene, {w, h, 2, 0, bound});
-      const std::string boundText = bound ? fmt("%.0f MiB", double(bound) / (1 << 20)) : "none (bindings)";
+      const std::string boundText = bound ? fmt("%.0f MB", double(bound) / 1e6) : "none (bindings)";
       std::string frameMs = "-", traceMs = "-";
       json row = {{"program", name}, {"payload_bytes", program.payloadStride()}, {"bound_bytes", bound},
                   {"ray_state_bytes", r.rayStateBytes()}, {"tiles", r.tileCount()}};
@@ -437,7 +437,7 @@ void rayState(Session& s) {
         row["frame_ms"] = t.total.medianUs / 1e3;
       }
       s.md << "| " << name << " | " << program.payloadStride() << " | " << boundText << " | "
-           << fmt("%.1f", double(r.rayStateBytes()) / (1 << 20)) << " | " << r.tileCount() << " | " << frameMs << " | " << traceMs
+           << fmt("%.1f", double(r.rayStateBytes()) / 1e6) << " | " << r.tileCount() << " | " << frameMs << " | " << traceMs
            << " |\n";
       rows.push_back(row);
     }

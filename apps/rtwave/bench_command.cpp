@@ -50,7 +50,7 @@ int runBench(const BenchOptions& o) {
             << s.scene.instancedTriangleCount() << " triangles), program " << s.programName << ", " << o.frame.size
             << ", " << o.frames << " frames after " << o.warmup << " warm-up frames\n";
   if (s.program->mode() == ExecutionMode::Wavefront)
-    std::cout << "ray state: " << std::fixed << std::setprecision(1) << double(renderer.rayStateBytes()) / (1 << 20) << " MiB ("
+    std::cout << "ray state: " << std::fixed << std::setprecision(1) << double(renderer.rayStateBytes()) / 1e6 << " MB ("
               << renderer.rayCapacity() << " slots per buffer, payload " << s.program->payloadStride() << " bytes), "
               << renderer.tileCount() << (renderer.tileCount() == 1 ? " tile" : " tiles") << " of up to "
               << renderer.tilePixels() << " pixels\n";

@@ -194,12 +194,12 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
                                     "(Morton sweep tree, for A/B comparisons)")
       ->capture_default_str()
       ->check(CLI::IsMember({"ploc", "lbvh"}));
-  cmd->add_option("--ray-state-mb", o.rayStateMib,
-                  "most MiB of ray state (rays, hits, payloads) to keep; a frame that needs more is traced in tiles "
+  cmd->add_option("--ray-state-mb", o.rayStateMb,
+                  "most megabytes (10^6 bytes) of ray state (rays, sort orders, payloads) to keep; a frame that needs more is traced in tiles "
                   "(0: no bound but the device's buffer limits)")
-      ->option_text("MIB")
+      ->option_text("MB")
       ->capture_default_str()
-      ->check(CLI::Range(0u, 1u << 20));
+      ->check(CLI::Range(0u, 1000000u));
   cmd->add_option("--env", o.env,
                   "environment: R,G,B (uniform radiance, linear) or an equirectangular Radiance .hdr file (importance-"
                   "sampled); replaces the scene's sky and ambient (default: the scene's)")
@@ -269,7 +269,7 @@ FrameSetup prepareFrame(const FrameOptions& o, StatusLine& status, const std::st
     std::_Exit(1);
   };
   status.set("opening the WebGPU device");
-  FrameSetup s{gpu::Device::create(deviceOptions), {}, {}, nullptr, nullptr, file, {}, width, height, uint64_t{o.rayStateMib} << 20};
+  FrameSetup s{gpu::Device::create(deviceOptions), {}, {}, nullptr, nullptr, file, {}, width, height, uint64_t{o.rayStateMb} * 1000000};
   status.set("loading " + o.scene);
   LoadWarnings warnings;
   s.scene = loadScene(o.scene, &warnings);

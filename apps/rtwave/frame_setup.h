@@ -24,7 +24,7 @@ struct FrameOptions {
   std::string adapter;
   std::string mode = "wavefront";  // or "megakernel" (ExecutionMode)
   std::string tlas = "ploc";       // or "lbvh" (TlasBuilder)
-  uint32_t rayStateMib = uint32_t(kDefaultRayStateBytes >> 20);  // RenderTargetDesc::maxRayStateBytes; 0: unbounded
+  uint32_t rayStateMb = uint32_t(kDefaultRayStateBytes / 1000000);  // RenderTargetDesc::maxRayStateBytes in MB; 0: unbounded
   // Lighting (SPEC §7). Empty: the scene's own.
   std::string env;                 // "R,G,B" (uniform radiance, linear) or an equirectangular .hdr file
   float envIntensity = 1.0f;       // multiplies the environment, the scene's or --env's

@@ -90,7 +90,7 @@ TEST_F(Cli, RayStateBoundTilesTheFrame) {
   const Result r = run("bench triangle --size 256x256 --frames 1 --warmup 0 --ray-state-mb 2 --json " + path("bounded.json"));
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const nlohmann::json j = nlohmann::json::parse(readAll(path("bounded.json")));
-  EXPECT_LE(j["ray_state"]["bytes"].get<uint64_t>(), uint64_t{2} << 20);
+  EXPECT_LE(j["ray_state"]["bytes"].get<uint64_t>(), 2000000u);
   EXPECT_GT(j["ray_state"]["tiles"].get<uint32_t>(), 1u);
   EXPECT_EQ(j["rays"]["primary"], 256 * 256);
   EXPECT_NE(r.output.find("ray state: "), std::string::npos) << r.output;

@@ -44,8 +44,8 @@ static_assert(sizeof(WavefrontParams) == 112);
 // two lines, and moves as many 32-byte sectors on a GPU; BENCHMARKS.md.)
 inline constexpr uint32_t kRayStateBytes = 64;
 // Ray state a renderer keeps by default (rays, their sort orders and payloads): a frame whose rays
-// would need more is traced in tiles. 128 MiB holds about 290k pixels of a path tracer's rays.
-inline constexpr uint64_t kDefaultRayStateBytes = uint64_t{128} << 20;
+// would need more is traced in tiles. 128 MB holds about 275k pixels of a path tracer's rays.
+inline constexpr uint64_t kDefaultRayStateBytes = 128'000'000;
 inline constexpr uint32_t kFrameWordsPerPixel = 13; // RT_FRAME_WORDS
 inline constexpr uint32_t kFrameOutputWord = 9;     // RT_FRAME_OUTPUT_WORD: the RGBA output floats
 inline constexpr uint32_t kCounterWords = 12;     // rtCounters (rt_stages.wgsl)
