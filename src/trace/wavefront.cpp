@@ -159,8 +159,8 @@ Renderer::Renderer(const gpu::Device& device, const WavefrontProgram& program, G
     tile = std::min<uint64_t>(tile, target.maxRayStateBytes / (raysPerPixel + payloadsPerPixel + uint64_t{8} * rpp));
   if (tile < pixels) tile = tile / kGroupSize * kGroupSize;
   if (tile == 0)
-    throw Error("render target: one tile of 64 pixels needs more than the binding limit of " + std::to_string(limit) +
-                " bytes or the ray-state bound of " + std::to_string(target.maxRayStateBytes) + " bytes");
+    throw Error("render target: one tile of 64 pixels needs more than the binding limit of " + std::to_string(limit) + " bytes" +
+                (target.maxRayStateBytes > 0 ? " or the ray-state bound of " + std::to_string(target.maxRayStateBytes) + " bytes" : ""));
   tilePixels_ = uint32_t(tile);
   capacity_ = wavefront ? tilePixels_ * rpp : 1;
   paramStride_ = std::max<uint32_t>(sizeof(WavefrontParams), device.limits().minUniformBufferOffsetAlignment);

@@ -130,7 +130,7 @@ struct RenderTargetDesc {
   // buffers would need more is rendered in tiles (row-major pixel ranges), all in one submit.
   uint64_t maxBindingBytes = 0;
   // Most bytes of ray state (Renderer::rayStateBytes) to keep; 0: no bound but the bindings'. Tiles
-  // bound it too: fewer pixels per tile, more passes per frame.
+  // shrink to stay within it: a lower bound means more passes per frame.
   uint64_t maxRayStateBytes = kDefaultRayStateBytes;
 };
 
