@@ -99,11 +99,16 @@ Prepared prepare(const gpu::Device& device, const std::string& sceneName, TlasBu
 
 // cubes:N shrunk to the extent of cubes:8 (positions and cube sizes scaled by 8/N) and seen from
 // cubes:8's camera: the view and the screen it covers stay the same while the instances grow.
-Prepared prepareFixedViewCubes(const gpu::Device& device, int n, TlasBuilder tlas = TlasBuilder::Ploc) {
-  Prepared p{loadScene("cubes:" + std::to_string(n)), {}, nullptr};
+Scene fixedViewCubes(int n) {
+  Scene scene = loadScene("cubes:" + std::to_string(n));
   const float f = 8.0f / float(n);
-  for (Instance& i : p.scene.instances) i.objectToWorld = Mat3x4::scale({f, f, f}) * i.objectToWorld;
-  p.scene.camera = loadScene("cubes:8").camera;
+  for (Instance& i : scene.instances) i.objectToWorld = Mat3x4::scale({f, f, f}) * i.objectToWorld;
+  scene.camera = loadScene("cubes:8").camera;
+  return scene;
+}
+
+Prepared prepareFixedViewCubes(const gpu::Device& device, int n, TlasBuilder tlas = TlasBuilder::Ploc) {
+  Prepared p{fixedViewCubes(n), {}, nullptr};
   p.accel = buildSceneAccel(p.scene, {}, tlas);
   p.gpuScene = std::make_unique<GpuScene>(device, p.scene, p.accel);
   return p;
@@ -452,9 +457,11 @@ void workCounters(Session& s) {
        << "| scene | TLAS | nodes / ray | of which TLAS | instances / ray | triangles / ray | bytes / ray (nodes x 64 + triangles x 48) |\n"
        << "|---|---|---|---|---|---|---|\n";
   json rows = json::array();
+  // "cubes:40 fixed": the 64000 instances of the fixed-view scaling table, in cubes:8's view.
   for (auto [name, builder] : {std::pair{"cubes:8", TlasBuilder::Ploc}, std::pair{"cubes:16", TlasBuilder::Ploc},
+                               std::pair{"cubes:40 fixed", TlasBuilder::Ploc}, std::pair{"cubes:40 fixed", TlasBuilder::Lbvh},
                                std::pair{"atrium", TlasBuilder::Ploc}, std::pair{"atrium", TlasBuilder::Lbvh}}) {
-    const Scene scene = loadScene(name);
+    const Scene scene = std::string(name) == "cubes:40 fixed" ? fixedViewCubes(40) : loadScene(name);
     const SceneAccel accel = buildSceneAccel(scene, {}, builder);
     cpu::TraceCounters c;
     const uint32_t w = 640, h = 360;
