@@ -20,6 +20,7 @@ namespace {
 
 constexpr uint32_t kGroupSize = 64;             // RT_GROUP_SIZE
 constexpr uint64_t kProbeBytes = uint64_t{1} << 24;  // payload-stride probe binding
+constexpr uint64_t kOrderBytesPerSlot = 8;  // the ray sorts' two orders (RT_TRACE_ORDER, rtShadeOrder) in rtCounters
 
 constexpr const char* kIdentityResolve =
     "// rtwave: the identity resolve, used when the program declares none.\n"
@@ -147,8 +148,8 @@ Renderer::Renderer(const gpu::Device& device, const WavefrontProgram& program, G
   const uint64_t maxBuffer = device.limits().maxBufferSize;
   const uint64_t limit = std::min(binding, maxBuffer);
   // Bytes per pixel of each binding (the rays', the payloads', the frame's), and of the ray state in
-  // all, which also counts the ray sorts' two orders in the counters. The megakernel
-  // keeps its rays in registers: only the frame is per pixel.
+  // all, which also counts the ray sorts' orders. The megakernel keeps its rays in registers: only
+  // the frame is per pixel.
   const bool wavefront = program.mode() == ExecutionMode::Wavefront;
   const uint64_t raysPerPixel = uint64_t{2} * rpp * kRayStateBytes;
   const uint64_t payloadsPerPixel = uint64_t{2} * rpp * program.payloadStride();
@@ -156,7 +157,7 @@ Renderer::Renderer(const gpu::Device& device, const WavefrontProgram& program, G
   const uint64_t perPixel = wavefront ? std::max({raysPerPixel, payloadsPerPixel, framePerPixel}) : framePerPixel;
   uint64_t tile = std::min<uint64_t>(pixels, limit / perPixel);
   if (wavefront && target.maxRayStateBytes > 0)
-    tile = std::min<uint64_t>(tile, target.maxRayStateBytes / (raysPerPixel + payloadsPerPixel + uint64_t{8} * rpp));
+    tile = std::min<uint64_t>(tile, target.maxRayStateBytes / (raysPerPixel + payloadsPerPixel + kOrderBytesPerSlot * rpp));
   if (tile < pixels) tile = tile / kGroupSize * kGroupSize;
   if (tile == 0)
     throw Error("render target: one tile of 64 pixels needs more than the binding limit of " + std::to_string(limit) + " bytes" +
@@ -168,7 +169,7 @@ Renderer::Renderer(const gpu::Device& device, const WavefrontProgram& program, G
   rays_ = Buffer::create(device, uint64_t{2} * capacity_ * kRayStateBytes, WGPUBufferUsage_Storage | WGPUBufferUsage_CopySrc, "rays A/B");
   payloads_ = Buffer::create(device, uint64_t{2} * capacity_ * program.payloadStride(), WGPUBufferUsage_Storage, "payloads A/B");
   // The counter words, then the ray sorts' counts and cursors and the two orders of path rays.
-  counters_ = Buffer::create(device, (uint64_t{kCounterWords} + 2 * kSortBins + (wavefront ? 2 * uint64_t{capacity_} : 0)) * 4,
+  counters_ = Buffer::create(device, (uint64_t{kCounterWords} + 2 * kSortBins + (wavefront ? kOrderBytesPerSlot / 4 * capacity_ : 0)) * 4,
                              WGPUBufferUsage_Storage | WGPUBufferUsage_CopyDst | WGPUBufferUsage_CopySrc,
                              "ray counters");
   indirect_ = Buffer::create(device, 48, WGPUBufferUsage_Storage | WGPUBufferUsage_Indirect, "indirect arguments");
@@ -466,7 +467,7 @@ std::vector<Ray> Renderer::readRays(uint32_t buffer, uint32_t count, RayKind kin
 
 uint64_t Renderer::rayStateBytes() const noexcept {
   if (program_.mode() != ExecutionMode::Wavefront) return 0;
-  return rays_.size() + payloads_.size() + uint64_t{8} * capacity_;
+  return rays_.size() + payloads_.size() + kOrderBytesPerSlot * capacity_;
 }
 
 std::vector<Renderer::FrameTile> Renderer::frameTiles() const {

@@ -41,10 +41,10 @@ static_assert(sizeof(WavefrontParams) == 112);
 
 // struct RtRayState: a ray and, after TRACE, its hit, in one 64-byte line. (A 48-byte ray with the hit
 // kept apart, 112 instead of 128 bytes per slot, traced 6% slower on lavapipe, the ray and its hit in
-// two lines, and moves as many 32-byte sectors on a GPU; BENCHMARKS.md.)
+// two lines; on a GPU it would touch as many 32-byte sectors. BENCHMARKS.md.)
 inline constexpr uint32_t kRayStateBytes = 64;
 // Ray state a renderer keeps by default (rays, their sort orders and payloads): a frame whose rays
-// would need more is traced in tiles. 128 MB holds about 275k pixels of a path tracer's rays.
+// would need more is traced in tiles. 128 MB holds 320k pixels of the path tracer's rays (400 bytes each).
 inline constexpr uint64_t kDefaultRayStateBytes = 128'000'000;
 inline constexpr uint32_t kFrameWordsPerPixel = 13; // RT_FRAME_WORDS
 inline constexpr uint32_t kFrameOutputWord = 9;     // RT_FRAME_OUTPUT_WORD: the RGBA output floats
