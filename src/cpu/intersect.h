@@ -2,6 +2,7 @@
 // expressions in the same order, so both agree to the rounding the tests state.
 #pragma once
 
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -63,6 +64,17 @@ inline float intersectBox(const BoxRay& r, const float lo[3], const float hi[3],
     tFar = std::min(tFar, (farPlane - r.o[a]) * r.inv[a] * kBoxWiden);
   }
   return tNear <= tFar ? tNear : std::numeric_limits<float>::infinity();
+}
+
+// The order in which a wide node's hit children are visited: by this key, ascending. The entry
+// distance mapped to an unsigned integer of the same order, its low two bits replaced by the slot, so
+// one integer compare orders by (distance, slot) and distances within four ulps go by slot
+// (rtVisitKeys in src/trace/rt_scene.wgsl).
+static_assert(kBlasWidth == 4, "wideVisitKey keeps the slot in two bits");
+inline uint32_t wideVisitKey(float t, uint32_t slot) {
+  const uint32_t bits = std::bit_cast<uint32_t>(t);
+  const uint32_t ordered = bits >= 0x80000000u ? ~bits : bits | 0x80000000u;
+  return (ordered & ~3u) | slot;
 }
 
 // A ray prepared for the watertight triangle test: the axis permutation and shear of

@@ -44,12 +44,13 @@ class Traversal {
     if (c != nullptr) ++*c;
   }
 
-  // Descent into a wide node's children (TLAS and BLAS alike): those hit in order of entry distance
-  // (ties: the lower slot); the nearest becomes (cur, curCount), the others are pushed farthest first.
+  // Descent into a wide node's children (TLAS and BLAS alike): those hit in the order of their visit
+  // keys (wideVisitKey: entry distance, then slot); the first becomes (cur, curCount), the others are
+  // pushed last first.
   bool visitWide(const BvhWideNode& node, const BoxRay& boxRay, StackEntry* stack, int& sp, uint32_t& cur,
                  uint32_t& curCount) const {
     float hitT[kBlasWidth];
-    uint32_t hitSlot[kBlasWidth];
+    uint32_t hitKey[kBlasWidth];
     uint32_t hits = 0;
     for (uint32_t c = 0; c < kBlasWidth; ++c) {
       if (node.meta[c] == kWideEmpty) continue;
@@ -57,18 +58,22 @@ class Traversal {
       wideChildBounds(node, c, lo, hi);
       const float t = intersectBox(boxRay, lo, hi, best_.t);
       if (t == kInf) continue;
-      uint32_t k = hits++;  // insertion: a later slot goes after an equal distance
-      for (; k > 0 && hitT[k - 1] > t; --k) {
+      const uint32_t key = wideVisitKey(t, c);
+      uint32_t k = hits++;
+      for (; k > 0 && hitKey[k - 1] > key; --k) {
         hitT[k] = hitT[k - 1];
-        hitSlot[k] = hitSlot[k - 1];
+        hitKey[k] = hitKey[k - 1];
       }
       hitT[k] = t;
-      hitSlot[k] = c;
+      hitKey[k] = key;
     }
     if (hits == 0) return false;
-    for (uint32_t k = hits; k-- > 1;) stack[sp++] = {node.ref[hitSlot[k]], node.meta[hitSlot[k]], hitT[k]};
-    cur = node.ref[hitSlot[0]];
-    curCount = node.meta[hitSlot[0]];
+    for (uint32_t k = hits; k-- > 1;) {
+      const uint32_t slot = hitKey[k] & 3u;
+      stack[sp++] = {node.ref[slot], node.meta[slot], hitT[k]};
+    }
+    cur = node.ref[hitKey[0] & 3u];
+    curCount = node.meta[hitKey[0] & 3u];
     return true;
   }
 

@@ -215,37 +215,28 @@ fn rtTransformVector(m: mat3x4f, v: vec3f) -> vec3f {
                m[2].x * v.x + m[2].y * v.y + m[2].z * v.z);
 }
 
-// Orders entries i and j of a wide node's hits by (distance, slot), the CPU's order.
-struct RtWideHits {
-  t: array<f32, 4>,
-  child: array<u32, 4>,  // (ref << 4) | meta
-  slot: array<u32, 4>,
-}
-
-fn rtSortPair(h: ptr<function, RtWideHits>, i: u32, j: u32) {
-  let ti = (*h).t[i];
-  let tj = (*h).t[j];
-  if (tj < ti || (tj == ti && (*h).slot[j] < (*h).slot[i])) {
-    (*h).t[i] = tj;
-    (*h).t[j] = ti;
-    let c = (*h).child[i];
-    (*h).child[i] = (*h).child[j];
-    (*h).child[j] = c;
-    let k = (*h).slot[i];
-    (*h).slot[i] = (*h).slot[j];
-    (*h).slot[j] = k;
-  }
-}
-
 // One wide node (BvhWideNode, bvh_layout.h), TLAS or BLAS: each child's grid box decoded and tested
 // side by side (lane c of each vec4 is child c; the slab test of intersectBox in cpu/intersect.h, axis
 // by axis in the same order: the entry distance, or a miss when tNear > tFar within [tMin, tMax]);
-// the hits ordered by (entry distance, slot), or by slot with RT_ORDERED off. (Slot order for any-hit
-// queries, which saves the sort, measured no faster on the atrium's shadow rays.)
+// the hits ordered by their visit keys (rtVisitKeys), or by slot with RT_ORDERED off.
 struct RtWideVisit {
-  hits: RtWideHits,
+  keys: vec4u,      // sorted ascending; a key's low two bits are its slot, misses are RT_KEY_MISS
+  children: vec4u,  // by slot: (ref << 4) | meta
   count: u32,
-  t: vec4f,  // entry distance of each slot
+  t: vec4f,         // entry distance of each slot
+}
+
+const RT_KEY_MISS: u32 = 0xFFFFFFFFu;
+
+// The visit key of each slot: its entry distance mapped to an unsigned integer of the same order, the
+// low two bits replaced by the slot (wideVisitKey in cpu/intersect.h). One integer compare then
+// orders by (distance, slot); distances within four ulps go by slot.
+fn rtVisitKeys(t: vec4f, hit: vec4<bool>) -> vec4u {
+  let bits = bitcast<vec4u>(t);
+  let ordered = select(bits | vec4u(0x80000000u), ~bits, bits >= vec4u(0x80000000u));
+  let slots = vec4u(0u, 1u, 2u, 3u);
+  let keys = select(ordered & vec4u(~3u), vec4u(0u), vec4<bool>(!RT_ORDERED)) | slots;
+  return select(vec4u(RT_KEY_MISS), keys, hit);
 }
 
 fn rtVisitWide(row: u32, o: vec3f, inv: vec3f, tMin: f32, tMax: f32) -> RtWideVisit {
@@ -273,24 +264,23 @@ fn rtVisitWide(row: u32, o: vec3f, inv: vec3f, tMin: f32, tMax: f32) -> RtWideVi
     tFar = min(tFar, (farPlane - o[a]) * inv[a] * RT_BOX_WIDEN);
   }
   let hit = (tNear <= tFar) & (childMeta != vec4u(RT_WIDE_EMPTY));
-  // Sorted by (entry distance, slot) with a network of five compare-exchanges (misses last);
-  // unordered: slot order, hits first (the slot is the key).
-  var h = RtWideHits(array<f32, 4>(select(RT_FAR, tNear.x, hit.x), select(RT_FAR, tNear.y, hit.y),
-                                   select(RT_FAR, tNear.z, hit.z), select(RT_FAR, tNear.w, hit.w)),
-                     array<u32, 4>((r3.x << 4u) | childMeta.x, (r3.y << 4u) | childMeta.y,
-                                   (r3.z << 4u) | childMeta.z, (r3.w << 4u) | childMeta.w),
-                     array<u32, 4>(0u, 1u, 2u, 3u));
-  if (!RT_ORDERED) {
-    for (var c = 0u; c < 4u; c++) {
-      h.t[c] = select(RT_FAR, f32(c), hit[c]);  // the slot as the key
-    }
-  }
-  rtSortPair(&h, 0u, 1u);
-  rtSortPair(&h, 2u, 3u);
-  rtSortPair(&h, 0u, 2u);
-  rtSortPair(&h, 1u, 3u);
-  rtSortPair(&h, 1u, 2u);
-  return RtWideVisit(h, u32(hit.x) + u32(hit.y) + u32(hit.z) + u32(hit.w), tNear);
+  // A network of five compare-exchanges; misses sort last.
+  let k = rtVisitKeys(tNear, hit);
+  let a0 = min(k.x, k.y);
+  let a1 = max(k.x, k.y);
+  let a2 = min(k.z, k.w);
+  let a3 = max(k.z, k.w);
+  let b0 = min(a0, a2);
+  let b2 = max(a0, a2);
+  let b1 = min(a1, a3);
+  let b3 = max(a1, a3);
+  let sorted = vec4u(b0, min(b1, b2), max(b1, b2), b3);
+  return RtWideVisit(sorted, (r3 << vec4u(4u)) | childMeta, u32(hit.x) + u32(hit.y) + u32(hit.z) + u32(hit.w), tNear);
+}
+
+// The child of the i-th hit in visit order.
+fn rtVisitChild(v: RtWideVisit, i: u32) -> u32 {
+  return v.children[v.keys[i] & 3u];
 }
 
 // The traversal stacks: module-scope, so that they are zeroed once per invocation (WGSL zeroes every
@@ -307,23 +297,23 @@ var<private> rtBlasStackT: array<f32, RT_STACK>;
 fn rtPushWide(v: RtWideVisit, anyHit: bool, stackChild: ptr<private, array<u32, RT_STACK>>,
               stackT: ptr<private, array<f32, RT_STACK>>, sp: ptr<function, u32>) {
   if (v.count > 3u && *sp < RT_STACK) {
-    (*stackChild)[*sp] = v.hits.child[3];
+    (*stackChild)[*sp] = rtVisitChild(v, 3u);
     if (!anyHit) {
-      (*stackT)[*sp] = v.t[v.hits.slot[3]];
+      (*stackT)[*sp] = v.t[v.keys[3] & 3u];
     }
     *sp += 1u;
   }
   if (v.count > 2u && *sp < RT_STACK) {
-    (*stackChild)[*sp] = v.hits.child[2];
+    (*stackChild)[*sp] = rtVisitChild(v, 2u);
     if (!anyHit) {
-      (*stackT)[*sp] = v.t[v.hits.slot[2]];
+      (*stackT)[*sp] = v.t[v.keys[2] & 3u];
     }
     *sp += 1u;
   }
   if (v.count > 1u && *sp < RT_STACK) {
-    (*stackChild)[*sp] = v.hits.child[1];
+    (*stackChild)[*sp] = rtVisitChild(v, 1u);
     if (!anyHit) {
-      (*stackT)[*sp] = v.t[v.hits.slot[1]];
+      (*stackT)[*sp] = v.t[v.keys[1] & 3u];
     }
     *sp += 1u;
   }
@@ -365,8 +355,8 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
       let v = rtVisitWide(rtScene.blasRow + cur * 4u, o, inv, ray.tMin, (*best).t);
       if (v.count > 0u) {
         rtPushWide(v, anyHit, &rtBlasStackChild, &rtBlasStackT, &sp);
-        cur = v.hits.child[0] >> 4u;
-        curCount = v.hits.child[0] & 15u;
+        cur = rtVisitChild(v, 0u) >> 4u;
+        curCount = rtVisitChild(v, 0u) & 15u;
         descended = true;
       }
     }
@@ -408,8 +398,8 @@ fn rtTraverse(ray: RtRayDesc, anyHit: bool) -> RtHitRecord {
       let v = rtVisitWide(rtScene.tlasWideRow + cur * 4u, ray.origin, inv, ray.tMin, best.t);
       if (v.count > 0u) {
         rtPushWide(v, anyHit, &rtTlasStackChild, &rtTlasStackT, &sp);
-        cur = v.hits.child[0] >> 4u;
-        curCount = v.hits.child[0] & 15u;
+        cur = rtVisitChild(v, 0u) >> 4u;
+        curCount = rtVisitChild(v, 0u) & 15u;
         descended = true;
       }
     }

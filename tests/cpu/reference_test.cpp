@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <thread>
 
@@ -213,6 +215,28 @@ TEST(Watertight, ExactlyOnEdgesAndCornersAllHit) {
       }
   }
   EXPECT_EQ(misses, 0u) << "of " << rays << " rays";
+}
+
+// The visit order of a wide node's children: by entry distance across the whole float line (negative
+// distances come from rays with tMin < 0), -0 just before +0, and by slot within four ulps.
+TEST(WideVisitKey, OrdersByDistanceThenSlot) {
+  std::vector<float> ts = {-3.0e38f, -1e6f, -2.5f, -1.0f, -1e-30f, -0.0f, 0.0f, 1e-38f, 1e-30f, 0.5f, 1.0f, 2.5f, 1e6f, 3.0e38f};
+  for (float t = -100.0f; t <= 100.0f; t += 0.37f) ts.push_back(t);
+  std::sort(ts.begin(), ts.end(), [](float a, float b) { return a < b || (a == b && std::signbit(a) && !std::signbit(b)); });
+  for (size_t i = 0; i < ts.size(); ++i) {
+    for (uint32_t slot = 0; slot < 4; ++slot) {
+      const uint32_t key = cpu::wideVisitKey(ts[i], slot);
+      EXPECT_EQ(key & 3u, slot);
+      EXPECT_EQ(key >> 2, cpu::wideVisitKey(ts[i], 0) >> 2) << ts[i];
+      if (slot > 0) EXPECT_GT(key, cpu::wideVisitKey(ts[i], slot - 1));
+    }
+    if (i == 0) continue;
+    // Far enough apart to differ above the slot bits: the nearer goes first whatever the slots.
+    if (std::abs(double(ts[i]) - ts[i - 1]) > 4 * (std::nextafter(std::abs(ts[i]), 3.4e38f) - std::abs(ts[i])))
+      EXPECT_LT(cpu::wideVisitKey(ts[i - 1], 3), cpu::wideVisitKey(ts[i], 0)) << ts[i - 1] << " before " << ts[i];
+    EXPECT_LE(cpu::wideVisitKey(ts[i - 1], 0), cpu::wideVisitKey(ts[i], 0)) << ts[i - 1] << " before " << ts[i];
+  }
+  EXPECT_LT(cpu::wideVisitKey(-0.0f, 3), cpu::wideVisitKey(0.0f, 0));
 }
 
 }  // namespace
