@@ -180,7 +180,8 @@ void buildPlocTree(TlasBuild& t) {
   t.height = clusters[0].height;
 }
 
-// Wide node k over binary node k's children, an inner child replaced by its two (tlasWiden on the GPU).
+// Wide node k over binary node k's children, an inner child replaced by its two, then free slots
+// filled by opening the largest inner slots (tlasWiden on the GPU).
 void widen(TlasBuild& t) {
   t.wideNodes.resize(t.nodes.size());
   for (size_t k = 0; k < t.nodes.size(); ++k) {
@@ -206,6 +207,32 @@ void widen(TlasBuild& t) {
       } else {
         add(node, side);
       }
+    }
+    // Slots left over (a child was an instance) go to the inner slot of largest surface area, which
+    // gives way to its two children at the end, until the node is full or holds instances only. Every
+    // inner slot still lies two levels down or more, so the stack bound of kMaxTlasDepth holds.
+    while (slots < kBlasWidth) {
+      uint32_t open = kBlasWidth;
+      float largest = 0;
+      for (uint32_t c = 0; c < slots; ++c) {
+        if (meta[c] != 0) continue;
+        const float lo[3] = {boxes[c].lo.x, boxes[c].lo.y, boxes[c].lo.z}, hi[3] = {boxes[c].hi.x, boxes[c].hi.y, boxes[c].hi.z};
+        const float cost = plocCost(lo, hi);
+        if (open == kBlasWidth || cost > largest) {
+          open = c;
+          largest = cost;
+        }
+      }
+      if (open == kBlasWidth) break;
+      const BvhNode& inner = t.nodes[refs[open]];
+      for (uint32_t c = open; c + 1 < slots; ++c) {
+        boxes[c] = boxes[c + 1];
+        meta[c] = meta[c + 1];
+        refs[c] = refs[c + 1];
+      }
+      --slots;
+      add(inner, 0);
+      add(inner, 1);
     }
     for (uint32_t c = slots; c < kBlasWidth; ++c) {
       meta[c] = kWideEmpty;

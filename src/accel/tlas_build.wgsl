@@ -693,6 +693,37 @@ fn tlasWiden(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups)
       addSlot(&slots, row);
     }
   }
+  // Free slots go to the inner slot of largest surface area, which gives way to its two children at
+  // the end (widen in tlas.cpp).
+  loop {
+    if (slots.count >= 4u) {
+      break;
+    }
+    var open = 4u;
+    var largest = 0.0;
+    for (var c = 0u; c < slots.count; c++) {
+      if (slots.kind[c] == 0u) {
+        let cost = plocCost(slots.lo[c], slots.hi[c]);
+        if (open == 4u || cost > largest) {
+          open = c;
+          largest = cost;
+        }
+      }
+    }
+    if (open == 4u) {
+      break;
+    }
+    let inner = slots.child[open];
+    for (var c = open; c + 1u < slots.count; c++) {
+      slots.lo[c] = slots.lo[c + 1u];
+      slots.hi[c] = slots.hi[c + 1u];
+      slots.kind[c] = slots.kind[c + 1u];
+      slots.child[c] = slots.child[c + 1u];
+    }
+    slots.count -= 1u;
+    addSlot(&slots, inner * 4u);
+    addSlot(&slots, inner * 4u + 2u);
+  }
   var allLo = vec3f(0.0);
   var allHi = vec3f(0.0);
   if (slots.count > 0u) {

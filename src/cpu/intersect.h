@@ -52,10 +52,10 @@ inline BoxRay prepareBoxRay(const Vec3& o, const Vec3& d, float tMin) {
 // box the ray touches (Ize, "Robust BVH Ray Traversal", JCGT 2013).
 inline constexpr float kBoxWiden = 1.0000003576f;
 
-// Entry distance into the box, or +inf when the ray misses it within [tMin, tMax]. Each axis takes
-// its near and far planes by the direction's sign (not min/max of both), so an inverted (empty) box
-// is always missed.
-inline float intersectBox(const BoxRay& r, const float lo[3], const float hi[3], float tMax) {
+// Entry distance into the box, or +inf when the ray misses it within [tMin, tMax]; `exit` gets the
+// (widened) exit distance. Each axis takes its near and far planes by the direction's sign (not
+// min/max of both), so an inverted (empty) box is always missed.
+inline float intersectBox(const BoxRay& r, const float lo[3], const float hi[3], float tMax, float& exit) {
   float tNear = r.tMin, tFar = tMax;
   for (int a = 0; a < 3; ++a) {
     const bool positive = r.inv[a] >= 0;
@@ -63,18 +63,27 @@ inline float intersectBox(const BoxRay& r, const float lo[3], const float hi[3],
     tNear = std::max(tNear, (nearPlane - r.o[a]) * r.inv[a]);
     tFar = std::min(tFar, (farPlane - r.o[a]) * r.inv[a] * kBoxWiden);
   }
+  exit = tFar;
   return tNear <= tFar ? tNear : std::numeric_limits<float>::infinity();
 }
 
-// The order in which a wide node's hit children are visited: by this key, ascending. The entry
-// distance mapped to an unsigned integer of the same order, its low two bits replaced by the slot, so
-// one integer compare orders by (distance, slot) and distances within four ulps go by slot
+// The order in which a wide node's hit children are visited: by this key, ascending. Nearest entry
+// distance first; ties go by slot, except for closest-hit queries among boxes the ray starts in (entry
+// distance tMin), which go by exit distance: a large box around the ray's origin (an enclosing mesh)
+// then waits behind the small ones in front, whose hits cull it. A distance is mapped to an unsigned
+// integer of the same order; bit 31 is clear for a box the ray starts in, bits 2..30 hold the top of
+// the mapped entry (or exit) distance, bits 0..1 the slot, so distances within eight ulps go by slot
 // (rtVisitKeys in src/trace/rt_scene.wgsl).
 static_assert(kBlasWidth == 4, "wideVisitKey keeps the slot in two bits");
-inline uint32_t wideVisitKey(float t, uint32_t slot) {
+inline uint32_t orderedBits(float t) {
   const uint32_t bits = std::bit_cast<uint32_t>(t);
-  const uint32_t ordered = bits >= 0x80000000u ? ~bits : bits | 0x80000000u;
-  return (ordered & ~3u) | slot;
+  return bits >= 0x80000000u ? ~bits : bits | 0x80000000u;
+}
+
+inline uint32_t wideVisitKey(bool anyHit, float tMin, float entry, float exit, uint32_t slot) {
+  const bool startsIn = entry <= tMin;
+  const uint32_t rank = (startsIn && !anyHit) ? orderedBits(exit) : orderedBits(entry);
+  return (startsIn ? 0u : 0x80000000u) | ((rank >> 1) & 0x7FFFFFFCu) | slot;
 }
 
 // A ray prepared for the watertight triangle test: the axis permutation and shear of

@@ -45,8 +45,8 @@ class Traversal {
   }
 
   // Descent into a wide node's children (TLAS and BLAS alike): those hit in the order of their visit
-  // keys (wideVisitKey: entry distance, then slot); the first becomes (cur, curCount), the others are
-  // pushed last first.
+  // keys (wideVisitKey: nearest entry first); the first becomes (cur, curCount), the others are pushed
+  // last first, each with its entry distance.
   bool visitWide(const BvhWideNode& node, const BoxRay& boxRay, StackEntry* stack, int& sp, uint32_t& cur,
                  uint32_t& curCount) const {
     float hitT[kBlasWidth];
@@ -56,9 +56,10 @@ class Traversal {
       if (node.meta[c] == kWideEmpty) continue;
       float lo[3], hi[3];
       wideChildBounds(node, c, lo, hi);
-      const float t = intersectBox(boxRay, lo, hi, best_.t);
+      float exit;
+      const float t = intersectBox(boxRay, lo, hi, best_.t, exit);
       if (t == kInf) continue;
-      const uint32_t key = wideVisitKey(t, c);
+      const uint32_t key = wideVisitKey(AnyHit, boxRay.tMin, t, exit, c);
       uint32_t k = hits++;
       for (; k > 0 && hitKey[k - 1] > key; --k) {
         hitT[k] = hitT[k - 1];

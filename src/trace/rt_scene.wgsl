@@ -228,18 +228,24 @@ struct RtWideVisit {
 
 const RT_KEY_MISS: u32 = 0xFFFFFFFFu;
 
-// The visit key of each slot: its entry distance mapped to an unsigned integer of the same order, the
-// low two bits replaced by the slot (wideVisitKey in cpu/intersect.h). One integer compare then
-// orders by (distance, slot); distances within four ulps go by slot.
-fn rtVisitKeys(t: vec4f, hit: vec4<bool>) -> vec4u {
+// The visit key of each slot (wideVisitKey in cpu/intersect.h): nearest entry first; ties by slot,
+// except for closest-hit queries among boxes the ray starts in, which go by exit distance. Bit 31 is
+// clear for a box the ray starts in, bits 2..30 hold the top of the distance mapped to an unsigned
+// integer of the same order, bits 0..1 the slot. With RT_ORDERED off, the slot alone.
+fn rtOrderedBits(t: vec4f) -> vec4u {
   let bits = bitcast<vec4u>(t);
-  let ordered = select(bits | vec4u(0x80000000u), ~bits, bits >= vec4u(0x80000000u));
-  let slots = vec4u(0u, 1u, 2u, 3u);
-  let keys = select(ordered & vec4u(~3u), vec4u(0u), vec4<bool>(!RT_ORDERED)) | slots;
+  return select(bits | vec4u(0x80000000u), ~bits, bits >= vec4u(0x80000000u));
+}
+
+fn rtVisitKeys(anyHit: bool, tMin: f32, entry: vec4f, exit: vec4f, hit: vec4<bool>) -> vec4u {
+  let startsIn = entry <= vec4f(tMin);
+  let rank = rtOrderedBits(select(entry, exit, startsIn & vec4<bool>(!anyHit)));
+  let ordered = select(vec4u(0x80000000u), vec4u(0u), startsIn) | ((rank >> vec4u(1u)) & vec4u(0x7FFFFFFCu));
+  let keys = select(ordered, vec4u(0u), vec4<bool>(!RT_ORDERED)) | vec4u(0u, 1u, 2u, 3u);
   return select(vec4u(RT_KEY_MISS), keys, hit);
 }
 
-fn rtVisitWide(row: u32, o: vec3f, inv: vec3f, tMin: f32, tMax: f32) -> RtWideVisit {
+fn rtVisitWide(row: u32, o: vec3f, inv: vec3f, tMin: f32, tMax: f32, anyHit: bool) -> RtWideVisit {
   let r0 = rtAccel[row];
   let r1 = rtAccel[row + 1u];
   let r2 = rtAccel[row + 2u];
@@ -265,7 +271,7 @@ fn rtVisitWide(row: u32, o: vec3f, inv: vec3f, tMin: f32, tMax: f32) -> RtWideVi
   }
   let hit = (tNear <= tFar) & (childMeta != vec4u(RT_WIDE_EMPTY));
   // A network of five compare-exchanges; misses sort last.
-  let k = rtVisitKeys(tNear, hit);
+  let k = rtVisitKeys(anyHit, tMin, tNear, tFar, hit);
   let a0 = min(k.x, k.y);
   let a1 = max(k.x, k.y);
   let a2 = min(k.z, k.w);
@@ -352,7 +358,7 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
         }
       }
     } else {
-      let v = rtVisitWide(rtScene.blasRow + cur * 4u, o, inv, ray.tMin, (*best).t);
+      let v = rtVisitWide(rtScene.blasRow + cur * 4u, o, inv, ray.tMin, (*best).t, anyHit);
       if (v.count > 0u) {
         rtPushWide(v, anyHit, &rtBlasStackChild, &rtBlasStackT, &sp);
         cur = rtVisitChild(v, 0u) >> 4u;
@@ -395,7 +401,7 @@ fn rtTraverse(ray: RtRayDesc, anyHit: bool) -> RtHitRecord {
         return best;
       }
     } else {
-      let v = rtVisitWide(rtScene.tlasWideRow + cur * 4u, ray.origin, inv, ray.tMin, best.t);
+      let v = rtVisitWide(rtScene.tlasWideRow + cur * 4u, ray.origin, inv, ray.tMin, best.t, anyHit);
       if (v.count > 0u) {
         rtPushWide(v, anyHit, &rtTlasStackChild, &rtTlasStackT, &sp);
         cur = rtVisitChild(v, 0u) >> 4u;

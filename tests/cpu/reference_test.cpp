@@ -217,26 +217,39 @@ TEST(Watertight, ExactlyOnEdgesAndCornersAllHit) {
   EXPECT_EQ(misses, 0u) << "of " << rays << " rays";
 }
 
-// The visit order of a wide node's children: by entry distance across the whole float line (negative
-// distances come from rays with tMin < 0), -0 just before +0, and by slot within four ulps.
-TEST(WideVisitKey, OrdersByDistanceThenSlot) {
+// The visit order of a wide node's children: nearest entry first across the whole float line
+// (negative distances come from rays with tMin < 0, -0 just before +0), by slot within eight ulps; the
+// boxes a ray starts in (entry == tMin) first, among them closest-hit queries by exit distance.
+TEST(WideVisitKey, NearestEntryFirstThenExitOrSlot) {
   std::vector<float> ts = {-3.0e38f, -1e6f, -2.5f, -1.0f, -1e-30f, -0.0f, 0.0f, 1e-38f, 1e-30f, 0.5f, 1.0f, 2.5f, 1e6f, 3.0e38f};
   for (float t = -100.0f; t <= 100.0f; t += 0.37f) ts.push_back(t);
   std::sort(ts.begin(), ts.end(), [](float a, float b) { return a < b || (a == b && std::signbit(a) && !std::signbit(b)); });
-  for (size_t i = 0; i < ts.size(); ++i) {
-    for (uint32_t slot = 0; slot < 4; ++slot) {
-      const uint32_t key = cpu::wideVisitKey(ts[i], slot);
-      EXPECT_EQ(key & 3u, slot);
-      EXPECT_EQ(key >> 2, cpu::wideVisitKey(ts[i], 0) >> 2) << ts[i];
-      if (slot > 0) EXPECT_GT(key, cpu::wideVisitKey(ts[i], slot - 1));
+  const float tMin = -3.4e38f;  // below every entry: the ray starts in none of the boxes
+  auto eightUlpsApart = [](float a, float b) {
+    return std::abs(double(b) - a) > 8 * double(std::nextafter(std::abs(b), 3.4e38f) - std::abs(b));
+  };
+  for (bool anyHit : {false, true}) {
+    for (size_t i = 0; i < ts.size(); ++i) {
+      for (uint32_t slot = 0; slot < 4; ++slot) {
+        const uint32_t key = cpu::wideVisitKey(anyHit, tMin, ts[i], 3e38f, slot);
+        EXPECT_EQ(key & 3u, slot);
+        EXPECT_EQ(key, cpu::wideVisitKey(anyHit, tMin, ts[i], ts[i], slot)) << "the exit decides only where the ray starts in";
+        if (slot > 0) EXPECT_GT(key, cpu::wideVisitKey(anyHit, tMin, ts[i], 3e38f, slot - 1));
+      }
+      if (i == 0) continue;
+      const uint32_t before = cpu::wideVisitKey(anyHit, tMin, ts[i - 1], 1.0f, 0), after = cpu::wideVisitKey(anyHit, tMin, ts[i], 1.0f, 0);
+      EXPECT_LE(before, after) << ts[i - 1] << " before " << ts[i];
+      if (eightUlpsApart(ts[i - 1], ts[i]))
+        EXPECT_LT(cpu::wideVisitKey(anyHit, tMin, ts[i - 1], 1.0f, 3), after) << ts[i - 1] << " before " << ts[i];
     }
-    if (i == 0) continue;
-    // Far enough apart to differ above the slot bits: the nearer goes first whatever the slots.
-    if (std::abs(double(ts[i]) - ts[i - 1]) > 4 * (std::nextafter(std::abs(ts[i]), 3.4e38f) - std::abs(ts[i])))
-      EXPECT_LT(cpu::wideVisitKey(ts[i - 1], 3), cpu::wideVisitKey(ts[i], 0)) << ts[i - 1] << " before " << ts[i];
-    EXPECT_LE(cpu::wideVisitKey(ts[i - 1], 0), cpu::wideVisitKey(ts[i], 0)) << ts[i - 1] << " before " << ts[i];
+    // Boxes the ray starts in come first, whatever their exit.
+    for (float start : {-1.0f, 0.0f, 2.0f})
+      EXPECT_LT(cpu::wideVisitKey(anyHit, start, start, 1e30f, 3), cpu::wideVisitKey(anyHit, start, std::nextafter(start, 1e30f), 1.0f, 0));
   }
-  EXPECT_LT(cpu::wideVisitKey(-0.0f, 3), cpu::wideVisitKey(0.0f, 0));
+  // Among those, closest-hit queries take the nearer exit first and any-hit queries the lower slot.
+  EXPECT_LT(cpu::wideVisitKey(false, 0.0f, 0.0f, 1.0f, 3), cpu::wideVisitKey(false, 0.0f, 0.0f, 100.0f, 0));
+  EXPECT_GT(cpu::wideVisitKey(true, 0.0f, 0.0f, 1.0f, 3), cpu::wideVisitKey(true, 0.0f, 0.0f, 100.0f, 0));
+  EXPECT_LT(cpu::wideVisitKey(false, 0.0f, -0.0f, 1.0f, 3), cpu::wideVisitKey(false, 0.0f, 1e-30f, 1.0f, 0));
 }
 
 }  // namespace

@@ -14,8 +14,9 @@
 // with count 1 the instance `ref`, with ref kEmptyChild nothing. One instance gives one root whose
 // right child is empty (the single-instance LBVH still has paddedCount = 1 and depth 0).
 // The traversal reads the tree widened: wide node k holds binary node k's children, an inner child
-// replaced by its own two (so every other level is skipped), in the BLAS's quantized BvhWideNode
-// (meta 0: wide node `ref`, 1: instance `ref`); only the nodes at even depths are ever reached.
+// replaced by its own two (so every other level is skipped), and slots still free (where a child was
+// an instance) filled by opening the inner slot of largest surface area, in the BLAS's quantized
+// BvhWideNode (meta 0: wide node `ref`, 1: instance `ref`). Only some nodes' wide forms are reached.
 #pragma once
 
 #include <cstdint>
