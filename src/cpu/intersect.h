@@ -75,8 +75,9 @@ inline float intersectBox(const BoxRay& r, const float lo[3], const float hi[3],
 // the mapped entry (or exit) distance, bits 0..1 the slot, so distances within eight ulps go by slot
 // (rtVisitKeys in src/trace/rt_scene.wgsl).
 static_assert(kBlasWidth == 4, "wideVisitKey keeps the slot in two bits");
+// -0 as +0: they compare equal, and a GPU may make either (lavapipe ignores the sign of zero).
 inline uint32_t orderedBits(float t) {
-  const uint32_t bits = std::bit_cast<uint32_t>(t);
+  const uint32_t bits = t == 0.0f ? 0u : std::bit_cast<uint32_t>(t);
   return bits >= 0x80000000u ? ~bits : bits | 0x80000000u;
 }
 

@@ -233,7 +233,7 @@ const RT_KEY_MISS: u32 = 0xFFFFFFFFu;
 // clear for a box the ray starts in, bits 2..30 hold the top of the distance mapped to an unsigned
 // integer of the same order, bits 0..1 the slot. With RT_ORDERED off, the slot alone.
 fn rtOrderedBits(t: vec4f) -> vec4u {
-  let bits = bitcast<vec4u>(t);
+  let bits = select(bitcast<vec4u>(t), vec4u(0u), bitcast<vec4u>(t) == vec4u(0x80000000u));  // -0 as +0
   return select(bits | vec4u(0x80000000u), ~bits, bits >= vec4u(0x80000000u));
 }
 

@@ -218,8 +218,9 @@ TEST(Watertight, ExactlyOnEdgesAndCornersAllHit) {
 }
 
 // The visit order of a wide node's children: nearest entry first across the whole float line
-// (negative distances come from rays with tMin < 0, -0 just before +0), by slot within eight ulps; the
-// boxes a ray starts in (entry == tMin) first, among them closest-hit queries by exit distance.
+// (negative distances come from rays with tMin < 0; -0 and +0 alike, since a GPU may make either), by
+// slot within eight ulps; the boxes a ray starts in (entry == tMin) first, among them closest-hit
+// queries by exit distance.
 TEST(WideVisitKey, NearestEntryFirstThenExitOrSlot) {
   std::vector<float> ts = {-3.0e38f, -1e6f, -2.5f, -1.0f, -1e-30f, -0.0f, 0.0f, 1e-38f, 1e-30f, 0.5f, 1.0f, 2.5f, 1e6f, 3.0e38f};
   for (float t = -100.0f; t <= 100.0f; t += 0.37f) ts.push_back(t);
@@ -250,6 +251,11 @@ TEST(WideVisitKey, NearestEntryFirstThenExitOrSlot) {
   EXPECT_LT(cpu::wideVisitKey(false, 0.0f, 0.0f, 1.0f, 3), cpu::wideVisitKey(false, 0.0f, 0.0f, 100.0f, 0));
   EXPECT_GT(cpu::wideVisitKey(true, 0.0f, 0.0f, 1.0f, 3), cpu::wideVisitKey(true, 0.0f, 0.0f, 100.0f, 0));
   EXPECT_LT(cpu::wideVisitKey(false, 0.0f, -0.0f, 1.0f, 3), cpu::wideVisitKey(false, 0.0f, 1e-30f, 1.0f, 0));
+  for (bool anyHit : {false, true})
+    for (uint32_t slot = 0; slot < 4; ++slot) {
+      EXPECT_EQ(cpu::wideVisitKey(anyHit, -1.0f, -0.0f, 1.0f, slot), cpu::wideVisitKey(anyHit, -1.0f, 0.0f, 1.0f, slot));
+      EXPECT_EQ(cpu::wideVisitKey(false, 0.0f, 0.0f, -0.0f, slot), cpu::wideVisitKey(false, 0.0f, 0.0f, 0.0f, slot));
+    }
 }
 
 }  // namespace
