@@ -453,9 +453,11 @@ void rayState(Session& s) {
 
 // 4. Per-ray work of the same traversal (the CPU twin visits exactly what the GPU does).
 void workCounters(Session& s) {
-  s.md << "## Per-ray work (primary rays, 640x360; the CPU twin of the GPU traversal, identical hits)\n\n"
-       << "| scene | TLAS | nodes / ray | of which TLAS | instances / ray | triangles / ray | bytes / ray (nodes x 64 + triangles x 48) |\n"
-       << "|---|---|---|---|---|---|---|\n";
+  s.md << "## Per-ray work (640x360; the CPU twin of the GPU traversal, identical hits)\n\n"
+       << "Primary rays, and a shadow ray (any hit) towards the sun from each primary hit, starting 1e-3 along it.\n\n"
+       << "| scene | TLAS | nodes / ray | of which TLAS | instances / ray | triangles / ray | bytes / ray (nodes x 64 + triangles x 48) "
+          "| shadow: nodes / ray | shadow: triangles / ray |\n"
+       << "|---|---|---|---|---|---|---|---|---|\n";
   json rows = json::array();
   // "cubes:40 fixed": the 64000 instances of the fixed-view scaling table, in cubes:8's view.
   for (auto [name, builder] : {std::pair{"cubes:8", TlasBuilder::Ploc}, std::pair{"cubes:16", TlasBuilder::Ploc},
@@ -463,16 +465,29 @@ void workCounters(Session& s) {
                                std::pair{"atrium", TlasBuilder::Ploc}, std::pair{"atrium", TlasBuilder::Lbvh}}) {
     const Scene scene = std::string(name) == "cubes:40 fixed" ? fixedViewCubes(40) : loadScene(name);
     const SceneAccel accel = buildSceneAccel(scene, {}, builder);
-    cpu::TraceCounters c;
+    cpu::TraceCounters c, shadow;
+    const Vec3 toSun = normalize(scene.sun.direction);
+    uint64_t shadowRays = 0;
     const uint32_t w = 640, h = 360;
     for (uint32_t y = 0; y < h; ++y)
-      for (uint32_t x = 0; x < w; ++x) cpu::traceClosest(accel, primaryRay(scene.camera, x, y, w, h), 0xFF, &c);
+      for (uint32_t x = 0; x < w; ++x) {
+        const Ray ray = primaryRay(scene.camera, x, y, w, h);
+        const cpu::Hit hit = cpu::traceClosest(accel, ray, 0xFF, &c);
+        if (!hit.hit()) continue;
+        Ray toward;
+        toward.origin = ray.origin + ray.direction * hit.t + toSun * 1e-3f;
+        toward.direction = toSun;
+        cpu::traceAny(accel, toward, 0xFF, &shadow);
+        ++shadowRays;
+      }
     const double rays = double(w) * h, nodes = c.nodes / rays, tris = c.triangles / rays;
     const double tlasNodes = c.tlasNodes / rays, instances = c.instances / rays;
+    const double sRays = double(std::max<uint64_t>(shadowRays, 1)), sNodes = shadow.nodes / sRays, sTris = shadow.triangles / sRays;
     s.md << "| " << name << " | " << tlasBuilderName(builder) << " | " << fmt("%.1f", nodes) << " | " << fmt("%.1f", tlasNodes) << " | " << fmt("%.1f", instances) << " | "
-         << fmt("%.1f", tris) << " | " << fmt("%.0f", nodes * 64 + tris * 48) << " |\n";
+         << fmt("%.1f", tris) << " | " << fmt("%.0f", nodes * 64 + tris * 48) << " | " << fmt("%.1f", sNodes) << " | " << fmt("%.1f", sTris) << " |\n";
     rows.push_back({{"scene", name}, {"tlas", tlasBuilderName(builder)}, {"nodes_per_ray", nodes}, {"tlas_nodes_per_ray", tlasNodes},
-                    {"instances_per_ray", instances}, {"triangles_per_ray", tris}});
+                    {"instances_per_ray", instances}, {"triangles_per_ray", tris}, {"shadow_rays", shadowRays},
+                    {"shadow_nodes_per_ray", sNodes}, {"shadow_triangles_per_ray", sTris}});
   }
   s.md << "\n";
   s.results["work"] = rows;
