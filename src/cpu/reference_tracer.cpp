@@ -22,7 +22,7 @@ class Traversal {
 
   Hit run() {
     const BoxRay boxRay = prepareBoxRay(ray_.origin, ray_.direction, ray_.tMin);
-    StackEntry stack[kMaxTlasDepth];
+    StackEntry stack[kTlasStackEntries];
     int sp = 0;
     uint32_t cur = 0, curCount = 0;  // the root node
     for (;;) {

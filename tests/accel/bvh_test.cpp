@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numeric>
 
 #include "rtwave/accel/scene_accel.h"
@@ -212,6 +213,18 @@ TEST(Tlas, PlocHeightStaysWithinTheStacks) {
     expectValidTlasTree(t);
     EXPECT_LE(t.height, kMaxTlasDepth) << n;
     EXPECT_GE(t.height, kMaxTlasDepth - uint32_t(std::ceil(std::log2(double(n))))) << n << ": the input is meant to reach the cap";
+    // The widened tree's worst stack: a wide node pushes all its slots but one, on every path.
+    std::function<uint32_t(uint32_t)> worstStack = [&](uint32_t w) {
+      const BvhWideNode& node = t.wideNodes[w];
+      uint32_t slots = 0, below = 0;
+      for (uint32_t c = 0; c < kBlasWidth; ++c) {
+        if (node.meta[c] == kWideEmpty) continue;
+        ++slots;
+        if (node.meta[c] == 0) below = std::max(below, worstStack(node.ref[c]));
+      }
+      return (slots > 0 ? slots - 1 : 0) + below;
+    };
+    EXPECT_LE(worstStack(0), kTlasStackEntries) << n;
   }
 }
 

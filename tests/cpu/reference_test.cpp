@@ -235,13 +235,16 @@ TEST(WideVisitKey, NearestEntryFirstThenExitOrSlot) {
         const uint32_t key = cpu::wideVisitKey(anyHit, tMin, ts[i], 3e38f, slot);
         EXPECT_EQ(key & 3u, slot);
         EXPECT_EQ(key, cpu::wideVisitKey(anyHit, tMin, ts[i], ts[i], slot)) << "the exit decides only where the ray starts in";
-        if (slot > 0) EXPECT_GT(key, cpu::wideVisitKey(anyHit, tMin, ts[i], 3e38f, slot - 1));
+        if (slot > 0) {
+        EXPECT_GT(key, cpu::wideVisitKey(anyHit, tMin, ts[i], 3e38f, slot - 1));
+      }
       }
       if (i == 0) continue;
       const uint32_t before = cpu::wideVisitKey(anyHit, tMin, ts[i - 1], 1.0f, 0), after = cpu::wideVisitKey(anyHit, tMin, ts[i], 1.0f, 0);
       EXPECT_LE(before, after) << ts[i - 1] << " before " << ts[i];
-      if (eightUlpsApart(ts[i - 1], ts[i]))
+      if (eightUlpsApart(ts[i - 1], ts[i])) {
         EXPECT_LT(cpu::wideVisitKey(anyHit, tMin, ts[i - 1], 1.0f, 3), after) << ts[i - 1] << " before " << ts[i];
+      }
     }
     // Boxes the ray starts in come first, whatever their exit.
     for (float start : {-1.0f, 0.0f, 2.0f})

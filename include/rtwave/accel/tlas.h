@@ -40,6 +40,10 @@ inline constexpr uint32_t kPlocRadius = 8;
 // kMaxTlasDepth - ceil(log2(n)) and, when no pair is left within that, pairs the remaining clusters in
 // order, so no input makes a deeper tree.
 inline constexpr uint32_t kMaxTlasDepth = 42;
+// The most entries a TLAS traversal keeps pushed: 3 per wide node on a path, each of which descends two
+// binary levels or more. The GPU's stacks hold RT_STACK = 64 (rt_scene.wgsl).
+inline constexpr uint32_t kTlasStackEntries = 3 * ((kMaxTlasDepth + 1) / 2);
+static_assert(kTlasStackEntries <= 64, "the TLAS stack bound exceeds RT_STACK in rt_scene.wgsl");
 
 enum class TlasBuilder : uint32_t { Ploc = 0, Lbvh = 1 };
 
