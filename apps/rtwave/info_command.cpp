@@ -1,5 +1,7 @@
 // rtwave info: the WebGPU adapter (name, vendor, backend, type), its features and limits, and what
-// the device rtwave creates on it gets. rtwave info SCENE: what a scene holds, without a GPU.
+// the device rtwave creates on it gets. rtwave info SCENE: what a scene holds, without a GPU, and with
+// --bvh the acceleration structures rtwave builds for it.
+#include <algorithm>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -11,6 +13,8 @@
 #include "rtwave/gpu/device.h"
 #include "gpu/limits.h"
 #include "gpu/strings.h"
+#include "rtwave/accel/scene_accel.h"
+#include "rtwave/error.h"
 #include "rtwave/loaders.h"
 
 namespace rtwave::cli {
@@ -55,9 +59,7 @@ std::string cameraOption(const Camera& c) {
   return out.str();
 }
 
-void printSceneInfo(const std::string& name) {
-  LoadWarnings warnings;
-  const Scene scene = loadScene(name, &warnings);
+void printSceneInfo(const std::string& name, const Scene& scene, const LoadWarnings& warnings) {
   std::cout << "scene:        " << name << "\n"
             << "meshes:       " << scene.meshes.size() << " (" << scene.meshTriangleCount() << " triangles)\n"
             << "instances:    " << scene.instances.size() << " (" << scene.instancedTriangleCount() << " triangles placed)\n";
@@ -108,6 +110,40 @@ void printSceneInfo(const std::string& name) {
   for (const std::string& w : warnings.messages) std::cout << "  " << w << "\n";
 }
 
+std::string bytesText(uint64_t bytes) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(1);
+  if (bytes < 10'000) out << bytes << " B";
+  else if (bytes < 10'000'000) out << double(bytes) / 1e3 << " kB";
+  else out << double(bytes) / 1e6 << " MB";
+  return out.str();
+}
+
+// The BLAS of every instanced mesh and both TLAS builds, on the CPU (the GPU rebuilds the TLAS every
+// frame, bit for bit the same). A scene that cannot be built says why.
+void printAccelInfo(const Scene& scene) {
+  try {
+    const SceneAccel accel = buildSceneAccel(scene, {}, TlasBuilder::Ploc);
+    uint64_t leaves = 0;
+    uint32_t deepest = 0;
+    for (const Blas& b : accel.blas) {
+      leaves += b.leafCount;
+      deepest = std::max(deepest, b.maxDepth);
+    }
+    std::cout << "blas:         " << accel.nodes.size() << " wide nodes (" << bytesText(accel.nodes.size() * sizeof(BvhWideNode))
+              << "), " << accel.triangles.size() << " triangles (" << bytesText(accel.triangles.size() * sizeof(BvhTriangle))
+              << ") in " << leaves << " leaves (" << std::fixed << std::setprecision(1)
+              << double(accel.triangles.size()) / double(std::max<uint64_t>(leaves, 1)) << " a leaf); deepest leaf " << deepest
+              << " binary levels down; built in " << std::setprecision(2) << accel.blasBuildSeconds << " s\n"
+              << std::defaultfloat;
+    const TlasBuild lbvh = buildSceneAccel(scene, {}, TlasBuilder::Lbvh).tlas;
+    std::cout << "tlas:         " << accel.tlas.instanceCount << " instances, rebuilt on the GPU every frame; ploc (the default): height "
+              << accel.tlas.height << " after " << accel.tlas.plocRounds << " rounds; lbvh: depth " << lbvh.depth << "\n";
+  } catch (const Error& e) {
+    std::cout << "bvh:          not built: " << e.what() << "\n";
+  }
+}
+
 }  // namespace
 
 Command addInfoCommand(CLI::App& app) {
@@ -115,16 +151,24 @@ Command addInfoCommand(CLI::App& app) {
       "info", "Print the WebGPU adapter, its features and its limits; or, given a SCENE, what the scene holds (no GPU needed)");
   auto adapter = std::make_shared<std::string>();
   auto scene = std::make_shared<std::string>();
-  cmd->add_option("scene", *scene,
+  auto bvh = std::make_shared<bool>(false);
+  CLI::Option* sceneOption = cmd->add_option("scene", *scene,
                   "triangle, cubes:N, atrium or a .gltf/.glb/.obj file: print its meshes, triangles, instances, materials, "
                   "textures, lights, world bounds, default camera (in --camera form) and the loader's warnings");
+  cmd->add_flag("--bvh", *bvh,
+               "with a SCENE: also build its acceleration structures on the CPU (the BLAS of each mesh, both TLAS "
+               "builds) and print their sizes and depths")
+      ->needs(sceneOption);
   cmd->add_option("--adapter", *adapter,
                   "cpu, gpu, or a substring of the adapter name (default: $RTWAVE_ADAPTER, else a GPU "
                   "if present, else the CPU adapter)")
       ->option_text("cpu|gpu|NAME");
-  return {cmd, [adapter, scene] {
+  return {cmd, [adapter, scene, bvh] {
             if (!scene->empty()) {
-              printSceneInfo(*scene);
+              LoadWarnings warnings;
+              const Scene loaded = loadScene(*scene, &warnings);
+              printSceneInfo(*scene, loaded, warnings);
+              if (*bvh) printAccelInfo(loaded);
               return 0;
             }
             gpu::DeviceOptions options;

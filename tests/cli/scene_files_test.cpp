@@ -5,6 +5,8 @@
 #include <fstream>
 
 #include "cli/cli_support.h"
+#include "rtwave/accel/scene_accel.h"
+#include "rtwave/loaders.h"
 #include "support/meshopt_asset.h"
 #include "support/test_paths.h"
 
@@ -115,6 +117,25 @@ TEST_F(Cli, InfoNamesAGuessedCameraLargeUnitsAndTheLoadersWarnings) {
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_EQ(field(r.output, "warnings"), "1") << r.output;
   EXPECT_NE(r.output.find("LINES (mode 1), not triangles; skipped"), std::string::npos) << r.output;
+}
+
+// `info SCENE --bvh` prints what rtwave builds for the scene, as the library builds it.
+TEST_F(Cli, InfoWithBvhPrintsTheAccelerationStructures) {
+  const SceneAccel accel = buildSceneAccel(loadScene("cubes:3"));
+  const SceneAccel lbvh = buildSceneAccel(loadScene("cubes:3"), {}, TlasBuilder::Lbvh);
+  Result r = run("info cubes:3 --bvh");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  for (const std::string& expect :
+       {"blas:         " + std::to_string(accel.nodes.size()) + " wide nodes (" + std::to_string(accel.nodes.size() * 64) + " B), " +
+            std::to_string(accel.triangles.size()) + " triangles (",
+        "tlas:         27 instances, rebuilt on the GPU every frame; ploc (the default): height " +
+            std::to_string(accel.tlas.height) + " after " + std::to_string(accel.tlas.plocRounds) + " rounds; lbvh: depth " +
+            std::to_string(lbvh.tlas.depth) + "\n"})
+    EXPECT_NE(r.output.find(expect), std::string::npos) << expect << "\n" << r.output;
+  EXPECT_EQ(run("info cubes:3").output.find("blas:"), std::string::npos) << "without --bvh, info builds nothing";
+  r = run("info --bvh");
+  EXPECT_NE(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("--bvh requires scene"), std::string::npos) << r.output;
 }
 
 }  // namespace
