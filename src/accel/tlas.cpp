@@ -210,7 +210,7 @@ void widen(TlasBuild& t) {
     }
     // Slots left over (a child was an instance) go to the inner slot of largest surface area, which
     // gives way to its two children at the end, until the node is full or holds instances only. Every
-    // inner slot still lies two levels down or more, so the stack bound of kMaxTlasDepth holds.
+    // inner slot still lies two levels down or more, so the stack bound kTlasStackEntries holds.
     while (slots < kBlasWidth) {
       uint32_t open = kBlasWidth;
       float largest = 0;
