@@ -119,7 +119,7 @@ std::string bytesText(uint64_t bytes) {
   return out.str();
 }
 
-// The BLAS of every instanced mesh and both TLAS builds, on the CPU (the GPU rebuilds the TLAS every
+// The BLAS of every instanced mesh and the PLOC TLAS, on the CPU (the GPU rebuilds the TLAS every
 // frame, bit for bit the same). A scene that cannot be built says why.
 void printAccelInfo(const Scene& scene) {
   try {
@@ -136,9 +136,9 @@ void printAccelInfo(const Scene& scene) {
               << double(accel.triangles.size()) / double(std::max<uint64_t>(leaves, 1)) << " a leaf); deepest leaf " << deepest
               << " binary levels down; built in " << std::setprecision(2) << accel.blasBuildSeconds << " s\n"
               << std::defaultfloat;
-    const TlasBuild lbvh = buildSceneAccel(scene, {}, TlasBuilder::Lbvh).tlas;
+    // The sweep tree's depth is log2 of the padded instance count, which every TlasBuild records.
     std::cout << "tlas:         " << accel.tlas.instanceCount << " instances, rebuilt on the GPU every frame; ploc (the default): height "
-              << accel.tlas.height << " after " << accel.tlas.plocRounds << " rounds; lbvh: depth " << lbvh.depth << "\n";
+              << accel.tlas.height << " after " << accel.tlas.plocRounds << " rounds; lbvh: depth " << accel.tlas.depth << "\n";
   } catch (const Error& e) {
     std::cout << "bvh:          not built: " << e.what() << "\n";
   }
@@ -156,8 +156,8 @@ Command addInfoCommand(CLI::App& app) {
                   "triangle, cubes:N, atrium or a .gltf/.glb/.obj file: print its meshes, triangles, instances, materials, "
                   "textures, lights, world bounds, default camera (in --camera form) and the loader's warnings");
   cmd->add_flag("--bvh", *bvh,
-               "with a SCENE: also build its acceleration structures on the CPU (the BLAS of each mesh, both TLAS "
-               "builds) and print their sizes and depths")
+               "with a SCENE: also build its acceleration structures on the CPU (the BLAS of each mesh and the "
+               "TLAS) and print their sizes and depths")
       ->needs(sceneOption);
   cmd->add_option("--adapter", *adapter,
                   "cpu, gpu, or a substring of the adapter name (default: $RTWAVE_ADAPTER, else a GPU "
