@@ -455,7 +455,7 @@ void rayState(Session& s) {
 void workCounters(Session& s) {
   s.md << "## Per-ray work (640x360; the CPU twin of the GPU traversal, identical hits)\n\n"
        << "Primary rays, and a shadow ray (any hit) towards the sun from each primary hit, starting 1e-3 along it.\n\n"
-       << "| scene | TLAS | nodes / ray | of which TLAS | instances / ray | triangles / ray | bytes / ray (nodes x 64 + triangles x 48) "
+       << "| scene | TLAS | nodes / ray | of which TLAS | instances / ray | triangles / ray | bytes / ray (TLAS nodes x 64 + BLAS nodes x 48 + triangles x 48) "
           "| shadow: nodes / ray | shadow: triangles / ray |\n"
        << "|---|---|---|---|---|---|---|---|---|\n";
   json rows = json::array();
@@ -483,10 +483,11 @@ void workCounters(Session& s) {
     const double rays = double(w) * h, nodes = c.nodes / rays, tris = c.triangles / rays;
     const double tlasNodes = c.tlasNodes / rays, instances = c.instances / rays;
     const double sRays = double(std::max<uint64_t>(shadowRays, 1)), sNodes = shadow.nodes / sRays, sTris = shadow.triangles / sRays;
+    const double bytes = tlasNodes * sizeof(BvhWideNode) + (nodes - tlasNodes) * sizeof(BlasNode) + tris * sizeof(BvhTriangle);
     s.md << "| " << name << " | " << tlasBuilderName(builder) << " | " << fmt("%.1f", nodes) << " | " << fmt("%.1f", tlasNodes) << " | " << fmt("%.1f", instances) << " | "
-         << fmt("%.1f", tris) << " | " << fmt("%.0f", nodes * 64 + tris * 48) << " | " << fmt("%.1f", sNodes) << " | " << fmt("%.1f", sTris) << " |\n";
+         << fmt("%.1f", tris) << " | " << fmt("%.0f", bytes) << " | " << fmt("%.1f", sNodes) << " | " << fmt("%.1f", sTris) << " |\n";
     rows.push_back({{"scene", name}, {"tlas", tlasBuilderName(builder)}, {"nodes_per_ray", nodes}, {"tlas_nodes_per_ray", tlasNodes},
-                    {"instances_per_ray", instances}, {"triangles_per_ray", tris}, {"shadow_rays", shadowRays},
+                    {"instances_per_ray", instances}, {"triangles_per_ray", tris}, {"bytes_per_ray", bytes}, {"shadow_rays", shadowRays},
                     {"shadow_nodes_per_ray", sNodes}, {"shadow_triangles_per_ray", sTris}});
   }
   s.md << "\n";

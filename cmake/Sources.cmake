@@ -6,6 +6,7 @@ set(RTWAVE_ROOT "${CMAKE_CURRENT_LIST_DIR}/..")
 set(RTWAVE_CORE_PORTABLE_SOURCES
   src/accel/alpha_coverage.cpp
   src/accel/blas.cpp
+  src/accel/blas_records.cpp
   src/accel/scene_accel.cpp
   src/accel/tlas.cpp
   src/accel/wide_node.cpp

@@ -124,16 +124,18 @@ std::string bytesText(uint64_t bytes) {
 void printAccelInfo(const Scene& scene) {
   try {
     const SceneAccel accel = buildSceneAccel(scene, {}, TlasBuilder::Ploc);
-    uint64_t leaves = 0;
+    uint64_t nodes = 0, triangles = 0, leaves = 0;
     uint32_t deepest = 0;
     for (const Blas& b : accel.blas) {
+      nodes += b.nodes.size();
+      triangles += b.triangles.size();
       leaves += b.leafCount;
       deepest = std::max(deepest, b.maxDepth);
     }
-    std::cout << "blas:         " << accel.nodes.size() << " wide nodes (" << bytesText(accel.nodes.size() * sizeof(BvhWideNode))
-              << "), " << accel.triangles.size() << " triangles (" << bytesText(accel.triangles.size() * sizeof(BvhTriangle))
-              << ") in " << leaves << " leaves (" << std::fixed << std::setprecision(1)
-              << double(accel.triangles.size()) / double(std::max<uint64_t>(leaves, 1)) << " a leaf); deepest leaf " << deepest
+    std::cout << "blas:         " << nodes << " wide nodes (" << bytesText(nodes * sizeof(BlasNode)) << "), " << triangles
+              << " triangles (" << bytesText(triangles * sizeof(BvhTriangle)) << ") in " << leaves << " leaves ("
+              << std::fixed << std::setprecision(1) << double(triangles) / double(std::max<uint64_t>(leaves, 1))
+              << " a leaf); deepest leaf " << deepest
               << " binary levels down; built in " << std::setprecision(2) << accel.blasBuildSeconds << " s\n"
               << std::defaultfloat;
     // The sweep tree's depth is log2 of the padded instance count, which every TlasBuild records.

@@ -54,27 +54,18 @@ SceneAccel buildSceneAccel(const Scene& scene, const BlasBuildSettings& settings
                 std::to_string(kMaxLeafTriangles));
   const auto start = std::chrono::steady_clock::now();
   accel.blas.resize(scene.meshes.size());
-  accel.meshNodeOffset.resize(scene.meshes.size(), kEmptyChild);
-  accel.meshTriangleOffset.resize(scene.meshes.size(), kEmptyChild);
+  accel.meshRoot.resize(scene.meshes.size(), kEmptyChild);
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
     if (!used[m]) continue;
     Blas& blas = accel.blas[m] = buildBlas(scene.meshes[m], settings);
     if (blas.maxDepth + 1 > kMaxBlasDepth)
       throw Error("mesh \"" + scene.meshes[m].name + "\": its BVH is " + std::to_string(blas.maxDepth + 1) +
                   " levels deep, over the traversal stack's " + std::to_string(kMaxBlasDepth));
-    const uint32_t nodeBase = uint32_t(accel.nodes.size()), triBase = uint32_t(accel.triangles.size());
-    accel.meshNodeOffset[m] = nodeBase;
-    accel.meshTriangleOffset[m] = triBase;
-    for (BvhWideNode node : blas.nodes) {
-      for (uint32_t c = 0; c < kBlasWidth; ++c)
-        if (node.meta[c] != kWideEmpty) node.ref[c] += node.meta[c] == 0 ? nodeBase : triBase;
-      accel.nodes.push_back(node);
-    }
-    accel.triangles.insert(accel.triangles.end(), blas.triangles.begin(), blas.triangles.end());
+    accel.meshRoot[m] = appendBlasRecords(blas, accel.blasRecords);
+    if (accel.blasRecords.size() >= kMaxBlasRecords)
+      throw Error("scene \"" + scene.name + "\": its BLAS nodes and triangles come to over " +
+                  std::to_string(kMaxBlasRecords) + " records, the traversal's limit (2^28)");
   }
-  if (accel.nodes.size() >= kMaxBlasRefs || accel.triangles.size() >= kMaxBlasRefs)
-    throw Error("scene \"" + scene.name + "\": " + std::to_string(accel.triangles.size()) + " BLAS triangles and " +
-                std::to_string(accel.nodes.size()) + " nodes, over the traversal's limit of 2^28 each");
   accel.blasBuildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   accel.alpha = AlphaCoverage(scene);
   updateInstances(accel, scene.instances);
@@ -84,7 +75,7 @@ SceneAccel buildSceneAccel(const Scene& scene, const BlasBuildSettings& settings
 void updateInstances(SceneAccel& accel, const std::vector<Instance>& instances) {
   accel.instances.resize(instances.size());
   for (size_t i = 0; i < instances.size(); ++i)
-    accel.instances[i] = makeInstanceRecord(instances[i], accel.meshNodeOffset[instances[i].mesh],
+    accel.instances[i] = makeInstanceRecord(instances[i], accel.meshRoot[instances[i].mesh],
                                             accel.alpha.meshTested(instances[i].mesh));
   rebuildTlas(accel, instances, accel.tlas.builder);
 }

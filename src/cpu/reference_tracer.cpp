@@ -32,7 +32,8 @@ class Traversal {
       } else {
         count(counters_ ? &counters_->nodes : nullptr);
         count(counters_ ? &counters_->tlasNodes : nullptr);
-        descended = visitWide(a_.tlas.wideNodes[cur], boxRay, stack, sp, cur, curCount);
+        const BvhWideNode& node = a_.tlas.wideNodes[cur];
+        descended = visitWide(node, [&](uint32_t slot) { return node.ref[slot]; }, boxRay, stack, sp, cur, curCount);
       }
       if (descended) continue;
       if (!pop(stack, sp, cur, curCount)) return best_;
@@ -44,11 +45,13 @@ class Traversal {
     if (c != nullptr) ++*c;
   }
 
-  // Descent into a wide node's children (TLAS and BLAS alike): those hit in the order of their visit
-  // keys (wideVisitKey: nearest entry first); the first becomes (cur, curCount), the others are pushed
-  // last first, each with its entry distance.
-  bool visitWide(const BvhWideNode& node, const BoxRay& boxRay, StackEntry* stack, int& sp, uint32_t& cur,
-                 uint32_t& curCount) const {
+  // Descent into a wide node's children (TLAS and BLAS alike; childRef(slot) is the TLAS node or
+  // instance, or the BLAS record, of a child): those hit in the order of their visit keys (wideVisitKey:
+  // nearest entry first); the first becomes (cur, curCount), the others are pushed last first, each with
+  // its entry distance.
+  template <class WideNode, class ChildRef>
+  bool visitWide(const WideNode& node, ChildRef childRef, const BoxRay& boxRay, StackEntry* stack, int& sp,
+                 uint32_t& cur, uint32_t& curCount) const {
     float hitT[kBlasWidth];
     uint32_t hitKey[kBlasWidth];
     uint32_t hits = 0;
@@ -71,9 +74,9 @@ class Traversal {
     if (hits == 0) return false;
     for (uint32_t k = hits; k-- > 1;) {
       const uint32_t slot = hitKey[k] & 3u;
-      stack[sp++] = {node.ref[slot], node.meta[slot], hitT[k]};
+      stack[sp++] = {childRef(slot), node.meta[slot], hitT[k]};
     }
-    cur = node.ref[hitKey[0] & 3u];
+    cur = childRef(hitKey[0] & 3u);
     curCount = node.meta[hitKey[0] & 3u];
     return true;
   }
@@ -109,7 +112,7 @@ class Traversal {
         for (uint32_t i = cur; i < cur + curCount; ++i) {
           count(counters_ ? &counters_->triangles : nullptr);
           float t, b1, b2;
-          const BvhTriangle& tri = a_.triangles[i];
+          const BvhTriangle& tri = a_.blasRecords[i].triangle;
           if (intersectTriangle(triRay, tri, ray_.tMin, best_.t, t, b1, b2) &&
               beats(t, instance, tri.primitive, best_) &&
               (!alphaTested || a_.alpha.accepts(rec.mesh, tri.primitive, b1, b2, ray_, instance))) {
@@ -119,7 +122,9 @@ class Traversal {
         }
       } else {
         count(counters_ ? &counters_->nodes : nullptr);
-        descended = visitWide(a_.nodes[cur], boxRay, stack, sp, cur, curCount);
+        const BlasNode& node = a_.blasRecords[cur].node;
+        descended = visitWide(node, [&](uint32_t slot) { return blasChildRecord(node, slot); }, boxRay, stack, sp, cur,
+                              curCount);
       }
       if (descended) continue;
       if (!pop(stack, sp, cur, curCount)) return false;
@@ -146,10 +151,7 @@ bool traceAny(const SceneAccel& accel, const Ray& ray, uint32_t rayMask, TraceCo
 BruteForceTracer::BruteForceTracer(const SceneAccel& accel) : accel_(accel) {
   for (const InstanceRecord& rec : accel.instances) {
     Box box{{1e300, 1e300, 1e300}, {-1e300, -1e300, -1e300}};
-    const uint32_t first = accel.meshTriangleOffset[rec.mesh];
-    const size_t count = accel.blas[rec.mesh].triangles.size();
-    for (size_t i = first; i < first + count; ++i) {
-      const BvhTriangle& t = accel.triangles[i];
+    for (const BvhTriangle& t : accel.blas[rec.mesh].triangles) {
       for (const float* v : {t.v0, t.v1, t.v2}) {
         for (int r = 0; r < 3; ++r) {
           const double w = double(rec.objectToWorld[r][0]) * v[0] + double(rec.objectToWorld[r][1]) * v[1] +
@@ -193,11 +195,8 @@ Hit BruteForceTracer::traceClosest(const Ray& ray, uint32_t rayMask) const {
     Vec3 o, d;
     toObjectSpace(rec.worldToObject, ray, o, d);
     const TriangleRay triRay = prepareTriangleRay(o, d);
-    const uint32_t first = accel_.meshTriangleOffset[rec.mesh];
-    const size_t count = accel_.blas[rec.mesh].triangles.size();
-    for (uint32_t i = first; i < first + count; ++i) {
+    for (const BvhTriangle& tri : accel_.blas[rec.mesh].triangles) {
       float t, b1, b2;
-      const BvhTriangle& tri = accel_.triangles[i];
       if (intersectTriangle(triRay, tri, ray.tMin, best.t, t, b1, b2) && beats(t, instance, tri.primitive, best) &&
           ((rec.mask & kInstanceAlphaTested) == 0 || accel_.alpha.accepts(rec.mesh, tri.primitive, b1, b2, ray, instance)))
         best = {t, instance, tri.primitive, b1, b2};

@@ -318,7 +318,6 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   tlasNodeCount_ = uint32_t(tlas.nodes.size());
   info_.tlasWideRow = tlasNodeCount_ * kNodeRows;
   info_.instanceRow = 2 * tlasNodeCount_ * kNodeRows;
-  info_.blasRow = info_.instanceRow + n * kInstanceRows;
   const Vec3 sun = normalize(scene.sun.direction);
   const float sunDir[3] = {sun.x, sun.y, sun.z};
   std::memcpy(info_.sunDirection, sunDir, 12);
@@ -328,16 +327,16 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
                                          3.14159265358979 / 180.0));
 
   // accel rows: TLAS nodes are written by the build; the rest is uploaded now.
-  const uint64_t accelRows = uint64_t(info_.blasRow) + accel.nodes.size() * kNodeRows;
-  checkBinding(device, accelRows * 16, "BVH nodes and instance records");
-  checkBinding(device, accel.triangles.size() * 48 + 48, "BVH triangles");
+  const uint64_t accelRows = uint64_t(info_.instanceRow) + uint64_t(n) * kInstanceRows;
+  const uint64_t blasBytes = accel.blasRecords.size() * sizeof(BlasRecord);
+  checkBinding(device, accelRows * 16, "TLAS nodes and instance records");
+  checkBinding(device, blasBytes, "BLAS nodes and triangles");
   const WGPUBufferUsage storage = WGPUBufferUsage_Storage | WGPUBufferUsage_CopyDst | WGPUBufferUsage_CopySrc;
   accel_ = Buffer::create(device, accelRows * 16, storage, "rtwave accel");
-  triangles_ = Buffer::create(device, accel.triangles.size() * 48 + 48, storage, "rtwave triangles");
+  blas_ = Buffer::create(device, blasBytes, storage, "rtwave blas");
   fillWords(device, accel_, 0xDEADBEEFu);  // TLAS rows stay poisoned until the first build
   upload(device, accel_, std::as_bytes(std::span(accel.instances)), uint64_t(info_.instanceRow) * 16);
-  upload(device, accel_, std::as_bytes(std::span(accel.nodes)), uint64_t(info_.blasRow) * 16);
-  upload(device, triangles_, std::as_bytes(std::span(accel.triangles)));
+  upload(device, blas_, std::as_bytes(std::span(accel.blasRecords)));
 
   const std::vector<uint32_t> data = packSceneData(scene, info_, device.limits().maxStorageBufferBindingSize, notes_);
   sceneData_ = Buffer::create(device, data.size() * 4, storage, "rtwave scene data");
@@ -347,7 +346,7 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   upload(device, infoBuffer_, std::as_bytes(std::span(&info_, 1)));
 
   layout_ = createLayout(device);
-  const BufferBinding bindings[] = {{0, infoBuffer_.get()}, {1, accel_.get()}, {2, triangles_.get()}, {3, sceneData_.get()}};
+  const BufferBinding bindings[] = {{0, infoBuffer_.get()}, {1, accel_.get()}, {2, blas_.get()}, {3, sceneData_.get()}};
   group_ = createBindGroup(device, layout_.get(), bindings, "rtwave scene (group 1)");
 
   // The TLAS build: work buffer (keys, values, instance bounds, mesh bounds, PLOC clusters and
@@ -363,7 +362,7 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   uploadArray<uint32_t>(device, work_, work);
   centroidBounds_ = Buffer::create(device, 32, WGPUBufferUsage_Storage, "tlas centroid bounds");
 
-  meshRoots_ = accel.meshNodeOffset;
+  meshRoots_ = accel.meshRoot;
   for (uint32_t m = 0; m < meshCount_; ++m) meshAlphaTested_.push_back(accel.alpha.meshTested(m));
   std::vector<BuildPassParams> params;
   uint32_t log2n = 0;

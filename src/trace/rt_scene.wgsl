@@ -24,7 +24,6 @@ struct RtSceneInfo {
   tlasDepth: u32,
   tlasWideRow: u32,   // the widened TLAS, root first (tlas.h)
   instanceRow: u32,
-  blasRow: u32,
   meshWord: u32,
   indexWord: u32,
   normalWord: u32,
@@ -47,6 +46,7 @@ struct RtSceneInfo {
   lightCdfWord: u32,
   lightTotalPower: f32,
   sunCosHalfAngle: f32,
+  pad0: u32,
   sunDirection: vec3f,      // towards the sun, normalized
   sunEnabled: u32,
   sunColor: vec3f,          // irradiance on a surface facing the sun
@@ -60,7 +60,7 @@ struct RtSceneInfo {
 
 @group(1) @binding(0) var<uniform> rtScene: RtSceneInfo;
 @group(1) @binding(1) var<storage, read> rtAccel: array<vec4u>;
-@group(1) @binding(2) var<storage, read> rtTriangles: array<vec4u>;
+@group(1) @binding(2) var<storage, read> rtBlas: array<vec4u>;  // BLAS records, 3 rows each (BlasNode, BvhTriangle)
 @group(1) @binding(3) var<storage, read> rtSceneData: array<u32>;
 
 // A ray to trace. t is measured in units of |direction|; hits count in (tMin, tMax].
@@ -148,9 +148,9 @@ struct RtTriangleHit {
 }
 
 fn rtIntersectTriangle(r: RtTriangleRay, row: u32, tMin: f32, tMax: f32) -> RtTriangleHit {
-  let v0 = bitcast<vec3f>(rtTriangles[row].xyz) - r.o;
-  let v1 = bitcast<vec3f>(rtTriangles[row + 1u].xyz) - r.o;
-  let v2 = bitcast<vec3f>(rtTriangles[row + 2u].xyz) - r.o;
+  let v0 = bitcast<vec3f>(rtBlas[row].xyz) - r.o;
+  let v1 = bitcast<vec3f>(rtBlas[row + 1u].xyz) - r.o;
+  let v2 = bitcast<vec3f>(rtBlas[row + 2u].xyz) - r.o;
   let ax = v0[r.kx];
   let ay = v0[r.ky];
   let az = v0[r.kz];
@@ -215,8 +215,8 @@ fn rtTransformVector(m: mat3x4f, v: vec3f) -> vec3f {
                m[2].x * v.x + m[2].y * v.y + m[2].z * v.z);
 }
 
-// One wide node (BvhWideNode, bvh_layout.h), TLAS or BLAS: each child's grid box decoded and tested
-// side by side (lane c of each vec4 is child c; the slab test of intersectBox in cpu/intersect.h, axis
+// One wide node, TLAS (BvhWideNode, bvh_layout.h) or BLAS (BlasNode), from its rows 0..2 and the
+// reference of each child (`refs`, by slot): each child's grid box decoded and tested side by side (lane c of each vec4 is child c; the slab test of intersectBox in cpu/intersect.h, axis
 // by axis in the same order: the entry distance, or a miss when tNear > tFar within [tMin, tMax]);
 // the hits ordered by their visit keys (rtVisitKeys), or by slot with RT_ORDERED off.
 struct RtWideVisit {
@@ -245,13 +245,24 @@ fn rtVisitKeys(anyHit: bool, tMin: f32, entry: vec4f, exit: vec4f, hit: vec4<boo
   return select(vec4u(RT_KEY_MISS), keys, hit);
 }
 
-fn rtVisitWide(row: u32, o: vec3f, inv: vec3f, tMin: f32, tMax: f32, anyHit: bool) -> RtWideVisit {
-  let r0 = rtAccel[row];
-  let r1 = rtAccel[row + 1u];
-  let r2 = rtAccel[row + 2u];
-  let r3 = rtAccel[row + 3u];
-  let shifts = vec4u(0u, 8u, 16u, 24u);
-  let childMeta = (vec4u(r0.w) >> shifts) & vec4u(0xFFu);
+const RT_META_SHIFTS = vec4u(0u, 8u, 16u, 24u);
+
+fn rtWideMeta(r0: vec4u) -> vec4u {
+  return (vec4u(r0.w) >> RT_META_SHIFTS) & vec4u(0xFFu);
+}
+
+// The record of each child of a BLAS node (blasChildRecord in bvh_layout.h): its first child's, plus
+// the records of the slots before it (one for an inner node, its triangles for a leaf).
+fn rtBlasChildRecords(r0: vec4u, r2: vec4u) -> vec4u {
+  let childMeta = rtWideMeta(r0);
+  let span = select(select(childMeta, vec4u(1u), childMeta == vec4u(0u)), vec4u(0u), childMeta == vec4u(RT_WIDE_EMPTY));
+  return vec4u(r2.w) + vec4u(0u, span.x, span.x + span.y, span.x + span.y + span.z);
+}
+
+fn rtVisitWide(r0: vec4u, r1: vec4u, r2: vec4u, refs: vec4u, o: vec3f, inv: vec3f, tMin: f32, tMax: f32,
+               anyHit: bool) -> RtWideVisit {
+  let shifts = RT_META_SHIFTS;
+  let childMeta = rtWideMeta(r0);
   let steps = bitcast<vec3f>(((r2.zzz >> vec3u(0u, 8u, 16u)) & vec3u(0xFFu)) << vec3u(23u));
   let qloWords = r1.xyz;
   let qhiWords = vec3u(r1.w, r2.x, r2.y);
@@ -281,7 +292,7 @@ fn rtVisitWide(row: u32, o: vec3f, inv: vec3f, tMin: f32, tMax: f32, anyHit: boo
   let b1 = min(a1, a3);
   let b3 = max(a1, a3);
   let sorted = vec4u(b0, min(b1, b2), max(b1, b2), b3);
-  return RtWideVisit(sorted, (r3 << vec4u(4u)) | childMeta, u32(hit.x) + u32(hit.y) + u32(hit.z) + u32(hit.w), tNear);
+  return RtWideVisit(sorted, (refs << vec4u(4u)) | childMeta, u32(hit.x) + u32(hit.y) + u32(hit.z) + u32(hit.w), tNear);
 }
 
 // The child of the i-th hit in visit order.
@@ -337,7 +348,7 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
   let d = rtTransformVector(w2o, ray.direction);
   let inv = rtSafeInverse(d);
   let triRay = rtPrepareTriangleRay(o, d);
-  // A child as (node or first triangle) << 4 | triangle count: leaves hold at most 15 triangles.
+  // A child as its record << 4 | triangle count: leaves hold at most 15 triangles.
   var sp = 0u;
   var cur = info.x;
   var curCount = 0u;
@@ -347,7 +358,7 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
       for (var i = cur; i < cur + curCount; i++) {
         let h = rtIntersectTriangle(triRay, i * 3u, ray.tMin, (*best).t);
         if (h.hit) {
-          let primitive = rtTriangles[i * 3u].w;
+          let primitive = rtBlas[i * 3u].w;
           if (rtBeats(h.t, instance, primitive, *best) &&
               (!alphaTested || rtAlphaAccepts(ray, instance, info.y, primitive, h.b1, h.b2))) {
             *best = RtHitRecord(h.t, instance, primitive, h.b1, h.b2);
@@ -358,7 +369,10 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
         }
       }
     } else {
-      let v = rtVisitWide(rtScene.blasRow + cur * 4u, o, inv, ray.tMin, (*best).t, anyHit);
+      let row = cur * 3u;
+      let r0 = rtBlas[row];
+      let r2 = rtBlas[row + 2u];
+      let v = rtVisitWide(r0, rtBlas[row + 1u], r2, rtBlasChildRecords(r0, r2), o, inv, ray.tMin, (*best).t, anyHit);
       if (v.count > 0u) {
         rtPushWide(v, anyHit, &rtBlasStackChild, &rtBlasStackT, &sp);
         cur = rtVisitChild(v, 0u) >> 4u;
@@ -401,7 +415,9 @@ fn rtTraverse(ray: RtRayDesc, anyHit: bool) -> RtHitRecord {
         return best;
       }
     } else {
-      let v = rtVisitWide(rtScene.tlasWideRow + cur * 4u, ray.origin, inv, ray.tMin, best.t, anyHit);
+      let row = rtScene.tlasWideRow + cur * 4u;
+      let v = rtVisitWide(rtAccel[row], rtAccel[row + 1u], rtAccel[row + 2u], rtAccel[row + 3u], ray.origin, inv, ray.tMin,
+                          best.t, anyHit);
       if (v.count > 0u) {
         rtPushWide(v, anyHit, &rtTlasStackChild, &rtTlasStackT, &sp);
         cur = rtVisitChild(v, 0u) >> 4u;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <numeric>
 
@@ -88,6 +89,46 @@ TEST_P(BvhInvariants, EveryMeshBlasIsValid) {
   const SceneAccel accel = buildSceneAccel(scene);
   for (size_t m = 0; m < scene.meshes.size(); ++m)
     checkBlas(accel.blas[m], scene.meshes[m], test::shortName(GetParam()) + " mesh " + std::to_string(m));
+}
+
+// The records the traversal reads hold each mesh's BLAS as built: every node with its boxes, every
+// leaf's triangles, each record reached from its mesh's root exactly once and none left over.
+TEST_P(BvhInvariants, EveryMeshBlasIsLaidOutAsTraversed) {
+  const Scene scene = loadScene(GetParam());
+  const SceneAccel accel = buildSceneAccel(scene);
+  std::vector<int> reached(accel.blasRecords.size(), 0);
+  size_t built = 0;
+  for (size_t m = 0; m < scene.meshes.size(); ++m) {
+    const Blas& blas = accel.blas[m];
+    if (blas.nodes.empty()) continue;
+    built += blas.nodes.size() + blas.triangles.size();
+    std::vector<std::pair<uint32_t, uint32_t>> stack{{0u, accel.meshRoot[m]}};  // (node in blas.nodes, record)
+    while (!stack.empty()) {
+      const auto [index, record] = stack.back();
+      stack.pop_back();
+      ASSERT_LT(record, accel.blasRecords.size());
+      ++reached[record];
+      const BvhWideNode& wide = blas.nodes[index];
+      const BlasNode& node = accel.blasRecords[record].node;
+      ASSERT_EQ(std::memcmp(&node, &wide, offsetof(BlasNode, firstChild)), 0) << "mesh " << m << " node " << index;
+      for (uint32_t c = 0; c < kBlasWidth; ++c) {
+        if (wide.meta[c] == kWideEmpty) continue;
+        const uint32_t child = blasChildRecord(node, c);
+        if (wide.meta[c] == 0) {
+          stack.push_back({wide.ref[c], child});
+          continue;
+        }
+        for (uint32_t t = 0; t < wide.meta[c]; ++t) {
+          ASSERT_LT(child + t, accel.blasRecords.size());
+          ++reached[child + t];
+          EXPECT_EQ(std::memcmp(&accel.blasRecords[child + t].triangle, &blas.triangles[wide.ref[c] + t], sizeof(BvhTriangle)), 0)
+              << "mesh " << m << " node " << index << " slot " << c;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(accel.blasRecords.size(), built);
+  for (size_t r = 0; r < reached.size(); ++r) ASSERT_EQ(reached[r], 1) << "record " << r;
 }
 
 // Every instance is one leaf, every node but the root has one parent, each stored child box is the

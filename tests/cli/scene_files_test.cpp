@@ -125,9 +125,12 @@ TEST_F(Cli, InfoWithBvhPrintsTheAccelerationStructures) {
   const SceneAccel lbvh = buildSceneAccel(loadScene("cubes:3"), {}, TlasBuilder::Lbvh);
   Result r = run("info cubes:3 --bvh");
   ASSERT_EQ(r.exitCode, 0) << r.output;
+  // cubes:3 instances one cube mesh: its nodes of 48 bytes and triangles of 48 are all the records.
+  const Blas& cube = accel.blas.at(0);
+  ASSERT_EQ(cube.nodes.size() + cube.triangles.size(), accel.blasRecords.size());
   for (const std::string& expect :
-       {"blas:         " + std::to_string(accel.nodes.size()) + " wide nodes (" + std::to_string(accel.nodes.size() * 64) + " B), " +
-            std::to_string(accel.triangles.size()) + " triangles (",
+       {"blas:         " + std::to_string(cube.nodes.size()) + " wide nodes (" + std::to_string(cube.nodes.size() * 48) + " B), " +
+            std::to_string(cube.triangles.size()) + " triangles (" + std::to_string(cube.triangles.size() * 48) + " B)",
         "tlas:         27 instances, rebuilt on the GPU every frame; ploc (the default): height " +
             std::to_string(accel.tlas.height) + " after " + std::to_string(accel.tlas.plocRounds) + " rounds; lbvh: depth " +
             std::to_string(lbvh.tlas.depth) + "\n"})

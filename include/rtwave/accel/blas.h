@@ -44,4 +44,8 @@ struct Blas {
 // with no triangles gives a root without children.
 Blas buildBlas(const Mesh& mesh, const BlasBuildSettings& settings = {});
 
+// Appends `blas` to `records` in the layout the traversal reads (BlasNode): nodes breadth first, the
+// children of each node in one run of records. Returns the record of its root.
+uint32_t appendBlasRecords(const Blas& blas, std::vector<BlasRecord>& records);
+
 }  // namespace rtwave

@@ -2,6 +2,7 @@
 // Both are arrays of vec4<f32>/vec4<u32>-sized rows, so WGSL reads them without padding rules.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 
@@ -28,8 +29,9 @@ inline constexpr uint32_t kEmptyChild = 0xFFFFFFFFu;
 // Bounds of an empty child: inverted and finite, so the slab test rejects them without NaNs.
 inline constexpr float kEmptyLo = 1e30f, kEmptyHi = -1e30f;
 
-// A BLAS node: up to kBlasWidth children, collapsed from the binned-SAH binary tree, in 64 bytes (a
-// binary node of the same size held two). Child bounds are 8-bit steps on a grid of the node's own:
+// A wide node: up to kBlasWidth children, collapsed from a binary tree, in 64 bytes (a binary node of
+// the same size held two). The TLAS is traversed in this form; a BLAS is built in it (Blas::nodes) and
+// traversed as BlasNode, its first three rows. Child bounds are 8-bit steps on a grid of the node's own:
 // per axis a power-of-two step 2^(exponent - 127) and an origin that is a multiple of it, so that
 // origin + q * step is an exact float for every q (wideChildBounds): the CPU and any GPU decode the
 // same planes, whatever they fuse. Planes are rounded outwards, so a child's grid box holds its box.
@@ -59,8 +61,10 @@ inline float wideStep(uint8_t exponent) {
   return step;
 }
 
-// The grid box of child c, as the traversal tests it (the same expression as rt_scene.wgsl).
-inline void wideChildBounds(const BvhWideNode& node, uint32_t c, float lo[3], float hi[3]) {
+// The grid box of child c, as the traversal tests it (the same expression as rt_scene.wgsl), of a
+// BvhWideNode or a BlasNode.
+template <class WideNode>
+inline void wideChildBounds(const WideNode& node, uint32_t c, float lo[3], float hi[3]) {
   for (int a = 0; a < 3; ++a) {
     const float step = wideStep(node.exponent[a]);
     lo[a] = node.origin[a] + float(node.qlo[a][c]) * step;
@@ -83,6 +87,42 @@ struct BvhTriangle {
   uint32_t pad2;
 };
 static_assert(sizeof(BvhTriangle) == 48);
+
+// A BLAS node as the traversal reads it, in 48 bytes: rows 0..2 of its BvhWideNode, with the word
+// after the exponents holding the record of its first child instead of four child refs. A node's
+// children follow one another in slot order from that record: an inner child is one record (its
+// node), a leaf child is its triangles, one record each. So a node is three rows, and the triangles
+// of a leaf lie beside its siblings.
+struct BlasNode {
+  float origin[3];
+  uint8_t meta[kBlasWidth];
+  uint8_t qlo[3][kBlasWidth];
+  uint8_t qhi[3][kBlasWidth];
+  uint8_t exponent[3];
+  uint8_t pad0;
+  uint32_t firstChild;
+};
+static_assert(sizeof(BlasNode) == 48);
+static_assert(offsetof(BlasNode, exponent) == offsetof(BvhWideNode, exponent) &&
+              offsetof(BlasNode, firstChild) == offsetof(BvhWideNode, pad1));
+
+// One record of a scene's BLAS array (SceneAccel::blasRecords); which member it holds follows from the
+// node that refers to it.
+union BlasRecord {
+  BlasNode node;
+  BvhTriangle triangle;
+};
+static_assert(sizeof(BlasRecord) == 48);
+
+// The records child `slot` of `node` spans: 1 for an inner node, its triangle count for a leaf.
+inline uint32_t blasChildSpan(uint8_t meta) { return meta == kWideEmpty ? 0u : meta == 0 ? 1u : meta; }
+
+// The record of child `slot`: the node's first child plus the spans of the slots before it.
+inline uint32_t blasChildRecord(const BlasNode& node, uint32_t slot) {
+  uint32_t record = node.firstChild;
+  for (uint32_t c = 0; c < slot; ++c) record += blasChildSpan(node.meta[c]);
+  return record;
+}
 
 inline uint32_t childRef(const BvhNode& node, int side) { return side == 0 ? node.leftRef : node.rightRef; }
 inline uint32_t childCount(const BvhNode& node, int side) { return side == 0 ? node.leftCount : node.rightCount; }

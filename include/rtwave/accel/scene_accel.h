@@ -1,5 +1,5 @@
 // Everything a ray needs from a scene, in the layouts the GPU reads: every mesh's BLAS concatenated
-// into one node array and one triangle array, one record per instance, and the TLAS.
+// into one array of records (nodes and triangles), one record per instance, and the TLAS.
 #pragma once
 
 #include <cstdint>
@@ -12,30 +12,29 @@
 
 namespace rtwave {
 
-// The GPU stack packs a BLAS child as (node or first triangle) << 4 | triangle count.
+// The GPU stack packs a BLAS child as its record << 4 | triangle count.
 inline constexpr uint32_t kMaxLeafTriangles = 15;
-inline constexpr uint32_t kMaxBlasRefs = 1u << 28;  // nodes, and triangles, over all meshes
+inline constexpr uint32_t kMaxBlasRecords = 1u << 28;  // nodes and triangles, over all meshes
 
 // Per-instance record as the GPU reads it (7 rows of 16 bytes).
 struct InstanceRecord {
   float objectToWorld[3][4];
   float worldToObject[3][4];
-  uint32_t blasRoot;       // index of the mesh's root in SceneAccel::nodes
+  uint32_t blasRoot;       // the record of the mesh's root in SceneAccel::blasRecords
   uint32_t mesh;
   uint32_t customIndex;
   uint32_t mask;           // Instance::mask in bits 0..7, kInstanceAlphaTested
 };
 static_assert(sizeof(InstanceRecord) == 112);
 
-// The record of `instance` whose mesh's BLAS root is node `blasRoot`; `alphaTested`: its mesh has
+// The record of `instance` whose mesh's BLAS root is record `blasRoot`; `alphaTested`: its mesh has
 // triangles with MASK or BLEND materials.
 InstanceRecord makeInstanceRecord(const Instance& instance, uint32_t blasRoot, bool alphaTested);
 
 struct SceneAccel {
-  std::vector<Blas> blas;              // per mesh (node refs local to that mesh)
-  std::vector<BvhWideNode> nodes;      // all BLAS nodes; refs rebased to these global arrays
-  std::vector<BvhTriangle> triangles;  // all BLAS triangles in leaf order
-  std::vector<uint32_t> meshNodeOffset, meshTriangleOffset;
+  std::vector<Blas> blas;                // per mesh, as built
+  std::vector<BlasRecord> blasRecords;   // every BLAS as traversed (appendBlasRecords)
+  std::vector<uint32_t> meshRoot;        // the record of each mesh's root; kEmptyChild for unused meshes
   std::vector<InstanceRecord> instances;
   TlasBuild tlas;
   AlphaCoverage alpha;                 // what traversal needs to alpha-test hits

@@ -1,16 +1,18 @@
-// The scene on the GPU: bind group 1 of every rtwave kernel (scene info, BVH rows, triangles, scene
-// data), and the TLAS build that refreshes its TLAS part every frame (src/accel/tlas_build.wgsl).
+// The scene on the GPU: bind group 1 of every rtwave kernel (scene info, TLAS and instances, BLAS
+// records, scene data), and the TLAS build that refreshes its TLAS part every frame
+// (src/accel/tlas_build.wgsl).
 //
 // Buffers (all rows are 16 bytes, read as vec4<u32> and bitcast):
 //   accel:     TLAS nodes (4 rows each, BvhNode, root first) | the same widened (BvhWideNode) |
-//              instance records (7 rows each, InstanceRecord) | BLAS nodes (4 rows each, BvhNode)
-//   triangles: BvhTriangle, 3 rows each
+//              instance records (7 rows each, InstanceRecord)
+//   blas:      SceneAccel::blasRecords, 3 rows each (BlasNode or BvhTriangle)
 //   sceneData: u32 words: mesh records | indices | positions | normals | uvs | colours | tangents |
 //              triangle materials |
 //              materials | punctual lights (16 words each) | emissive triangles (instance, primitive) and their power CDF | environment texels
 //              (RGB floats) and CDFs | texture records | texels (RGBA8)
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -27,14 +29,15 @@ namespace rtwave {
 // Mirrors struct RtSceneInfo in src/trace/rt_scene.wgsl, field for field (16-byte rows).
 struct GpuSceneInfo {
   uint32_t instanceCount, tlasPaddedCount, tlasDepth, tlasWideRow;
-  uint32_t instanceRow, blasRow, meshWord, indexWord;
-  uint32_t normalWord, uvWord, triangleMaterialWord, materialWord;
-  uint32_t textureWord, texelWord, materialCount, textureCount;
-  uint32_t positionWord, colorWord, envWidth, envHeight;        // envWidth 0: a uniform environment
-  uint32_t envTexelWord, envMarginalWord, envConditionalWord, lightCount;
-  uint32_t lightWord, lightCdfWord;
+  uint32_t instanceRow, meshWord, indexWord, normalWord;
+  uint32_t uvWord, triangleMaterialWord, materialWord, textureWord;
+  uint32_t texelWord, materialCount, textureCount, positionWord;
+  uint32_t colorWord, envWidth, envHeight, envTexelWord;        // envWidth 0: a uniform environment
+  uint32_t envMarginalWord, envConditionalWord, lightCount, lightWord;
+  uint32_t lightCdfWord;
   float lightTotalPower;  // sum of the emissive triangles' powers (luminance x area x pi x sides)
   float sunCosHalfAngle;  // cosine of the sun disc's angular radius (1: a point)
+  uint32_t pad0;          // where WGSL aligns the vec3 that follows
   float sunDirection[3];
   uint32_t sunEnabled;
   float sunColor[3], envIntensity;
@@ -45,6 +48,9 @@ struct GpuSceneInfo {
   uint32_t tangentWord, pad[3];
 };
 static_assert(sizeof(GpuSceneInfo) == 192);
+static_assert(offsetof(GpuSceneInfo, sunDirection) % 16 == 0 && offsetof(GpuSceneInfo, sunColor) % 16 == 0 &&
+                  offsetof(GpuSceneInfo, ambient) % 16 == 0 && offsetof(GpuSceneInfo, envColor) % 16 == 0,
+              "WGSL aligns a vec3f to 16 bytes");
 
 // Words per record in sceneData (mirrored in rt_scene.wgsl and rt_materials.wgsl).
 inline constexpr uint32_t kMeshRecordWords = 8;
@@ -97,7 +103,7 @@ class GpuScene {
   GpuSceneInfo info_{};
   uint32_t meshCount_ = 0;
   uint32_t tlasNodeCount_ = 0;  // TLAS nodes at the start of the accel buffer
-  gpu::Buffer infoBuffer_, accel_, triangles_, sceneData_;
+  gpu::Buffer infoBuffer_, accel_, blas_, sceneData_;
   gpu::Buffer work_, centroidBounds_, buildParams_;
   gpu::BindGroupLayoutHandle layout_, buildLayout_;
   gpu::BindGroupHandle group_, buildGroup_;
@@ -105,7 +111,7 @@ class GpuScene {
   gpu::ComputePipelineHandle reset_, bounds_, morton_, sort_, sortLocal_, refit_, ploc_, plocInit_, plocNearest_,
       plocCount_, plocScan_, plocWrite_, widen_;
   std::vector<Step> steps_;
-  std::vector<uint32_t> meshRoots_;  // BLAS root node per mesh
+  std::vector<uint32_t> meshRoots_;  // BLAS root record per mesh
   std::vector<bool> meshAlphaTested_;
   uint32_t paramStride_ = 256;
   std::vector<std::string> notes_;
