@@ -77,6 +77,16 @@ PassStat passSum(const FrameTimings& t, const std::string& prefix) {
   return s;
 }
 
+double medianOf(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+PassStat statOf(const std::vector<double>& v) {
+  if (v.empty()) return {};
+  return PassStat{"", medianOf(v), *std::min_element(v.begin(), v.end()), *std::max_element(v.begin(), v.end())};
+}
+
 struct Session {
   gpu::Device device;
   Options options;
@@ -130,7 +140,10 @@ FrameTimings timeFrames(Session& s, Prepared& p, const std::string& programName,
   return t;
 }
 
-// 1. rtwave TRACE vs Embree on the atrium's primary and shadow rays.
+// 1. rtwave TRACE vs Embree on the atrium's primary and shadow rays. rtwave frames and Embree runs
+// alternate (one frame, then Embree on its primary and its shadow rays, ...), so that the load of a
+// shared machine drifting during the run falls on both alike; the ratios are the medians of the
+// per-pair ratios.
 void embreeComparison(Session& s) {
   const uint32_t w = 640, h = 360;
   Prepared p = prepare(s.device, "atrium");
@@ -142,10 +155,20 @@ void embreeComparison(Session& s) {
   const std::vector<Ray> shadow = renderer->readRays(1, uint32_t(t.rays.shadow), Renderer::RayKind::Shadow);
   const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
   const bench::EmbreeTracer embree(p.scene);
-  std::vector<cpu::Hit> eh;
-  std::vector<char> eo;
-  const Stat ePrimary = measureCpu(5, [&] { eh = embree.intersect(primary, threads); });
-  const Stat eShadow = measureCpu(5, [&] { eo = embree.occluded(shadow, threads); });
+  std::vector<cpu::Hit> eh = embree.intersect(primary, threads);  // warm-up
+  std::vector<char> eo = embree.occluded(shadow, threads);
+  std::vector<double> tracePrimaryUs, traceShadowUs, embreePrimaryUs, embreeShadowUs, ratioPrimary, ratioShadow;
+  // Three pairs per --frames: one pair's ratio moves by 2x on a shared host, and a pair costs little.
+  for (uint32_t pair = 0; pair < 3 * std::max(s.options.frames, 1u); ++pair) {
+    const FrameTimings frame = measureFrames(*renderer, p.scene.camera, 0, 1);
+    tracePrimaryUs.push_back(passSum(frame, "TRACE 0").medianUs);
+    traceShadowUs.push_back(std::max(1.0, passSum(frame, "TRACE 1").medianUs));
+    embreePrimaryUs.push_back(1e6 * bench::timeOnce([&] { eh = embree.intersect(primary, threads); }));
+    embreeShadowUs.push_back(1e6 * bench::timeOnce([&] { eo = embree.occluded(shadow, threads); }));
+    // rtwave's rays per second over Embree's, for the same rays: Embree's time over rtwave's.
+    ratioPrimary.push_back(embreePrimaryUs.back() / tracePrimaryUs.back());
+    ratioShadow.push_back(embreeShadowUs.back() / traceShadowUs.back());
+  }
   // Agreement: Embree against rtwave's hits (the CPU reference, which the GPU matches ray for ray).
   // A tie: both hit, at distances within 1e-4 relative: coincident or touching surfaces, where
   // either answer is right.
@@ -156,20 +179,26 @@ void embreeComparison(Session& s) {
     else if (r.hit() && eh[i].hit() && std::abs(double(r.t) - eh[i].t) <= 1e-4 * std::max(1e-3, double(r.t))) ++ties;
   }
   for (size_t i = 0; i < shadow.size(); ++i) occludedSame += (cpu::traceAny(p.accel, shadow[i]) == bool(eo[i])) ? 1 : 0;
-  const PassStat tracePrimary = passSum(t, "TRACE 0"), traceShadow = passSum(t, "TRACE 1");
-  const double gp = primary.size() / tracePrimary.medianUs, gs = shadow.size() / std::max(1.0, traceShadow.medianUs);
-  const double ep = primary.size() / ePrimary.median / 1e6, es = shadow.size() / eShadow.median / 1e6;
+  const PassStat tracePrimary = statOf(tracePrimaryUs), traceShadow = statOf(traceShadowUs);
+  const PassStat embreePrimary = statOf(embreePrimaryUs), embreeShadow = statOf(embreeShadowUs);
+  const PassStat rp = statOf(ratioPrimary), rs = statOf(ratioShadow);
+  const double gp = primary.size() / tracePrimary.medianUs, gs = shadow.size() / traceShadow.medianUs;
+  const double ep = primary.size() / embreePrimary.medianUs, es = shadow.size() / embreeShadow.medianUs;
+  const auto ratioText = [](const PassStat& r) {
+    return fmt("%.3f", r.medianUs) + "x (" + fmt("%.3f", r.minUs) + ".." + fmt("%.3f", r.maxUs) + ")";
+  };
   s.md << "## rtwave TRACE vs Embree 3, atrium " << w << "x" << h << " (stress program: primary + shadow)\n\n"
        << "Embree: " << threads << " threads, two-level scene (one scene per mesh, instanced), high build quality. "
-       << "The rays are the GPU's own, read back after a frame.\n\n"
+       << "The rays are the GPU's own, read back after a frame. " << ratioPrimary.size()
+       << " pairs, each an rtwave frame and then Embree on the same primary and shadow rays; the ratio is the median "
+          "of the pairs' ratios (their range in parentheses).\n\n"
        << "| rays | count | rtwave TRACE ms | rtwave Mrays/s | Embree ms | Embree Mrays/s | rtwave / Embree | same hits |\n"
        << "|---|---|---|---|---|---|---|---|\n"
        << "| primary (closest) | " << primary.size() << " | " << spread(tracePrimary) << " | " << fmt("%.2f", gp) << " | "
-       << fmt("%.2f", ePrimary.median * 1e3) << " (" << fmt("%.2f", ePrimary.min * 1e3) << ".." << fmt("%.2f", ePrimary.max * 1e3)
-       << ") | " << fmt("%.2f", ep) << " | " << fmt("%.3f", gp / ep) << "x | " << fmt("%.3f", 100.0 * same / primary.size()) << "% |\n"
+       << spread(embreePrimary) << " | " << fmt("%.2f", ep) << " | " << ratioText(rp) << " | "
+       << fmt("%.3f", 100.0 * same / primary.size()) << "% |\n"
        << "| shadow (any hit) | " << shadow.size() << " | " << spread(traceShadow) << " | " << fmt("%.2f", gs) << " | "
-       << fmt("%.2f", eShadow.median * 1e3) << " (" << fmt("%.2f", eShadow.min * 1e3) << ".." << fmt("%.2f", eShadow.max * 1e3)
-       << ") | " << fmt("%.2f", es) << " | " << fmt("%.3f", gs / es) << "x | "
+       << spread(embreeShadow) << " | " << fmt("%.2f", es) << " | " << ratioText(rs) << " | "
        << fmt("%.3f", 100.0 * occludedSame / std::max<size_t>(1, shadow.size())) << "% |\n\n"
        << "Of the primary rays with different hits, " << ties << " of " << (primary.size() - same)
        << " are ties (both tracers hit at distances within 1e-4 relative: coincident or touching faces, or a shared "
@@ -177,7 +206,7 @@ void embreeComparison(Session& s) {
        << fmt("%.3f", 100.0 * (same + ties) / primary.size()) << "%.\n\n";
   s.results["embree"] = {{"primary_rays", primary.size()}, {"shadow_rays", shadow.size()}, {"rtwave_primary_mrays", gp},
                          {"rtwave_shadow_mrays", gs}, {"embree_primary_mrays", ep}, {"embree_shadow_mrays", es},
-                         {"ratio_primary", gp / ep}, {"ratio_shadow", gs / es},
+                         {"ratio_primary", rp.medianUs}, {"ratio_shadow", rs.medianUs},
                          {"same_primary_hits", double(same) / primary.size()},
                          {"same_or_tied_primary_hits", double(same + ties) / primary.size()},
                          {"same_shadow_results", double(occludedSame) / std::max<size_t>(1, shadow.size())}};
@@ -232,13 +261,8 @@ void pathTracing(Session& s) {
     }
     ratios.push_back(modes[1].totals.back() / modes[0].totals.back());
   }
-  auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.empty() ? 0.0 : v[v.size() / 2];
-  };
-  auto stat = [&](const std::vector<double>& v) {
-    return PassStat{"", median(v), *std::min_element(v.begin(), v.end()), *std::max_element(v.begin(), v.end())};
-  };
+  const auto median = [](const std::vector<double>& v) { return medianOf(v); };
+  const auto stat = [](const std::vector<double>& v) { return statOf(v); };
   const FrameStats& rays = modes[0].last.rays;
   const double wave = median(modes[0].totals), mega = median(modes[1].totals), speedup = median(ratios);
   auto mrays = [&](double us) { return double(rays.traced) / std::max(1.0, us); };
