@@ -218,9 +218,138 @@ fn tlasSort(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) 
 // and at every barrier a CPU driver switches between a quarter of the SIMD batches.
 const SORT_BLOCK: u32 = 2048u;
 const SORT_GROUP: u32 = 64u;
+// Passes with j < SORT_RUN stay within runs of SORT_RUN keys: a thread takes a run into registers and
+// does them all there, with no workgroup memory traffic or barrier between them.
+const SORT_RUN: u32 = 16u;
 
 var<workgroup> blockKeys: array<u32, SORT_BLOCK>;
 var<workgroup> blockValues: array<u32, SORT_BLOCK>;
+
+// The compare-exchange of every bitonic pass: (key, value) pairs in ascending order, or descending.
+fn sortExchange(keys: ptr<function, array<u32, SORT_RUN>>, values: ptr<function, array<u32, SORT_RUN>>, a: u32, b: u32,
+                ascending: bool) {
+  let ka = (*keys)[a];
+  let kb = (*keys)[b];
+  let va = (*values)[a];
+  let vb = (*values)[b];
+  let swap = (ka > kb || (ka == kb && va > vb)) == ascending;
+  (*keys)[a] = select(ka, kb, swap);
+  (*keys)[b] = select(kb, ka, swap);
+  (*values)[a] = select(va, vb, swap);
+  (*values)[b] = select(vb, va, swap);
+}
+
+// Passes j = jTop .. 1 of merge k over the run of the block's keys from `start` (global position
+// `first`), in registers. Written out with constant indices: the same passes as loops left the arrays
+// in memory on lavapipe and gained nothing, where these build the TLAS of 8000 instances ~15% faster.
+fn sortRun(start: u32, first: u32, k: u32, jTop: u32) {
+  var keys: array<u32, SORT_RUN>;
+  var values: array<u32, SORT_RUN>;
+  keys[0] = blockKeys[start + 0u];
+  values[0] = blockValues[start + 0u];
+  keys[1] = blockKeys[start + 1u];
+  values[1] = blockValues[start + 1u];
+  keys[2] = blockKeys[start + 2u];
+  values[2] = blockValues[start + 2u];
+  keys[3] = blockKeys[start + 3u];
+  values[3] = blockValues[start + 3u];
+  keys[4] = blockKeys[start + 4u];
+  values[4] = blockValues[start + 4u];
+  keys[5] = blockKeys[start + 5u];
+  values[5] = blockValues[start + 5u];
+  keys[6] = blockKeys[start + 6u];
+  values[6] = blockValues[start + 6u];
+  keys[7] = blockKeys[start + 7u];
+  values[7] = blockValues[start + 7u];
+  keys[8] = blockKeys[start + 8u];
+  values[8] = blockValues[start + 8u];
+  keys[9] = blockKeys[start + 9u];
+  values[9] = blockValues[start + 9u];
+  keys[10] = blockKeys[start + 10u];
+  values[10] = blockValues[start + 10u];
+  keys[11] = blockKeys[start + 11u];
+  values[11] = blockValues[start + 11u];
+  keys[12] = blockKeys[start + 12u];
+  values[12] = blockValues[start + 12u];
+  keys[13] = blockKeys[start + 13u];
+  values[13] = blockValues[start + 13u];
+  keys[14] = blockKeys[start + 14u];
+  values[14] = blockValues[start + 14u];
+  keys[15] = blockKeys[start + 15u];
+  values[15] = blockValues[start + 15u];
+  if (jTop >= 8u) {
+    sortExchange(&keys, &values, 0u, 8u, ((first + 0u) & k) == 0u);
+    sortExchange(&keys, &values, 1u, 9u, ((first + 1u) & k) == 0u);
+    sortExchange(&keys, &values, 2u, 10u, ((first + 2u) & k) == 0u);
+    sortExchange(&keys, &values, 3u, 11u, ((first + 3u) & k) == 0u);
+    sortExchange(&keys, &values, 4u, 12u, ((first + 4u) & k) == 0u);
+    sortExchange(&keys, &values, 5u, 13u, ((first + 5u) & k) == 0u);
+    sortExchange(&keys, &values, 6u, 14u, ((first + 6u) & k) == 0u);
+    sortExchange(&keys, &values, 7u, 15u, ((first + 7u) & k) == 0u);
+  }
+  if (jTop >= 4u) {
+    sortExchange(&keys, &values, 0u, 4u, ((first + 0u) & k) == 0u);
+    sortExchange(&keys, &values, 1u, 5u, ((first + 1u) & k) == 0u);
+    sortExchange(&keys, &values, 2u, 6u, ((first + 2u) & k) == 0u);
+    sortExchange(&keys, &values, 3u, 7u, ((first + 3u) & k) == 0u);
+    sortExchange(&keys, &values, 8u, 12u, ((first + 8u) & k) == 0u);
+    sortExchange(&keys, &values, 9u, 13u, ((first + 9u) & k) == 0u);
+    sortExchange(&keys, &values, 10u, 14u, ((first + 10u) & k) == 0u);
+    sortExchange(&keys, &values, 11u, 15u, ((first + 11u) & k) == 0u);
+  }
+  if (jTop >= 2u) {
+    sortExchange(&keys, &values, 0u, 2u, ((first + 0u) & k) == 0u);
+    sortExchange(&keys, &values, 1u, 3u, ((first + 1u) & k) == 0u);
+    sortExchange(&keys, &values, 4u, 6u, ((first + 4u) & k) == 0u);
+    sortExchange(&keys, &values, 5u, 7u, ((first + 5u) & k) == 0u);
+    sortExchange(&keys, &values, 8u, 10u, ((first + 8u) & k) == 0u);
+    sortExchange(&keys, &values, 9u, 11u, ((first + 9u) & k) == 0u);
+    sortExchange(&keys, &values, 12u, 14u, ((first + 12u) & k) == 0u);
+    sortExchange(&keys, &values, 13u, 15u, ((first + 13u) & k) == 0u);
+  }
+  if (jTop >= 1u) {
+    sortExchange(&keys, &values, 0u, 1u, ((first + 0u) & k) == 0u);
+    sortExchange(&keys, &values, 2u, 3u, ((first + 2u) & k) == 0u);
+    sortExchange(&keys, &values, 4u, 5u, ((first + 4u) & k) == 0u);
+    sortExchange(&keys, &values, 6u, 7u, ((first + 6u) & k) == 0u);
+    sortExchange(&keys, &values, 8u, 9u, ((first + 8u) & k) == 0u);
+    sortExchange(&keys, &values, 10u, 11u, ((first + 10u) & k) == 0u);
+    sortExchange(&keys, &values, 12u, 13u, ((first + 12u) & k) == 0u);
+    sortExchange(&keys, &values, 14u, 15u, ((first + 14u) & k) == 0u);
+  }
+  blockKeys[start + 0u] = keys[0];
+  blockValues[start + 0u] = values[0];
+  blockKeys[start + 1u] = keys[1];
+  blockValues[start + 1u] = values[1];
+  blockKeys[start + 2u] = keys[2];
+  blockValues[start + 2u] = values[2];
+  blockKeys[start + 3u] = keys[3];
+  blockValues[start + 3u] = values[3];
+  blockKeys[start + 4u] = keys[4];
+  blockValues[start + 4u] = values[4];
+  blockKeys[start + 5u] = keys[5];
+  blockValues[start + 5u] = values[5];
+  blockKeys[start + 6u] = keys[6];
+  blockValues[start + 6u] = values[6];
+  blockKeys[start + 7u] = keys[7];
+  blockValues[start + 7u] = values[7];
+  blockKeys[start + 8u] = keys[8];
+  blockValues[start + 8u] = values[8];
+  blockKeys[start + 9u] = keys[9];
+  blockValues[start + 9u] = values[9];
+  blockKeys[start + 10u] = keys[10];
+  blockValues[start + 10u] = values[10];
+  blockKeys[start + 11u] = keys[11];
+  blockValues[start + 11u] = values[11];
+  blockKeys[start + 12u] = keys[12];
+  blockValues[start + 12u] = values[12];
+  blockKeys[start + 13u] = keys[13];
+  blockValues[start + 13u] = values[13];
+  blockKeys[start + 14u] = keys[14];
+  blockValues[start + 14u] = values[14];
+  blockKeys[start + 15u] = keys[15];
+  blockValues[start + 15u] = values[15];
+}
 
 // Pass `k` of the merge for every j < SORT_BLOCK, or (k == 0) the whole sort of each block.
 @compute @workgroup_size(SORT_GROUP)
@@ -231,6 +360,8 @@ fn tlasSortLocal(@builtin(local_invocation_id) lid: vec3u, @builtin(workgroup_id
     return;
   }
   let size = min(SORT_BLOCK, build.paddedCount);
+  // Blocks smaller than a run (fewer than SORT_RUN instances) do every pass in workgroup memory.
+  let runs = size >= SORT_RUN;
   let t = lid.x;
   for (var e = t; e < size; e += SORT_GROUP) {
     blockKeys[e] = work[keysAt() + base + e];
@@ -246,7 +377,7 @@ fn tlasSortLocal(@builtin(local_invocation_id) lid: vec3u, @builtin(workgroup_id
   }
   for (var k = kFirst; k <= kLast; k <<= 1u) {
     var j = select(jFirst, k >> 1u, build.k == 0u);
-    for (; j > 0u; j >>= 1u) {
+    for (; j > 0u && !(runs && j < SORT_RUN); j >>= 1u) {
       for (var pair = t; pair < size / 2u; pair += SORT_GROUP) {
         let a = ((pair & ~(j - 1u)) << 1u) | (pair & (j - 1u));
         let b = a | j;
@@ -263,6 +394,12 @@ fn tlasSortLocal(@builtin(local_invocation_id) lid: vec3u, @builtin(workgroup_id
           blockValues[a] = vb;
           blockValues[b] = va;
         }
+      }
+      workgroupBarrier();
+    }
+    if (runs) {
+      for (var run = t; run < size / SORT_RUN; run += SORT_GROUP) {
+        sortRun(run * SORT_RUN, base + run * SORT_RUN, k, j);
       }
       workgroupBarrier();
     }
