@@ -46,7 +46,7 @@ struct RtSceneInfo {
   lightCdfWord: u32,
   lightTotalPower: f32,
   sunCosHalfAngle: f32,
-  pad0: u32,
+  pad0: u32,                // where GpuSceneInfo spells out the vec3f alignment
   sunDirection: vec3f,      // towards the sun, normalized
   sunEnabled: u32,
   sunColor: vec3f,          // irradiance on a surface facing the sun
@@ -216,9 +216,10 @@ fn rtTransformVector(m: mat3x4f, v: vec3f) -> vec3f {
 }
 
 // One wide node, TLAS (BvhWideNode, bvh_layout.h) or BLAS (BlasNode), from its rows 0..2 and the
-// reference of each child (`refs`, by slot): each child's grid box decoded and tested side by side (lane c of each vec4 is child c; the slab test of intersectBox in cpu/intersect.h, axis
-// by axis in the same order: the entry distance, or a miss when tNear > tFar within [tMin, tMax]);
-// the hits ordered by their visit keys (rtVisitKeys), or by slot with RT_ORDERED off.
+// reference of each child (`refs`, by slot): each child's grid box decoded and tested side by side
+// (lane c of each vec4 is child c; the slab test of intersectBox in cpu/intersect.h, axis by axis in
+// the same order: the entry distance, or a miss when tNear > tFar within [tMin, tMax]); the hits
+// ordered by their visit keys (rtVisitKeys), or by slot with RT_ORDERED off.
 struct RtWideVisit {
   keys: vec4u,      // sorted ascending; a key's low two bits are its slot, misses are RT_KEY_MISS
   children: vec4u,  // by slot: (ref << 4) | meta
