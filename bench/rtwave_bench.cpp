@@ -181,12 +181,13 @@ void embreeComparison(Session& s) {
   for (size_t i = 0; i < shadow.size(); ++i) occludedSame += (cpu::traceAny(p.accel, shadow[i]) == bool(eo[i])) ? 1 : 0;
   const PassStat tracePrimary = statOf(tracePrimaryUs), traceShadow = statOf(traceShadowUs);
   const PassStat embreePrimary = statOf(embreePrimaryUs), embreeShadow = statOf(embreeShadowUs);
-  const PassStat rp = statOf(ratioPrimary), rs = statOf(ratioShadow);
+  // Ratios, not times: the median of the pairs' ratios, and their range.
+  const auto ratioText = [](const std::vector<double>& r) {
+    return fmt("%.3f", medianOf(r)) + "x (" + fmt("%.3f", *std::min_element(r.begin(), r.end())) + ".." +
+           fmt("%.3f", *std::max_element(r.begin(), r.end())) + ")";
+  };
   const double gp = primary.size() / tracePrimary.medianUs, gs = shadow.size() / traceShadow.medianUs;
   const double ep = primary.size() / embreePrimary.medianUs, es = shadow.size() / embreeShadow.medianUs;
-  const auto ratioText = [](const PassStat& r) {
-    return fmt("%.3f", r.medianUs) + "x (" + fmt("%.3f", r.minUs) + ".." + fmt("%.3f", r.maxUs) + ")";
-  };
   s.md << "## rtwave TRACE vs Embree 3, atrium " << w << "x" << h << " (stress program: primary + shadow)\n\n"
        << "Embree: " << threads << " threads, two-level scene (one scene per mesh, instanced), high build quality. "
        << "The rays are the GPU's own, read back after a frame. " << ratioPrimary.size()
@@ -195,10 +196,10 @@ void embreeComparison(Session& s) {
        << "| rays | count | rtwave TRACE ms | rtwave Mrays/s | Embree ms | Embree Mrays/s | rtwave / Embree | same hits |\n"
        << "|---|---|---|---|---|---|---|---|\n"
        << "| primary (closest) | " << primary.size() << " | " << spread(tracePrimary) << " | " << fmt("%.2f", gp) << " | "
-       << spread(embreePrimary) << " | " << fmt("%.2f", ep) << " | " << ratioText(rp) << " | "
+       << spread(embreePrimary) << " | " << fmt("%.2f", ep) << " | " << ratioText(ratioPrimary) << " | "
        << fmt("%.3f", 100.0 * same / primary.size()) << "% |\n"
        << "| shadow (any hit) | " << shadow.size() << " | " << spread(traceShadow) << " | " << fmt("%.2f", gs) << " | "
-       << spread(embreeShadow) << " | " << fmt("%.2f", es) << " | " << ratioText(rs) << " | "
+       << spread(embreeShadow) << " | " << fmt("%.2f", es) << " | " << ratioText(ratioShadow) << " | "
        << fmt("%.3f", 100.0 * occludedSame / std::max<size_t>(1, shadow.size())) << "% |\n\n"
        << "Of the primary rays with different hits, " << ties << " of " << (primary.size() - same)
        << " are ties (both tracers hit at distances within 1e-4 relative: coincident or touching faces, or a shared "
@@ -206,7 +207,7 @@ void embreeComparison(Session& s) {
        << fmt("%.3f", 100.0 * (same + ties) / primary.size()) << "%.\n\n";
   s.results["embree"] = {{"primary_rays", primary.size()}, {"shadow_rays", shadow.size()}, {"rtwave_primary_mrays", gp},
                          {"rtwave_shadow_mrays", gs}, {"embree_primary_mrays", ep}, {"embree_shadow_mrays", es},
-                         {"ratio_primary", rp.medianUs}, {"ratio_shadow", rs.medianUs},
+                         {"ratio_primary", medianOf(ratioPrimary)}, {"ratio_shadow", medianOf(ratioShadow)},
                          {"same_primary_hits", double(same) / primary.size()},
                          {"same_or_tied_primary_hits", double(same + ties) / primary.size()},
                          {"same_shadow_results", double(occludedSame) / std::max<size_t>(1, shadow.size())}};
