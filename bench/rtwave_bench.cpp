@@ -262,24 +262,22 @@ void pathTracing(Session& s) {
     }
     ratios.push_back(modes[1].totals.back() / modes[0].totals.back());
   }
-  const auto median = [](const std::vector<double>& v) { return medianOf(v); };
-  const auto stat = [](const std::vector<double>& v) { return statOf(v); };
   const FrameStats& rays = modes[0].last.rays;
-  const double wave = median(modes[0].totals), mega = median(modes[1].totals), speedup = median(ratios);
+  const double wave = medianOf(modes[0].totals), mega = medianOf(modes[1].totals), speedup = medianOf(ratios);
   auto mrays = [&](double us) { return double(rays.traced) / std::max(1.0, us); };
   s.md << "## Path tracing: atrium " << w << "x" << h << ", pathtracer program, depth 8\n\n"
        << "Both modes trace the same rays (" << rays.traced << " per frame: " << rays.primary << " primary, " << rays.secondary
        << " bounce, " << rays.shadow << " shadow) and render the same image. Their frames alternate, one of each per pair.\n\n"
        << "| mode | ms per frame | Mrays/s | TRACE ms | SHADE ms |\n|---|---|---|---|---|\n"
-       << "| wavefront | " << spread(stat(modes[0].totals)) << " | " << fmt("%.2f", mrays(wave)) << " | " << spread(stat(modes[0].traces))
-       << " | " << spread(stat(modes[0].shades)) << " |\n"
-       << "| megakernel | " << spread(stat(modes[1].totals)) << " | " << fmt("%.2f", mrays(mega)) << " | - | - |\n\n"
+       << "| wavefront | " << spread(statOf(modes[0].totals)) << " | " << fmt("%.2f", mrays(wave)) << " | " << spread(statOf(modes[0].traces))
+       << " | " << spread(statOf(modes[0].shades)) << " |\n"
+       << "| megakernel | " << spread(statOf(modes[1].totals)) << " | " << fmt("%.2f", mrays(mega)) << " | - | - |\n\n"
        << "Wavefront speed-up: **" << fmt("%.2f", speedup) << "x** (median over the pairs of megakernel frame time / wavefront "
        << "frame time; " << fmt("%.2f", *std::min_element(ratios.begin(), ratios.end())) << ".."
        << fmt("%.2f", *std::max_element(ratios.begin(), ratios.end())) << "x; goal >= 1.25x).\n\n";
   s.results["pathtracing"] = {{"traced_rays", rays.traced}, {"wavefront_ms", wave / 1e3}, {"megakernel_ms", mega / 1e3},
                               {"wavefront_mrays", mrays(wave)}, {"megakernel_mrays", mrays(mega)},
-                              {"trace_ms", median(modes[0].traces) / 1e3}, {"shade_ms", median(modes[0].shades) / 1e3},
+                              {"trace_ms", medianOf(modes[0].traces) / 1e3}, {"shade_ms", medianOf(modes[0].shades) / 1e3},
                               {"speedup", speedup}};
 }
 
