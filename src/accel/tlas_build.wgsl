@@ -754,7 +754,9 @@ fn tlasPloc(@builtin(local_invocation_id) lid: vec3u) {
 
 struct GridAxis {
   origin: f32,
+  step: f32,
   e: i32,
+  f: i32,  // step = (4 + f) * 2^(e - 2)
 }
 
 fn powerOfTwo(e: i32) -> f32 { return ldexp(1.0, e); }
@@ -767,21 +769,25 @@ fn gridOf(lo: f32, hi: f32) -> GridAxis {
     e = max(e, frexp(extent).exp - 1 - 8);
   }
   loop {
-    let step = powerOfTwo(e);
-    let scaled = lo * powerOfTwo(-e);
+    let unit = powerOfTwo(e - 2);
+    let scaled = lo * powerOfTwo(2 - e);
     var k = floor(scaled);
     if (abs(scaled) < 1.0) {
       k = select(0.0, -1.0, lo < 0.0);
     }
     // A zero origin as +0 from the bits: a driver free to ignore the sign of zero (lavapipe is) may
-    // make -0 of 0 * step.
-    let origin = select(k * step, 0.0, (bitcast<u32>(k * step) & 0x7FFFFFFFu) == 0u);
-    if (e >= 126 || (abs(k) + 255.0 < 16777216.0 && origin + 255.0 * step >= hi)) {
-      return GridAxis(origin, e);
+    // make -0 of 0 * unit.
+    let origin = select(k * unit, 0.0, (bitcast<u32>(k * unit) & 0x7FFFFFFFu) == 0u);
+    for (var f = 0; f < 4; f++) {
+      let units = f32(4 + f);
+      let step = units * unit;
+      if (e >= 126 || (abs(k) + 255.0 * units < 16777216.0 && origin + 255.0 * step >= hi)) {
+        return GridAxis(origin, step, e, f);
+      }
     }
     e++;
   }
-  return GridAxis(0.0, 0);  // not reached
+  return GridAxis(0.0, 0.0, 0, 0);  // not reached
 }
 
 struct WideSlots {
@@ -879,8 +885,8 @@ fn tlasWiden(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups)
     let grid = gridOf(allLo[a], allHi[a]);
     origin[a] = grid.origin;
     exponents[a] = u32(grid.e + 127);
-    let step = powerOfTwo(grid.e);
-    let inverse = powerOfTwo(-grid.e);
+    exponents.w |= u32(grid.f) << (2u * a);  // the fractions byte
+    let step = grid.step;
     for (var c = 0u; c < 4u; c++) {
       if (c >= slots.count) {
         qlo[a][c] = 255u;
@@ -889,14 +895,14 @@ fn tlasWiden(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups)
       }
       let lo = slots.lo[c][a];
       let hi = slots.hi[c][a];
-      var ql = i32(clamp(floor((lo - grid.origin) * inverse), 0.0, 255.0));
+      var ql = i32(clamp(floor((lo - grid.origin) / step), 0.0, 255.0));
       while (ql > 0 && grid.origin + f32(ql) * step > lo) {
         ql--;
       }
       while (ql < 255 && grid.origin + f32(ql + 1) * step <= lo) {
         ql++;
       }
-      var qh = i32(clamp(ceil((hi - grid.origin) * inverse), 0.0, 255.0));
+      var qh = i32(clamp(ceil((hi - grid.origin) / step), 0.0, 255.0));
       while (qh < 255 && grid.origin + f32(qh) * step < hi) {
         qh++;
       }

@@ -264,7 +264,9 @@ fn rtVisitWide(r0: vec4u, r1: vec4u, r2: vec4u, refs: vec4u, o: vec3f, inv: vec3
                anyHit: bool) -> RtWideVisit {
   let shifts = RT_META_SHIFTS;
   let childMeta = rtWideMeta(r0);
-  let steps = bitcast<vec3f>(((r2.zzz >> vec3u(0u, 8u, 16u)) & vec3u(0xFFu)) << vec3u(23u));
+  // The exponent bytes, and each axis's two leading mantissa bits from the byte after them (wideStep).
+  let steps = bitcast<vec3f>((((r2.zzz >> vec3u(0u, 8u, 16u)) & vec3u(0xFFu)) << vec3u(23u)) |
+                             (((r2.zzz >> vec3u(24u, 26u, 28u)) & vec3u(3u)) << vec3u(21u)));
   let qloWords = r1.xyz;
   let qhiWords = vec3u(r1.w, r2.x, r2.y);
   var tNear = vec4f(tMin);

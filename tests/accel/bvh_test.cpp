@@ -5,6 +5,7 @@
 #include <cstring>
 #include <functional>
 #include <numeric>
+#include <random>
 
 #include "rtwave/accel/scene_accel.h"
 #include "rtwave/error.h"
@@ -54,8 +55,8 @@ void checkBlas(const Blas& blas, const Mesh& mesh, const std::string& what) {
       // Grid boxes round outwards, so a child pokes out of its parent's grid box by at most one step.
       Aabb parent = item.box;
       for (int a = 0; a < 3; ++a) {
-        parent.lo[a] -= wideStep(node.exponent[a]);
-        parent.hi[a] += wideStep(node.exponent[a]);
+        parent.lo[a] -= wideStep(node, a);
+        parent.hi[a] += wideStep(node, a);
       }
       ASSERT_TRUE(inside(box, parent)) << what << ": node " << item.node << " child " << c << " pokes out of its parent";
       ASSERT_LE(count, kMaxLeafTriangles) << what;
@@ -310,6 +311,50 @@ TEST(Tlas, OverTheInstanceLimitIsAnError) {
 
 namespace rtwave {
 namespace {
+
+// A wide node's grid holds every child box, decodes exactly (origin + q * step in float is the exact
+// value), and follows the extent: its step exceeds extent / 255 by at most the 25% between two
+// neighbouring steps (a grid of powers of two alone would waste up to 100%).
+TEST(WideNode, GridsHoldTheirBoxesExactlyAndFollowTheExtent) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  float worst = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const float scale = std::ldexp(1.0f, int(rng() % 40) - 20), offset = (unit(rng) - 0.5f) * scale * 200.0f;
+    Aabb boxes[kBlasWidth];
+    uint8_t meta[kBlasWidth];
+    uint32_t refs[kBlasWidth];
+    Aabb all;
+    for (uint32_t c = 0; c < kBlasWidth; ++c) {
+      for (int a = 0; a < 3; ++a) {
+        const float x = offset + unit(rng) * scale, y = offset + unit(rng) * scale;
+        boxes[c].lo[a] = std::min(x, y);
+        boxes[c].hi[a] = std::max(x, y);
+      }
+      meta[c] = c == 3 && trial % 2 ? kWideEmpty : 0;
+      refs[c] = c;
+      if (meta[c] != kWideEmpty) all.grow(boxes[c]);
+    }
+    const BvhWideNode node = makeWideNode(boxes, meta, refs);
+    for (uint32_t c = 0; c < kBlasWidth; ++c) {
+      if (meta[c] == kWideEmpty) continue;
+      float lo[3], hi[3];
+      wideChildBounds(node, c, lo, hi);
+      for (int a = 0; a < 3; ++a) {
+        ASSERT_LE(lo[a], boxes[c].lo[a]) << "trial " << trial;
+        ASSERT_GE(hi[a], boxes[c].hi[a]) << "trial " << trial;
+        const double step = wideStep(node, a);
+        ASSERT_EQ(double(lo[a]), double(node.origin[a]) + double(node.qlo[a][c]) * step) << "trial " << trial;
+        ASSERT_EQ(double(hi[a]), double(node.origin[a]) + double(node.qhi[a][c]) * step) << "trial " << trial;
+      }
+    }
+    for (int a = 0; a < 3; ++a) {
+      const float extent = all.hi[a] - all.lo[a];
+      if (extent > 0) worst = std::max(worst, wideStep(node, a) / (extent / 255.0f));
+    }
+  }
+  EXPECT_LE(worst, 1.26f);
+}
 
 TEST(SceneAccel, LeavesLargerThanTheGpuStackPacksAreRejected) {
   BlasBuildSettings settings;

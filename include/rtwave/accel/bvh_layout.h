@@ -32,13 +32,15 @@ inline constexpr float kEmptyLo = 1e30f, kEmptyHi = -1e30f;
 // A wide node: up to kBlasWidth children, collapsed from a binary tree, in 64 bytes (a binary node of
 // the same size held two). The TLAS is traversed in this form; a BLAS is built in it (Blas::nodes) and
 // traversed as BlasNode, its first three rows. Child bounds are 8-bit steps on a grid of the node's own:
-// per axis a power-of-two step 2^(exponent - 127) and an origin that is a multiple of it, so that
-// origin + q * step is an exact float for every q (wideChildBounds): the CPU and any GPU decode the
-// same planes, whatever they fuse. Planes are rounded outwards, so a child's grid box holds its box.
+// per axis a step (1 + f/4) * 2^(exponent - 127), f in 0..3, and an origin that is a multiple of a
+// quarter of 2^(exponent - 127), so that origin + q * step is an exact float for every q
+// (wideChildBounds): the CPU and any GPU decode the same planes, whatever they fuse. The steps between
+// powers of two let a node's grid follow its extent within 25% instead of 100%. Planes are rounded
+// outwards, so a child's grid box holds its box.
 //   row 0: origin.xyz, meta[4]    row 1: qlo[x][4], qlo[y][4], qlo[z][4], qhi[x][4]
-//   row 2: qhi[y][4], qhi[z][4], exponent[3], 0, 0    row 3: ref[4]
-// meta[c]: 0 -> ref[c] is an inner node; 1..15 -> a leaf of that many triangles from triangle ref[c];
-// kWideEmpty -> no child (its grid box is inverted too).
+//   row 2: qhi[y][4], qhi[z][4], exponent[3], fractions, 0    row 3: ref[4]
+// fractions: f of axis a in bits 2a..2a+1. meta[c]: 0 -> ref[c] is an inner node; 1..15 -> a leaf of
+// that many triangles from triangle ref[c]; kWideEmpty -> no child (its grid box is inverted too).
 inline constexpr uint32_t kBlasWidth = 4;
 inline constexpr uint8_t kWideEmpty = 0xFF;
 
@@ -48,14 +50,17 @@ struct BvhWideNode {
   uint8_t qlo[3][kBlasWidth];
   uint8_t qhi[3][kBlasWidth];
   uint8_t exponent[3];
-  uint8_t pad0;
+  uint8_t fractions;
   uint32_t pad1;
   uint32_t ref[kBlasWidth];
 };
 static_assert(sizeof(BvhWideNode) == 64);
 
-inline float wideStep(uint8_t exponent) {
-  const uint32_t bits = uint32_t(exponent) << 23;
+// The grid step of axis a: the float whose exponent field is exponent[a] and whose two leading
+// mantissa bits are f (the same bits rt_scene.wgsl assembles).
+template <class WideNode>
+inline float wideStep(const WideNode& node, int a) {
+  const uint32_t bits = (uint32_t(node.exponent[a]) << 23) | (((uint32_t(node.fractions) >> (2 * a)) & 3u) << 21);
   float step;
   std::memcpy(&step, &bits, 4);
   return step;
@@ -66,7 +71,7 @@ inline float wideStep(uint8_t exponent) {
 template <class WideNode>
 inline void wideChildBounds(const WideNode& node, uint32_t c, float lo[3], float hi[3]) {
   for (int a = 0; a < 3; ++a) {
-    const float step = wideStep(node.exponent[a]);
+    const float step = wideStep(node, a);
     lo[a] = node.origin[a] + float(node.qlo[a][c]) * step;
     hi[a] = node.origin[a] + float(node.qhi[a][c]) * step;
   }
@@ -99,11 +104,12 @@ struct BlasNode {
   uint8_t qlo[3][kBlasWidth];
   uint8_t qhi[3][kBlasWidth];
   uint8_t exponent[3];
-  uint8_t pad0;
+  uint8_t fractions;
   uint32_t firstChild;
 };
 static_assert(sizeof(BlasNode) == 48);
 static_assert(offsetof(BlasNode, exponent) == offsetof(BvhWideNode, exponent) &&
+              offsetof(BlasNode, fractions) == offsetof(BvhWideNode, fractions) &&
               offsetof(BlasNode, firstChild) == offsetof(BvhWideNode, pad1));
 
 // One record of a scene's BLAS array (SceneAccel::blasRecords); which member it holds follows from the
