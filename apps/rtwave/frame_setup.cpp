@@ -278,7 +278,11 @@ FrameSetup prepareFrame(const FrameOptions& o, StatusLine& status, const std::st
   applyLighting(o, s.scene);
   status.set("building the BVHs of " + std::to_string(s.scene.meshes.size()) + " meshes (" +
              std::to_string(s.scene.meshTriangleCount()) + " triangles)");
-  s.accel = buildSceneAccel(s.scene, {}, parseTlasBuilder(o.tlas));
+  BlasBuildSettings blasSettings;
+  blasSettings.maxRecordBytes = s.device.limits().maxStorageBufferBindingSize;
+  s.accel = buildSceneAccel(s.scene, blasSettings, parseTlasBuilder(o.tlas));
+  if (!s.accel.notes.empty()) StatusLine::clear();
+  for (const std::string& note : s.accel.notes) std::cerr << "rtwave: note: " << note << "\n";
   status.set("uploading the scene");
   s.gpuScene = std::make_unique<GpuScene>(s.device, s.scene, s.accel);
   if (!s.gpuScene->notes().empty()) StatusLine::clear();

@@ -124,16 +124,21 @@ std::string bytesText(uint64_t bytes) {
 void printAccelInfo(const Scene& scene) {
   try {
     const SceneAccel accel = buildSceneAccel(scene, {}, TlasBuilder::Ploc);
-    uint64_t nodes = 0, triangles = 0, leaves = 0;
+    uint64_t nodes = 0, triangles = 0, leaves = 0, meshTriangles = 0;
     uint32_t deepest = 0;
-    for (const Blas& b : accel.blas) {
+    for (size_t m = 0; m < accel.blas.size(); ++m) {
+      const Blas& b = accel.blas[m];
       nodes += b.nodes.size();
       triangles += b.triangles.size();
+      if (!b.nodes.empty()) meshTriangles += scene.meshes[m].triangleCount();
       leaves += b.leafCount;
       deepest = std::max(deepest, b.maxDepth);
     }
+    // Spatial splits put a triangle in every leaf it was cut into, one record each.
     std::cout << "blas:         " << nodes << " wide nodes (" << bytesText(nodes * sizeof(BlasNode)) << "), " << triangles
-              << " triangles (" << bytesText(triangles * sizeof(BvhTriangle)) << ") in " << leaves << " leaves ("
+              << " triangle records (" << bytesText(triangles * sizeof(BvhTriangle)) << "; " << std::fixed
+              << std::setprecision(1) << 100.0 * (double(triangles) / double(std::max<uint64_t>(meshTriangles, 1)) - 1.0)
+              << "% more than the meshes' triangles, from spatial splits) in " << leaves << " leaves ("
               << std::fixed << std::setprecision(1) << double(triangles) / double(std::max<uint64_t>(leaves, 1))
               << " a leaf); deepest leaf " << deepest
               << " binary levels down; built in " << std::setprecision(2) << accel.blasBuildSeconds << " s\n"

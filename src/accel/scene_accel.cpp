@@ -53,18 +53,36 @@ SceneAccel buildSceneAccel(const Scene& scene, const BlasBuildSettings& settings
     throw Error("BlasBuildSettings::maxLeafSize " + std::to_string(settings.maxLeafSize) + " is over the traversal's limit of " +
                 std::to_string(kMaxLeafTriangles));
   const auto start = std::chrono::steady_clock::now();
-  accel.blas.resize(scene.meshes.size());
-  accel.meshRoot.resize(scene.meshes.size(), kEmptyChild);
-  for (size_t m = 0; m < scene.meshes.size(); ++m) {
-    if (!used[m]) continue;
-    Blas& blas = accel.blas[m] = buildBlas(scene.meshes[m], settings);
-    if (blas.maxDepth + 1 > kMaxBlasDepth)
-      throw Error("mesh \"" + scene.meshes[m].name + "\": its BVH is " + std::to_string(blas.maxDepth + 1) +
-                  " levels deep, over the traversal stack's " + std::to_string(kMaxBlasDepth));
-    accel.meshRoot[m] = appendBlasRecords(blas, accel.blasRecords);
-    if (accel.blasRecords.size() >= kMaxBlasRecords)
-      throw Error("scene \"" + scene.name + "\": its BLAS nodes and triangles come to over " +
-                  std::to_string(kMaxBlasRecords) + " records, the traversal's limit (2^28)");
+  constexpr uint64_t kBlasRecordBytes = sizeof(BlasRecord);
+  // Spatial splits are dropped where the records reach recordLimit: kMaxBlasRecords, or more than
+  // maxRecordBytes holds.
+  const uint64_t recordLimit = settings.maxRecordBytes ? std::min<uint64_t>(settings.maxRecordBytes / kBlasRecordBytes + 1, kMaxBlasRecords)
+                                                       : kMaxBlasRecords;
+  // False, part way, where spatial splits took the records to recordLimit.
+  auto buildEvery = [&](const BlasBuildSettings& s) {
+    accel.blas.assign(scene.meshes.size(), {});
+    accel.meshRoot.assign(scene.meshes.size(), kEmptyChild);
+    accel.blasRecords.clear();
+    for (size_t m = 0; m < scene.meshes.size(); ++m) {
+      if (!used[m]) continue;
+      Blas& blas = accel.blas[m] = buildBlas(scene.meshes[m], s);
+      if (blas.maxDepth + 1 > kMaxBlasDepth)
+        throw Error("mesh \"" + scene.meshes[m].name + "\": its BVH is " + std::to_string(blas.maxDepth + 1) +
+                    " levels deep, over the traversal stack's " + std::to_string(kMaxBlasDepth));
+      accel.meshRoot[m] = appendBlasRecords(blas, accel.blasRecords);
+      if (accel.blasRecords.size() >= recordLimit && s.spatialSplits) return false;
+      if (accel.blasRecords.size() >= kMaxBlasRecords)
+        throw Error("scene \"" + scene.name + "\": its BLAS nodes and triangles come to over " +
+                    std::to_string(kMaxBlasRecords) + " records, the traversal's limit (2^28)");
+    }
+    return true;
+  };
+  if (!buildEvery(settings)) {
+    BlasBuildSettings objectSplitsOnly = settings;
+    objectSplitsOnly.spatialSplits = false;
+    buildEvery(objectSplitsOnly);
+    accel.notes.push_back("the BVHs were built without spatial splits, which would have taken their records over the limit of " +
+                          std::to_string((recordLimit - 1) * kBlasRecordBytes) + " bytes");
   }
   accel.blasBuildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   accel.alpha = AlphaCoverage(scene);

@@ -16,19 +16,39 @@ namespace {
 
 bool inside(const Aabb& inner, const Aabb& outer) { return inner.empty() || outer.contains(inner); }
 
-// Every triangle in exactly one leaf, leaf ranges covering the triangle array, child bounds inside
-// parent bounds, leaf bounds containing their triangles.
-void checkBlas(const Blas& blas, const Mesh& mesh, const std::string& what) {
+// Points of triangle `t` of `mesh`: its vertices, points along its edges and across its inside.
+std::vector<Vec3> trianglePoints(const Mesh& mesh, size_t t) {
+  const Vec3 v0 = mesh.positions[mesh.indices[3 * t]], v1 = mesh.positions[mesh.indices[3 * t + 1]],
+             v2 = mesh.positions[mesh.indices[3 * t + 2]];
+  std::vector<Vec3> points;
+  constexpr int kSteps = 8;
+  for (int i = 0; i <= kSteps; ++i)
+    for (int j = 0; i + j <= kSteps; ++j) {
+      const float b1 = float(i) / kSteps, b2 = float(j) / kSteps;
+      points.push_back(i + j == 0 ? v0 : i == kSteps ? v1 : j == kSteps ? v2 : v0 * (1.0f - b1 - b2) + v1 * b1 + v2 * b2);
+    }
+  return points;
+}
+
+// Leaf ranges covering the triangle array once, child bounds inside parent bounds, every triangle in
+// a leaf, and every point of a triangle inside the box of one of its leaves. Without spatial splits
+// each triangle is in exactly one leaf, whose box holds it whole.
+void checkBlas(const Blas& blas, const Mesh& mesh, const std::string& what, bool spatialSplits) {
   const size_t n = mesh.triangleCount();
-  ASSERT_EQ(blas.triangles.size(), n) << what;
+  if (spatialSplits) ASSERT_GE(blas.triangles.size(), n) << what;
+  else ASSERT_EQ(blas.triangles.size(), n) << what;
   std::vector<int> leafOf(n, 0);
   for (const BvhTriangle& t : blas.triangles) {
     ASSERT_LT(t.primitive, n) << what;
     ++leafOf[t.primitive];
   }
-  for (size_t i = 0; i < n; ++i) ASSERT_EQ(leafOf[i], 1) << what << ": triangle " << i << " is in " << leafOf[i] << " leaves";
+  for (size_t i = 0; i < n; ++i) {
+    if (spatialSplits) ASSERT_GE(leafOf[i], 1) << what << ": triangle " << i << " is in no leaf";
+    else ASSERT_EQ(leafOf[i], 1) << what << ": triangle " << i << " is in " << leafOf[i] << " leaves";
+  }
 
-  std::vector<int> covered(n, 0);
+  std::vector<int> covered(blas.triangles.size(), 0);
+  std::vector<std::vector<Aabb>> leafBoxes(n);  // per triangle, the boxes of the leaves it is in
   struct Item {
     uint32_t node;
     Aabb box;  // the bounds the parent stores for this node
@@ -62,15 +82,10 @@ void checkBlas(const Blas& blas, const Mesh& mesh, const std::string& what) {
       ASSERT_LE(count, kMaxLeafTriangles) << what;
       if (count > 0) {
         ++leaves;
-        ASSERT_LE(size_t(ref) + count, n) << what;
+        ASSERT_LE(size_t(ref) + count, blas.triangles.size()) << what;
         for (uint32_t i = ref; i < ref + count; ++i) {
           ++covered[i];
-          const BvhTriangle& t = blas.triangles[i];
-          Aabb tb;
-          tb.grow(Vec3{t.v0[0], t.v0[1], t.v0[2]});
-          tb.grow(Vec3{t.v1[0], t.v1[1], t.v1[2]});
-          tb.grow(Vec3{t.v2[0], t.v2[1], t.v2[2]});
-          ASSERT_TRUE(box.contains(tb)) << what << ": leaf at " << ref << " does not contain triangle " << i;
+          leafBoxes[blas.triangles[i].primitive].push_back(box);
         }
       } else {
         ASSERT_GT(ref, item.node) << what << ": children come after their parent (no cycles)";
@@ -78,7 +93,28 @@ void checkBlas(const Blas& blas, const Mesh& mesh, const std::string& what) {
       }
     }
   }
-  for (size_t i = 0; i < n; ++i) ASSERT_EQ(covered[i], 1) << what << ": slot " << i << " covered " << covered[i] << " times";
+  for (size_t i = 0; i < covered.size(); ++i) ASSERT_EQ(covered[i], 1) << what << ": slot " << i << " covered " << covered[i] << " times";
+  // The sample points are rounded barycentric combinations: allow them a few ulps of the triangle.
+  for (size_t t = 0; t < n; ++t) {
+    const std::vector<Vec3> points = trianglePoints(mesh, t);
+    float scale = 0;
+    for (const Vec3& p : points) scale = std::max({scale, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+    const float slack = scale * 0x1p-21f;
+    for (const Vec3& p : points) {
+      const bool held = std::any_of(leafBoxes[t].begin(), leafBoxes[t].end(), [&](const Aabb& b) {
+        for (int a = 0; a < 3; ++a)
+          if (p[a] < b.lo[a] - slack || p[a] > b.hi[a] + slack) return false;
+        return true;
+      });
+      ASSERT_TRUE(held) << what << ": a point of triangle " << t << " (" << p.x << ", " << p.y << ", " << p.z
+                        << ") is in none of its " << leafBoxes[t].size() << " leaves";
+      if (!spatialSplits) {
+        const Aabb& b = leafBoxes[t][0];
+        ASSERT_TRUE(p.x >= b.lo.x && p.y >= b.lo.y && p.z >= b.lo.z && p.x <= b.hi.x && p.y <= b.hi.y && p.z <= b.hi.z)
+            << what << ": the leaf of triangle " << t << " does not hold it";
+      }
+    }
+  }
   EXPECT_EQ(leaves, blas.leafCount) << what;
   EXPECT_GT(blas.sahCost, 0) << what;
 }
@@ -87,9 +123,13 @@ class BvhInvariants : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BvhInvariants, EveryMeshBlasIsValid) {
   const Scene scene = loadScene(GetParam());
-  const SceneAccel accel = buildSceneAccel(scene);
-  for (size_t m = 0; m < scene.meshes.size(); ++m)
-    checkBlas(accel.blas[m], scene.meshes[m], test::shortName(GetParam()) + " mesh " + std::to_string(m));
+  for (const bool spatial : {true, false}) {
+    BlasBuildSettings settings;
+    settings.spatialSplits = spatial;
+    for (size_t m = 0; m < scene.meshes.size(); ++m)
+      checkBlas(buildBlas(scene.meshes[m], settings), scene.meshes[m],
+                test::shortName(GetParam()) + " mesh " + std::to_string(m) + (spatial ? "" : " (no spatial splits)"), spatial);
+  }
 }
 
 // The records the traversal reads hold each mesh's BLAS as built: every node with its boxes, every

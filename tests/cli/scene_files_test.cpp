@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iomanip>
+#include <sstream>
 
 #include "cli/cli_support.h"
 #include "rtwave/accel/scene_accel.h"
@@ -119,6 +121,13 @@ TEST_F(Cli, InfoNamesAGuessedCameraLargeUnitsAndTheLoadersWarnings) {
   EXPECT_NE(r.output.find("LINES (mode 1), not triangles; skipped"), std::string::npos) << r.output;
 }
 
+// How many percent more `records` are than `triangles`, as `info --bvh` prints it.
+std::string percentMore(size_t records, size_t triangles) {
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(1) << 100.0 * (double(records) / double(triangles) - 1.0);
+  return text.str();
+}
+
 // `info SCENE --bvh` prints what rtwave builds for the scene, as the library builds it.
 TEST_F(Cli, InfoWithBvhPrintsTheAccelerationStructures) {
   const SceneAccel accel = buildSceneAccel(loadScene("cubes:3"));
@@ -130,7 +139,9 @@ TEST_F(Cli, InfoWithBvhPrintsTheAccelerationStructures) {
   ASSERT_EQ(cube.nodes.size() + cube.triangles.size(), accel.blasRecords.size());
   for (const std::string& expect :
        {"blas:         " + std::to_string(cube.nodes.size()) + " wide nodes (" + std::to_string(cube.nodes.size() * 48) + " B), " +
-            std::to_string(cube.triangles.size()) + " triangles (" + std::to_string(cube.triangles.size() * 48) + " B)",
+            std::to_string(cube.triangles.size()) + " triangle records (" + std::to_string(cube.triangles.size() * 48) +
+            " B; " + percentMore(cube.triangles.size(), loadScene("cubes:3").meshes.at(0).triangleCount()) +
+            "% more than the meshes' triangles",
         "tlas:         27 instances, rebuilt on the GPU every frame; ploc (the default): height " +
             std::to_string(accel.tlas.height) + " after " + std::to_string(accel.tlas.plocRounds) + " rounds; lbvh: depth " +
             std::to_string(lbvh.tlas.depth) + "\n"})

@@ -81,6 +81,97 @@ TEST_P(ReferenceVsBruteForce, HundredThousandRandomRays) {
 
 INSTANTIATE_TEST_SUITE_P(Scenes, ReferenceVsBruteForce, ::testing::ValuesIn(test::testSceneNames()), test::SceneParamName());
 
+// Long parallel slivers along a diagonal of one plane, side by side: every triangle's box spans
+// nearly the whole mesh, so no object split separates them, while a plane across the diagonal halves
+// every box.
+Mesh diagonalSlivers() {
+  MeshBuilder b("slivers");
+  for (int k = 0; k < 64; ++k) {
+    const float o = 0.0625f * float(k) - 2.0f;
+    b.triangle(b.vertex({-10, -10 + o, 0}, {}), b.vertex({10, 10 + o, 0}, {}), b.vertex({10, 10.05f + o, 0}, {}), 0);
+  }
+  return b.take();
+}
+
+// Spatial splits duplicate triangles into several leaves: closest and any hits must still be the brute
+// force's, bit for bit, and the triangle tests per ray must fall (by 29% here).
+TEST(SpatialSplits, DiagonalSliversTraceAsTheBruteForceWithFewerTests) {
+  Scene scene;
+  scene.meshes.push_back(diagonalSlivers());
+  scene.materials.push_back({});
+  scene.instances.push_back({0, Mat3x4::rotation(normalize(Vec3{1, 2, 3}), 0.4f), 0, 0xFF});
+  const std::vector<Ray> rays = test::randomRays(scene, 20000, 5);
+  uint64_t tests[2] = {0, 0};
+  size_t records[2] = {0, 0};
+  for (const bool spatial : {false, true}) {
+    BlasBuildSettings settings;
+    settings.spatialSplits = spatial;
+    // Every plane here cuts every sliver, so each level of splits doubles the records: allow three.
+    settings.spatialSplitBudget = 4.0f;
+    const SceneAccel accel = buildSceneAccel(scene, settings);
+    records[spatial] = accel.blas[0].triangles.size();
+    const cpu::BruteForceTracer brute(accel);
+    cpu::TraceCounters counters;
+    size_t hits = 0, mismatches = 0;
+    for (size_t i = 0; i < rays.size(); ++i) {
+      const Hit got = cpu::traceClosest(accel, rays[i], 0xFF, &counters), want = brute.traceClosest(rays[i]);
+      hits += want.hit();
+      const bool same = got.instance == want.instance && got.primitive == want.primitive && (got.t == want.t || !want.hit());
+      if ((!same || cpu::traceAny(accel, rays[i]) != want.hit()) && ++mismatches <= 5)
+        ADD_FAILURE() << (spatial ? "spatial splits" : "object splits") << ", ray " << i << ": BVH primitive "
+                      << got.primitive << " t " << got.t << " vs brute force " << want.primitive << " t " << want.t;
+    }
+    EXPECT_EQ(mismatches, 0u);
+    EXPECT_GT(hits, rays.size() / 4);
+    tests[spatial] = counters.triangles;
+  }
+  EXPECT_EQ(records[false], 64u);
+  EXPECT_GT(records[true], 64u) << "no triangle was split";
+  EXPECT_LT(double(tests[true]), 0.8 * double(tests[false]))
+      << "triangle tests with spatial splits " << tests[true] << ", without " << tests[false];
+}
+
+TEST(SpatialSplits, TheBudgetBoundsTheRecordsTheyAdd) {
+  const Mesh mesh = diagonalSlivers();
+  // Every plane cuts every sliver, so a split doubles its node's records: a budget below 1 allows none.
+  for (const float budget : {0.0f, 0.5f, 1.0f, 2.5f}) {
+    BlasBuildSettings settings;
+    settings.spatialSplitBudget = budget;
+    const Blas blas = buildBlas(mesh, settings);
+    EXPECT_LE(blas.triangles.size(), size_t(64 + budget * 64)) << "budget " << budget;
+    if (budget < 1) {
+      EXPECT_EQ(blas.triangles.size(), 64u) << "budget " << budget;
+    } else {
+      EXPECT_GT(blas.triangles.size(), 64u) << "budget " << budget;
+    }
+  }
+}
+
+// A scene whose records fit maxRecordBytes only without spatial splits is built without them, and
+// says so; one that fits with them keeps them.
+TEST(SpatialSplits, ScenesOverTheRecordLimitAreBuiltWithoutThem) {
+  Scene scene;
+  scene.meshes.push_back(diagonalSlivers());
+  scene.materials.push_back({});
+  scene.instances.push_back({0, Mat3x4::identity(), 0, 0xFF});
+  const SceneAccel split = buildSceneAccel(scene);
+  BlasBuildSettings plain;
+  plain.spatialSplits = false;
+  const SceneAccel unsplit = buildSceneAccel(scene, plain);
+  ASSERT_GT(split.blasRecords.size(), unsplit.blasRecords.size());
+  EXPECT_TRUE(split.notes.empty());
+
+  BlasBuildSettings limited;
+  limited.maxRecordBytes = unsplit.blasRecords.size() * sizeof(BlasRecord) + sizeof(BlasRecord);
+  const SceneAccel fitted = buildSceneAccel(scene, limited);
+  EXPECT_EQ(fitted.blasRecords.size(), unsplit.blasRecords.size());
+  ASSERT_EQ(fitted.notes.size(), 1u);
+  EXPECT_NE(fitted.notes[0].find("without spatial splits"), std::string::npos) << fitted.notes[0];
+
+  limited.maxRecordBytes = split.blasRecords.size() * sizeof(BlasRecord) + sizeof(BlasRecord);
+  EXPECT_EQ(buildSceneAccel(scene, limited).blasRecords.size(), split.blasRecords.size());
+}
+
 // A closed icosphere, subdivided: every edge is shared by two triangles.
 Mesh icosphere(int subdivisions) {
   const float t = (1.0f + std::sqrt(5.0f)) / 2.0f;

@@ -69,7 +69,10 @@ void useScene(Scene scene, const std::string& name) {
   s.gpuScene.reset();
   s.scene = std::move(scene);
   s.sceneName = name;
-  s.accel = buildSceneAccel(s.scene);
+  BlasBuildSettings blasSettings;
+  blasSettings.maxRecordBytes = device().limits().maxStorageBufferBindingSize;
+  s.accel = buildSceneAccel(s.scene, blasSettings);
+  for (const std::string& note : s.accel.notes) s.warnings.push_back("note: " + note);
   s.gpuScene = std::make_unique<GpuScene>(device(), s.scene, s.accel);
   for (const std::string& note : s.gpuScene->notes()) s.warnings.push_back("note: " + note);
   s.camera = s.scene.camera;

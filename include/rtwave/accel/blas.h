@@ -3,6 +3,10 @@
 // Binned SAH after I. Wald, "On fast Construction of SAH-based Bounding Volume Hierarchies",
 // IEEE Symposium on Interactive Ray Tracing 2007: at each node the triangles' centroid bounds are cut
 // into `bins` equal bins along every axis, and the cut with the lowest surface-area cost wins.
+// With spatial splits (M. Stich, H. Friedrich, A. Dietrich, "Spatial Splits in Bounding Volume
+// Hierarchies", HPG 2009) a node may instead be cut by a plane through its triangles: those crossing it
+// go to both sides, each clipped to its side, so large and long triangles no longer make sibling boxes
+// overlap. A triangle then has a record in every leaf it was split into.
 #pragma once
 
 #include <cstdint>
@@ -26,12 +30,23 @@ struct BlasBuildSettings {
   // SAH cost of traversing one node and of testing one triangle, in the same units.
   float traversalCost = 1.0f;
   float intersectionCost = 1.0f;
+  // Spatial splits, tried (with `bins` slabs per axis) only at nodes whose best object split leaves
+  // halves overlapping by more than spatialSplitAlpha of the root's surface area (or does not beat a
+  // leaf), and only while the triangle records they add stay within spatialSplitBudget times the
+  // mesh's triangles (shared out between subtrees by their triangles).
+  bool spatialSplits = true;
+  float spatialSplitAlpha = 1e-3f;
+  float spatialSplitBudget = 1.0f;
+  // The most bytes a scene's BLAS records may take (0: no limit but kMaxBlasRecords), e.g. the device's
+  // maxStorageBufferBindingSize. Where spatial splits' records pass it, buildSceneAccel builds every
+  // BLAS again without them (and says so in SceneAccel::notes), so a scene that fits without them still does.
+  uint64_t maxRecordBytes = 0;
 };
 
 struct Blas {
   // nodes[0] is the root; a mesh that fits one leaf has a root with that leaf as its only child.
   std::vector<BvhWideNode> nodes;
-  std::vector<BvhTriangle> triangles;  // in leaf order
+  std::vector<BvhTriangle> triangles;  // in leaf order; a triangle cut by spatial splits is in each of its leaves
   Aabb bounds;                         // of the whole mesh, object space, padded (padBounds)
   // Expected cost of a random ray that hits the root box: sum over inner nodes of
   // traversalCost * area / rootArea, plus over leaves of intersectionCost * count * area / rootArea.

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "rtwave/accel/alpha_coverage.h"
@@ -39,6 +40,9 @@ struct SceneAccel {
   TlasBuild tlas;
   AlphaCoverage alpha;                 // what traversal needs to alpha-test hits
   double blasBuildSeconds = 0;
+  // What the build changed for the scene to fit, for the user (as GpuScene::notes): where spatial
+  // splits took the records over BlasBuildSettings::maxRecordBytes, every BLAS was built without them.
+  std::vector<std::string> notes;
 };
 
 // Builds a BLAS per mesh (meshes no instance uses are skipped) and the CPU TLAS; the GPU scene made from
