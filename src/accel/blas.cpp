@@ -48,6 +48,7 @@ class Builder {
  public:
   Builder(const Mesh& mesh, const BlasBuildSettings& s) : mesh_(mesh), s_(s) {
     s_.bins = std::clamp<uint32_t>(s_.bins, 2, 64);
+    s_.spatialBins = std::clamp<uint32_t>(s_.spatialBins, 2, 64);
     s_.maxLeafSize = std::max<uint32_t>(s_.maxLeafSize, 1);
   }
 
@@ -287,14 +288,14 @@ class Builder {
     return out;
   }
 
-  // The cheapest of the planes between `bins` equal slabs of the node's bounds per axis: each
+  // The cheapest of the planes between spatialBins equal slabs of the node's bounds per axis: each
   // reference enters at its first slab and exits at its last, and adds to each slab it crosses the
   // part of its triangle there (clip, but each plane's crossing points found once for the two slabs
   // beside it). A slab's vertex is placed by the binning's rounding, which only sways the estimate:
   // the references of the chosen split are clipped exactly.
   SpatialSplit findSpatialSplit(const std::vector<Ref>& refs, const Aabb& bounds, float parentArea) {
     SpatialSplit best;
-    const uint32_t bins = s_.bins;
+    const uint32_t bins = s_.spatialBins;
     for (int axis = 0; axis < 3; ++axis) {
       const float lo = bounds.lo[axis], width = bounds.hi[axis] - lo;
       if (!(width > 0)) continue;
