@@ -388,15 +388,22 @@ void scaling(Session& s) {
   {
     Curve c{"BLAS build (binned SAH, one core) vs triangles", "triangles", "build s"};
     s.md << "### BLAS build against triangles (flattened atrium:K, one core)\n\n"
-         << "| triangles | build s (median, min..max) | Mtri/s | SAH cost |\n|---|---|---|---|\n";
+         << "With spatial splits (the default) and without. The curve is the default's.\n\n"
+         << "| triangles | spatial splits | build s (median, min..max) | Mtri/s | SAH cost | triangle records |\n"
+         << "|---|---|---|---|---|---|\n";
     for (int k : quick ? std::vector<int>{1} : std::vector<int>{1, 2, 4}) {
       const Scene flat = flattenInstances(loadScene("atrium:" + std::to_string(k)));
-      Blas blas;
-      const Stat st = measureCpu(3, [&] { blas = buildBlas(flat.meshes[0]); });
       const size_t n = flat.meshes[0].triangleCount();
-      s.md << "| " << n << " | " << fmt("%.3f", st.median) << " (" << fmt("%.3f", st.min) << ".." << fmt("%.3f", st.max) << ") | "
-           << fmt("%.2f", n / st.median / 1e6) << " | " << fmt("%.1f", blas.sahCost) << " |\n";
-      c.points.push_back({double(n), st.median});
+      for (const bool spatial : {true, false}) {
+        BlasBuildSettings settings;
+        settings.spatialSplits = spatial;
+        Blas blas;
+        const Stat st = measureCpu(3, [&] { blas = buildBlas(flat.meshes[0], settings); });
+        s.md << "| " << n << " | " << (spatial ? "yes" : "no") << " | " << fmt("%.3f", st.median) << " (" << fmt("%.3f", st.min)
+             << ".." << fmt("%.3f", st.max) << ") | " << fmt("%.2f", n / st.median / 1e6) << " | " << fmt("%.1f", blas.sahCost)
+             << " | " << blas.triangles.size() << " |\n";
+        if (spatial) c.points.push_back({double(n), st.median});
+      }
     }
     writePlot(s, c, "blas_vs_triangles");
     s.md << "\n![BLAS build vs triangles](blas_vs_triangles.png)\n\n";
