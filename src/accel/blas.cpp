@@ -20,8 +20,7 @@ struct Bin {
   uint32_t count = 0;
 };
 
-// Spatial splits stop this far above kMaxBlasDepth, so that they never make a mesh too deep that an
-// object-split tree would fit.
+// Spatial splits stop this far above kMaxBlasDepth, leaving the levels below to object splits.
 constexpr uint32_t kMaxSpatialSplitDepth = kMaxBlasDepth - 16;
 
 struct SpatialBin {
@@ -257,6 +256,15 @@ class Builder {
     return bounds.lo[axis] + (bounds.hi[axis] - bounds.lo[axis]) * (float(k) / float(bins));
   }
 
+  // Whether edge p..q crosses the plane at `plane` on `axis` (its ends strictly on either side), and
+  // where: exactly on the plane, the other coordinates rounded.
+  static bool edgeCrossing(const Vec3& p, const Vec3& q, int axis, float plane, Vec3& at) {
+    if (!((p[axis] < plane && q[axis] > plane) || (p[axis] > plane && q[axis] < plane))) return false;
+    at = p + (q - p) * ((plane - p[axis]) / (q[axis] - p[axis]));
+    at[axis] = plane;
+    return true;
+  }
+
   // The box of the part of triangle t between planes lo and hi on `axis`, within `within` (the
   // reference's box so far). Conservative: the clip points' other coordinates round, so those sides are
   // padded by 2^-20 of the triangle's largest coordinate there (several ulps of the interpolation's
@@ -271,9 +279,8 @@ class Builder {
       const Vec3 p = v[e], q = v[(e + 1) % 3];
       if (p[axis] >= lo && p[axis] <= hi) piece.grow(p);
       for (const float plane : {lo, hi}) {
-        if (!((p[axis] < plane && q[axis] > plane) || (p[axis] > plane && q[axis] < plane))) continue;
-        Vec3 x = p + (q - p) * ((plane - p[axis]) / (q[axis] - p[axis]));
-        x[axis] = plane;
+        Vec3 x;
+        if (!edgeCrossing(p, q, axis, plane, x)) continue;
         if (!isFinite(x)) return out;
         piece.grow(x);
       }
@@ -320,10 +327,8 @@ class Builder {
         for (uint32_t k = first + 1; k <= last; ++k) {
           const float plane = planes[k];
           for (int e = 0; e < 3; ++e) {
-            const Vec3 p = v[e], q = v[(e + 1) % 3];
-            if (!((p[axis] < plane && q[axis] > plane) || (p[axis] > plane && q[axis] < plane))) continue;
-            Vec3 x = p + (q - p) * ((plane - p[axis]) / (q[axis] - p[axis]));
-            x[axis] = plane;
+            Vec3 x;
+            if (!edgeCrossing(v[e], v[(e + 1) % 3], axis, plane, x)) continue;
             piece[k - 1].grow(x);
             piece[k].grow(x);
           }

@@ -1,4 +1,3 @@
-#include <cstring>
 #include <deque>
 #include <utility>
 
@@ -16,7 +15,7 @@ uint32_t appendBlasRecords(const Blas& blas, std::vector<BlasRecord>& records) {
     queue.pop_front();
     const BvhWideNode& wide = blas.nodes[index];
     BlasNode node;
-    std::memcpy(&node, &wide, offsetof(BlasNode, firstChild));
+    static_cast<WideChildren&>(node) = wide;
     node.firstChild = uint32_t(records.size());
     for (uint32_t c = 0; c < kBlasWidth; ++c) {
       const uint8_t meta = wide.meta[c];

@@ -49,8 +49,8 @@ class Traversal {
   // instance, or the BLAS record, of a child): those hit in the order of their visit keys (wideVisitKey:
   // nearest entry first); the first becomes (cur, curCount), the others are pushed last first, each with
   // its entry distance.
-  template <class WideNode, class ChildRef>
-  bool visitWide(const WideNode& node, ChildRef childRef, const BoxRay& boxRay, StackEntry* stack, int& sp,
+  template <class ChildRef>
+  bool visitWide(const WideChildren& node, ChildRef childRef, const BoxRay& boxRay, StackEntry* stack, int& sp,
                  uint32_t& cur, uint32_t& curCount) const {
     float hitT[kBlasWidth];
     uint32_t hitKey[kBlasWidth];

@@ -151,7 +151,9 @@ TEST_P(BvhInvariants, EveryMeshBlasIsLaidOutAsTraversed) {
       ++reached[record];
       const BvhWideNode& wide = blas.nodes[index];
       const BlasNode& node = accel.blasRecords[record].node;
-      ASSERT_EQ(std::memcmp(&node, &wide, offsetof(BlasNode, firstChild)), 0) << "mesh " << m << " node " << index;
+      ASSERT_EQ(std::memcmp(static_cast<const WideChildren*>(&node), static_cast<const WideChildren*>(&wide),
+                            sizeof(WideChildren)), 0)
+          << "mesh " << m << " node " << index;
       for (uint32_t c = 0; c < kBlasWidth; ++c) {
         if (wide.meta[c] == kWideEmpty) continue;
         const uint32_t child = blasChildRecord(node, c);

@@ -35,8 +35,8 @@ struct BlasBuildSettings {
   // leaf), and only while the triangle records they add stay within spatialSplitBudget times the
   // mesh's triangles (shared out between subtrees by their triangles).
   bool spatialSplits = true;
-  // 8 slabs came within 1.5% of 16's traversal work (CPU twin, atrium and 2CylinderEngine) in half the
-  // build time.
+  // 8 slabs came within 1.5% of 16's traversal work (CPU twin, atrium and 2CylinderEngine) in 10-30%
+  // less build time.
   uint32_t spatialBins = 8;
   float spatialSplitAlpha = 1e-3f;
   float spatialSplitBudget = 1.0f;

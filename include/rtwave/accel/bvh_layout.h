@@ -2,7 +2,6 @@
 // Both are arrays of vec4<f32>/vec4<u32>-sized rows, so WGSL reads them without padding rules.
 #pragma once
 
-#include <cstddef>
 #include <cstdint>
 #include <cstring>
 
@@ -44,13 +43,19 @@ inline constexpr float kEmptyLo = 1e30f, kEmptyHi = -1e30f;
 inline constexpr uint32_t kBlasWidth = 4;
 inline constexpr uint8_t kWideEmpty = 0xFF;
 
-struct BvhWideNode {
+// A wide node's children: their grid boxes and what each is (meta), rows 0..2 but the last word. Both
+// node forms (BvhWideNode, BlasNode) start with it, so one decode serves both.
+struct WideChildren {
   float origin[3];
   uint8_t meta[kBlasWidth];
   uint8_t qlo[3][kBlasWidth];
   uint8_t qhi[3][kBlasWidth];
   uint8_t exponent[3];
   uint8_t fractions;
+};
+static_assert(sizeof(WideChildren) == 44);
+
+struct BvhWideNode : WideChildren {
   uint32_t pad1;
   uint32_t ref[kBlasWidth];
 };
@@ -58,18 +63,15 @@ static_assert(sizeof(BvhWideNode) == 64);
 
 // The grid step of axis a: the float whose exponent field is exponent[a] and whose two leading
 // mantissa bits are f (the same bits rt_scene.wgsl assembles).
-template <class WideNode>
-inline float wideStep(const WideNode& node, int a) {
+inline float wideStep(const WideChildren& node, int a) {
   const uint32_t bits = (uint32_t(node.exponent[a]) << 23) | (((uint32_t(node.fractions) >> (2 * a)) & 3u) << 21);
   float step;
   std::memcpy(&step, &bits, 4);
   return step;
 }
 
-// The grid box of child c, as the traversal tests it (the same expression as rt_scene.wgsl), of a
-// BvhWideNode or a BlasNode.
-template <class WideNode>
-inline void wideChildBounds(const WideNode& node, uint32_t c, float lo[3], float hi[3]) {
+// The grid box of child c, as the traversal tests it (the same expression as rt_scene.wgsl).
+inline void wideChildBounds(const WideChildren& node, uint32_t c, float lo[3], float hi[3]) {
   for (int a = 0; a < 3; ++a) {
     const float step = wideStep(node, a);
     lo[a] = node.origin[a] + float(node.qlo[a][c]) * step;
@@ -94,23 +96,14 @@ struct BvhTriangle {
 static_assert(sizeof(BvhTriangle) == 48);
 
 // A BLAS node as the traversal reads it, in 48 bytes: rows 0..2 of its BvhWideNode, with the word
-// after the exponents holding the record of its first child instead of four child refs. A node's
+// after the children's boxes holding the record of its first child instead of four child refs. A node's
 // children follow one another in slot order from that record: an inner child is one record (its
 // node), a leaf child is its triangles, one record each. So a node is three rows, and the triangles
 // of a leaf lie beside its siblings.
-struct BlasNode {
-  float origin[3];
-  uint8_t meta[kBlasWidth];
-  uint8_t qlo[3][kBlasWidth];
-  uint8_t qhi[3][kBlasWidth];
-  uint8_t exponent[3];
-  uint8_t fractions;
+struct BlasNode : WideChildren {
   uint32_t firstChild;
 };
 static_assert(sizeof(BlasNode) == 48);
-static_assert(offsetof(BlasNode, exponent) == offsetof(BvhWideNode, exponent) &&
-              offsetof(BlasNode, fractions) == offsetof(BvhWideNode, fractions) &&
-              offsetof(BlasNode, firstChild) == offsetof(BvhWideNode, pad1));
 
 // One record of a scene's BLAS array (SceneAccel::blasRecords); which member it holds follows from the
 // node that refers to it.
