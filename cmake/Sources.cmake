@@ -12,6 +12,7 @@ set(RTWAVE_CORE_PORTABLE_SOURCES
   src/accel/wide_node.cpp
   src/cpu/reference_tracer.cpp
   src/image/display.cpp
+  src/image/image_decode.cpp
   src/math/math.cpp
   src/scene/camera.cpp
   src/scene/gltf_compression.cpp

@@ -1,48 +1,74 @@
 #include "rtwave/image/image_io.h"
 
-#include <stb_image.h>
+#include <fstream>
+#include <iterator>
 
-#include <cstring>
-
+#include "image/image_decode.h"
 #include "rtwave/error.h"
 
 namespace rtwave {
 
-Texture loadTextureFile(const std::filesystem::path& file, const std::string& usedBy) {
-  int w = 0, h = 0, channels = 0;
-  stbi_uc* pixels = stbi_load(file.string().c_str(), &w, &h, &channels, 4);
-  if (pixels == nullptr)
-    throw SceneError(file.string() + " (" + usedBy + "): unreadable image: " + stbi_failure_reason());
+namespace {
+
+// The file's bytes; nullopt when it is not a regular file or cannot be read.
+std::optional<std::vector<uint8_t>> readFileBytes(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) return std::nullopt;
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::vector<uint8_t> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad()) return std::nullopt;
+  return bytes;
+}
+
+std::string whyUnreadable(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) return "is a directory, not an image file";
+  if (!std::filesystem::exists(file, ec)) return "no such file";
+  return "cannot be read";
+}
+
+}  // namespace
+
+Texture loadTextureFile(const std::filesystem::path& file, const std::string& usedBy, ImageBudget& budget) {
+  const std::optional<std::vector<uint8_t>> bytes = readFileBytes(file);
+  if (!bytes) throw SceneError(file.string() + " (" + usedBy + "): " + whyUnreadable(file));
+  DecodedImage image;
+  try {
+    image = decodeImage(*bytes, budget);
+  } catch (const ImageDecodeError& e) {
+    throw SceneError(file.string() + " (" + usedBy + "): unreadable image: " + e.what());
+  }
   Texture tex;
   tex.name = file.filename().string();
   Texture::Level level;
-  level.width = uint32_t(w);
-  level.height = uint32_t(h);
-  level.rgba.resize(size_t(w) * size_t(h) * 4);
-  std::memcpy(level.rgba.data(), pixels, level.rgba.size());
-  stbi_image_free(pixels);
+  level.width = image.width;
+  level.height = image.height;
+  level.rgba = std::move(image.rgba);
   tex.mips.push_back(std::move(level));
   tex.generateMips();
   return tex;
 }
 
 EnvironmentMap loadEnvironmentMap(const std::filesystem::path& file) {
-  if (!stbi_is_hdr(file.string().c_str())) {
-    if (!std::filesystem::exists(file)) throw Error("--env " + file.string() + ": no such file");
-    throw Error("--env " + file.string() + ": not a Radiance HDR (.hdr) image");
+  const std::optional<std::vector<uint8_t>> bytes = readFileBytes(file);
+  if (!bytes) throw Error("--env " + file.string() + ": " + whyUnreadable(file));
+  if (!looksLikeHdr(*bytes)) throw Error("--env " + file.string() + ": not a Radiance HDR (.hdr) image");
+  DecodedHdrImage image;
+  try {
+    image = decodeHdrImage(*bytes);
+  } catch (const ImageDecodeError& e) {
+    throw Error("--env " + file.string() + ": unreadable HDR image: " + e.what());
   }
-  int w = 0, h = 0, channels = 0;
-  float* pixels = stbi_loadf(file.string().c_str(), &w, &h, &channels, 3);
-  if (pixels == nullptr) throw Error("--env " + file.string() + ": unreadable HDR image: " + stbi_failure_reason());
   EnvironmentMap map;
-  map.width = uint32_t(w);
-  map.height = uint32_t(h);
-  map.texels.resize(size_t(w) * size_t(h));
-  for (size_t i = 0; i < map.texels.size(); ++i) map.texels[i] = {pixels[3 * i], pixels[3 * i + 1], pixels[3 * i + 2]};
-  stbi_image_free(pixels);
-  for (Vec3& t : map.texels)
-    if (!isFinite(t) || t.x < 0 || t.y < 0 || t.z < 0)
+  map.width = image.width;
+  map.height = image.height;
+  map.texels.resize(size_t(image.width) * image.height);
+  for (size_t i = 0; i < map.texels.size(); ++i) {
+    map.texels[i] = {image.rgb[3 * i], image.rgb[3 * i + 1], image.rgb[3 * i + 2]};
+    if (!isFinite(map.texels[i]) || map.texels[i].x < 0 || map.texels[i].y < 0 || map.texels[i].z < 0)
       throw Error("--env " + file.string() + ": holds negative or non-finite radiance");
+  }
   return map;
 }
 

@@ -17,6 +17,7 @@
 
 #include "rtwave/error.h"
 #include "rtwave/loaders.h"
+#include "image/image_decode.h"
 #include "scene/checked_size.h"
 #include "scene/gltf_compression.h"
 #include "scene/gltf_loader.h"
@@ -31,8 +32,9 @@ constexpr uint64_t kMaxDecodedViewBytes = uint64_t{1} << 30;
 
 class GltfReader {
  public:
-  GltfReader(const std::string& file, const tinygltf::Model& model, Scene& scene, LoadWarnings* warnings)
-      : file_(file), model_(model), scene_(scene), warnings_(warnings) {}
+  GltfReader(const std::string& file, const tinygltf::Model& model, Scene& scene,
+             const std::map<std::string, std::string>& unreadableFiles, LoadWarnings* warnings)
+      : file_(file), model_(model), scene_(scene), unreadableFiles_(unreadableFiles), warnings_(warnings) {}
 
   void read() {
     readMaterials();
@@ -211,6 +213,31 @@ class GltfReader {
     return uint32_t(defaultMaterial_);
   }
 
+  // An image's encoded bytes: its buffer view's, checked against the buffer as it is held (meshopt
+  // views decoded), or what its URI held.
+  std::span<const uint8_t> encodedBytes(const tinygltf::Image& image, const std::string& what) {
+    if (image.bufferView >= 0) {
+      if (size_t(image.bufferView) >= model_.bufferViews.size())
+        fail(what + ": buffer view " + std::to_string(image.bufferView) + " does not exist");
+      const tinygltf::BufferView& view = model_.bufferViews[size_t(image.bufferView)];
+      if (view.buffer < 0 || size_t(view.buffer) >= model_.buffers.size())
+        fail(what + ": buffer view " + std::to_string(image.bufferView) + " refers to missing buffer " + std::to_string(view.buffer));
+      const tinygltf::Buffer& buffer = model_.buffers[size_t(view.buffer)];
+      if (!rangeFits(view.byteOffset, view.byteLength, buffer.data.size()))
+        fail(what + ": its buffer view " + std::to_string(image.bufferView) + " (offset " + std::to_string(view.byteOffset) + ", " +
+             std::to_string(view.byteLength) + " bytes) runs past the end of buffer " + std::to_string(view.buffer) + " (" +
+             std::to_string(buffer.data.size()) + " bytes as read)");
+      return {buffer.data.data() + view.byteOffset, view.byteLength};
+    }
+    if (image.image.empty()) {
+      const auto why = unreadableFiles_.find(tinygltf::dlib::urldecode(image.uri));
+      fail(what + " could not be read" +
+           (why != unreadableFiles_.end() ? ": \"" + why->first + "\" " + why->second + " (URIs resolve against the glTF file's folder)"
+                                          : ""));
+    }
+    return image.image;
+  }
+
   // `srgb`: colour data (base colour, emission); false for data (metallic-roughness).
   int32_t textureFor(int textureIndex, const std::string& materialName, bool srgb) {
     if (size_t(textureIndex) >= model_.textures.size())
@@ -220,37 +247,21 @@ class GltfReader {
       fail("texture " + std::to_string(textureIndex) + " has no valid image source");
     if (auto it = imageToTexture_.find({source, srgb}); it != imageToTexture_.end()) return it->second;
     const tinygltf::Image& image = model_.images[source];
-    if (image.width <= 0 || image.height <= 0 || image.image.empty())
-      fail("image " + std::to_string(source) + " (\"" + image.uri + "\") could not be read");
-    if (image.bits != 8 && image.bits != 16)
-      fail("image " + std::to_string(source) + " has " + std::to_string(image.bits) + "-bit channels (8 or 16 supported)");
-    const size_t texels = size_t(image.width) * size_t(image.height);  // both below 2^31
-    const size_t channels = size_t(image.component);
-    const size_t bytesPerChannel = size_t(image.bits / 8);
-    const std::optional<size_t> bytes = checkedMul(texels, channels * bytesPerChannel);
-    if (channels < 1 || channels > 4 || !bytes || image.image.size() < *bytes)
-      fail("image " + std::to_string(source) + " is truncated");
+    const std::string what = "image " + std::to_string(source) + (image.uri.empty() || image.uri.rfind("data:", 0) == 0 ? "" : " (\"" + image.uri + "\")");
+    DecodedImage decoded;
+    try {
+      decoded = decodeImage(encodedBytes(image, what), imageBudget_);
+    } catch (const ImageDecodeError& e) {
+      fail(what + ": " + e.what());
+    }
     Texture tex;
     tex.name = image.name.empty() ? image.uri : image.name;
+    if (tex.name.rfind("data:", 0) == 0) tex.name = "image " + std::to_string(source);
     tex.srgb = srgb;
     Texture::Level level;
-    level.width = uint32_t(image.width);
-    level.height = uint32_t(image.height);
-    level.rgba.resize(texels * 4);
-    for (size_t i = 0; i < texels; ++i) {
-      uint8_t c[4] = {0, 0, 0, 255};
-      for (size_t k = 0; k < channels; ++k) {
-        // 16-bit channels are little-endian; keep the high byte.
-        const size_t at = (i * channels + k) * bytesPerChannel + (bytesPerChannel - 1);
-        c[k] = image.image[at];
-      }
-      if (channels == 1) c[1] = c[2] = c[0];
-      if (channels == 2) {  // grey + alpha
-        c[3] = c[1];
-        c[1] = c[2] = c[0];
-      }
-      std::memcpy(&level.rgba[i * 4], c, 4);
-    }
+    level.width = decoded.width;
+    level.height = decoded.height;
+    level.rgba = std::move(decoded.rgba);
     tex.mips.push_back(std::move(level));
     tex.generateMips();
     const int32_t index = int32_t(scene_.textures.size());
@@ -787,6 +798,7 @@ class GltfReader {
   std::string file_;
   const tinygltf::Model& model_;
   Scene& scene_;
+  const std::map<std::string, std::string>& unreadableFiles_;  // decoded URI -> why it could not be read
   LoadWarnings* warnings_;
   size_t warned_ = 0, suppressedWarnings_ = 0;
   int defaultMaterial_ = -1;
@@ -794,6 +806,7 @@ class GltfReader {
   std::vector<Aabb> meshBounds_;
   std::map<int, int> gltfToMesh_;
   std::map<std::pair<int, bool>, int32_t> imageToTexture_;
+  ImageBudget imageBudget_;
   std::vector<uint8_t> cameraBelow_, lightBelow_;
   bool warnedLights_ = false;
   size_t lightVisits_ = 0;
@@ -806,15 +819,16 @@ class GltfReader {
   std::vector<std::string> skippedPrimitives_;
 };
 
-// tinygltf's own decoder, with the image's file named when it fails.
-bool loadImageNamingTheFile(tinygltf::Image* image, const int index, std::string* err, std::string* warn, int width,
-                            int height, const unsigned char* bytes, int size, void*) {
-  if (tinygltf::LoadImageData(image, index, err, warn, width, height, bytes, size, nullptr)) return true;
-  if (err != nullptr) {
-    while (!err->empty() && err->back() == '\n') err->pop_back();
-    *err += image->uri.empty() ? " (embedded image)" : " (unreadable image \"" + image->uri + "\")";
-  }
-  return false;
+// tinygltf hands every image to this callback as it parses; decoding waits until a texture needs the
+// image (GltfReader::textureFor), after the meshopt views are decoded, so that it reads the buffers as
+// they will be read, under the file's decode budget, with one decoded copy at a time. An image in a
+// buffer view arrives as a pointer tinygltf never checked against its buffer: it is not touched here.
+bool keepEncodedImage(tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes,
+                      int size, void*) {
+  image->as_is = true;
+  image->width = image->height = 0;
+  if (image->bufferView < 0 && bytes != nullptr && size > 0) image->image.assign(bytes, bytes + size);
+  return true;
 }
 
 // The JSON of a .gltf, or of a .glb's first chunk; empty when the header is malformed (tinygltf then
@@ -829,10 +843,12 @@ std::string_view gltfJson(std::span<const uint8_t> bytes, bool binary) {
   return {chars + 20, length};
 }
 
-// tinygltf hands an image stored in a buffer view to the decoder as &buffer.data[view.byteOffset]
+// tinygltf hands an image stored in a buffer view to the image callback as &buffer.data[view.byteOffset]
 // with view.byteLength bytes, checking neither against the buffer: a hostile offset points anywhere.
-// Every such view is checked here, before tinygltf runs, against its buffer's byteLength (which
-// tinygltf does enforce on the data it loads).
+// Every such view is checked here, before tinygltf runs, against its buffer's byteLength as tinygltf
+// will hold it (after prepareCompressedJson has shrunk meshopt fallback buffers to 4 bytes; tinygltf
+// enforces byteLength on the data it loads). The callback never reads through that pointer: the
+// bytes are taken again, checked, when the image is decoded.
 void checkImageViews(const nlohmann::json& doc, const std::string& name) {
   if (!doc.is_object() || !doc.contains("images") || !doc["images"].is_array()) return;
   auto unsignedAt = [](const nlohmann::json& object, const char* key, uint64_t fallback) -> std::optional<uint64_t> {
@@ -849,6 +865,8 @@ void checkImageViews(const nlohmann::json& doc, const std::string& name) {
     const std::optional<uint64_t> v = unsignedAt(images[i], "bufferView", ~uint64_t{0});
     if (!v || *v == ~uint64_t{0} || !views.is_array() || *v >= views.size()) continue;  // tinygltf reports these
     const nlohmann::json& view = views[size_t(*v)];
+    // A meshopt-compressed view's bytes are decoded into a buffer of their own; encodedBytes checks them.
+    if (meshoptExtension(view) != nullptr) continue;
     const std::optional<uint64_t> buffer = unsignedAt(view, "buffer", ~uint64_t{0});
     if (!buffer || !buffers.is_array() || *buffer >= buffers.size()) continue;
     const std::optional<uint64_t> offset = unsignedAt(view, "byteOffset", 0), length = unsignedAt(view, "byteLength", 0);
@@ -899,17 +917,35 @@ std::vector<uint8_t> withJson(std::span<const uint8_t> bytes, bool binary, std::
   return out;
 }
 
-// File access for a glTF given as bytes: there is no directory to resolve external files in.
-tinygltf::FsCallbacks noFileAccess() {
+// A glTF's external files: URIs resolve against the glTF file's folder only, never the current
+// directory (where tinygltf looks next), and never through shell expansion (tinygltf's default
+// ExpandFilePath). Each failure's reason is kept for the message of whatever needed the file.
+struct ExternalFiles {
+  std::string prefix;                  // the folder as tinygltf joins it to a URI ("dir/"); empty: none
+  ExternalFileReader read = nullptr;   // nullptr: the glTF came as bytes
+  std::map<std::string, std::string> unreadable;  // decoded URI -> why it could not be read
+};
+
+tinygltf::FsCallbacks externalFileAccess(ExternalFiles& files) {
   tinygltf::FsCallbacks fs{};
-  // "Exists", so that tinygltf asks ReadWholeFile, whose message says why it cannot be read.
-  fs.FileExists = [](const std::string&, void*) { return true; };
+  // "Exists" for the folder's candidate alone, so that tinygltf asks ReadWholeFile, whose reason
+  // (no such file, a directory, given as bytes) reaches the message.
+  fs.FileExists = [](const std::string& path, void* user) {
+    const auto& f = *static_cast<const ExternalFiles*>(user);
+    return path.compare(0, f.prefix.size(), f.prefix) == 0;
+  };
   fs.ExpandFilePath = [](const std::string& path, void*) { return path; };
-  fs.ReadWholeFile = [](std::vector<unsigned char>*, std::string* err, const std::string& path, void*) {
-    if (err != nullptr) *err += "external file \"" + path + "\" cannot be read: the glTF was given as bytes\n";
+  fs.ReadWholeFile = [](std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+    auto& f = *static_cast<ExternalFiles*>(user);
+    std::string why;
+    const bool ok = f.read != nullptr ? f.read(path, *out, why) : (why = "cannot be read: the glTF was given as bytes", false);
+    if (ok) return true;
+    f.unreadable[path.substr(f.prefix.size())] = why;
+    if (err != nullptr) *err += "external file \"" + path + "\" " + why;
     return false;
   };
   fs.WriteWholeFile = [](std::string*, const std::string&, const std::vector<unsigned char>&, void*) { return false; };
+  fs.user_data = &files;
   return fs;
 }
 
@@ -945,24 +981,29 @@ std::string jsonSyntaxError(std::string_view text) {
 
 }  // namespace
 
-// `baseDir` empty: external buffers and images are refused.
-Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const std::string& baseDir, LoadWarnings* warnings) {
+Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const std::string& baseDir,
+                ExternalFileReader readFile, LoadWarnings* warnings) {
   if (bytes.size() > UINT_MAX) throw SceneError(name + ": larger than 4 GiB, the most tinygltf reads");
   const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
   nlohmann::json doc = nlohmann::json::parse(gltfJson(bytes, binary), nullptr, /*allow_exceptions=*/false);
   if (doc.is_discarded())
     if (const std::string error = jsonSyntaxError(gltfJson(bytes, binary)); !error.empty()) throw SceneError(name + ": " + error);
   rejectGltf1(doc, bytes, binary, name);
-  checkImageViews(doc, name);
   std::vector<uint8_t> rewritten;  // the file as tinygltf can read it, when it is compressed
   if (prepareCompressedJson(doc)) {
     rewritten = withJson(bytes, binary, doc.dump());
     bytes = rewritten;
   }
+  checkImageViews(doc, name);  // on the buffers as tinygltf will hold them (meshopt fallbacks replaced)
   tinygltf::TinyGLTF loader;
   tinygltf::Model model;
-  loader.SetImageLoader(loadImageNamingTheFile, nullptr);
-  if (baseDir.empty()) loader.SetFsCallbacks(noFileAccess());
+  loader.SetImageLoader(keepEncodedImage, nullptr);
+  ExternalFiles files;
+  if (readFile != nullptr) {
+    files.prefix = baseDir.empty() ? "./" : (baseDir.back() == '/' ? baseDir : baseDir + "/");
+    files.read = readFile;
+  }
+  loader.SetFsCallbacks(externalFileAccess(files));
   std::string err, warn;
   bool ok = false;
   try {
@@ -984,7 +1025,7 @@ Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const s
   }
   Scene scene;
   scene.name = std::filesystem::path(name).stem().string();
-  GltfReader reader(name, model, scene, warnings);
+  GltfReader reader(name, model, scene, files.unreadable, warnings);
   reader.read();
   scene.camera = reader.camera().value_or(defaultCameraFor(scene));
   scene.cameraFramesBounds = !reader.camera().has_value();
@@ -993,7 +1034,7 @@ Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const s
 
 
 Scene loadGltfFromMemory(std::span<const uint8_t> bytes, const std::string& name, LoadWarnings* warnings) {
-  return parseGltf(bytes, name, "", warnings);
+  return parseGltf(bytes, name, "", nullptr, warnings);
 }
 
 }  // namespace rtwave

@@ -4,13 +4,20 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "rtwave/loaders.h"
 
 namespace rtwave {
 
-// `name` stands for the file in messages; external buffers and images resolve against `baseDir`, and
-// are refused when it is empty (bytes from memory have no directory).
-Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const std::string& baseDir, LoadWarnings* warnings);
+// Reads an external file (a URI already resolved against the glTF's folder) into `out`, or sets `why`
+// ("no such file", "is a directory, not a file", ...) and returns false.
+using ExternalFileReader = bool (*)(const std::string& path, std::vector<unsigned char>& out, std::string& why);
+
+// `name` stands for the file in messages; external buffers and images resolve against `baseDir` alone
+// ("" for the current directory) through `readFile`, and are refused when it is nullptr (bytes from
+// memory have no directory).
+Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const std::string& baseDir,
+                ExternalFileReader readFile, LoadWarnings* warnings);
 
 }  // namespace rtwave

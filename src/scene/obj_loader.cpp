@@ -10,6 +10,7 @@
 
 #include "rtwave/error.h"
 #include "rtwave/loaders.h"
+#include "image/image_decode.h"
 #include "rtwave/image/image_io.h"
 #include "scene/mesh_utils.h"
 
@@ -107,6 +108,7 @@ Scene buildObjScene(std::string_view text, tinyobj::MaterialReader& materialRead
   Scene scene;
   scene.name = std::filesystem::path(name).stem().string();
   std::map<std::string, int32_t> textureByPath;
+  ImageBudget imageBudget;  // what all of the file's textures may decode to
   for (const tinyobj::material_t& m : materials) {
     requireFinite(m, name);
     Material out;
@@ -136,7 +138,7 @@ Scene buildObjScene(std::string_view text, tinyobj::MaterialReader& materialRead
           scene.materials.push_back(std::move(out));
           continue;
         }
-        Texture tex = loadTextureFile(texPath, "material \"" + m.name + "\" of " + name);
+        Texture tex = loadTextureFile(texPath, "material \"" + m.name + "\" of " + name, imageBudget);
         it = textureByPath.emplace(texPath.string(), int32_t(scene.textures.size())).first;
         scene.textures.push_back(std::move(tex));
       }

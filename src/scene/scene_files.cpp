@@ -21,11 +21,30 @@ std::string readSceneFile(const std::filesystem::path& file) {
   return bytes;
 }
 
+namespace {
+
+// A glTF's external buffer or image, already resolved against the glTF's folder.
+bool readExternalFile(const std::string& path, std::vector<unsigned char>& out, std::string& why) {
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status)) return why = "does not exist", false;
+  if (std::filesystem::is_directory(status)) return why = "is a directory, not a file", false;
+  if (!std::filesystem::is_regular_file(status)) return why = "is not a regular file", false;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return why = "cannot be opened", false;
+  out.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  if (in.bad()) return why = "cannot be read", false;
+  return true;
+}
+
+}  // namespace
+
 Scene loadGltf(const std::filesystem::path& file, LoadWarnings* warnings) {
   const std::string bytes = readSceneFile(file);
   std::string baseDir = file.parent_path().string();
   if (baseDir.empty()) baseDir = ".";
-  return parseGltf({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()}, file.string(), baseDir, warnings);
+  return parseGltf({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()}, file.string(), baseDir, readExternalFile,
+                   warnings);
 }
 
 Scene loadScene(std::string_view nameOrPath, LoadWarnings* warnings) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include <cstdint>
@@ -13,12 +14,16 @@
 
 namespace rtwave {
 
-// Decodes `file` into an RGBA8 texture with its mip chain. Throws SceneError("<file> (<usedBy>): ...")
-// when the file is missing or cannot be decoded.
-Texture loadTextureFile(const std::filesystem::path& file, const std::string& usedBy);
+class ImageBudget;
+
+// Decodes `file` into an RGBA8 texture with its mip chain, charging `budget` (a scene's images share
+// one). Throws SceneError("<file> (<usedBy>): ...") when the file is missing, a directory, truncated,
+// over the decode limits or cannot be decoded (with the decoder's reason).
+Texture loadTextureFile(const std::filesystem::path& file, const std::string& usedBy, ImageBudget& budget);
 
 // Decodes an equirectangular environment: a Radiance .hdr file (linear RGB). Throws rtwave::Error
-// naming the file when it is missing, not an .hdr image, or not finite.
+// naming the file when it is missing, not an .hdr image, empty, truncated, over 512 MiB decoded
+// (checked from its header, before decoding) or not finite.
 EnvironmentMap loadEnvironmentMap(const std::filesystem::path& file);
 
 }  // namespace rtwave

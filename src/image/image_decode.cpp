@@ -1,0 +1,206 @@
+#include "image/image_decode.h"
+
+#include <stb_image.h>
+
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <string_view>
+
+namespace rtwave {
+
+namespace {
+
+std::string sizeText(uint64_t bytes) {
+  if (bytes >= (uint64_t{1} << 30)) return std::to_string((bytes + (uint64_t{1} << 29)) >> 30) + " GiB";
+  if (bytes >= (uint64_t{1} << 20)) return std::to_string((bytes + (uint64_t{1} << 19)) >> 20) + " MiB";
+  return std::to_string(bytes) + " bytes";
+}
+
+std::string stbReason() {
+  const char* reason = stbi_failure_reason();
+  return reason != nullptr && *reason != '\0' ? reason : "not a readable image";
+}
+
+bool isPng(std::span<const uint8_t> bytes) {
+  static constexpr uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  return bytes.size() >= 8 && std::memcmp(bytes.data(), kSignature, 8) == 0;
+}
+
+// The image's size from its header, checked against `maxBytes` for `bytesPerTexel` before any decode.
+void checkDeclaredSize(std::span<const uint8_t> bytes, uint64_t bytesPerTexel, uint64_t maxBytes, int& width, int& height) {
+  if (bytes.empty()) throw ImageDecodeError("the image is empty (0 bytes)");
+  if (bytes.size() > uint64_t(INT32_MAX)) throw ImageDecodeError("the image is over 2 GiB of encoded bytes");
+  int components = 0;
+  if (stbi_info_from_memory(bytes.data(), int(bytes.size()), &width, &height, &components) == 0)
+    throw ImageDecodeError(stbReason());
+  if (width <= 0 || height <= 0)
+    throw ImageDecodeError("the image is " + std::to_string(width) + "x" + std::to_string(height) + ": it holds no texels");
+  const uint64_t decoded = uint64_t(width) * uint64_t(height) * bytesPerTexel;
+  if (decoded > maxBytes)
+    throw ImageDecodeError("the image is " + std::to_string(width) + "x" + std::to_string(height) + ", " + sizeText(decoded) +
+                           " decoded, over rtwave's limit of " + sizeText(maxBytes) + " per image");
+}
+
+// Runs `decode` on `bytes` followed by zeros and again followed by 0xff bytes, and returns the first
+// result when both agree. stb pads a short stream with zeros where its format lets it (JPEG, HDR, BMP,
+// TGA...), so a truncated image decodes "successfully": a decoder that reads past the end of the
+// bytes sees the two paddings differ. `decode` returns the decoded pixels, empty on failure.
+template <typename Pixels>
+Pixels decodeRefusingTruncation(std::span<const uint8_t> bytes, const std::function<Pixels(std::span<const uint8_t>)>& decode) {
+  if (isPng(bytes)) {
+    // stb reads a PNG chunk by chunk and fails on a missing one: no padding can make one whole.
+    Pixels pixels = decode(bytes);
+    if (pixels.empty()) throw ImageDecodeError(stbReason());
+    return pixels;
+  }
+  constexpr size_t kPadding = 4096;
+  std::vector<uint8_t> padded(bytes.begin(), bytes.end());
+  padded.resize(bytes.size() + kPadding, 0x00);
+  auto hashOf = [](const Pixels& p) {
+    return std::hash<std::string_view>{}({reinterpret_cast<const char*>(p.data()), p.size() * sizeof(p[0])});
+  };
+  size_t firstHash = 0;
+  bool firstDecoded = false;
+  {
+    const Pixels first = decode(padded);  // one decoded copy at a time: keep its hash only
+    firstDecoded = !first.empty();
+    if (firstDecoded) firstHash = hashOf(first);
+  }
+  const std::string firstReason = firstDecoded ? "" : stbReason();
+  std::fill(padded.begin() + std::ptrdiff_t(bytes.size()), padded.end(), uint8_t{0xff});
+  Pixels second = decode(padded);
+  if (!firstDecoded && second.empty()) throw ImageDecodeError(firstReason);
+  if (firstDecoded != !second.empty() || hashOf(second) != firstHash)
+    throw ImageDecodeError("the image is truncated: its " + std::to_string(bytes.size()) + " bytes end before its pixels do");
+  return second;
+}
+
+// Why stb must not see `bytes` as a Radiance HDR image, or "" when it may. Walks the stream as stb's
+// decoder does (stb 2022-09: flat scanlines below 8 or from 32768 pixels wide, else RLE ones, flat
+// for the rest of the image from the first scanline without the RLE mark), because that decoder loops
+// forever on a run of length 0 and reads zeros past the end: neither may reach it.
+std::string hdrStreamProblem(std::span<const uint8_t> bytes) {
+  size_t at = 0;
+  std::string line;
+  auto readLine = [&]() {
+    line.clear();
+    while (at < bytes.size() && bytes[at] != '\n') line.push_back(char(bytes[at++]));
+    if (at >= bytes.size()) return false;
+    ++at;
+    return true;
+  };
+  do {
+    if (!readLine()) return "the image is truncated: its header has no end";
+  } while (!line.empty());
+  if (!readLine()) return "the image is truncated: no resolution line";
+  unsigned long height = 0, width = 0;
+  char tail = 0;
+  if (std::sscanf(line.c_str(), "-Y %lu +X %lu%c", &height, &width, &tail) < 2)
+    return "unsupported resolution line \"" + line.substr(0, 40) + "\" (rtwave reads \"-Y H +X W\" images)";
+  const uint64_t pixels = uint64_t(width) * height;
+  auto truncated = [&]() {
+    return "the image is truncated: its " + std::to_string(bytes.size()) + " bytes end before its " + std::to_string(width) + "x" +
+           std::to_string(height) + " pixels do";
+  };
+  auto take = [&](uint64_t n) {
+    if (n > bytes.size() - at) return false;
+    at += size_t(n);
+    return true;
+  };
+  if (width < 8 || width >= 32768) return take(pixels * 4) ? "" : truncated();
+  for (uint64_t row = 0; row < height; ++row) {
+    if (!take(4)) return truncated();
+    const uint8_t* mark = bytes.data() + at - 4;
+    if (mark[0] != 2 || mark[1] != 2 || (mark[2] & 0x80) != 0) return take(pixels * 4 - 4) ? "" : truncated();
+    if ((uint64_t(mark[2]) << 8 | mark[3]) != width) return "scanline " + std::to_string(row) + " is not " + std::to_string(width) + " pixels long";
+    for (int channel = 0; channel < 4; ++channel)
+      for (uint64_t x = 0; x < width;) {
+        if (!take(1)) return truncated();
+        uint64_t count = bytes[at - 1];
+        const bool run = count > 128;
+        if (run) count -= 128;
+        if (count == 0 || count > width - x)
+          return "bad run-length data in scanline " + std::to_string(row) + " (a run of " + std::to_string(count) + " at pixel " +
+                 std::to_string(x) + " of " + std::to_string(width) + ")";
+        if (!take(run ? 1 : count)) return truncated();
+        x += count;
+      }
+  }
+  return "";
+}
+
+// Formats stb decodes that rtwave does not take: no texture comes in them, and their decoders are the
+// least exercised of stb's.
+const char* refusedFormat(std::span<const uint8_t> bytes) {
+  auto startsWith = [&](std::string_view magic) {
+    return bytes.size() >= magic.size() && std::memcmp(bytes.data(), magic.data(), magic.size()) == 0;
+  };
+  if (startsWith("8BPS")) return "PSD";
+  if (startsWith("\x53\x80\xF6\x34")) return "Softimage PIC";
+  if (startsWith("P5") || startsWith("P6")) return "PNM";
+  if (startsWith("#?")) return "Radiance HDR";
+  return nullptr;
+}
+
+}  // namespace
+
+void ImageBudget::charge(uint64_t bytes) {
+  if (bytes > left_)
+    throw ImageDecodeError("the scene's images would decode to more than rtwave's limit of " +
+                           sizeText(kMaxDecodedSceneImageBytes) + " together (" + sizeText(left_) + " left, this one needs " +
+                           sizeText(bytes) + ")");
+  left_ -= bytes;
+}
+
+DecodedImage decodeImage(std::span<const uint8_t> bytes, ImageBudget& budget) {
+  if (const char* format = refusedFormat(bytes))
+    throw ImageDecodeError(std::string("a ") + format + " image; rtwave reads textures in PNG, JPEG, BMP, TGA or GIF");
+  int width = 0, height = 0;
+  checkDeclaredSize(bytes, 4, kMaxDecodedImageBytes, width, height);
+  const uint64_t decodedBytes = uint64_t(width) * uint64_t(height) * 4;
+  budget.charge(decodedBytes);
+  const std::function<std::vector<uint8_t>(std::span<const uint8_t>)> decode = [&](std::span<const uint8_t> in) {
+    int w = 0, h = 0, c = 0;
+    stbi_uc* pixels = stbi_load_from_memory(in.data(), int(in.size()), &w, &h, &c, 4);
+    std::vector<uint8_t> out;
+    if (pixels == nullptr) return out;
+    if (w == width && h == height) out.assign(pixels, pixels + decodedBytes);
+    stbi_image_free(pixels);
+    return out;
+  };
+  DecodedImage image;
+  image.width = uint32_t(width);
+  image.height = uint32_t(height);
+  image.rgba = decodeRefusingTruncation(bytes, decode);
+  return image;
+}
+
+bool looksLikeHdr(std::span<const uint8_t> bytes) {
+  return bytes.size() <= uint64_t(INT32_MAX) && stbi_is_hdr_from_memory(bytes.data(), int(bytes.size())) != 0;
+}
+
+DecodedHdrImage decodeHdrImage(std::span<const uint8_t> bytes) {
+  if (!looksLikeHdr(bytes)) throw ImageDecodeError("not a Radiance HDR (.hdr) image");
+  int width = 0, height = 0;
+  checkDeclaredSize(bytes, 3 * sizeof(float), kMaxDecodedEnvironmentBytes, width, height);
+  if (const std::string problem = hdrStreamProblem(bytes); !problem.empty()) throw ImageDecodeError(problem);
+  const size_t floats = size_t(width) * size_t(height) * 3;
+  const std::function<std::vector<float>(std::span<const uint8_t>)> decode = [&](std::span<const uint8_t> in) {
+    int w = 0, h = 0, c = 0;
+    float* pixels = stbi_loadf_from_memory(in.data(), int(in.size()), &w, &h, &c, 3);
+    std::vector<float> out;
+    if (pixels == nullptr) return out;
+    if (w == width && h == height) out.assign(pixels, pixels + floats);
+    stbi_image_free(pixels);
+    return out;
+  };
+  DecodedHdrImage image;
+  image.width = uint32_t(width);
+  image.height = uint32_t(height);
+  image.rgb = decode(bytes);  // hdrStreamProblem has walked every byte the decoder will read
+  if (image.rgb.empty()) throw ImageDecodeError(stbReason());
+  return image;
+}
+
+}  // namespace rtwave

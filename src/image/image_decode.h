@@ -1,0 +1,62 @@
+// Decoding images from bytes a hostile file controls (stb_image): every size is checked from the
+// image's header before anything is decoded, a file's images share one budget of decoded bytes, and an
+// image whose decoder would read past the end of its bytes (truncated) is an error, never padded.
+// Portable: the browser build decodes with the same code and the same limits.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace rtwave {
+
+// Why bytes could not be decoded, without the file's name (the caller adds it).
+class ImageDecodeError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The most bytes one image may decode to: 8192 x 8192 RGBA8 (or a 16384 x 4096 HDR). An image of more
+// is refused before it is decoded: a 44 kB 1-bit PNG can declare 16384 x 16384.
+inline constexpr uint64_t kMaxDecodedImageBytes = uint64_t{256} << 20;
+// The most bytes all of one scene's images may decode to together.
+inline constexpr uint64_t kMaxDecodedSceneImageBytes = uint64_t{2} << 30;
+// The most bytes an environment map may decode to (RGB floats): 8192 x 4096 fits, 16384 x 8192 does not.
+inline constexpr uint64_t kMaxDecodedEnvironmentBytes = uint64_t{512} << 20;
+
+// What the images of one scene may still decode to; charge() before each decode.
+class ImageBudget {
+ public:
+  explicit ImageBudget(uint64_t bytes = kMaxDecodedSceneImageBytes) : left_(bytes) {}
+  // Takes `bytes` from the budget; throws ImageDecodeError saying what is left when they do not fit.
+  void charge(uint64_t bytes);
+
+ private:
+  uint64_t left_;
+};
+
+struct DecodedImage {
+  uint32_t width = 0, height = 0;
+  std::vector<uint8_t> rgba;  // width * height * 4, rows top to bottom; 16-bit channels keep their high byte
+};
+
+struct DecodedHdrImage {
+  uint32_t width = 0, height = 0;
+  std::vector<float> rgb;  // width * height * 3, linear, rows top to bottom
+};
+
+// Decodes a PNG, JPEG, BMP, TGA, GIF (first frame), PSD, PIC, PNM or HDR image to RGBA8. Throws
+// ImageDecodeError with stb's own reason, the image's size when it is over kMaxDecodedImageBytes or
+// `budget`, or "truncated" when its bytes end before its pixels do.
+DecodedImage decodeImage(std::span<const uint8_t> bytes, ImageBudget& budget);
+
+// Decodes a Radiance HDR image to linear RGB floats, under kMaxDecodedEnvironmentBytes. Throws
+// ImageDecodeError as decodeImage does, and when the image holds no texels.
+DecodedHdrImage decodeHdrImage(std::span<const uint8_t> bytes);
+
+// Whether `bytes` start like a Radiance HDR file.
+bool looksLikeHdr(std::span<const uint8_t> bytes);
+
+}  // namespace rtwave
