@@ -48,13 +48,14 @@ add_executable(rtwave_scene_tests
   scene/hostile_input_test.cpp
   scene/gltf_formats_test.cpp
   scene/image_decode_test.cpp
+  scene/draco_test.cpp
   accel/bvh_test.cpp
   cpu/reference_test.cpp
 )
 target_include_directories(rtwave_scene_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(rtwave_scene_tests PRIVATE RTWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(rtwave_scene_tests PRIVATE rtwave rtwave_internal GTest::gtest GTest::gtest_main meshoptimizer::meshoptimizer
-                      PkgConfig::STB rtwave_warnings)
+                      draco::draco PkgConfig::STB rtwave_warnings)
 gtest_discover_tests(rtwave_scene_tests DISCOVERY_TIMEOUT 60)
 
 # The wavefront pipeline and its GPU structures, against the CPU reference (lavapipe).

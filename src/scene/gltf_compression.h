@@ -38,10 +38,16 @@ struct DecodedMesh {
   std::map<std::string, DecodedAttribute> attributes;    // by glTF name: POSITION, NORMAL, ...
 };
 
+// What all Draco primitives of one file may take to decode, together.
+inline constexpr uint64_t kMaxDracoDecodeBytes = uint64_t{1} << 30;
+
 // Decodes a Draco mesh. `attributeIds` maps glTF attribute names to the Draco unique ids the extension
-// gives; `normalized` says which of them the file's accessors declare as normalized integers.
+// gives; `normalized` says which of them the file's accessors declare as normalized integers (the
+// accessor decides, whatever the Draco attribute's own flag says). The stream's face, point and
+// attribute counts are charged to `budget` (bytes, shared by a file's primitives) before libdraco
+// allocates for them; over it, a DecodeError names the counts.
 DecodedMesh decodeDracoMesh(std::span<const uint8_t> bytes, const std::map<std::string, int>& attributeIds,
-                            const std::map<std::string, bool>& normalized);
+                            const std::map<std::string, bool>& normalized, uint64_t& budget);
 
 // The EXT_meshopt_compression (or KHR_meshopt_compression) extension object of a glTF object (a
 // buffer or buffer view), or nullptr.

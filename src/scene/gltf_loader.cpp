@@ -635,7 +635,7 @@ class GltfReader {
     if (ids.find("POSITION") == ids.end()) fail(what + ": POSITION is not in the compressed data");
     DecodedMesh mesh;
     try {
-      mesh = decodeDracoMesh({buffer.data.data() + view.byteOffset, view.byteLength}, ids, normalized);
+      mesh = decodeDracoMesh({buffer.data.data() + view.byteOffset, view.byteLength}, ids, normalized, dracoBudget_);
     } catch (const DecodeError& e) {
       fail(what + ": " + e.what());
     }
@@ -807,6 +807,8 @@ class GltfReader {
   std::map<int, int> gltfToMesh_;
   std::map<std::pair<int, bool>, int32_t> imageToTexture_;
   ImageBudget imageBudget_;
+  // What the file's Draco primitives may still decode to (the readers of primitives are const).
+  mutable uint64_t dracoBudget_ = kMaxDracoDecodeBytes;
   std::vector<uint8_t> cameraBelow_, lightBelow_;
   bool warnedLights_ = false;
   size_t lightVisits_ = 0;

@@ -6,7 +6,8 @@
 
 namespace rtwave {
 
-DecodedMesh decodeDracoMesh(std::span<const uint8_t>, const std::map<std::string, int>&, const std::map<std::string, bool>&) {
+DecodedMesh decodeDracoMesh(std::span<const uint8_t>, const std::map<std::string, int>&, const std::map<std::string, bool>&,
+                            uint64_t&) {
   throw DecodeError("KHR_draco_mesh_compression is not decoded by the browser build (the native rtwave decodes it)");
 }
 
