@@ -101,6 +101,7 @@ add_executable(rtwave_cli apps/rtwave/main.cpp apps/rtwave/info_command.cpp apps
                           apps/rtwave/window_surface.cpp apps/rtwave/status_line.cpp)
 set_target_properties(rtwave_cli PROPERTIES OUTPUT_NAME rtwave RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
 target_link_libraries(rtwave_cli PRIVATE rtwave rtwave_internal CLI11::CLI11 nlohmann_json::nlohmann_json glfw rtwave_warnings)
+target_compile_definitions(rtwave_cli PRIVATE RTWAVE_VERSION="${PROJECT_VERSION}")
 # Installed, the tool finds Dawn where the package puts it: lib/rtwave beside the libraries.
 set_target_properties(rtwave_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}/rtwave")
 

@@ -40,6 +40,7 @@ set(RTWAVE_GPU_PORTABLE_SOURCES
   src/trace/gpu_scene.cpp
   src/trace/module_source.cpp
   src/trace/program_checks.cpp
+  src/trace/wgsl_tokens.cpp
   src/trace/ray_query.cpp
   src/trace/wavefront.cpp
   src/trace/frame_timing.cpp

@@ -64,6 +64,7 @@ add_executable(rtwave_trace_tests
   trace/trace_gpu_test.cpp
   trace/pipeline_test.cpp
   trace/gpu_scene_test.cpp
+  trace/program_checks_test.cpp
 )
 rtwave_embed_wgsl(rtwave_trace_tests NAMESPACE rtwave::test_wgsl FILES
   trace/kernels/trace_rays.wgsl

@@ -115,9 +115,9 @@ Command addBenchCommand(CLI::App& app) {
   auto o = std::make_shared<BenchOptions>();
   addFrameOptions(cmd, o->frame);
   cmd->add_option("--frames", o->frames, "frames measured")
-      ->option_text("N")->capture_default_str()->check(CLI::Range(1, 100000));
+      ->option_text("N")->capture_default_str()->check(numberIn(1, 100000, true));
   cmd->add_option("--warmup", o->warmup, "frames rendered before measuring")
-      ->option_text("N")->capture_default_str()->check(CLI::Range(0, 1000));
+      ->option_text("N")->capture_default_str()->check(numberIn(0, 1000, true));
   cmd->add_option("--json", o->json, "also write the figures, adapter, scene, size and date to this JSON file")
       ->option_text("FILE");
   return {cmd, [o] { return runBench(*o); }};

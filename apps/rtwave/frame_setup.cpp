@@ -1,6 +1,9 @@
 #include "frame_setup.h"
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <optional>
 #include <cstdio>
 #include <filesystem>
 #include <cstdlib>
@@ -15,8 +18,31 @@ namespace rtwave::cli {
 
 namespace {
 
+// One number, as the user typed it: %g, so 1.7 prints as 1.7, not 1.70000005.
+std::string shortNumber(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
+// The whole of `item` as a finite float (subnormals included); nullopt with `why` otherwise.
+std::optional<float> parseFloat(const std::string& item, std::string& why) {
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(item.c_str(), &end);
+  if (item.empty() || end != item.c_str() + item.size() || std::isspace(static_cast<unsigned char>(item[0]))) {
+    why = "\"" + item + "\" is not a number";
+    return std::nullopt;
+  }
+  if (!std::isfinite(v) || std::fabs(v) > double(std::numeric_limits<float>::max())) {
+    why = "\"" + item + "\" is not a finite number (floats reach " + shortNumber(std::numeric_limits<float>::max()) + ")";
+    return std::nullopt;
+  }
+  return float(v);
+}
+
 // "a,b,c,..." (or "a b c", or both) -> floats; throws CLI::ValidationError naming the item that is
-// not a number.
+// not a finite number.
 std::vector<float> parseNumbers(std::string text) {
   for (char& c : text)
     if (c == ' ' || c == '\t') c = ',';
@@ -24,15 +50,18 @@ std::vector<float> parseNumbers(std::string text) {
   std::stringstream in(text);
   for (std::string item; std::getline(in, item, ',');) {
     if (item.empty()) continue;  // ", " and repeated spaces
-    try {
-      size_t used = 0;
-      v.push_back(std::stof(item, &used));
-      if (used != item.size() || !std::isfinite(v.back())) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw CLI::ValidationError("\"" + item + "\" is not a finite number");
-    }
+    std::string why;
+    const std::optional<float> f = parseFloat(item, why);
+    if (!f) throw CLI::ValidationError(why);
+    v.push_back(*f);
   }
   return v;
+}
+
+// `v` scaled to unit length; exact for directions too small or large to square in floats.
+Vec3 unitDirection(Vec3 v) {
+  const float largest = std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
+  return normalize(v * (1.0f / largest));
 }
 
 bool looksNumeric(const std::string& text) {
@@ -40,6 +69,44 @@ bool looksNumeric(const std::string& text) {
 }
 
 }  // namespace
+
+CLI::Validator numberIn(double lo, double hi, bool integer) {
+  const std::string range = "[" + shortNumber(lo) + ", " + shortNumber(hi) + "]";
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        std::string why;
+        const std::optional<float> v = parseFloat(text, why);
+        if (!v) return why;
+        const double exact = std::strtod(text.c_str(), nullptr);
+        if (integer && exact != std::floor(exact)) return "\"" + text + "\" is not a whole number";
+        if (exact < lo || exact > hi) return shortNumber(exact) + " is not in " + range;
+        return {};
+      },
+      integer ? "INT in " + range : "NUMBER in " + range);
+}
+
+Vec3 parseEnvColor(const std::string& text) {
+  const std::vector<float> c = parseNumbers(text);
+  if (c.size() != 3 || c[0] < 0 || c[1] < 0 || c[2] < 0)
+    throw CLI::ValidationError("needs R,G,B (three non-negative numbers, linear radiance) or an .hdr file");
+  return {c[0], c[1], c[2]};
+}
+
+std::optional<SunOption> parseSun(const std::string& text) {
+  if (text == "off") return std::nullopt;
+  const std::vector<float> v = parseNumbers(text);
+  if (v.size() != 3 && v.size() != 6)
+    throw CLI::ValidationError("needs off, x,y,z (the direction towards the sun) or x,y,z,r,g,b (and its irradiance)");
+  const Vec3 d{v[0], v[1], v[2]};
+  if (d.x == 0 && d.y == 0 && d.z == 0) throw CLI::ValidationError("the direction is zero");
+  SunOption sun;
+  sun.direction = unitDirection(d);
+  if (v.size() == 6) {
+    if (v[3] < 0 || v[4] < 0 || v[5] < 0) throw CLI::ValidationError("the colour must not be negative");
+    sun.color = Vec3{v[3], v[4], v[5]};
+  }
+  return sun;
+}
 
 std::pair<uint32_t, uint32_t> parseSize(const std::string& text) {
   unsigned w = 0, h = 0;
@@ -116,17 +183,14 @@ void addDisplayOptions(CLI::App* cmd, DisplayTransform& display) {
   cmd->add_option("--exposure", display.exposureEv, "exposure in stops (EV) for PNG output and the window: radiance x 2^EV")
       ->option_text("EV")
       ->capture_default_str()
-      ->check(CLI::Range(-64.0f, 64.0f));
+      ->check(numberIn(-64, 64));
 }
 
 void applyLighting(const FrameOptions& o, Scene& scene) {
   if (!o.env.empty()) {
     Environment env;
     if (looksNumeric(o.env)) {
-      const std::vector<float> c = parseNumbers(o.env);
-      if (c.size() != 3 || c[0] < 0 || c[1] < 0 || c[2] < 0)
-        throw Error("--env " + o.env + ": needs R,G,B (three non-negative numbers, linear radiance) or an .hdr file");
-      env.color = {c[0], c[1], c[2]};
+      env.color = parseEnvColor(o.env);
     } else {
       env.map = loadEnvironmentMap(o.env);
       env.color = {1, 1, 1};
@@ -136,20 +200,12 @@ void applyLighting(const FrameOptions& o, Scene& scene) {
   scene.environment.intensity *= o.envIntensity;
   if (o.sunAngle >= 0) scene.sun.angularDiameterDegrees = o.sunAngle;
   if (!o.sun.empty()) {
-    if (o.sun == "off") {
-      scene.sun.enabled = false;
-    } else {
-      const std::vector<float> v = parseNumbers(o.sun);
-      if (v.size() != 3 && v.size() != 6)
-        throw Error("--sun " + o.sun + ": needs off, x,y,z (the direction towards the sun) or x,y,z,r,g,b (and its irradiance)");
-      const Vec3 d{v[0], v[1], v[2]};
-      if (length(d) == 0) throw Error("--sun " + o.sun + ": the direction is zero");
+    if (const std::optional<SunOption> sun = parseSun(o.sun)) {
       scene.sun.enabled = true;
-      scene.sun.direction = normalize(d);
-      if (v.size() == 6) {
-        if (v[3] < 0 || v[4] < 0 || v[5] < 0) throw Error("--sun " + o.sun + ": the colour must not be negative");
-        scene.sun.color = {v[3], v[4], v[5]};
-      }
+      scene.sun.direction = sun->direction;
+      if (sun->color) scene.sun.color = *sun->color;
+    } else {
+      scene.sun.enabled = false;
     }
   }
 }
@@ -178,14 +234,14 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
                   "rtCameraRayLens, such as pathtracer)")
       ->option_text("A")
       ->capture_default_str()
-      ->check(CLI::Range(0.0f, 1e6f));
+      ->check(numberIn(0, 1e6));
   cmd->add_option("--focus-distance", o.focusDistance,
                   "distance from the eye to the plane in focus (default: to the camera's target)")
       ->option_text("F")
-      ->check(CLI::Range(0.0f, 1e9f));
+      ->check(numberIn(0, 1e9));
   cmd->add_option("--max-depth", o.maxDepth, "rounds of TRACE + SHADE, 1..64 (default: the program's own)")
       ->option_text("D")
-      ->check(CLI::Range(1, 64));
+      ->check(numberIn(1, 64, true));
   cmd->add_option("--mode", o.mode, "how the stages are scheduled: wavefront (kernels handing rays on through buffers) or "
                                     "megakernel (one kernel per pixel, for A/B comparisons)")
       ->capture_default_str()
@@ -199,28 +255,30 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
                   "(0: no bound but the device's buffer limits)")
       ->option_text("MB")
       ->capture_default_str()
-      ->check(CLI::Range(0u, 1000000u));
+      ->check(numberIn(0, 1000000, true));
   cmd->add_option("--env", o.env,
                   "environment: R,G,B (uniform radiance, linear) or an equirectangular Radiance .hdr file (importance-"
                   "sampled); replaces the scene's sky and ambient (default: the scene's)")
-      ->option_text("R,G,B|FILE.hdr");
+      ->option_text("R,G,B|FILE.hdr")
+      ->check(checkWith([](const std::string& text) { return looksNumeric(text) ? parseEnvColor(text) : Vec3{}; }));
   cmd->add_option("--env-intensity", o.envIntensity, "multiplies the environment's radiance")
       ->option_text("K")
       ->capture_default_str()
-      ->check(CLI::Range(0.0f, 1e30f));
+      ->check(numberIn(0, 1e30));
   cmd->add_option("--sun", o.sun, "off, or x,y,z[,r,g,b]: the direction towards the sun and its irradiance, linear "
                                   "(default: the scene's)")
-      ->option_text("off|x,y,z[,r,g,b]");
+      ->option_text("off|x,y,z[,r,g,b]")
+      ->check(checkWith(parseSun));
   cmd->add_option("--sun-angle", o.sunAngle,
                   "the sun disc's angular diameter in degrees, for soft shadows (0: a point; default: the scene's, 0.53)")
       ->option_text("DEG")
-      ->check(CLI::Range(0.0f, 90.0f));
+      ->check(numberIn(0, 90));
   cmd->add_option("--gpu-timeout", o.gpuTimeout,
                   "seconds a frame's GPU work may run before rtwave reports the stage that did not finish and exits "
                   "(an endless loop in a user stage); 0: no limit")
       ->option_text("S")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 1e6));
+      ->check(numberIn(0, 1e6));
   cmd->add_option("--adapter", o.adapter, "cpu, gpu or a substring of the adapter name (default: $RTWAVE_ADAPTER, "
                                           "else a GPU if present, else the CPU adapter)")
       ->option_text("cpu|gpu|NAME");
@@ -287,9 +345,11 @@ FrameSetup prepareFrame(const FrameOptions& o, StatusLine& status, const std::st
   s.gpuScene = std::make_unique<GpuScene>(s.device, s.scene, s.accel);
   if (!s.gpuScene->notes().empty()) StatusLine::clear();
   for (const std::string& note : s.gpuScene->notes()) std::cerr << "rtwave: note: " << note << "\n";
-  status.set("compiling the pipelines of " + file);
+  status.set("compiling shaders for " + file + " (the first run compiles them; the driver caches them for later runs)");
   const ExecutionMode mode = o.mode == "megakernel" ? ExecutionMode::Megakernel : ExecutionMode::Wavefront;
-  s.program = std::make_unique<WavefrontProgram>(s.device, ProgramDesc{source, file, maxDepth, true, mode});
+  ProgramDesc desc{source, file, maxDepth, true, mode};
+  desc.allowUserBindings = sourceOverride != nullptr;  // the tool fills @group(3) for its AOV program alone
+  s.program = std::make_unique<WavefrontProgram>(s.device, desc);
   s.camera = parseCamera(o.camera, s.scene.camera);
   s.camera.aperture = o.aperture;
   s.camera.focusDistance = o.focusDistance;
@@ -300,8 +360,9 @@ void showStageProgress(Renderer& renderer, StatusLine& status, bool firstFrameOn
   auto frames = std::make_shared<uint32_t>(0);
   renderer.setStageProgress(
       [&status, frames](const std::string& stage, uint32_t done, uint32_t total) {
-        // The first frame is slow on a CPU adapter because the driver compiles each pipeline then.
-        const std::string why = *frames == 0 ? " (the first frame also compiles each pipeline)" : "";
+        // The first frame is slow on a CPU adapter because the driver compiles each pipeline then
+        // (lavapipe: once per machine; Mesa's shader cache keeps them, see README).
+        const std::string why = *frames == 0 ? " (compiling shaders: first run; cached afterwards)" : "";
         if (done == total) ++*frames;
         status.setDetail("stage " + std::to_string(done) + "/" + std::to_string(total) + " done: " + stage + why);
       },

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -110,6 +111,21 @@ auto checkWith(Parse parse) {
     }
   };
 }
+
+// A numeric option's check: the whole text a number (a whole one when `integer`), finite, in
+// [lo, hi]; the message says which failed. NaN and infinities never pass.
+CLI::Validator numberIn(double lo, double hi, bool integer = false);
+
+// --env R,G,B -> the colour; throws CLI::ValidationError.
+Vec3 parseEnvColor(const std::string& text);
+
+// --sun x,y,z[,r,g,b]: the direction towards the sun (unit) and, when given, its irradiance.
+struct SunOption {
+  Vec3 direction;
+  std::optional<Vec3> color;
+};
+// nullopt for "off"; throws CLI::ValidationError.
+std::optional<SunOption> parseSun(const std::string& text);
 
 // "WxH" -> (W, H); throws CLI::ValidationError.
 std::pair<uint32_t, uint32_t> parseSize(const std::string& text);

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   ensureRuntimeDir();
   CLI::App app{"rtwave: real-time ray tracing on WebGPU (wavefront pipeline)"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "rtwave " RTWAVE_VERSION, "print rtwave's version and exit");
   app.formatter(std::make_shared<rtwave::cli::HelpFormatter>());
   const std::vector<rtwave::cli::Command> commands = {
       rtwave::cli::addRenderCommand(app),
@@ -41,11 +42,18 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    // One line, exit code 2: the contract for wrong options or values.
-    std::cerr << "rtwave: " << e.what() << " (see rtwave --help)\n";
+    // One line, exit code 2: the contract for wrong options or values; the help to read is the
+    // subcommand's where one was given.
+    std::string help = "rtwave --help";
+    for (const auto& command : commands)
+      if (command.app->parsed()) help = "rtwave " + command.app->get_name() + " --help";
+    std::cerr << "rtwave: " << e.what() << " (see " << help << ")\n";
     return 2;
   }
+
   try {
     for (const auto& command : commands)
       if (command.app->parsed()) return command.run();

@@ -1,5 +1,7 @@
 #include "status_line.h"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <exception>
 
@@ -12,10 +14,12 @@ StatusLine* gActive = nullptr;
 
 constexpr auto kQuietFor = std::chrono::seconds(1);
 constexpr auto kRedrawEvery = std::chrono::milliseconds(100);
+// Where stderr is a log, not a terminal: a plain line when the text changes, else this seldom.
+constexpr long kLogEverySeconds = 10;
 
 }  // namespace
 
-StatusLine::StatusLine() : start_(std::chrono::steady_clock::now()) {
+StatusLine::StatusLine() : start_(std::chrono::steady_clock::now()), terminal_(::isatty(STDERR_FILENO) == 1) {
   {
     std::lock_guard lock(gActiveMutex);
     gActive = this;
@@ -27,7 +31,9 @@ StatusLine::~StatusLine() {
   {
     std::lock_guard lock(mutex_);
     stop_ = true;
-    if (shown_ && std::uncaught_exceptions() > 0) {
+    if (!terminal_) {
+      if (shown_ && changed_ && std::uncaught_exceptions() == 0) draw();
+    } else if (shown_ && std::uncaught_exceptions() > 0) {
       std::fprintf(stderr, "\r%*s\r", int(width_), "");  // the error message takes its place
     } else if (shown_) {
       if (changed_) draw();
@@ -59,7 +65,7 @@ void StatusLine::clear() {
   std::lock_guard active(gActiveMutex);
   if (gActive == nullptr) return;
   std::lock_guard lock(gActive->mutex_);
-  if (!gActive->shown_ || gActive->width_ == 0) return;
+  if (!gActive->terminal_ || !gActive->shown_ || gActive->width_ == 0) return;
   std::fprintf(stderr, "\r%*s\r", int(gActive->width_), "");
   gActive->width_ = 0;
   gActive->changed_ = true;
@@ -81,6 +87,16 @@ void StatusLine::draw() {
   drawnSecond_ = long(seconds);
   std::snprintf(elapsed, sizeof elapsed, "[%ld s] ", drawnSecond_);
   const std::string line = elapsed + text_ + (detail_.empty() ? "" : " | " + detail_);
+  if (!terminal_) {
+    if (text_ == loggedText_ && drawnSecond_ - loggedSecond_ < kLogEverySeconds) return;
+    std::fprintf(stderr, "%s\n", line.c_str());
+    std::fflush(stderr);
+    loggedText_ = text_;
+    loggedSecond_ = drawnSecond_;
+    shown_ = true;
+    changed_ = false;
+    return;
+  }
   // Pad over what was there, so a shorter line leaves nothing behind.
   std::fprintf(stderr, "\r%s%*s", line.c_str(), int(width_ > line.size() ? width_ - line.size() : 0), "");
   std::fflush(stderr);

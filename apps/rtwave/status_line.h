@@ -15,6 +15,8 @@ namespace rtwave::cli {
 class StatusLine {
  public:
   StatusLine();
+  // Where stderr is not a terminal (a CI log, a file) the line is printed as plain lines instead: one
+  // when the text changes, and every 10 s while it does not.
   ~StatusLine();  // ends the line (a newline) if it was shown; blanks it when an exception unwinds
   StatusLine(const StatusLine&) = delete;
   StatusLine& operator=(const StatusLine&) = delete;
@@ -37,6 +39,9 @@ class StatusLine {
   long drawnSecond_ = -1;  // the elapsed seconds on screen: redrawn each second while a stage runs
   size_t width_ = 0;  // of what is on screen, to blank it
   std::chrono::steady_clock::time_point start_;
+  bool terminal_;  // stderr is a terminal: one line redrawn in place; else plain lines, as a log wants
+  std::string loggedText_;  // what the last plain line said, and when
+  long loggedSecond_ = 0;
   std::thread thread_;
 };
 

@@ -138,7 +138,7 @@ Command addViewCommand(CLI::App& app) {
   addFrameOptions(cmd, o->frame);
   addDisplayOptions(cmd, o->display);
   cmd->add_option("--frames", o->frames, "render this many frames, then close (0: until closed)")
-      ->option_text("N")->capture_default_str();
+      ->option_text("N")->capture_default_str()->check(numberIn(0, 1e9, true));
   cmd->add_option("--screenshot", o->screenshot,
                   "save the last frame: .png or .jpg (as shown), .pfm or .exr (linear radiance)")
       ->option_text("FILE")

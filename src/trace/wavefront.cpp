@@ -4,7 +4,6 @@
 #include <array>
 #include <cstring>
 #include <utility>
-#include <regex>
 
 #include "gpu/commands.h"
 #include "rtwave/gpu/pipeline.h"
@@ -43,14 +42,16 @@ WavefrontProgram::WavefrontProgram(const gpu::Device& device, const ProgramDesc&
   if (maxDepth_ == 0) maxDepth_ = declared.value_or(kDefaultMaxDepth);
   if (maxDepth_ > kMaxProgramDepth)
     throw Error(desc.file + ": maxDepth " + std::to_string(maxDepth_) + " is over rtwave's limit of " + std::to_string(kMaxProgramDepth));
-  const std::string code = stripComments(desc.source);
+  const ProgramText program(desc.source, desc.file);
   for (const char* required : {"raygen", "closesthit", "miss"})
-    if (!declaresFunction(code, required))
+    if (!program.declaresFunction(required))
       throw Error(desc.file + ": the program must declare fn " + std::string(required) + " (see README: user stages)");
-  checkStageRules(code, desc.file);
-  if (!std::regex_search(code, std::regex(R"(\bstruct\s+Payload\b)")))
+  const WgslDeclaration* payload = program.find("Payload");
+  if (payload == nullptr || payload->kind != WgslDeclaration::Kind::Struct)
     throw Error(desc.file + ": the program must declare struct Payload (the data each ray carries)");
-  userBindings_ = parseUserBindings(code, desc.file, device.limits());
+  checkStageSignatures(program);
+  checkStageRules(program);
+  userBindings_ = parseUserBindings(program, device.limits(), desc.allowUserBindings);
 
   std::vector<ModulePart> parts = {{"rtwave/rt_scene.wgsl", wgsl::rt_scene},
                                    {"rtwave/rt_materials.wgsl", wgsl::rt_materials},
@@ -58,8 +59,8 @@ WavefrontProgram::WavefrontProgram(const gpu::Device& device, const ProgramDesc&
                                    {"rtwave/rt_lights.wgsl", wgsl::rt_lights}};
   if (mode_ == ExecutionMode::Wavefront) parts.push_back({"rtwave/wavefront.wgsl", wgsl::wavefront});
   else parts.push_back({"rtwave/megakernel.wgsl", wgsl::megakernel});
-  rejectRedeclarations(code, desc.file, parts);
-  hasResolve_ = declaresFunction(code, "resolve");
+  rejectRedeclarations(program, parts);
+  hasResolve_ = program.declaresFunction("resolve");
   if (!hasResolve_) parts.push_back({"rtwave/identity_resolve.wgsl", kIdentityResolve});
   const ModuleSource source(desc.source, desc.file, std::move(parts));
   module_ = createShaderModule(device, source.text(), desc.file, source.mapper());
@@ -100,7 +101,7 @@ WavefrontProgram::WavefrontProgram(const gpu::Device& device, const ProgramDesc&
     const uint32_t count = readArray<uint32_t>(device, counters, 1)[0];
     if (count == 0 || kProbeBytes / count > kMaxPayloadBytes) {
       const uint64_t approx = count == 0 ? kProbeBytes : kProbeBytes / count;
-      throw Error(desc.file + ":" + std::to_string(lineOf(desc.source, R"(\bstruct\s+Payload\b)")) +
+      throw Error(desc.file + ":" + std::to_string(positionOf(desc.source, program.tokens[payload->nameToken].pos).line) +
                   ": struct Payload takes about " + std::to_string(approx) + " bytes per ray, over rtwave's limit of " +
                   std::to_string(kMaxPayloadBytes) +
                   " (larger payloads take minutes to compile on lavapipe); keep bulky per-pixel data in a @group(3) "

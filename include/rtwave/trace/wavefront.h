@@ -74,6 +74,9 @@ struct ProgramDesc {
   uint32_t maxDepth = 0;
   bool orderedTraversal = true;
   ExecutionMode mode = ExecutionMode::Wavefront;
+  // false where nothing will fill @group(3) (the command-line tool): a binding there is then an error
+  // at its line, before anything is compiled.
+  bool allowUserBindings = true;
 };
 
 // A buffer binding the user's code declares in @group(3).
