@@ -1,6 +1,7 @@
 #include "frame_setup.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cerrno>
 #include <cmath>
 #include <optional>
@@ -69,6 +70,33 @@ bool looksNumeric(const std::string& text) {
 }
 
 }  // namespace
+
+std::vector<std::string> givenOptions(const CLI::App& cmd) {
+  std::vector<std::string> out;
+  for (const CLI::Option* option : cmd.get_options())
+    if (option->count() > 0) out.push_back(option->get_name(false, true).substr(0, option->get_name(false, true).find(',')));
+  return out;
+}
+
+void warnIgnored(const std::vector<std::string>& given, std::initializer_list<const char*> options, const std::string& why) {
+  for (const char* option : options)
+    if (std::find(given.begin(), given.end(), option) != given.end()) {
+      StatusLine::clear();
+      std::cerr << "rtwave: warning: " << option << " is ignored: " << why << "\n";
+    }
+}
+
+std::string formatFloat(float v) {
+  char text[32];
+  const auto [end, error] = std::to_chars(text, text + sizeof text, v);  // shortest form that reads back the same
+  return error == std::errc() ? std::string(text, end) : shortNumber(v);
+}
+
+std::string formatVec(Vec3 v) { return formatFloat(v.x) + "," + formatFloat(v.y) + "," + formatFloat(v.z); }
+
+std::string cameraOption(const Camera& c) {
+  return formatVec(c.eye) + "," + formatVec(c.target) + "," + formatVec(c.up) + "," + formatFloat(c.fovYDegrees);
+}
 
 CLI::Validator numberIn(double lo, double hi, bool integer) {
   const std::string range = "[" + shortNumber(lo) + ", " + shortNumber(hi) + "]";
@@ -211,7 +239,8 @@ void applyLighting(const FrameOptions& o, Scene& scene) {
 }
 
 void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
-  cmd->add_option("scene", o.scene, "triangle, cubes:N (1..64), atrium, or a .gltf/.glb/.obj file")->required();
+  cmd->add_option("scene", o.scene, "triangle, cubes:N (1..64), atrium, atrium:N (N copies, 1..64), or a .gltf/.glb/.obj file")
+      ->required();
   std::string programs;
   for (const BuiltinProgram& p : builtinPrograms()) programs += (programs.empty() ? "" : ", ") + p.name;
   cmd->add_option("--program", o.program,

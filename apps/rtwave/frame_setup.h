@@ -112,6 +112,17 @@ auto checkWith(Parse parse) {
   };
 }
 
+// The long names of the options given on `cmd`'s command line ("--spp").
+std::vector<std::string> givenOptions(const CLI::App& cmd);
+// One warning for each of `options` that was given: "--X is ignored: <why>".
+void warnIgnored(const std::vector<std::string>& given, std::initializer_list<const char*> options, const std::string& why);
+
+// A float in the shortest form that reads back as the same float (1.7, not 1.70000005).
+std::string formatFloat(float v);
+std::string formatVec(Vec3 v);  // "x,y,z"
+// The camera as `--camera` takes it, so it can be copied, changed and passed back.
+std::string cameraOption(const Camera& c);
+
 // A numeric option's check: the whole text a number (a whole one when `integer`), finite, in
 // [lo, hi]; the message says which failed. NaN and infinities never pass.
 CLI::Validator numberIn(double lo, double hi, bool integer = false);

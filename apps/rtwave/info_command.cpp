@@ -10,6 +10,7 @@
 #include <string>
 
 #include "commands.h"
+#include "frame_setup.h"
 #include "rtwave/gpu/device.h"
 #include "gpu/limits.h"
 #include "gpu/strings.h"
@@ -45,20 +46,6 @@ void printAdapterInfo(const gpu::Device& device) {
   for (const std::string& note : device.limitNotes()) std::cout << "note: " << note << "\n";
 }
 
-// Nine significant digits: a float printed so it reads back as the same float.
-std::string vec(Vec3 v) {
-  std::ostringstream out;
-  out << std::setprecision(9) << v.x << "," << v.y << "," << v.z;
-  return out.str();
-}
-
-// The camera as `--camera` takes it, so it can be copied, changed and passed back.
-std::string cameraOption(const Camera& c) {
-  std::ostringstream out;
-  out << vec(c.eye) << "," << vec(c.target) << "," << vec(c.up) << "," << std::setprecision(9) << c.fovYDegrees;
-  return out.str();
-}
-
 void printSceneInfo(const std::string& name, const Scene& scene, const LoadWarnings& warnings) {
   std::cout << "scene:        " << name << "\n"
             << "meshes:       " << scene.meshes.size() << " (" << scene.meshTriangleCount() << " triangles)\n"
@@ -88,16 +75,16 @@ void printSceneInfo(const std::string& name, const Scene& scene, const LoadWarni
   if (scene.textures.size() > 16) std::cout << "  ... and " << scene.textures.size() - 16 << " more\n";
   std::map<PunctualLight::Type, size_t> lights;
   for (const PunctualLight& l : scene.lights) ++lights[l.type];
-  std::cout << "lights:       sun " << (scene.sun.enabled ? "towards " + vec(normalize(scene.sun.direction)) : std::string("off"))
+  std::cout << "lights:       sun " << (scene.sun.enabled ? "towards " + formatVec(normalize(scene.sun.direction)) : std::string("off"))
             << "; environment "
-            << (scene.environment.map.empty() ? "uniform " + vec(scene.environment.color * scene.environment.intensity)
+            << (scene.environment.map.empty() ? "uniform " + formatVec(scene.environment.color * scene.environment.intensity)
                                               : "map " + std::to_string(scene.environment.map.width) + "x" +
                                                     std::to_string(scene.environment.map.height))
             << "; " << lights[PunctualLight::Type::Point] << " point, " << lights[PunctualLight::Type::Spot] << " spot, "
             << lights[PunctualLight::Type::Directional] << " directional; " << emissive << " emissive materials\n";
   const Aabb b = scene.worldBounds();
   const Vec3 size = b.hi - b.lo;
-  std::cout << "bounds:       " << vec(b.lo) << " .. " << vec(b.hi) << " (size " << vec(size) << ")";
+  std::cout << "bounds:       " << formatVec(b.lo) << " .. " << formatVec(b.hi) << " (size " << formatVec(size) << ")";
   const float largest = std::max({size.x, size.y, size.z});
   // glTF's unit is the metre: a model hundreds of units across was most likely made in centimetres
   // or millimetres.

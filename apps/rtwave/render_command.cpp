@@ -1,5 +1,6 @@
 // rtwave render SCENE: renders to PNG, JPEG, PFM or OpenEXR, or writes a first-hit AOV.
 #include <chrono>
+#include <iomanip>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -19,6 +20,7 @@ struct RenderOptions {
   uint32_t spp = 1;
   std::string output = "render.png";
   std::string aov;
+  std::vector<std::string> given;  // the options on the command line, to warn about those that do not apply
 };
 
 // "[=====     ] 12/64 samples, 3.1 s left".
@@ -58,6 +60,7 @@ int runRender(const RenderOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   StatusLine status;
   if (!o.aov.empty()) {
+    warnIgnored(o.given, {"--spp", "--program", "--tonemap", "--exposure"}, "--aov writes a first-hit quantity");
     const Aov kind = *parseAov(o.aov);
     const std::string source(aovProgramSource());
     FrameSetup s = prepareFrame(o.frame, status, &source);
@@ -83,6 +86,10 @@ int runRender(const RenderOptions& o) {
                [kind](const std::vector<float>& v) { return aovToPng(kind, v); });
   } else {
     FrameSetup s = prepareFrame(o.frame, status);
+    if (s.program->hasResolve())
+      warnIgnored(o.given, {"--tonemap", "--exposure"}, s.program->file() + " declares its own resolve, which makes the display values");
+    else if (imageKind(o.output) == ImageKind::Pfm || imageKind(o.output) == ImageKind::Exr)
+      warnIgnored(o.given, {"--tonemap", "--exposure"}, o.output + " holds linear radiance");
     Renderer renderer(s.device, *s.program, *s.gpuScene, s.target());
     showStageProgress(renderer, status);
     const auto start = std::chrono::steady_clock::now();
@@ -99,7 +106,7 @@ int runRender(const RenderOptions& o) {
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << "wrote " << o.output << " (" << o.frame.size << ", " << (o.aov.empty() ? std::to_string(o.spp) + " spp" : "aov " + o.aov)
-            << ", " << seconds << " s)\n";
+            << ", " << std::fixed << std::setprecision(seconds < 10 ? 2 : 1) << seconds << " s)\n";
   return 0;
 }
 
@@ -123,7 +130,10 @@ Command addRenderCommand(CLI::App& app) {
                   "write a first-hit quantity instead: depth (hit distance along the normalized ray; +inf for a miss), "
                   "normal (world shading normal; 0 for a miss), instance or primitive (index; -1 for a miss)")
       ->check(CLI::IsMember({"depth", "normal", "instance", "primitive"}));
-  return {cmd, [o] { return runRender(*o); }};
+  return {cmd, [o, cmd] {
+            o->given = givenOptions(*cmd);
+            return runRender(*o);
+          }};
 }
 
 }  // namespace rtwave::cli

@@ -27,6 +27,7 @@ struct ViewOptions {
   uint32_t frames = 0;  // 0: until the window closes
   std::string screenshot;
   bool animate = false;
+  std::vector<std::string> given;  // the options on the command line
 };
 
 // A first-person camera: eye, yaw and pitch (radians), the scene's up and field of view.
@@ -66,6 +67,8 @@ std::vector<Instance> animated(const Scene& scene, float seconds) {
 int runView(const ViewOptions& o) {
   std::optional<StatusLine> status(std::in_place);
   FrameSetup s = prepareFrame(o.frame, *status);
+  if (s.program->hasResolve())
+    warnIgnored(o.given, {"--tonemap", "--exposure"}, s.program->file() + " declares its own resolve, which makes the display values");
   Renderer renderer(s.device, *s.program, *s.gpuScene, s.target());
   renderFirstFrame(renderer, s.camera, *status, "first frame");
   status.reset();  // from here the HUD reports, once a second
@@ -77,6 +80,7 @@ int runView(const ViewOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   auto last = start, lastHud = start;
   uint64_t rays = 0;
+  bool cWasDown = false;
   for (uint32_t frame = 0; o.frames == 0 || frame < o.frames; ++frame) {
     glfwPollEvents();
     if (window.shouldClose() || glfwGetKey(window.window(), GLFW_KEY_ESCAPE) == GLFW_PRESS) break;
@@ -102,6 +106,10 @@ int runView(const ViewOptions& o) {
         fly.eye = fly.eye + dir * step;
         moved = true;
       }
+    // C prints the camera as it is now, as an argument that renders this view.
+    const bool cDown = glfwGetKey(window.window(), GLFW_KEY_C) == GLFW_PRESS;
+    if (cDown && !cWasDown) std::cout << "camera: --camera " << cameraOption(fly.camera()) << std::endl;
+    cWasDown = cDown;
     if (o.animate) {
       // Instances move every frame: the GPU rebuilds the TLAS from the new transforms.
       s.gpuScene->setInstances(animated(s.scene, std::chrono::duration<float>(now - start).count()));
@@ -144,7 +152,10 @@ Command addViewCommand(CLI::App& app) {
       ->option_text("FILE")
       ->check(checkWith(imageKind));
   cmd->add_flag("--animate", o->animate, "turn every instance each frame (the TLAS is rebuilt on the GPU every frame anyway)");
-  return {cmd, [o] { return runView(*o); }};
+  return {cmd, [o, cmd] {
+            o->given = givenOptions(*cmd);
+            return runView(*o);
+          }};
 }
 
 }  // namespace rtwave::cli

@@ -981,6 +981,16 @@ std::string jsonSyntaxError(std::string_view text) {
   return syntax.error;
 }
 
+// A glTF camera has a direction but no target: its target goes on the view axis at the depth of the
+// middle of the scene's bounds, so that a thin lens (whose focus defaults to the target's distance)
+// focuses on the scene, not 1 unit ahead. 1 when the scene is behind the camera or has no extent.
+float viewDepth(const Scene& scene) {
+  const Aabb bounds = scene.worldBounds();
+  const Vec3 forward = normalize(scene.camera.target - scene.camera.eye);
+  const float depth = dot((bounds.lo + bounds.hi) * 0.5f - scene.camera.eye, forward);
+  return std::isfinite(depth) && depth > 1e-6f ? depth : 1.0f;
+}
+
 }  // namespace
 
 Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const std::string& baseDir,
@@ -1030,6 +1040,7 @@ Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const s
   GltfReader reader(name, model, scene, files.unreadable, warnings);
   reader.read();
   scene.camera = reader.camera().value_or(defaultCameraFor(scene));
+  if (reader.camera()) scene.camera.target = scene.camera.eye + normalize(scene.camera.target - scene.camera.eye) * viewDepth(scene);
   scene.cameraFramesBounds = !reader.camera().has_value();
   return scene;
 }

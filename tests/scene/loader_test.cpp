@@ -181,6 +181,11 @@ TEST(GltfLoader, TheFilesCameraIsTheScenesCamera) {
   EXPECT_NEAR(forward.z, -1.0f, 1e-6f);
   EXPECT_NEAR(s.camera.up.y, 1.0f, 1e-6f);
   EXPECT_NEAR(s.camera.fovYDegrees, 0.7f * 180.0f / 3.14159265f, 1e-4f);
+  // The file gives no target: it sits on the view axis at the depth of the scene's middle, where a
+  // thin lens focuses by default.
+  const Aabb bounds = s.worldBounds();
+  EXPECT_NEAR(length(s.camera.target - s.camera.eye), dot((bounds.lo + bounds.hi) * 0.5f - s.camera.eye, forward), 1e-4f);
+  EXPECT_GT(length(s.camera.target - s.camera.eye), 2.0f);
 }
 
 // A one-triangle glTF with `material` as its only material and COLOR_0, the buffer inline.

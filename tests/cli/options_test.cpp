@@ -1,0 +1,68 @@
+// The tool's options as a user mistypes them: every numeric option refuses what is not a finite number
+// in its range with exit code 2 and one line naming it, and options that do not apply say so.
+#include <gtest/gtest.h>
+
+#include "cli/cli_support.h"
+
+namespace rtwave {
+namespace {
+
+// Exit code 2, and one line starting "rtwave: --OPTION" that points to the subcommand's help.
+void expectRefused(const std::string& args, const std::string& option, const std::string& says) {
+  const Result r = run("render triangle --size 8x8 -o /tmp/rtwave-options-never-written.png " + args);
+  EXPECT_EQ(r.exitCode, 2) << args << "\n" << r.output;
+  EXPECT_EQ(ownLines(r.output), 1u) << args << "\n" << r.output;
+  EXPECT_NE(r.output.find("rtwave: " + option + ": "), std::string::npos) << args << "\n" << r.output;
+  EXPECT_NE(r.output.find(says), std::string::npos) << args << "\n" << r.output;
+  EXPECT_NE(r.output.find("(see rtwave render --help)"), std::string::npos) << args << "\n" << r.output;
+}
+
+TEST(CliOptions, NonFiniteAndMalformedNumbersExit2NamingTheOption) {
+  for (const char* option : {"--exposure", "--env-intensity", "--gpu-timeout", "--aperture", "--focus-distance", "--sun-angle"}) {
+    expectRefused(std::string(option) + " nan", option, "not a finite number");
+    expectRefused(std::string(option) + " inf", option, "not a finite number");
+    expectRefused(std::string(option) + " abc", option, "\"abc\" is not a number");
+  }
+  expectRefused("--exposure 100", "--exposure", "100 is not in [-64, 64]");
+  expectRefused("--max-depth 1.5", "--max-depth", "not a whole number");
+  expectRefused("--spp 0", "--spp", "0 is not in [1, 65536]");
+  expectRefused("--sun nan,0,0", "--sun", "not a finite number");
+  expectRefused("--sun 0,0,0", "--sun", "the direction is zero");
+  expectRefused("--env 1e39,0,0", "--env", "not a finite number");
+  expectRefused("--env 1,2", "--env", "needs R,G,B");
+  expectRefused("--env -1,0,0", "--env", "needs R,G,B");
+}
+
+TEST(CliOptions, TinyFiniteNumbersAreNumbers) {
+  EXPECT_EQ(run("render triangle --size 8x8 --sun 1e-45,0,0 --env 1e-40,0,0 -o /tmp/rtwave-options-tiny.png").exitCode, 0);
+}
+
+TEST(CliOptions, VersionPrintsTheVersion) {
+  const Result r = run("--version");
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(r.output.rfind("rtwave 0.", 0), 0u) << r.output;
+}
+
+TEST_F(Cli, OptionsThatDoNotApplySayWhy) {
+  Result r = run("render cubes:2 --size 8x8 --tonemap agx -o " + path("a.png"));
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("warning: --tonemap is ignored: stress.wgsl declares its own resolve"), std::string::npos) << r.output;
+  r = run("render triangle --size 8x8 --aov depth --spp 4 -o " + path("d.pfm"));
+  EXPECT_NE(r.output.find("warning: --spp is ignored: --aov"), std::string::npos) << r.output;
+  r = run("render triangle --size 8x8 --exposure 2 -o " + path("l.exr"));
+  EXPECT_NE(r.output.find("warning: --exposure is ignored: " + path("l.exr") + " holds linear radiance"), std::string::npos) << r.output;
+  r = run("render triangle --size 8x8 -o " + path("quiet.png"));
+  EXPECT_EQ(r.output.find("warning"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, ProgressToALogIsPlainLines) {
+  // Over a second of work (a cold start compiles shaders; a 256x256 path tracer frame on lavapipe
+  // is slow enough either way), with stderr a pipe: no carriage returns.
+  const Result r = run("render atrium --size 256x144 --spp 4 -o " + path("a.png"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(r.output.find('\r'), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("[1 s]"), std::string::npos) << "no progress shown\n" << r.output;
+}
+
+}  // namespace
+}  // namespace rtwave
