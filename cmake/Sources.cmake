@@ -35,6 +35,7 @@ set(RTWAVE_GPU_PORTABLE_SOURCES
   src/gpu/device.cpp
   src/gpu/pipeline.cpp
   src/gpu/shader.cpp
+  src/gpu/shader_message.cpp
   src/gpu/strings.cpp
   src/gpu/timestamps.cpp
   src/trace/gpu_scene.cpp

@@ -108,7 +108,7 @@ if(RTWAVE_FUZZ_SMOKE)
       BINARY_DIR "${CMAKE_BINARY_DIR}/fuzz"
       CMAKE_ARGS -DCMAKE_CXX_COMPILER=${RTWAVE_CLANGXX} -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRTWAVE_CORE_ONLY=ON
                  -DRTWAVE_FUZZ=ON -DRTWAVE_SANITIZE=address,undefined
-      BUILD_COMMAND ${CMAKE_COMMAND} --build <BINARY_DIR> --target fuzz_gltf fuzz_obj
+      BUILD_COMMAND ${CMAKE_COMMAND} --build <BINARY_DIR> --target fuzz_gltf fuzz_obj fuzz_image fuzz_wgsl
       INSTALL_COMMAND ""
       BUILD_ALWAYS ON
       USES_TERMINAL_BUILD ON)
@@ -121,7 +121,8 @@ if(RTWAVE_FUZZ_SMOKE)
              ${RTWAVE_GLTF_MODELS}/RecursiveNodes/RecursiveNodes.gltf
              ${RTWAVE_GLTF_MODELS}/IndexOutOfRange/IndexOutOfRange.gltf
              ${CMAKE_CURRENT_SOURCE_DIR}/scene/regressions/dag_2pow40.gltf
-             ${CMAKE_SOURCE_DIR}/fuzz/seeds/draco_grid.gltf ${CMAKE_SOURCE_DIR}/fuzz/seeds/meshopt_grid.gltf)
+             ${CMAKE_SOURCE_DIR}/fuzz/seeds/draco_grid.gltf ${CMAKE_SOURCE_DIR}/fuzz/seeds/meshopt_grid.gltf
+             ${CMAKE_SOURCE_DIR}/fuzz/seeds/draco_wide_attributes.gltf ${CMAKE_SOURCE_DIR}/fuzz/seeds/texture_bomb.gltf)
     add_test(NAME fuzz.glb COMMAND ${smoke} ${fuzz_bin}/fuzz_gltf 30 ${artifacts}
              ${RTWAVE_GLTF_MODELS}/BoxTextured-glTF-Binary/BoxTextured.glb
              ${RTWAVE_GLTF_MODELS}/BoxBadNormals-glTF-Binary/BoxBadNormals.glb
@@ -130,7 +131,14 @@ if(RTWAVE_FUZZ_SMOKE)
              ${RTWAVE_OBJ_MODELS}/box.obj ${RTWAVE_OBJ_MODELS}/number_formats.obj
              ${RTWAVE_OBJ_MODELS}/concave_polygon.obj ${RTWAVE_OBJ_MODELS}/cube_usemtl.obj
              ${RTWAVE_OBJ_MODELS}/testmixed.obj)
-    set_tests_properties(fuzz.gltf fuzz.glb fuzz.obj PROPERTIES LABELS fuzz TIMEOUT 120)
+    add_test(NAME fuzz.image COMMAND ${smoke} ${fuzz_bin}/fuzz_image 20 ${artifacts}
+             ${CMAKE_SOURCE_DIR}/fuzz/seeds/png_bomb_16384.png ${CMAKE_SOURCE_DIR}/fuzz/seeds/hdr_bomb_13000.hdr
+             ${CMAKE_SOURCE_DIR}/fuzz/seeds/hdr_zero_run.hdr ${CMAKE_SOURCE_DIR}/fuzz/seeds/hdr_small.hdr
+             ${RTWAVE_GLTF_MODELS}/BoxTextured-glTF/CesiumLogoFlat.png)
+    add_test(NAME fuzz.wgsl COMMAND ${smoke} ${fuzz_bin}/fuzz_wgsl 20 ${artifacts}
+             ${CMAKE_SOURCE_DIR}/examples/triangle/triangle.wgsl ${CMAKE_SOURCE_DIR}/examples/stress/stress.wgsl
+             ${CMAKE_SOURCE_DIR}/examples/sponza/sponza.wgsl ${CMAKE_SOURCE_DIR}/examples/pathtracer/pathtracer.wgsl)
+    set_tests_properties(fuzz.gltf fuzz.glb fuzz.obj fuzz.image fuzz.wgsl PROPERTIES LABELS fuzz TIMEOUT 120)
   else()
     # Never a silent pass: without clang the fuzz smoke runs fail, saying what to install.
     add_test(NAME fuzz.clang_is_installed COMMAND sh -c "echo 'clang++ not found: install clang (setup.sh does)'; exit 1")

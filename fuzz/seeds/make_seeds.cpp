@@ -1,5 +1,7 @@
 // Writes the compressed-glTF seeds of the fuzz smoke runs (no Debian package ships a self-contained
 // Draco or meshopt .gltf): a grid mesh compressed with Draco's encoder and with meshoptimizer's.
+// The image seeds (png_bomb_16384.png, hdr_*.hdr, texture_bomb.gltf) were written by hand: headers
+// that declare far more texels than their bytes hold, and an HDR run of length 0.
 //   c++ -std=c++20 -Itests fuzz/seeds/make_seeds.cpp -ldraco -lmeshoptimizer -o /tmp/make_seeds && /tmp/make_seeds fuzz/seeds
 #include <draco/compression/encode.h>
 #include <draco/mesh/triangle_soup_mesh_builder.h>
@@ -38,5 +40,36 @@ int main(int argc, char** argv) {
   "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1,
     "extensions": {"KHR_draco_mesh_compression": {"bufferView": 0, "attributes": {"POSITION": )" << id << R"(}}}}]}],
   "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0})";
+
+  // A Draco size bomb: 1024 triangles with 48 constant int32 vec4 attributes, a few kB of stream that
+  // decodes to megabytes; mutations of its counts ask for gigabytes.
+  draco::TriangleSoupMeshBuilder wide;
+  const int wideFaces = 1024;
+  wide.Start(wideFaces);
+  const int widePosition = wide.AddAttribute(draco::GeometryAttribute::POSITION, 3, draco::DT_FLOAT32);
+  std::vector<int> generic;
+  for (int a = 0; a < 48; ++a) generic.push_back(wide.AddAttribute(draco::GeometryAttribute::GENERIC, 4, draco::DT_INT32));
+  const int32_t zero[4] = {0, 0, 0, 0};
+  for (int f = 0; f < wideFaces; ++f) {
+    const float p[3][3] = {{float(f), 0, 0}, {float(f) + 1, 0, 0}, {float(f), 1, 0}};
+    wide.SetAttributeValuesForFace(widePosition, draco::FaceIndex(f), p[0], p[1], p[2]);
+    for (int a : generic) wide.SetAttributeValuesForFace(a, draco::FaceIndex(f), zero, zero, zero);
+  }
+  std::unique_ptr<draco::Mesh> wideMesh = wide.Finalize();
+  draco::EncoderBuffer wideBuffer;
+  draco::Encoder wideEncoder;
+  wideEncoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION, 11);
+  if (!wideEncoder.EncodeMeshToBuffer(*wideMesh, &wideBuffer).ok()) return 1;
+  const std::vector<uint8_t> wideBytes(wideBuffer.data(), wideBuffer.data() + wideBuffer.size());
+  std::ofstream(dir + "/draco_wide_attributes.gltf")
+      << R"({"asset": {"version": "2.0"}, "extensionsUsed": ["KHR_draco_mesh_compression"],
+  "buffers": [{"byteLength": )" << wideBytes.size() << R"(, "uri": "data:application/octet-stream;base64,)"
+      << rtwave::test::base64(wideBytes) << R"("}],
+  "bufferViews": [{"buffer": 0, "byteLength": )" << wideBytes.size() << R"(}],
+  "accessors": [{"componentType": 5126, "count": )" << wideMesh->num_points() << R"(, "type": "VEC3"}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0},
+    "extensions": {"KHR_draco_mesh_compression": {"bufferView": 0, "attributes": {"POSITION": )"
+      << wideMesh->attribute(widePosition)->unique_id() << R"(}}}}]}],
+  "nodes": [{"mesh": 0}]})";
   return 0;
 }

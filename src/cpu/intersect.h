@@ -126,13 +126,16 @@ inline bool intersectTriangle(const TriangleRay& r, const BvhTriangle& tri, floa
   if ((U < 0 || V < 0 || W < 0) && (U > 0 || V > 0 || W > 0)) return false;
   const float det = U + V + W;
   if (det == 0) return false;
-  const float T = U * (r.sz * az) + V * (r.sz * bz) + W * (r.sz * cz);
+  // t from the barycentrics, not as (U az + V bz + W cz) / det: that numerator grows as the cube of the
+  // coordinates and overflows floats at ~7e12; this stays finite while U, V, W do (~1.8e19, past
+  // kMaxSceneCoordinate). The GPU twin (rtIntersectTriangle) computes the same, in the same order.
   const float invDet = 1.0f / det;
-  const float tHit = T * invDet;
-  if (!(tHit > tMin && tHit <= tMax)) return false;
-  t = tHit;
+  const float b0 = U * invDet;
   b1 = V * invDet;
   b2 = W * invDet;
+  const float tHit = r.sz * (b0 * az + b1 * bz + b2 * cz);
+  if (!(tHit > tMin && tHit <= tMax)) return false;
+  t = tHit;
   return true;
 }
 

@@ -43,22 +43,6 @@ ShaderMessage::Kind kindOf(WGPUCompilationMessageType type) {
 
 }  // namespace
 
-std::string formatShaderMessage(const ShaderMessage& m) {
-  std::ostringstream out;
-  const char* kind = m.kind == ShaderMessage::Kind::Error     ? "error"
-                     : m.kind == ShaderMessage::Kind::Warning ? "warning"
-                                                              : "note";
-  out << m.file;
-  if (m.line > 0) out << ":" << m.line << ":" << m.column;
-  out << ": " << kind << ": " << m.text;
-  if (!m.sourceLine.empty()) {
-    out << "\n    " << m.sourceLine << "\n    ";
-    for (uint64_t i = 1; i < m.column && i <= m.sourceLine.size(); ++i) out << (m.sourceLine[i - 1] == '\t' ? '\t' : ' ');
-    out << "^";
-  }
-  return out.str();
-}
-
 ShaderModuleHandle createShaderModule(const Device& device, std::string_view wgsl, std::string_view label,
                                       const SourceMapper& mapper, std::vector<ShaderMessage>* warnings) {
   WGPUShaderSourceWGSL source{};

@@ -1039,6 +1039,7 @@ Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const s
   scene.name = std::filesystem::path(name).stem().string();
   GltfReader reader(name, model, scene, files.unreadable, warnings);
   reader.read();
+  refuseOutOfRangeCoordinates(scene, name);
   scene.camera = reader.camera().value_or(defaultCameraFor(scene));
   if (reader.camera()) scene.camera.target = scene.camera.eye + normalize(scene.camera.target - scene.camera.eye) * viewDepth(scene);
   scene.cameraFramesBounds = !reader.camera().has_value();

@@ -1,6 +1,8 @@
 #include "scene/mesh_utils.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iterator>
 
 #include "rtwave/error.h"
@@ -53,6 +55,26 @@ std::vector<Vec4> computeVertexTangents(const Mesh& mesh) {
     out[i] = {t.x, t.y, t.z, w};
   }
   return out;
+}
+
+void refuseOutOfRangeCoordinates(const Scene& scene, const std::string& name) {
+  auto farthest = [](const Aabb& b) {
+    return std::max({std::fabs(b.lo.x), std::fabs(b.lo.y), std::fabs(b.lo.z), std::fabs(b.hi.x), std::fabs(b.hi.y), std::fabs(b.hi.z)});
+  };
+  auto refuse = [&](const std::string& what, float reach) {
+    char text[160];
+    std::snprintf(text, sizeof text, " reaches %.3g units from the origin, past the %.0e that rtwave traces in float precision", double(reach),
+                  double(kMaxSceneCoordinate));
+    throw SceneError(name + ": " + what + text + "; scale the model down (a node scale, or the exporter's units)");
+  };
+  for (const Mesh& mesh : scene.meshes) {
+    Aabb b;
+    for (const Vec3& p : mesh.positions) b.grow(p);
+    if (!mesh.positions.empty() && !(farthest(b) <= kMaxSceneCoordinate)) refuse("mesh \"" + mesh.name + "\"", farthest(b));
+  }
+  if (scene.instances.empty()) return;
+  const Aabb world = scene.worldBounds();
+  if (!(farthest(world) <= kMaxSceneCoordinate)) refuse("the placed scene", farthest(world));
 }
 
 Camera defaultCameraFor(const Scene& scene) {

@@ -213,6 +213,7 @@ Scene buildObjScene(std::string_view text, tinyobj::MaterialReader& materialRead
   }
   scene.meshes.push_back(std::move(mesh));
   scene.instances.push_back({0, Mat3x4::identity(), 0, 0xFF});
+  refuseOutOfRangeCoordinates(scene, name);
   scene.camera = defaultCameraFor(scene);
   scene.cameraFramesBounds = true;
   return scene;

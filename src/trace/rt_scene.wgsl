@@ -177,13 +177,16 @@ fn rtIntersectTriangle(r: RtTriangleRay, row: u32, tMin: f32, tMax: f32) -> RtTr
   if (det == 0.0) {
     return miss;
   }
-  let T = U * (r.s.z * az) + V * (r.s.z * bz) + W * (r.s.z * cz);
+  // t from the barycentrics: finite wherever U, V, W are (see intersectTriangle, the CPU twin).
   let invDet = 1.0 / det;
-  let t = T * invDet;
+  let b0 = U * invDet;
+  let b1 = V * invDet;
+  let b2 = W * invDet;
+  let t = r.s.z * (b0 * az + b1 * bz + b2 * cz);
   if (!(t > tMin && t <= tMax)) {
     return miss;
   }
-  return RtTriangleHit(true, t, V * invDet, W * invDet);
+  return RtTriangleHit(true, t, b1, b2);
 }
 
 // The ray in an instance's object space (not renormalised: t carries over).

@@ -2,6 +2,9 @@
 // trace, and `rtwave info SCENE` to look at one before rendering it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -150,6 +153,58 @@ TEST_F(Cli, InfoWithBvhPrintsTheAccelerationStructures) {
   r = run("info --bvh");
   EXPECT_NE(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("--bvh requires scene"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace rtwave
+
+namespace rtwave {
+namespace {
+
+// A square from -s to s in x and y, as glTF vertex coordinates (not a node scale).
+std::string squareOfSize(float s) {
+  const float p[12] = {-s, -s, 0, s, -s, 0, s, s, 0, -s, s, 0};
+  const uint32_t index[6] = {0, 1, 2, 0, 2, 3};
+  std::vector<uint8_t> bytes(72);
+  std::memcpy(bytes.data(), p, 48);
+  std::memcpy(bytes.data() + 48, index, 24);
+  std::ostringstream min, max;
+  min << std::setprecision(9) << -s;
+  max << std::setprecision(9) << s;
+  return R"({"asset": {"version": "2.0"}, "buffers": [{"byteLength": 72, "uri": "data:application/octet-stream;base64,)" +
+         test::base64(bytes) + R"("}], "bufferViews": [{"buffer": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 24}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [)" + min.str() + "," + min.str() +
+         R"(, 0], "max": [)" + max.str() + "," + max.str() + R"(, 0]},
+                  {"bufferView": 1, "componentType": 5125, "count": 6, "type": "SCALAR"}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}], "nodes": [{"mesh": 0}]})";
+}
+
+// Pixels of a depth AOV that hit something.
+size_t hits(const std::string& pfm) {
+  int w = 0, h = 0;
+  const std::vector<float> depth = readPfm(pfm, w, h, 1);
+  return size_t(std::count_if(depth.begin(), depth.end(), [](float d) { return std::isfinite(d); }));
+}
+
+TEST_F(Cli, HugeModelsAreTracedAsSmallOnesAndTooHugeOnesRefusedNamingTheExtent) {
+  // Framed by the default camera, the square covers the same pixels at every scale: the triangle test
+  // once overflowed past ~7e12 (t as a cubic of the coordinates) and missed everything.
+  size_t small = 0;
+  for (float s : {1.0f, 1e13f, 1e17f}) {
+    SCOPED_TRACE(s);
+    std::ofstream(path("square.gltf")) << squareOfSize(s);
+    const Result r = run("render " + path("square.gltf") + " --aov depth --size 32x32 -o " + path("d.pfm"));
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const size_t n = hits(path("d.pfm"));
+    if (s == 1.0f) small = n;
+    EXPECT_GT(n, 100u);
+    EXPECT_EQ(n, small);
+  }
+  std::ofstream(path("huge.gltf")) << squareOfSize(1e20f);
+  const Result r = run("render " + path("huge.gltf") + " --aov depth --size 32x32 -o " + path("h.pfm"));
+  EXPECT_EQ(r.exitCode, 1) << r.output;
+  EXPECT_NE(r.output.find(path("huge.gltf") + ": mesh"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("reaches 1e+20 units from the origin, past the 1e+18"), std::string::npos) << r.output;
 }
 
 }  // namespace
