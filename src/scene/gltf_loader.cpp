@@ -77,6 +77,7 @@ class GltfReader {
     cameraBelow_.assign(model_.nodes.size(), kUnknown);
     for (int root : roots)
       if (!camera_ && findCamera(root, Mat3x4::identity(), 0)) break;
+    warnAboutMotion();
     if (suppressedWarnings_ > 0 && warnings_ != nullptr)
       warnings_->messages.push_back(file_ + ": " + std::to_string(suppressedWarnings_) + " more warnings like these");
   }
@@ -124,6 +125,19 @@ class GltfReader {
       out.insert(out.end(), {a, b, c});
     }
     return out;
+  }
+
+  // What rtwave does not pose yet: the file renders as it is at rest, and says so.
+  void warnAboutMotion() {
+    size_t morphed = 0;
+    for (const tinygltf::Mesh& mesh : model_.meshes)
+      for (const tinygltf::Primitive& prim : mesh.primitives) morphed += !prim.targets.empty();
+    if (!model_.animations.empty())
+      warn(std::to_string(model_.animations.size()) + " animation(s) not played: rtwave renders the nodes as they are at rest");
+    if (!model_.skins.empty())
+      warn(std::to_string(model_.skins.size()) + " skin(s) not applied: skinned meshes render in their bind pose");
+    if (morphed > 0)
+      warn(std::to_string(morphed) + " primitive(s) with morph targets render without them (weights are not applied)");
   }
 
   // Material extensions the loader reads; others are named once in a warning.
@@ -901,6 +915,24 @@ void rejectGltf1(const nlohmann::json& doc, std::span<const uint8_t> bytes, bool
     if (doc.contains(key) && doc[key].is_object()) throw SceneError(name + advice);  // 1.0 keeps these by id
 }
 
+// The glTF extensions rtwave reads. A file whose extensionsRequired names another cannot be shown as
+// its author meant, so it is refused, as the glTF specification asks.
+void rejectRequiredExtensions(const nlohmann::json& doc, const std::string& name) {
+  static const std::set<std::string> kSupported = {"KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_meshopt_compression",
+                                                   "KHR_materials_emissive_strength", "KHR_texture_transform", "KHR_lights_punctual"};
+  if (!doc.is_object() || !doc.contains("extensionsRequired") || !doc["extensionsRequired"].is_array()) return;
+  std::string missing;
+  size_t count = 0;
+  for (const nlohmann::json& e : doc["extensionsRequired"])
+    if (e.is_string() && !kSupported.count(e.get<std::string>())) {
+      missing += (count++ == 0 ? "" : ", ") + e.get<std::string>().substr(0, 100);
+      if (count == 8) break;
+    }
+  if (count > 0)
+    throw SceneError(name + ": the file requires " + (count == 1 ? "the glTF extension " : "the glTF extensions ") + missing +
+                     ", which rtwave does not implement (extensionsRequired: without it the file cannot be shown as meant)");
+}
+
 // A .gltf (or .glb, its BIN chunk kept) with `json` in place of its JSON.
 std::vector<uint8_t> withJson(std::span<const uint8_t> bytes, bool binary, std::string json) {
   if (!binary) return {json.begin(), json.end()};
@@ -1001,6 +1033,7 @@ Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const s
   if (doc.is_discarded())
     if (const std::string error = jsonSyntaxError(gltfJson(bytes, binary)); !error.empty()) throw SceneError(name + ": " + error);
   rejectGltf1(doc, bytes, binary, name);
+  rejectRequiredExtensions(doc, name);
   std::vector<uint8_t> rewritten;  // the file as tinygltf can read it, when it is compressed
   if (prepareCompressedJson(doc)) {
     rewritten = withJson(bytes, binary, doc.dump());

@@ -331,3 +331,35 @@ TEST(Scenes, UnknownNamesAndBadCubeCountsAreErrors) {
 
 }  // namespace
 }  // namespace rtwave
+
+namespace rtwave {
+namespace {
+
+TEST(GltfLoader, RequiredExtensionsRtwaveLacksAreRefusedByName) {
+  const std::string gltf = R"({"asset": {"version": "2.0"}, "extensionsUsed": ["KHR_materials_transmission", "KHR_texture_transform"],
+    "extensionsRequired": ["KHR_texture_transform", "KHR_materials_transmission", "EXT_made_up"],
+    "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
+    "bufferViews": [{"buffer": 0, "byteLength": 36}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}], "nodes": [{"mesh": 0}]})";
+  try {
+    (void)loadGltfFromMemory({reinterpret_cast<const uint8_t*>(gltf.data()), gltf.size()}, "required.gltf");
+    ADD_FAILURE() << "loaded a file that requires extensions rtwave lacks";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("required.gltf: the file requires the glTF extensions KHR_materials_transmission, EXT_made_up,"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(GltfLoader, AnimationsAndSkinsThatAreNotPlayedAreNamedInWarnings) {
+  LoadWarnings warnings;
+  (void)loadGltf(test::kModels / "glTF2/simple_skin/simple_skin.gltf", &warnings);
+  std::string all;
+  for (const std::string& w : warnings.messages) all += w + "\n";
+  EXPECT_NE(all.find("1 animation(s) not played"), std::string::npos) << all;
+  EXPECT_NE(all.find("1 skin(s) not applied"), std::string::npos) << all;
+}
+
+}  // namespace
+}  // namespace rtwave
