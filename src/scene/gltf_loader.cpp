@@ -1004,13 +1004,32 @@ std::string jsonSyntaxError(std::string_view text) {
     bool end_object() override { return true; }
     bool start_array(std::size_t) override { return true; }
     bool end_array() override { return true; }
-    bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) override {
+    bool parse_error(std::size_t position, const std::string& token, const nlohmann::detail::exception& e) override {
+      at = position;
+      last = token;
+      id = e.id;
       error = e.what();
       return false;
     }
+    size_t at = 0;
+    std::string last;
+    int id = 0;
   } syntax;
   nlohmann::json::sax_parse(text, &syntax);
-  return syntax.error;
+  if (syntax.error.empty()) return {};
+  // nlohmann's message without its "[json.exception.parse_error.101] " tag; a number too large for
+  // a double gets its place, which nlohmann's message lacks.
+  const size_t tag = syntax.error.find("] ");
+  std::string why = tag == std::string::npos ? syntax.error : syntax.error.substr(tag + 2);
+  if (syntax.id == 406) {
+    const size_t upTo = std::min(syntax.at, text.size());
+    const size_t line = size_t(std::count(text.begin(), text.begin() + std::ptrdiff_t(upTo), '\n')) + 1;
+    const size_t lineStart = upTo == 0 ? std::string_view::npos : text.rfind('\n', upTo - 1);
+    const size_t column = upTo - (lineStart == std::string_view::npos ? 0 : lineStart + 1) - std::min(syntax.last.size(), upTo);
+    why = "line " + std::to_string(line) + ", column " + std::to_string(column + 1) + ": the number " + syntax.last.substr(0, 40) +
+          " is too large (JSON numbers here must fit a double)";
+  }
+  return why;
 }
 
 // A glTF camera has a direction but no target: its target goes on the view axis at the depth of the

@@ -96,6 +96,17 @@ TEST(HostileGltf, ImageBufferViewsAreCheckedBeforeDecoding) {
   expectError(glbWithImageView(18446744073709551600ull, 32), "image 0", "hostile.glb");
 }
 
+TEST(HostileGltf, JsonErrorsSayWhereWithoutTheParsersTags) {
+  expectError("{\"asset\": {\"version\": \"2.0\"},\n \"nodes\": [{\"translation\": [1e999, 0, 0]}]}",
+              "hostile.gltf: line 2, column 29: the number 1e999 is too large");
+  try {
+    (void)loadGltfFromMemory(bytesOf("{\"asset\": {\"version\": \"2.0\"}, \"nodes\": [}"), "hostile.gltf");
+  } catch (const SceneError& e) {
+    EXPECT_EQ(std::string(e.what()).find("json.exception"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("line 1, column"), std::string::npos) << e.what();
+  }
+}
+
 TEST(HostileGltf, SharedChildrenThatExplodeStopAtTheInstanceLimitAtOnce) {
   // Node i has node i + 1 as both of its children: 2^40 paths reach the mesh on node 40.
   std::string nodes = "[";
