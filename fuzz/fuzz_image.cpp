@@ -10,11 +10,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::span<const uint8_t> bytes(data, size);
   try {
     rtwave::ImageBudget budget;
-    (void)rtwave::decodeImage(bytes, budget);
+    (void)rtwave::decodeImage(bytes, budget, "fuzz");
   } catch (const rtwave::ImageDecodeError&) {
   }
   try {
-    (void)rtwave::decodeHdrImage(bytes);
+    (void)rtwave::decodeHdrImage(bytes, "fuzz");
   } catch (const rtwave::ImageDecodeError&) {
   }
   return 0;

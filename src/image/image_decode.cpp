@@ -28,17 +28,18 @@ bool isPng(std::span<const uint8_t> bytes) {
 }
 
 // The image's size from its header, checked against `maxBytes` for `bytesPerTexel` before any decode.
-void checkDeclaredSize(std::span<const uint8_t> bytes, uint64_t bytesPerTexel, uint64_t maxBytes, int& width, int& height) {
-  if (bytes.empty()) throw ImageDecodeError("the image is empty (0 bytes)");
-  if (bytes.size() > uint64_t(INT32_MAX)) throw ImageDecodeError("the image is over 2 GiB of encoded bytes");
+void checkDeclaredSize(std::span<const uint8_t> bytes, uint64_t bytesPerTexel, uint64_t maxBytes, int& width, int& height,
+                       const std::string& context) {
+  if (bytes.empty()) throw ImageDecodeError(context, "the image is empty (0 bytes)");
+  if (bytes.size() > uint64_t(INT32_MAX)) throw ImageDecodeError(context, "the image is over 2 GiB of encoded bytes");
   int components = 0;
   if (stbi_info_from_memory(bytes.data(), int(bytes.size()), &width, &height, &components) == 0)
-    throw ImageDecodeError(stbReason());
+    throw ImageDecodeError(context, stbReason());
   if (width <= 0 || height <= 0)
-    throw ImageDecodeError("the image is " + std::to_string(width) + "x" + std::to_string(height) + ": it holds no texels");
+    throw ImageDecodeError(context, "the image is " + std::to_string(width) + "x" + std::to_string(height) + ": it holds no texels");
   const uint64_t decoded = uint64_t(width) * uint64_t(height) * bytesPerTexel;
   if (decoded > maxBytes)
-    throw ImageDecodeError("the image is " + std::to_string(width) + "x" + std::to_string(height) + ", " + sizeText(decoded) +
+    throw ImageDecodeError(context, "the image is " + std::to_string(width) + "x" + std::to_string(height) + ", " + sizeText(decoded) +
                            " decoded, over rtwave's limit of " + sizeText(maxBytes) + " per image");
 }
 
@@ -47,11 +48,12 @@ void checkDeclaredSize(std::span<const uint8_t> bytes, uint64_t bytesPerTexel, u
 // TGA...), so a truncated image decodes "successfully": a decoder that reads past the end of the
 // bytes sees the two paddings differ. `decode` returns the decoded pixels, empty on failure.
 template <typename Pixels>
-Pixels decodeRefusingTruncation(std::span<const uint8_t> bytes, const std::function<Pixels(std::span<const uint8_t>)>& decode) {
+Pixels decodeRefusingTruncation(std::span<const uint8_t> bytes, const std::function<Pixels(std::span<const uint8_t>)>& decode,
+                               const std::string& context) {
   if (isPng(bytes)) {
     // stb reads a PNG chunk by chunk and fails on a missing one: no padding can make one whole.
     Pixels pixels = decode(bytes);
-    if (pixels.empty()) throw ImageDecodeError(stbReason());
+    if (pixels.empty()) throw ImageDecodeError(context, stbReason());
     return pixels;
   }
   constexpr size_t kPadding = 4096;
@@ -70,9 +72,9 @@ Pixels decodeRefusingTruncation(std::span<const uint8_t> bytes, const std::funct
   const std::string firstReason = firstDecoded ? "" : stbReason();
   std::fill(padded.begin() + std::ptrdiff_t(bytes.size()), padded.end(), uint8_t{0xff});
   Pixels second = decode(padded);
-  if (!firstDecoded && second.empty()) throw ImageDecodeError(firstReason);
+  if (!firstDecoded && second.empty()) throw ImageDecodeError(context, firstReason);
   if (firstDecoded != !second.empty() || hashOf(second) != firstHash)
-    throw ImageDecodeError("the image is truncated: its " + std::to_string(bytes.size()) + " bytes end before its pixels do");
+    throw ImageDecodeError(context, "the image is truncated: its " + std::to_string(bytes.size()) + " bytes end before its pixels do");
   return second;
 }
 
@@ -145,21 +147,21 @@ const char* refusedFormat(std::span<const uint8_t> bytes) {
 
 }  // namespace
 
-void ImageBudget::charge(uint64_t bytes) {
+void ImageBudget::charge(uint64_t bytes, const std::string& context) {
   if (bytes > left_)
-    throw ImageDecodeError("the scene's images would decode to more than rtwave's limit of " +
+    throw ImageDecodeError(context, "the scene's images would decode to more than rtwave's limit of " +
                            sizeText(kMaxDecodedSceneImageBytes) + " together (" + sizeText(left_) + " left, this one needs " +
                            sizeText(bytes) + ")");
   left_ -= bytes;
 }
 
-DecodedImage decodeImage(std::span<const uint8_t> bytes, ImageBudget& budget) {
+DecodedImage decodeImage(std::span<const uint8_t> bytes, ImageBudget& budget, const std::string& context) {
   if (const char* format = refusedFormat(bytes))
-    throw ImageDecodeError(std::string("a ") + format + " image; rtwave reads textures in PNG, JPEG, BMP, TGA or GIF");
+    throw ImageDecodeError(context, std::string("a ") + format + " image; rtwave reads textures in PNG, JPEG, BMP, TGA or GIF");
   int width = 0, height = 0;
-  checkDeclaredSize(bytes, 4, kMaxDecodedImageBytes, width, height);
+  checkDeclaredSize(bytes, 4, kMaxDecodedImageBytes, width, height, context);
   const uint64_t decodedBytes = uint64_t(width) * uint64_t(height) * 4;
-  budget.charge(decodedBytes);
+  budget.charge(decodedBytes, context);
   const std::function<std::vector<uint8_t>(std::span<const uint8_t>)> decode = [&](std::span<const uint8_t> in) {
     int w = 0, h = 0, c = 0;
     stbi_uc* pixels = stbi_load_from_memory(in.data(), int(in.size()), &w, &h, &c, 4);
@@ -172,7 +174,7 @@ DecodedImage decodeImage(std::span<const uint8_t> bytes, ImageBudget& budget) {
   DecodedImage image;
   image.width = uint32_t(width);
   image.height = uint32_t(height);
-  image.rgba = decodeRefusingTruncation(bytes, decode);
+  image.rgba = decodeRefusingTruncation(bytes, decode, context);
   return image;
 }
 
@@ -180,11 +182,11 @@ bool looksLikeHdr(std::span<const uint8_t> bytes) {
   return bytes.size() <= uint64_t(INT32_MAX) && stbi_is_hdr_from_memory(bytes.data(), int(bytes.size())) != 0;
 }
 
-DecodedHdrImage decodeHdrImage(std::span<const uint8_t> bytes) {
-  if (!looksLikeHdr(bytes)) throw ImageDecodeError("not a Radiance HDR (.hdr) image");
+DecodedHdrImage decodeHdrImage(std::span<const uint8_t> bytes, const std::string& context) {
+  if (!looksLikeHdr(bytes)) throw ImageDecodeError(context, "not a Radiance HDR (.hdr) image");
   int width = 0, height = 0;
-  checkDeclaredSize(bytes, 3 * sizeof(float), kMaxDecodedEnvironmentBytes, width, height);
-  if (const std::string problem = hdrStreamProblem(bytes); !problem.empty()) throw ImageDecodeError(problem);
+  checkDeclaredSize(bytes, 3 * sizeof(float), kMaxDecodedEnvironmentBytes, width, height, context);
+  if (const std::string problem = hdrStreamProblem(bytes); !problem.empty()) throw ImageDecodeError(context, problem);
   const size_t floats = size_t(width) * size_t(height) * 3;
   const std::function<std::vector<float>(std::span<const uint8_t>)> decode = [&](std::span<const uint8_t> in) {
     int w = 0, h = 0, c = 0;
@@ -199,7 +201,7 @@ DecodedHdrImage decodeHdrImage(std::span<const uint8_t> bytes) {
   image.width = uint32_t(width);
   image.height = uint32_t(height);
   image.rgb = decode(bytes);  // hdrStreamProblem has walked every byte the decoder will read
-  if (image.rgb.empty()) throw ImageDecodeError(stbReason());
+  if (image.rgb.empty()) throw ImageDecodeError(context, stbReason());
   return image;
 }
 

@@ -10,12 +10,15 @@
 #include <string>
 #include <vector>
 
+#include "rtwave/error.h"
+
 namespace rtwave {
 
-// Why bytes could not be decoded, without the file's name (the caller adds it).
-class ImageDecodeError : public std::runtime_error {
+// Why bytes could not be decoded: "<context>: <reason>", whole where it is thrown (the browser build
+// cannot catch an exception to add the file's name on its way out).
+class ImageDecodeError : public SceneError {
  public:
-  using std::runtime_error::runtime_error;
+  ImageDecodeError(const std::string& context, const std::string& reason) : SceneError(context + ": " + reason) {}
 };
 
 // The most bytes one image may decode to: 8192 x 8192 RGBA8 (or a 16384 x 4096 HDR). An image of more
@@ -30,8 +33,9 @@ inline constexpr uint64_t kMaxDecodedEnvironmentBytes = uint64_t{512} << 20;
 class ImageBudget {
  public:
   explicit ImageBudget(uint64_t bytes = kMaxDecodedSceneImageBytes) : left_(bytes) {}
-  // Takes `bytes` from the budget; throws ImageDecodeError saying what is left when they do not fit.
-  void charge(uint64_t bytes);
+  // Takes `bytes` from the budget; throws ImageDecodeError(context, ...) saying what is left when they
+  // do not fit.
+  void charge(uint64_t bytes, const std::string& context);
 
  private:
   uint64_t left_;
@@ -50,11 +54,12 @@ struct DecodedHdrImage {
 // Decodes a PNG, JPEG, BMP, TGA, GIF (first frame), PSD, PIC, PNM or HDR image to RGBA8. Throws
 // ImageDecodeError with stb's own reason, the image's size when it is over kMaxDecodedImageBytes or
 // `budget`, or "truncated" when its bytes end before its pixels do.
-DecodedImage decodeImage(std::span<const uint8_t> bytes, ImageBudget& budget);
+// `context` starts every message ("scene.gltf: image 3 (\"wood.png\")").
+DecodedImage decodeImage(std::span<const uint8_t> bytes, ImageBudget& budget, const std::string& context);
 
 // Decodes a Radiance HDR image to linear RGB floats, under kMaxDecodedEnvironmentBytes. Throws
 // ImageDecodeError as decodeImage does, and when the image holds no texels.
-DecodedHdrImage decodeHdrImage(std::span<const uint8_t> bytes);
+DecodedHdrImage decodeHdrImage(std::span<const uint8_t> bytes, const std::string& context);
 
 // Whether `bytes` start like a Radiance HDR file.
 bool looksLikeHdr(std::span<const uint8_t> bytes);

@@ -33,12 +33,7 @@ std::string whyUnreadable(const std::filesystem::path& file) {
 Texture loadTextureFile(const std::filesystem::path& file, const std::string& usedBy, ImageBudget& budget) {
   const std::optional<std::vector<uint8_t>> bytes = readFileBytes(file);
   if (!bytes) throw SceneError(file.string() + " (" + usedBy + "): " + whyUnreadable(file));
-  DecodedImage image;
-  try {
-    image = decodeImage(*bytes, budget);
-  } catch (const ImageDecodeError& e) {
-    throw SceneError(file.string() + " (" + usedBy + "): unreadable image: " + e.what());
-  }
+  DecodedImage image = decodeImage(*bytes, budget, file.string() + " (" + usedBy + "): unreadable image");
   Texture tex;
   tex.name = file.filename().string();
   Texture::Level level;
@@ -54,12 +49,7 @@ EnvironmentMap loadEnvironmentMap(const std::filesystem::path& file) {
   const std::optional<std::vector<uint8_t>> bytes = readFileBytes(file);
   if (!bytes) throw Error("--env " + file.string() + ": " + whyUnreadable(file));
   if (!looksLikeHdr(*bytes)) throw Error("--env " + file.string() + ": not a Radiance HDR (.hdr) image");
-  DecodedHdrImage image;
-  try {
-    image = decodeHdrImage(*bytes);
-  } catch (const ImageDecodeError& e) {
-    throw Error("--env " + file.string() + ": unreadable HDR image: " + e.what());
-  }
+  const DecodedHdrImage image = decodeHdrImage(*bytes, "--env " + file.string() + ": unreadable HDR image");
   EnvironmentMap map;
   map.width = image.width;
   map.height = image.height;

@@ -4,6 +4,15 @@
 
 namespace rtwave {
 
+namespace {
+thread_local std::string gDecodeContext;
+}  // namespace
+
+DecodeError::DecodeError(const std::string& what) : SceneError(gDecodeContext + what) {}
+
+DecodeContext::DecodeContext(std::string prefix) : previous_(std::move(gDecodeContext)) { gDecodeContext = std::move(prefix); }
+DecodeContext::~DecodeContext() { gDecodeContext = std::move(previous_); }
+
 
 const nlohmann::json* meshoptExtension(const nlohmann::json& object) {
   if (!object.is_object() || !object.contains("extensions") || !object["extensions"].is_object()) return nullptr;

@@ -12,6 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rtwave/error.h"
+
 namespace tinygltf {
 class Model;
 class Value;
@@ -19,10 +21,24 @@ class Value;
 
 namespace rtwave {
 
-// What a decoder could not do, without the file's name (the loader adds it and the primitive).
-class DecodeError : public std::runtime_error {
+// What a decoder could not do. Its message starts with the innermost DecodeContext alive where it is
+// made ("file.gltf: mesh 0 primitive 1: "), so that it is whole where it is thrown: the browser build
+// cannot catch an exception to add the file's name on its way out.
+class DecodeError : public SceneError {
  public:
-  using std::runtime_error::runtime_error;
+  explicit DecodeError(const std::string& what);
+};
+
+// The context DecodeErrors made while it lives start with (nested: the innermost wins).
+class DecodeContext {
+ public:
+  explicit DecodeContext(std::string prefix);
+  ~DecodeContext();
+  DecodeContext(const DecodeContext&) = delete;
+  DecodeContext& operator=(const DecodeContext&) = delete;
+
+ private:
+  std::string previous_;
 };
 
 // One decoded attribute: `components` floats per point, integers mapped to [0, 1] / [-1, 1] when

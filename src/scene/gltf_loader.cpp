@@ -262,12 +262,7 @@ class GltfReader {
     if (auto it = imageToTexture_.find({source, srgb}); it != imageToTexture_.end()) return it->second;
     const tinygltf::Image& image = model_.images[source];
     const std::string what = "image " + std::to_string(source) + (image.uri.empty() || image.uri.rfind("data:", 0) == 0 ? "" : " (\"" + image.uri + "\")");
-    DecodedImage decoded;
-    try {
-      decoded = decodeImage(encodedBytes(image, what), imageBudget_);
-    } catch (const ImageDecodeError& e) {
-      fail(what + ": " + e.what());
-    }
+    DecodedImage decoded = decodeImage(encodedBytes(image, what), imageBudget_, file_ + ": " + what);
     Texture tex;
     tex.name = image.name.empty() ? image.uri : image.name;
     if (tex.name.rfind("data:", 0) == 0) tex.name = "image " + std::to_string(source);
@@ -648,10 +643,9 @@ class GltfReader {
     }
     if (ids.find("POSITION") == ids.end()) fail(what + ": POSITION is not in the compressed data");
     DecodedMesh mesh;
-    try {
+    {
+      const DecodeContext context(file_ + ": " + what + ": ");
       mesh = decodeDracoMesh({buffer.data.data() + view.byteOffset, view.byteLength}, ids, normalized, dracoBudget_);
-    } catch (const DecodeError& e) {
-      fail(what + ": " + e.what());
     }
     PrimitiveData d;
     // Point i of a decoded attribute with at least `minComponents` components (nullptr: absent).
@@ -1082,10 +1076,9 @@ Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const s
     throw SceneError(name + ": " + (err.empty() ? "not a valid glTF file" : err));
   }
   if (warnings != nullptr && !warn.empty()) warnings->messages.push_back(name + ": " + warn);
-  try {
+  {
+    const DecodeContext context(name + ": ");
     decodeMeshoptBufferViews(model, kMaxDecodedViewBytes);
-  } catch (const DecodeError& e) {
-    throw SceneError(name + ": " + e.what());
   }
   Scene scene;
   scene.name = std::filesystem::path(name).stem().string();

@@ -68,11 +68,11 @@ TEST(ImageDecode, OversizedImagesAreRefusedFromTheirHeaderAtOnce) {
   const auto start = std::chrono::steady_clock::now();
   ImageBudget budget;
   const std::string bomb = pngHeader(16384, 16384);
-  const std::string e = errorOf([&] { (void)decodeImage(bytesOf(bomb), budget); });
+  const std::string e = errorOf([&] { (void)decodeImage(bytesOf(bomb), budget, "test"); });
   EXPECT_NE(e.find("16384x16384"), std::string::npos) << e;
   EXPECT_NE(e.find("over rtwave's limit of 256 MiB per image"), std::string::npos) << e;
   const std::string hdr = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 13000 +X 13000\n";
-  const std::string h = errorOf([&] { (void)decodeHdrImage(bytesOf(hdr)); });
+  const std::string h = errorOf([&] { (void)decodeHdrImage(bytesOf(hdr), "test"); });
   EXPECT_NE(h.find("13000x13000"), std::string::npos) << h;
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0) << "decoded before refusing";
 }
@@ -80,15 +80,15 @@ TEST(ImageDecode, OversizedImagesAreRefusedFromTheirHeaderAtOnce) {
 TEST(ImageDecode, AScenesImagesShareOneBudget) {
   ImageBudget budget(100);
   const std::string png = encoded("png", 4, 4);  // 64 bytes decoded
-  EXPECT_EQ(decodeImage(bytesOf(png), budget).rgba.size(), 64u);
-  const std::string e = errorOf([&] { (void)decodeImage(bytesOf(png), budget); });
+  EXPECT_EQ(decodeImage(bytesOf(png), budget, "test").rgba.size(), 64u);
+  const std::string e = errorOf([&] { (void)decodeImage(bytesOf(png), budget, "test"); });
   EXPECT_NE(e.find("36 bytes left, this one needs 64 bytes"), std::string::npos) << e;
 }
 
 TEST(ImageDecode, EmptyImagesAreErrors) {
   ImageBudget budget;
-  EXPECT_NE(errorOf([&] { (void)decodeImage({}, budget); }).find("empty"), std::string::npos);
-  const std::string e = errorOf([&] { (void)decodeHdrImage(bytesOf("#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 0 +X 16\n")); });
+  EXPECT_NE(errorOf([&] { (void)decodeImage({}, budget, "test"); }).find("empty"), std::string::npos);
+  const std::string e = errorOf([&] { (void)decodeHdrImage(bytesOf("#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 0 +X 16\n"), "test"); });
   EXPECT_FALSE(e.empty()) << "a 16x0 environment map decoded";
 }
 
@@ -99,19 +99,19 @@ TEST(ImageDecode, WholeImagesDecodeAndTruncatedOnesAreRefusedInEveryFormat) {
     ASSERT_GT(whole.size(), 200u);
     ImageBudget budget;
     if (std::strcmp(format, "hdr") == 0) {
-      const DecodedHdrImage image = decodeHdrImage(bytesOf(whole));
+      const DecodedHdrImage image = decodeHdrImage(bytesOf(whole), "test");
       EXPECT_EQ(image.width, 37u);
       EXPECT_EQ(image.rgb.size(), 37u * 23u * 3u);
     } else {
-      const DecodedImage image = decodeImage(bytesOf(whole), budget);
+      const DecodedImage image = decodeImage(bytesOf(whole), budget, "test");
       EXPECT_EQ(image.width, 37u);
       EXPECT_EQ(image.height, 23u);
     }
     for (size_t cut : {whole.size() / 2, whole.size() - 40}) {
       const std::string part = whole.substr(0, cut);
       const std::string e = errorOf([&] {
-        if (std::strcmp(format, "hdr") == 0) (void)decodeHdrImage(bytesOf(part));
-        else (void)decodeImage(bytesOf(part), budget);
+        if (std::strcmp(format, "hdr") == 0) (void)decodeHdrImage(bytesOf(part), "test");
+        else (void)decodeImage(bytesOf(part), budget, "test");
       });
       EXPECT_FALSE(e.empty()) << "a truncated image (" << cut << " of " << whole.size() << " bytes) decoded";
     }
@@ -121,13 +121,13 @@ TEST(ImageDecode, WholeImagesDecodeAndTruncatedOnesAreRefusedInEveryFormat) {
 TEST(ImageDecode, HdrRunsOfLengthZeroAreRefusedNotLoopedOn) {
   // stb's HDR decoder never ends on a run of length 0 (2 2 0 8: an RLE scanline 8 pixels wide).
   std::string hdr = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 1 +X 8\n" + std::string("\x02\x02\x00\x08", 4) + std::string(64, '\0');
-  const std::string e = errorOf([&] { (void)decodeHdrImage(bytesOf(hdr)); });
+  const std::string e = errorOf([&] { (void)decodeHdrImage(bytesOf(hdr), "test"); });
   EXPECT_NE(e.find("bad run-length data in scanline 0"), std::string::npos) << e;
 }
 
 TEST(ImageDecode, TheDecodersReasonIsKept) {
   ImageBudget budget;
-  const std::string e = errorOf([&] { (void)decodeImage(bytesOf("this is not an image at all, just text"), budget); });
+  const std::string e = errorOf([&] { (void)decodeImage(bytesOf("this is not an image at all, just text"), budget, "test"); });
   EXPECT_NE(e.find("unknown image type"), std::string::npos) << e;
 }
 

@@ -69,7 +69,7 @@ export class Rtwave {
       wasi_snapshot_preview1: wasiImports(() => exports.memory, (fd, line) => onLog(line)),
       rtwave: {
         throw_error(p, n) {
-          throw new RtwaveError(new TextDecoder().decode(new Uint8Array(exports.memory.buffer, p, n)));
+          throw new RtwaveError(new TextDecoder().decode(new Uint8Array(exports.memory.buffer, p >>> 0, n >>> 0)));
         },
       },
     };
@@ -101,7 +101,7 @@ export class Rtwave {
       const raw = args.map((a) => {
         if (typeof a === 'string') a = new TextEncoder().encode(a + '\0');
         if (a instanceof Uint8Array || a instanceof Float32Array) {
-          const p = this.exports.rtw_alloc(Math.max(1, a.byteLength));
+          const p = this.exports.rtw_alloc(Math.max(1, a.byteLength)) >>> 0;  // unsigned: memory may pass 2 GiB
           new Uint8Array(this.exports.memory.buffer, p, a.byteLength).set(new Uint8Array(a.buffer, a.byteOffset, a.byteLength));
           temporaries.push(p);
           return p;
@@ -109,7 +109,8 @@ export class Rtwave {
         return a ?? 0;
       });
       try {
-        return await this.call[name](...raw);
+        const result = await this.call[name](...raw);
+        return typeof result === 'number' ? result >>> 0 : result;  // pointers and counts, all unsigned
       } catch (error) {
         // A C++ throw unwound the wasm frames without restoring the stack pointer.
         this.exports.__stack_pointer.value = stack;

@@ -227,12 +227,13 @@ export class WebGpuImports {
     for (const kind of ['Adapter', 'BindGroup', 'BindGroupLayout', 'Buffer', 'CommandBuffer', 'CommandEncoder', 'ComputePassEncoder',
                         'ComputePipeline', 'Device', 'Instance', 'PipelineLayout', 'QuerySet', 'Queue', 'ShaderModule'])
       releasers[`wgpu${kind}Release`] = (h) => self.release(h);
-    return {
+    const functions = {
       ...releasers,
       wgpuCreateInstance: () => self.add({ kind: 'instance' }),
       wgpuInstanceProcessEvents: () => { for (const id of [...self.futures.keys()]) self.fire(id); },
       // Suspends the wasm caller until one of the futures is done (or the timeout passes).
-      wgpuInstanceWaitAny: new WebAssembly.Suspending(async (instance, count, infos, timeout) => {
+      wgpuInstanceWaitAny: new WebAssembly.Suspending(async (instance, count, infosSigned, timeout) => {
+        const infos = unsigned32(infosSigned);
         const timeoutNs = unsigned64(timeout);
         const S = 'WGPUFutureWaitInfo', size = self.size(S);
         const ids = [];
@@ -485,5 +486,11 @@ export class WebGpuImports {
         return self.future(work);
       },
     };
+    // wasm passes pointers and sizes as i32, which JS sees signed: past 2 GiB of memory they turn
+    // negative. Every argument of these functions is unsigned (no import takes a float or a signed
+    // integer), so each goes through >>> 0.
+    return Object.fromEntries(Object.entries(functions).map(([name, f]) => [name, typeof f === 'function' ? (...args) => f(...args.map(unsigned32)) : f]));
   }
 }
+
+const unsigned32 = (v) => (typeof v === 'number' && v < 0 ? v >>> 0 : v);
