@@ -1,5 +1,5 @@
 # `cmake --install build --prefix P`: the libraries, the public headers (include/rtwave/), the rtwave
-# tool, the pinned Dawn build it runs on (lib/rtwave/), and a CMake package exporting rtwave::rtwave
+# tool, the built-in programs' WGSL (share/rtwave/programs/), the pinned Dawn build it runs on (lib/rtwave/), and a CMake package exporting rtwave::rtwave
 # (find_package(rtwave)) plus a pkg-config file (rtwave.pc).
 include(CMakePackageConfigHelpers)
 
@@ -12,6 +12,9 @@ install(TARGETS rtwave rtwave_core EXPORT rtwaveTargets
 install(TARGETS rtwave_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/rtwave DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
 install(FILES "${RTWAVE_WEBGPU_LIBRARY}" DESTINATION ${CMAKE_INSTALL_LIBDIR}/rtwave)
+# The built-in programs' sources (also embedded in the library: rtwave/programs.h), to read and copy.
+install(FILES examples/triangle/triangle.wgsl examples/stress/stress.wgsl examples/sponza/sponza.wgsl
+              examples/pathtracer/pathtracer.wgsl DESTINATION ${CMAKE_INSTALL_DATADIR}/rtwave/programs)
 install(EXPORT rtwaveTargets NAMESPACE rtwave:: DESTINATION ${RTWAVE_CMAKE_DIR})
 # rtwave_core and rtwave are the names inside the build; users write rtwave::rtwave.
 set_target_properties(rtwave_core PROPERTIES EXPORT_NAME core)

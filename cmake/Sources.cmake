@@ -20,6 +20,7 @@ set(RTWAVE_CORE_PORTABLE_SOURCES
   src/scene/mesh_builder.cpp
   src/scene/mesh_utils.cpp
   src/scene/procedural.cpp
+  src/scene/render_options.cpp
   src/scene/scene.cpp
 )
 set(RTWAVE_CORE_NATIVE_SOURCES

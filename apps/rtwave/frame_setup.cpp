@@ -14,60 +14,22 @@
 #include <sstream>
 
 #include "programs/builtin_programs.h"
+#include "scene/render_options.h"
 
 namespace rtwave::cli {
 
 namespace {
 
-// One number, as the user typed it: %g, so 1.7 prints as 1.7, not 1.70000005.
-std::string shortNumber(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", v);
-  return text;
-}
-
-// The whole of `item` as a finite float (subnormals included); nullopt with `why` otherwise.
-std::optional<float> parseFloat(const std::string& item, std::string& why) {
-  errno = 0;
-  char* end = nullptr;
-  const double v = std::strtod(item.c_str(), &end);
-  if (item.empty() || end != item.c_str() + item.size() || std::isspace(static_cast<unsigned char>(item[0]))) {
-    why = "\"" + item + "\" is not a number";
-    return std::nullopt;
-  }
-  if (!std::isfinite(v) || std::fabs(v) > double(std::numeric_limits<float>::max())) {
-    why = "\"" + item + "\" is not a finite number (floats reach " + shortNumber(std::numeric_limits<float>::max()) + ")";
-    return std::nullopt;
-  }
-  return float(v);
-}
-
 // "a,b,c,..." (or "a b c", or both) -> floats; throws CLI::ValidationError naming the item that is
 // not a finite number.
-std::vector<float> parseNumbers(std::string text) {
-  for (char& c : text)
-    if (c == ' ' || c == '\t') c = ',';
-  std::vector<float> v;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');) {
-    if (item.empty()) continue;  // ", " and repeated spaces
-    std::string why;
-    const std::optional<float> f = parseFloat(item, why);
-    if (!f) throw CLI::ValidationError(why);
-    v.push_back(*f);
+std::vector<float> parseNumbers(const std::string& text) {
+  try {
+    return parseNumberList(text);
+  } catch (const Error& e) {
+    throw CLI::ValidationError(e.what());
   }
-  return v;
 }
 
-// `v` scaled to unit length; exact for directions too small or large to square in floats.
-Vec3 unitDirection(Vec3 v) {
-  const float largest = std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
-  return normalize(v * (1.0f / largest));
-}
-
-bool looksNumeric(const std::string& text) {
-  return !text.empty() && text.find_first_not_of("0123456789+-.,eE ") == std::string::npos;
-}
 
 }  // namespace
 
@@ -89,7 +51,7 @@ void warnIgnored(const std::vector<std::string>& given, std::initializer_list<co
 std::string formatFloat(float v) {
   char text[32];
   const auto [end, error] = std::to_chars(text, text + sizeof text, v);  // shortest form that reads back the same
-  return error == std::errc() ? std::string(text, end) : shortNumber(v);
+  return error == std::errc() ? std::string(text, end) : std::to_string(v);
 }
 
 std::string formatVec(Vec3 v) { return formatFloat(v.x) + "," + formatFloat(v.y) + "," + formatFloat(v.z); }
@@ -98,42 +60,15 @@ std::string cameraOption(const Camera& c) {
   return formatVec(c.eye) + "," + formatVec(c.target) + "," + formatVec(c.up) + "," + formatFloat(c.fovYDegrees);
 }
 
+CLI::Validator numberIn(std::string_view name) {
+  const NumberOption& o = numberOption(name);
+  return numberIn(o.lo, o.hi, o.integer);
+}
+
 CLI::Validator numberIn(double lo, double hi, bool integer) {
-  const std::string range = "[" + shortNumber(lo) + ", " + shortNumber(hi) + "]";
   return CLI::Validator(
-      [=](std::string& text) -> std::string {
-        std::string why;
-        const std::optional<float> v = parseFloat(text, why);
-        if (!v) return why;
-        const double exact = std::strtod(text.c_str(), nullptr);
-        if (integer && exact != std::floor(exact)) return "\"" + text + "\" is not a whole number";
-        if (exact < lo || exact > hi) return shortNumber(exact) + " is not in " + range;
-        return {};
-      },
-      integer ? "INT in " + range : "NUMBER in " + range);
-}
-
-Vec3 parseEnvColor(const std::string& text) {
-  const std::vector<float> c = parseNumbers(text);
-  if (c.size() != 3 || c[0] < 0 || c[1] < 0 || c[2] < 0)
-    throw CLI::ValidationError("needs R,G,B (three non-negative numbers, linear radiance) or an .hdr file");
-  return {c[0], c[1], c[2]};
-}
-
-std::optional<SunOption> parseSun(const std::string& text) {
-  if (text == "off") return std::nullopt;
-  const std::vector<float> v = parseNumbers(text);
-  if (v.size() != 3 && v.size() != 6)
-    throw CLI::ValidationError("needs off, x,y,z (the direction towards the sun) or x,y,z,r,g,b (and its irradiance)");
-  const Vec3 d{v[0], v[1], v[2]};
-  if (d.x == 0 && d.y == 0 && d.z == 0) throw CLI::ValidationError("the direction is zero");
-  SunOption sun;
-  sun.direction = unitDirection(d);
-  if (v.size() == 6) {
-    if (v[3] < 0 || v[4] < 0 || v[5] < 0) throw CLI::ValidationError("the colour must not be negative");
-    sun.color = Vec3{v[3], v[4], v[5]};
-  }
-  return sun;
+      [=](std::string& text) -> std::string { return numberProblem(text, lo, hi, integer).value_or(""); },
+      std::string(integer ? "INT" : "NUMBER") + " in [" + formatFloat(float(lo)) + ", " + formatFloat(float(hi)) + "]");
 }
 
 std::pair<uint32_t, uint32_t> parseSize(const std::string& text) {
@@ -211,30 +146,16 @@ void addDisplayOptions(CLI::App* cmd, DisplayTransform& display) {
   cmd->add_option("--exposure", display.exposureEv, "exposure in stops (EV) for PNG output and the window: radiance x 2^EV")
       ->option_text("EV")
       ->capture_default_str()
-      ->check(numberIn(-64, 64));
+      ->check(numberIn("--exposure"));
 }
 
 void applyLighting(const FrameOptions& o, Scene& scene) {
-  if (!o.env.empty()) {
-    Environment env;
-    if (looksNumeric(o.env)) {
-      env.color = parseEnvColor(o.env);
-    } else {
-      env.map = loadEnvironmentMap(o.env);
-      env.color = {1, 1, 1};
-    }
-    scene.environment = std::move(env);
-  }
-  scene.environment.intensity *= o.envIntensity;
-  if (o.sunAngle >= 0) scene.sun.angularDiameterDegrees = o.sunAngle;
-  if (!o.sun.empty()) {
-    if (const std::optional<SunOption> sun = parseSun(o.sun)) {
-      scene.sun.enabled = true;
-      scene.sun.direction = sun->direction;
-      if (sun->color) scene.sun.color = *sun->color;
-    } else {
-      scene.sun.enabled = false;
-    }
+  const LightingOptions lighting{o.env, o.envIntensity, o.sun, o.sunAngle};
+  if (!o.env.empty() && !isEnvColor(o.env)) {
+    const EnvironmentMap map = loadEnvironmentMap(o.env);
+    rtwave::applyLighting(lighting, scene, &map);
+  } else {
+    rtwave::applyLighting(lighting, scene);
   }
 }
 
@@ -263,14 +184,14 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
                   "rtCameraRayLens, such as pathtracer)")
       ->option_text("A")
       ->capture_default_str()
-      ->check(numberIn(0, 1e6));
+      ->check(numberIn("--aperture"));
   cmd->add_option("--focus-distance", o.focusDistance,
                   "distance from the eye to the plane in focus (default: to the camera's target)")
       ->option_text("F")
-      ->check(numberIn(0, 1e9));
+      ->check(numberIn("--focus-distance"));
   cmd->add_option("--max-depth", o.maxDepth, "rounds of TRACE + SHADE, 1..64 (default: the program's own)")
       ->option_text("D")
-      ->check(numberIn(1, 64, true));
+      ->check(numberIn("--max-depth"));
   cmd->add_option("--mode", o.mode, "how the stages are scheduled: wavefront (kernels handing rays on through buffers) or "
                                     "megakernel (one kernel per pixel, for A/B comparisons)")
       ->capture_default_str()
@@ -284,30 +205,30 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
                   "(0: no bound but the device's buffer limits)")
       ->option_text("MB")
       ->capture_default_str()
-      ->check(numberIn(0, 1000000, true));
+      ->check(numberIn("--ray-state-mb"));
   cmd->add_option("--env", o.env,
                   "environment: R,G,B (uniform radiance, linear) or an equirectangular Radiance .hdr file (importance-"
                   "sampled); replaces the scene's sky and ambient (default: the scene's)")
       ->option_text("R,G,B|FILE.hdr")
-      ->check(checkWith([](const std::string& text) { return looksNumeric(text) ? parseEnvColor(text) : Vec3{}; }));
+      ->check(checkWith([](const std::string& text) { return isEnvColor(text) ? rtwave::parseEnvColor(text) : Vec3{}; }));
   cmd->add_option("--env-intensity", o.envIntensity, "multiplies the environment's radiance")
       ->option_text("K")
       ->capture_default_str()
-      ->check(numberIn(0, 1e30));
+      ->check(numberIn("--env-intensity"));
   cmd->add_option("--sun", o.sun, "off, or x,y,z[,r,g,b]: the direction towards the sun and its irradiance, linear "
                                   "(default: the scene's)")
       ->option_text("off|x,y,z[,r,g,b]")
-      ->check(checkWith(parseSun));
+      ->check(checkWith([](const std::string& text) { return rtwave::parseSun(text); }));
   cmd->add_option("--sun-angle", o.sunAngle,
                   "the sun disc's angular diameter in degrees, for soft shadows (0: a point; default: the scene's, 0.53)")
       ->option_text("DEG")
-      ->check(numberIn(0, 90));
+      ->check(numberIn("--sun-angle"));
   cmd->add_option("--gpu-timeout", o.gpuTimeout,
                   "seconds a frame's GPU work may run before rtwave reports the stage that did not finish and exits "
                   "(an endless loop in a user stage); 0: no limit")
       ->option_text("S")
       ->capture_default_str()
-      ->check(numberIn(0, 1e6));
+      ->check(numberIn("--gpu-timeout"));
   cmd->add_option("--adapter", o.adapter, "cpu, gpu or a substring of the adapter name (default: $RTWAVE_ADAPTER, "
                                           "else a GPU if present, else the CPU adapter)")
       ->option_text("cpu|gpu|NAME");

@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include <CLI/CLI.hpp>
 
@@ -108,6 +109,8 @@ auto checkWith(Parse parse) {
       return {};
     } catch (const CLI::ValidationError& e) {
       return e.what();
+    } catch (const rtwave::Error& e) {  // the library's shared parsers (scene/render_options.h)
+      return e.what();
     }
   };
 }
@@ -126,17 +129,8 @@ std::string cameraOption(const Camera& c);
 // A numeric option's check: the whole text a number (a whole one when `integer`), finite, in
 // [lo, hi]; the message says which failed. NaN and infinities never pass.
 CLI::Validator numberIn(double lo, double hi, bool integer = false);
-
-// --env R,G,B -> the colour; throws CLI::ValidationError.
-Vec3 parseEnvColor(const std::string& text);
-
-// --sun x,y,z[,r,g,b]: the direction towards the sun (unit) and, when given, its irradiance.
-struct SunOption {
-  Vec3 direction;
-  std::optional<Vec3> color;
-};
-// nullopt for "off"; throws CLI::ValidationError.
-std::optional<SunOption> parseSun(const std::string& text);
+// The check of one of the shared numeric options (scene/render_options.h: kNumberOptions).
+CLI::Validator numberIn(std::string_view name);
 
 // "WxH" -> (W, H); throws CLI::ValidationError.
 std::pair<uint32_t, uint32_t> parseSize(const std::string& text);

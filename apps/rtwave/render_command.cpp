@@ -118,7 +118,7 @@ Command addRenderCommand(CLI::App& app) {
   addFrameOptions(cmd, o->frame);
   addDisplayOptions(cmd, o->display);
   cmd->add_option("--spp", o->spp, "samples per pixel, accumulated")
-      ->option_text("N")->capture_default_str()->check(numberIn(1, 1 << 16, true));
+      ->option_text("N")->capture_default_str()->check(numberIn("--spp"));
   cmd->add_option("-o,--output", o->output,
                   ".png or .jpg (tone-mapped with --tonemap/--exposure, sRGB-encoded), or .pfm / .exr (linear radiance: the "
                   "mean over samples, no tone mapping, exposure or sRGB; an --aov depth, instance or primitive has one "

@@ -29,7 +29,9 @@ int main(int argc, char** argv) {
     const rtwave::WavefrontProgram program(device, {source.str(), "triangle.wgsl"});
     rtwave::Renderer renderer(device, program, gpuScene, {640, 360});
     renderer.renderFrame(scene.camera);
-    rtwave::writePng(output, 640, 360, rtwave::toRgba8(renderer.readImage()));
+    // The triangle program has no resolve stage: its pixels are linear radiance, sRGB-encoded for the
+    // PNG as `rtwave render` does (programs with a resolve write display values: toRgba8).
+    rtwave::writePng(output, 640, 360, rtwave::toDisplayRgba8(renderer.readImage(), {}));
     std::printf("%s on %s: wrote %s\n", sceneName.c_str(), device.adapterInfo().name().c_str(), output.c_str());
     return 0;
   } catch (const rtwave::Error& e) {

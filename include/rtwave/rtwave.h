@@ -23,6 +23,7 @@
 #include "rtwave/image/display.h"      // IWYU pragma: export
 #include "rtwave/image/image_io.h"     // IWYU pragma: export
 #include "rtwave/loaders.h"            // IWYU pragma: export
+#include "rtwave/programs.h"           // IWYU pragma: export
 #include "rtwave/scene.h"              // IWYU pragma: export
 #include "rtwave/trace/gpu_scene.h"    // IWYU pragma: export
 #include "rtwave/trace/ray_query.h"    // IWYU pragma: export

@@ -205,4 +205,18 @@ DecodedHdrImage decodeHdrImage(std::span<const uint8_t> bytes, const std::string
   return image;
 }
 
+EnvironmentMap decodeEnvironmentMap(std::span<const uint8_t> bytes, const std::string& context) {
+  const DecodedHdrImage image = decodeHdrImage(bytes, context + ": unreadable HDR image");
+  EnvironmentMap map;
+  map.width = image.width;
+  map.height = image.height;
+  map.texels.resize(size_t(image.width) * image.height);
+  for (size_t i = 0; i < map.texels.size(); ++i) {
+    map.texels[i] = {image.rgb[3 * i], image.rgb[3 * i + 1], image.rgb[3 * i + 2]};
+    if (!isFinite(map.texels[i]) || map.texels[i].x < 0 || map.texels[i].y < 0 || map.texels[i].z < 0)
+      throw ImageDecodeError(context, "holds negative or non-finite radiance");
+  }
+  return map;
+}
+
 }  // namespace rtwave

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "rtwave/error.h"
+#include "rtwave/scene.h"
 
 namespace rtwave {
 
@@ -60,6 +61,10 @@ DecodedImage decodeImage(std::span<const uint8_t> bytes, ImageBudget& budget, co
 // Decodes a Radiance HDR image to linear RGB floats, under kMaxDecodedEnvironmentBytes. Throws
 // ImageDecodeError as decodeImage does, and when the image holds no texels.
 DecodedHdrImage decodeHdrImage(std::span<const uint8_t> bytes, const std::string& context);
+
+// An equirectangular environment from a Radiance HDR file's bytes: decodeHdrImage's checks, and
+// texels that are finite and not negative. Messages start "<context>: ".
+EnvironmentMap decodeEnvironmentMap(std::span<const uint8_t> bytes, const std::string& context);
 
 // Whether `bytes` start like a Radiance HDR file.
 bool looksLikeHdr(std::span<const uint8_t> bytes);

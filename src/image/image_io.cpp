@@ -49,17 +49,7 @@ EnvironmentMap loadEnvironmentMap(const std::filesystem::path& file) {
   const std::optional<std::vector<uint8_t>> bytes = readFileBytes(file);
   if (!bytes) throw Error("--env " + file.string() + ": " + whyUnreadable(file));
   if (!looksLikeHdr(*bytes)) throw Error("--env " + file.string() + ": not a Radiance HDR (.hdr) image");
-  const DecodedHdrImage image = decodeHdrImage(*bytes, "--env " + file.string() + ": unreadable HDR image");
-  EnvironmentMap map;
-  map.width = image.width;
-  map.height = image.height;
-  map.texels.resize(size_t(image.width) * image.height);
-  for (size_t i = 0; i < map.texels.size(); ++i) {
-    map.texels[i] = {image.rgb[3 * i], image.rgb[3 * i + 1], image.rgb[3 * i + 2]};
-    if (!isFinite(map.texels[i]) || map.texels[i].x < 0 || map.texels[i].y < 0 || map.texels[i].z < 0)
-      throw Error("--env " + file.string() + ": holds negative or non-finite radiance");
-  }
-  return map;
+  return decodeEnvironmentMap(*bytes, "--env " + file.string());
 }
 
 }  // namespace rtwave

@@ -1,4 +1,4 @@
-// The example programs (examples/<name>/<name>.wgsl), built into the library by name.
+// The programs rtwave's own tools use beside the public built-ins (rtwave/programs.h): the AOV program.
 #pragma once
 
 #include <cstdint>
@@ -7,22 +7,7 @@
 #include <string_view>
 #include <vector>
 
-namespace rtwave {
-
-struct BuiltinProgram {
-  std::string name;
-  std::string_view source;  // declares its depth (`// rtwave: max-depth N`)
-  std::string description;
-};
-
-// "triangle", "stress", "sponza", "pathtracer".
-[[nodiscard]] const std::vector<BuiltinProgram>& builtinPrograms();
-[[nodiscard]] std::optional<BuiltinProgram> findBuiltinProgram(std::string_view name);
-// The program a scene renders with when none is named: triangle for the triangle, stress for cubes:N,
-// the path tracer for everything else.
-[[nodiscard]] std::string defaultProgramFor(std::string_view scene);
-
-}  // namespace rtwave
+#include "rtwave/programs.h"
 
 namespace rtwave {
 

@@ -5,13 +5,15 @@
 namespace rtwave {
 
 namespace {
-thread_local std::string gDecodeContext;
+// A pointer, not a string: thread_local objects with destructors need __cxa_thread_atexit, which the
+// browser build's C++ library lacks.
+thread_local const DecodeContext* gDecodeContext = nullptr;
 }  // namespace
 
-DecodeError::DecodeError(const std::string& what) : SceneError(gDecodeContext + what) {}
+DecodeError::DecodeError(const std::string& what) : SceneError((gDecodeContext != nullptr ? gDecodeContext->prefix() : "") + what) {}
 
-DecodeContext::DecodeContext(std::string prefix) : previous_(std::move(gDecodeContext)) { gDecodeContext = std::move(prefix); }
-DecodeContext::~DecodeContext() { gDecodeContext = std::move(previous_); }
+DecodeContext::DecodeContext(std::string prefix) : prefix_(std::move(prefix)), previous_(gDecodeContext) { gDecodeContext = this; }
+DecodeContext::~DecodeContext() { gDecodeContext = previous_; }
 
 
 const nlohmann::json* meshoptExtension(const nlohmann::json& object) {

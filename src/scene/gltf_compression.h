@@ -36,9 +36,11 @@ class DecodeContext {
   ~DecodeContext();
   DecodeContext(const DecodeContext&) = delete;
   DecodeContext& operator=(const DecodeContext&) = delete;
+  [[nodiscard]] const std::string& prefix() const noexcept { return prefix_; }
 
  private:
-  std::string previous_;
+  std::string prefix_;
+  const DecodeContext* previous_;
 };
 
 // One decoded attribute: `components` floats per point, integers mapped to [0, 1] / [-1, 1] when

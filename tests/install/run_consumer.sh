@@ -12,7 +12,8 @@ test -f "$work/prefix/include/rtwave/rtwave.h"
 if find "$work/prefix/include" -name '*.cpp' | grep -q .; then echo "sources installed"; exit 1; fi
 cmake -S "$here/consumer" -B "$work/cmake" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$work/prefix" > "$work/configure.log"
 cmake --build "$work/cmake" > "$work/build.log"
-"$work/cmake/consumer" "$work/cmake.png"
+test -f "$work/prefix/share/rtwave/programs/pathtracer.wgsl"
+"$work/cmake/consumer" "$work/cmake.png" /usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf "$work/box.png"
 PKG_CONFIG_PATH="$work/prefix/lib/pkgconfig" c++ -O1 -o "$work/pkg-consumer" "$here/consumer/main.cpp" \
   $(PKG_CONFIG_PATH="$work/prefix/lib/pkgconfig" pkg-config --cflags --libs rtwave)
 "$work/pkg-consumer" "$work/pkg.png"

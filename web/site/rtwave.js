@@ -57,6 +57,15 @@ function wasiImports(memory, onLine) {
   };
 }
 
+// The tone curves by --tonemap's names, in rtw_set_display's order.
+export const TONEMAPS = ['none', 'reinhard', 'aces', 'agx'];
+function tonemapIndex(tonemap) {
+  if (typeof tonemap === 'number' || /^[0-3]$/.test(String(tonemap))) return Number(tonemap);
+  const i = TONEMAPS.indexOf(String(tonemap));
+  if (i < 0) throw new RtwaveError(`--tonemap ${tonemap}: ${TONEMAPS.join(', ')}`);
+  return i;
+}
+
 export class Rtwave {
   // `url`: where rtwave.wasm is; `onLog(line)` receives what the library prints (warnings).
   static async load(url = new URL('./rtwave.wasm', import.meta.url), onLog = (line) => console.log(line)) {
@@ -138,7 +147,17 @@ export class Rtwave {
   async setSize(width, height) { await this.invoke('rtw_set_size', width, height); this.width = width; this.height = height; }
   async setCamera(eye, target, up, fov) { await this.invoke('rtw_set_camera', new Float32Array([...eye, ...target, ...up, fov])); }
   async scene() { return this.json('rtw_scene_json'); }
-  async setDisplay(tonemap, exposureEv) { await this.invoke('rtw_set_display', tonemap, exposureEv); }
+  // `tonemap`: none, reinhard, aces or agx (as --tonemap takes them; 0-3 also work).
+  async setDisplay(tonemap, exposureEv = 0) { await this.invoke('rtw_set_display', tonemapIndex(tonemap), exposureEv); }
+  // One of `rtwave render`'s options by its CLI name, with its value as the CLI takes it, checked as
+  // the CLI checks it: setOption('--sun', 'off'), setOption('--env', '0.5,0.5,0.5'), '--exposure',
+  // '--env-intensity', '--sun-angle', '--tonemap', '--max-depth', '--aperture', '--focus-distance'.
+  // An empty value restores the default.
+  async setOption(name, value) { await this.invoke('rtw_set_option', name.startsWith('--') ? name : `--${name}`, String(value ?? '')); }
+  // Several at once: { env: '1,1,1', sun: 'off', exposure: 1 } (names with or without "--").
+  async setOptions(options) { for (const [name, value] of Object.entries(options)) await this.setOption(name, value); }
+  // An equirectangular Radiance .hdr environment from its bytes, used as --env `name`.
+  async setEnvironmentMap(bytes, name) { await this.invoke('rtw_set_env_map', bytes, bytes.byteLength, name); }
   async render(frames = 1) { return this.invoke('rtw_render', frames); }
   async renderAsync() { return this.invoke('rtw_render_async'); }
   async reset() { await this.invoke('rtw_reset'); }

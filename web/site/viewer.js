@@ -1,12 +1,17 @@
 // The web viewer: rtwave renders into a WebGPU canvas, accumulating samples while the view is still;
 // the HUD shows the per-pass GPU times (timestamp queries) as `rtwave view` prints them. The fly
 // camera moves like the CLI's (apps/rtwave/view_command.cpp): drag looks, WASD/QE move.
-// URL parameters: ?scene=atrium&program=pathtracer&size=320x180&spp=256 (the tests set them).
+// URL parameters: ?scene=atrium&program=pathtracer&size=320x180&spp=256&tonemap=agx (the tests set
+// them), and `rtwave render`'s lighting and display options by their CLI names: env, env-intensity,
+// sun, sun-angle, exposure, max-depth, aperture, focus-distance (?sun=off&env=0.5,0.5,0.5&exposure=1).
 import { Rtwave, missingWebGpu } from './rtwave.js';
 
 const $ = (id) => document.getElementById(id);
 const canvas = $('canvas'), hud = $('hud'), message = $('message');
 const params = new URLSearchParams(location.search);
+const TONE_NAMES = ['none', 'reinhard', 'aces', 'agx'];  // ?tonemap=3 as well as ?tonemap=agx
+if (/^[0-3]$/.test(params.get('tonemap') ?? '')) params.set('tonemap', TONE_NAMES[Number(params.get('tonemap'))]);
+const OPTIONS = ['env', 'env-intensity', 'sun', 'sun-angle', 'exposure', 'max-depth', 'aperture', 'focus-distance'];
 for (const id of ['scene', 'program', 'size', 'spp', 'tonemap'])
   if (params.has(id)) {
     const el = $(id);
@@ -92,7 +97,7 @@ async function main() {
     dirty = true;
   });
   $('size').onchange = guarded(configure);
-  $('tonemap').onchange = guarded(async () => { await rt.setDisplay(Number($('tonemap').value), 0); });
+  $('tonemap').onchange = guarded(async () => { await rt.setOption('--tonemap', $('tonemap').value); });
   $('file').onchange = () => $('file').files[0] && loadFile($('file').files[0]);
   canvas.ondragover = (e) => { e.preventDefault(); canvas.classList.add('drop'); };
   canvas.ondragleave = () => canvas.classList.remove('drop');
@@ -109,7 +114,8 @@ async function main() {
   addEventListener('keyup', (e) => keys.delete(e.key.toLowerCase()));
 
   await configure();
-  await rt.setDisplay(Number($('tonemap').value), 0);
+  await rt.setOption('--tonemap', $('tonemap').value);
+  for (const name of OPTIONS) if (params.has(name)) await rt.setOption(`--${name}`, params.get(name));
   await loadBuiltin();
   window.viewer.ready = true;
 

@@ -16,6 +16,8 @@
 #include "programs/builtin_programs.h"
 #include "rtwave/rtwave.h"
 #include "rtwave/trace/frame_present.h"
+#include "image/image_decode.h"
+#include "scene/render_options.h"
 #include "trace/frame_timing.h"
 
 #define RTWAVE_EXPORT(name) extern "C" __attribute__((export_name(#name)))
@@ -37,6 +39,11 @@ struct Session {
   Camera camera;
   uint32_t width = 640, height = 360;
   DisplayTransform display;
+  ProgramDesc programDesc;          // the program as last set, to set again with another depth
+  LightingOptions lighting;         // --env, --env-intensity, --sun, --sun-angle
+  std::optional<EnvironmentMap> envMap;  // rtw_set_env_map's, when lighting.env names it
+  Sun sceneSun;                     // the scene's own lights, which the options replace or scale
+  Environment sceneEnvironment;
   std::vector<std::string> warnings;
   std::string text;               // the last string returned
   std::vector<uint8_t> pixels;    // the last image returned
@@ -63,19 +70,35 @@ void dropRenderer() {
   session().presenter.reset();
 }
 
+// Uploads the scene with the lighting options applied to its own lights (as the CLI does).
+void uploadScene() {
+  Session& s = session();
+  dropRenderer();
+  s.gpuScene.reset();
+  s.scene.sun = s.sceneSun;
+  s.scene.environment = s.sceneEnvironment;
+  applyLighting(s.lighting, s.scene, s.envMap ? &*s.envMap : nullptr);
+  s.gpuScene = std::make_unique<GpuScene>(device(), s.scene, s.accel);
+  for (const std::string& note : s.gpuScene->notes()) s.warnings.push_back("note: " + note);
+}
+
 void useScene(Scene scene, const std::string& name) {
   Session& s = session();
   dropRenderer();
   s.gpuScene.reset();
   s.scene = std::move(scene);
   s.sceneName = name;
+  s.sceneSun = s.scene.sun;
+  s.sceneEnvironment = s.scene.environment;
   BlasBuildSettings blasSettings;
   blasSettings.maxRecordBytes = device().limits().maxStorageBufferBindingSize;
   s.accel = buildSceneAccel(s.scene, blasSettings);
   for (const std::string& note : s.accel.notes) s.warnings.push_back("note: " + note);
-  s.gpuScene = std::make_unique<GpuScene>(device(), s.scene, s.accel);
-  for (const std::string& note : s.gpuScene->notes()) s.warnings.push_back("note: " + note);
+  const float aperture = s.camera.aperture, focus = s.camera.focusDistance;
   s.camera = s.scene.camera;
+  s.camera.aperture = aperture;
+  s.camera.focusDistance = focus;
+  uploadScene();
 }
 
 Renderer& renderer() {
@@ -156,10 +179,12 @@ RTWAVE_EXPORT(rtw_set_program) void rtwSetProgram(const char* name, const char* 
     desc.file = file;
     desc.maxDepth = maxDepth;
   }
+  if (s.programDesc.maxDepth != 0 && source == nullptr) desc.maxDepth = s.programDesc.maxDepth;  // --max-depth stays
   dropRenderer();
   s.program.reset();
   s.program = std::make_unique<WavefrontProgram>(device(), desc);
   s.programFile = desc.file;
+  s.programDesc = desc;
 }
 
 RTWAVE_EXPORT(rtw_set_size) void rtwSetSize(uint32_t width, uint32_t height) {
@@ -200,10 +225,74 @@ RTWAVE_EXPORT(rtw_scene_json) const char* rtwSceneJson() {
   return give(j.dump());
 }
 
-// Tone curve (0 none, 1 reinhard, 2 aces, 3 agx) and exposure in stops, for pixels and presents.
+// Tone curve (0 none, 1 reinhard, 2 aces, 3 agx; rtwave.js takes the names) and exposure in stops,
+// for pixels and presents.
 RTWAVE_EXPORT(rtw_set_display) void rtwSetDisplay(uint32_t tonemap, float exposureEv) {
-  if (tonemap > 3) throw Error("tone curve " + std::to_string(tonemap) + ": 0 none, 1 reinhard, 2 aces, 3 agx");
+  if (tonemap > 3) throw Error("--tonemap " + std::to_string(tonemap) + ": 0 none, 1 reinhard, 2 aces, 3 agx");
+  (void)parseNumberOption("--exposure", std::to_string(exposureEv));
   session().display = {Tonemap(tonemap), exposureEv};
+}
+
+// One option of `rtwave render`, by its CLI name, its value as the CLI takes it and checked the same
+// way (the same words when refused): --env R,G,B (or the name rtw_set_env_map gave), --env-intensity,
+// --sun off|x,y,z[,r,g,b], --sun-angle (these re-light the scene), --exposure, --tonemap, --max-depth
+// (the program's rounds), --aperture, --focus-distance. An empty value restores the default.
+RTWAVE_EXPORT(rtw_set_option) void rtwSetOption(const char* nameText, const char* valueText) {
+  Session& s = session();
+  const std::string name = nameText, value = valueText;
+  auto number = [&](float fallback) { return value.empty() ? fallback : parseNumberOption(name, value); };
+  auto relight = [&] {
+    if (s.gpuScene) uploadScene();
+  };
+  if (name == "--env") {
+    if (!value.empty() && isEnvColor(value)) (void)parseEnvColor(value);
+    else if (!value.empty() && !s.envMap) throw Error("--env " + value + ": give the .hdr file's bytes with rtw_set_env_map");
+    s.lighting.env = value;
+    relight();
+  } else if (name == "--env-intensity") {
+    s.lighting.envIntensity = number(1);
+    relight();
+  } else if (name == "--sun") {
+    if (!value.empty()) (void)parseSun(value);
+    s.lighting.sun = value;
+    relight();
+  } else if (name == "--sun-angle") {
+    s.lighting.sunAngle = number(-1);
+    relight();
+  } else if (name == "--exposure") {
+    s.display.exposureEv = number(0);
+  } else if (name == "--tonemap") {
+    const std::optional<Tonemap> t = value.empty() ? std::optional<Tonemap>(Tonemap::None) : parseTonemap(value);
+    if (!t) throw Error("--tonemap " + value + ": none, reinhard, aces or agx");
+    s.display.tonemap = *t;
+  } else if (name == "--max-depth") {
+    s.programDesc.maxDepth = uint32_t(number(0));
+    if (s.program) {
+      dropRenderer();
+      ProgramDesc desc = s.programDesc;
+      s.program.reset();
+      s.program = std::make_unique<WavefrontProgram>(device(), desc);
+    }
+  } else if (name == "--aperture") {
+    s.camera.aperture = number(0);
+  } else if (name == "--focus-distance") {
+    s.camera.focusDistance = number(0);
+  } else {
+    throw Error(name + ": not an option rtw_set_option takes (--env, --env-intensity, --sun, --sun-angle, --exposure, --tonemap, "
+                "--max-depth, --aperture, --focus-distance)");
+  }
+  if (s.renderer) s.renderer->resetAccumulation();
+}
+
+// An equirectangular Radiance .hdr environment from its bytes (decoded and checked as natively), used
+// as --env `name`.
+RTWAVE_EXPORT(rtw_set_env_map) void rtwSetEnvMap(const uint8_t* bytes, size_t size, const char* name) {
+  Session& s = session();
+  EnvironmentMap map = decodeEnvironmentMap({bytes, size}, std::string("--env ") + name);
+  s.envMap = std::move(map);
+  s.lighting.env = name;
+  if (s.gpuScene) uploadScene();
+  if (s.renderer) s.renderer->resetAccumulation();
 }
 
 // Renders `frames` more samples (accumulated) and waits for them. Returns the samples so far.

@@ -119,6 +119,21 @@ fs.writeFileSync(path.join(work, 'bad.gltf'), badGltf);
 const badWgsl = fs.readFileSync(new URL('./bad_program.wgsl', import.meta.url), 'utf8');
 fs.writeFileSync(path.join(work, 'bad_program.wgsl'), badWgsl);
 const nativeGltfError = nativeError([path.join(work, 'bad.gltf')]).replaceAll(path.join(work, 'bad.gltf'), 'bad.gltf');
+// A hostile file (a 32 kB PNG declaring 16384x16384 texels, in a glTF): refused before decoding, with
+// the native words, and the page keeps working.
+const bombFile = new URL('../../fuzz/seeds/texture_bomb.gltf', import.meta.url).pathname;
+const bombGltf = fs.readFileSync(bombFile, 'utf8');
+const nativeBombError = nativeError([bombFile]).replaceAll(bombFile, 'texture_bomb.gltf');
+// Lighting by the CLI's options, in the browser as natively.
+const lit = { scene: 'cubes:2', size: [48, 27], spp: 2, tolerance: 0.01, maxBadPixels: 0.03,
+              options: { '--env': '0.5,0.4,0.3', '--sun': 'off' } };
+const litReference = (() => {
+  const out = path.join(work, 'lit.pfm');
+  execFileSync(native, ['render', lit.scene, '--program', 'pathtracer', '--size', `${lit.size[0]}x${lit.size[1]}`, '--spp', String(lit.spp),
+                        ...Object.entries(lit.options).flat(), '--adapter', 'cpu', '-o', out], { stdio: 'pipe' });
+  return readPfm(out);
+})();
+const nativeOptionError = nativeError(['triangle', '--exposure', 'nan']).replace(/ \(see rtwave render --help\)$/, '');
 const nativeWgslError = nativeError(['triangle', '--program', path.join(work, 'bad_program.wgsl')]).replaceAll(path.join(work, 'bad_program.wgsl'), 'bad_program.wgsl');
 
 for (const name of browsers) {
@@ -176,6 +191,44 @@ for (const name of browsers) {
     const sameWgsl = name === 'chromium' ? first(wgsl) === first(nativeWgslError) : where(wgsl) !== '' && where(wgsl) === where(nativeWgslError);
     report(sameWgsl, `${name}: a bad WGSL program is reported ${name === 'chromium' ? 'as natively' : 'at the native line and column'}`,
            `browser "${first(wgsl)}", native "${first(nativeWgslError)}"`);
+    const bomb = await page.evaluate(async (text) => {
+      const rt = window.rtwave;
+      let error = 'loaded';
+      try { await rt.loadGltf(new TextEncoder().encode(text), 'texture_bomb.gltf'); } catch (e) { error = e.message; }
+      try {  // the page still works after it
+        await rt.loadBuiltin('triangle');
+        await rt.setProgram('triangle');
+        await rt.setSize(16, 16);
+        await rt.reset();
+        return { error, samples: await rt.render(1) };
+      } catch (e) { return { error, after: e.message }; }
+    }, bombGltf);
+    report(bomb.error === nativeBombError && bomb.samples === 1, `${name}: a hostile texture is refused as natively and the page still renders`,
+           `browser "${bomb.error}", native "${nativeBombError}"${bomb.after ? `; then: ${bomb.after}` : ''}`);
+    const options = await page.evaluate(async ({ scene, size, spp, options }) => {
+      const rt = window.rtwave;
+      try {
+        await rt.loadBuiltin(scene);
+        await rt.setProgram('pathtracer');
+        await rt.setOptions(options);
+        await rt.setSize(size[0], size[1]);
+        await rt.reset();
+        await rt.render(spp);
+        const image = Array.from(await rt.image(size[0], size[1]));
+        let refused = 'accepted';
+        try { await rt.setOption('--exposure', 'nan'); } catch (e) { refused = e.message; }
+        await rt.setOptions({ '--env': '', '--sun': '' });
+        return { image, refused };
+      } catch (e) { return { error: e.message }; }
+    }, lit);
+    if (options.error) {
+      report(false, `${name}: lighting options`, options.error);
+    } else {
+      const c = compare(options.image, litReference, lit);
+      report(c.ok, `${name}: --env and --sun light ${lit.scene} as natively`, c.text);
+      report(options.refused === nativeOptionError, `${name}: a bad option value is refused in the native words`,
+             `browser "${options.refused}", native "${nativeOptionError}"`);
+    }
     await viewerChecks(name, browser);
   } catch (e) {
     report(false, `${name}: the browser run`, e.message);

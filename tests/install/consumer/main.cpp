@@ -1,10 +1,15 @@
-// Renders the triangle scene with a program of its own through the installed public API only
-// (<rtwave/rtwave.h>) and checks the image: the triangle's centre is its base colour, a corner the
-// miss colour. Prints "consumer: ok" and exits 0, or says what differs and exits 1.
+// Through the installed public API only (<rtwave/rtwave.h>): renders the triangle scene with a program
+// of its own and checks the image (the triangle's centre is its base colour, a corner the miss
+// colour), then renders a glTF file (argv[2], when given) with the built-in path tracer into an
+// sRGB-encoded PNG, as `rtwave render` does. Prints "consumer: ok" and exits 0, or says what differs
+// and exits 1.
 #include <rtwave/rtwave.h>
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
+#include <string>
+#include <vector>
 
 int main(int argc, char** argv) {
   const char* output = argc > 1 ? argv[1] : "consumer.png";
@@ -30,6 +35,23 @@ fn miss(payload: Payload, ray: RtRayDesc) { rtAccumulate(vec3f(1.0, 0.0, 0.0)); 
         at(0, 0, 0) != 1.0f || at(0, 0, 1) != 0.0f) {
       std::printf("consumer: wrong image: centre %g %g %g, corner %g %g\n", centre[0], centre[1], centre[2], at(0, 0, 0), at(0, 0, 1));
       return 1;
+    }
+    if (argc > 3) {  // a glTF with the path tracer, a few lines as README shows them
+      const rtwave::Scene model = rtwave::loadScene(argv[2]);
+      const rtwave::SceneAccel modelAccel = rtwave::buildSceneAccel(model);
+      rtwave::GpuScene modelGpu(device, model, modelAccel);
+      const std::optional<rtwave::BuiltinProgram> pathtracer = rtwave::findBuiltinProgram("pathtracer");
+      const rtwave::WavefrontProgram tracer(device, {std::string(pathtracer->source), "pathtracer.wgsl"});
+      rtwave::Renderer r(device, tracer, modelGpu, {48, 32});
+      for (int sample = 0; sample < 4; ++sample) r.renderFrame(model.camera);
+      const std::vector<float> radiance = r.readImage();  // linear: the mean over samples
+      rtwave::writePng(argv[3], 48, 32, rtwave::toDisplayRgba8(radiance, {rtwave::Tonemap::Agx, 0.0f}));
+      double sum = 0;
+      for (size_t i = 0; i < radiance.size(); i += 4) sum += radiance[i] + radiance[i + 1] + radiance[i + 2];
+      if (!(sum > 0) || !std::isfinite(sum)) {
+        std::printf("consumer: the path tracer's image of %s is black or not finite (sum %g)\n", argv[2], sum);
+        return 1;
+      }
     }
     std::printf("consumer: ok (%s, depth %u)\n", device.adapterInfo().name().c_str(), prog.maxDepth());
     return 0;
