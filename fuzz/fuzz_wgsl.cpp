@@ -20,7 +20,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   limits.maxBindingsPerBindGroup = 1000;
   limits.maxStorageBuffersPerShaderStage = 8;
   try {
-    (void)rtwave::declaredMaxDepth(source, "fuzz.wgsl");
+    (void)rtwave::readDirectives(source, "fuzz.wgsl");
     const rtwave::ProgramText program(source, "fuzz.wgsl");
     rtwave::checkStageSignatures(program);
     rtwave::checkStageRules(program);

@@ -300,6 +300,12 @@ FrameSetup prepareFrame(const FrameOptions& o, StatusLine& status, const std::st
   ProgramDesc desc{source, file, maxDepth, true, mode};
   desc.allowUserBindings = sourceOverride != nullptr;  // the tool fills @group(3) for its AOV program alone
   s.program = std::make_unique<WavefrontProgram>(s.device, desc);
+  if (s.program->maxDepth() < s.program->minDepth()) {
+    StatusLine::clear();
+    std::cerr << "rtwave: warning: " << s.program->file() << ": --max-depth " << s.program->maxDepth() << " is below the "
+              << s.program->minDepth() << " rounds its lighting needs (\"// rtwave: min-depth " << s.program->minDepth()
+              << "\"): depth counts rounds, and round 0 traces the camera rays; the image will lack that light\n";
+  }
   s.camera = parseCamera(o.camera, s.scene.camera);
   s.camera.aperture = o.aperture;
   s.camera.focusDistance = o.focusDistance;

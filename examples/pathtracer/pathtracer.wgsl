@@ -9,6 +9,8 @@
 // Each vertex of a path emits at most one shadow ray (one light, chosen uniformly among the kinds the
 // scene has) and one continuation: two ray slots per pixel.
 // rtwave: max-depth 8
+// Direct light needs two rounds: the camera ray, then its shadow ray.
+// rtwave: min-depth 2
 
 struct Payload {
   throughput: vec3f,  // camera and bounce rays: the path weight; shadow rays: the light's contribution

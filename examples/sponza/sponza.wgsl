@@ -1,6 +1,7 @@
 // sponza: for the atrium or any glTF/OBJ. Base-colour textures, two-sided materials, sun + ambient,
 // shadow rays, one diffuse bounce (two rounds), Reinhard tone mapping and gamma in resolve.
 // rtwave: max-depth 2
+// rtwave: min-depth 2
 struct Payload {
   throughput: vec3f,  // what the ray's radiance is multiplied by
   kind: u32,          // 0 camera ray, 1 shadow ray, 2 bounce ray

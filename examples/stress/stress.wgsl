@@ -1,6 +1,7 @@
 // stress: the many-instance benchmark. Primary rays, one shadow ray towards the sun per hit,
 // sun + ambient lighting, cubes coloured by their custom index. Two rounds (primary, shadow).
 // rtwave: max-depth 2
+// rtwave: min-depth 2
 struct Payload {
   radiance: vec3f,  // what a shadow ray adds if it reaches the sun
   shadow: u32,      // 1 for shadow rays

@@ -389,10 +389,15 @@ void checkStageSignatures(const ProgramText& program) {
   }
 }
 
-std::optional<uint32_t> declaredMaxDepth(const std::string& source, const std::string& file) {
-  std::optional<uint32_t> depth;
+ProgramDirectives readDirectives(const std::string& source, const std::string& file) {
+  ProgramDirectives out;
   size_t line = 1, nested = 0;
   bool codeOnLine = false;
+  auto trim = [](std::string_view s) {
+    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+    return s;
+  };
   for (size_t i = 0; i < source.size(); ++i) {
     const char c = source[i];
     if (c == '\n') {
@@ -406,38 +411,38 @@ std::optional<uint32_t> declaredMaxDepth(const std::string& source, const std::s
       ++i;
     } else if (nested == 0 && source.compare(i, 2, "//") == 0) {
       const size_t end = std::min(source.find('\n', i), source.size());
-      std::string_view text(source.data() + i + 2, end - i - 2);
-      auto trim = [](std::string_view s) {
-        while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-        while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-        return s;
-      };
-      text = trim(text);
-      if (text.substr(0, 7) == "rtwave:") {
-        const std::string where = file + ":" + std::to_string(line) + ": ";
-        if (codeOnLine) throw Error(where + "\"// rtwave:\" lines must stand alone: put it on a line of its own, before the code");
-        const std::string_view directive = trim(text.substr(7));
-        std::string_view value;
-        for (std::string_view keyword : {"max-depth", "max_depth"})
-          if (directive.size() > keyword.size() && directive.substr(0, keyword.size()) == keyword &&
-              (directive[keyword.size()] == ' ' || directive[keyword.size()] == '\t'))
-            value = trim(directive.substr(keyword.size()));
-        if (value.empty())
-          throw Error(where + "\"// rtwave: " + std::string(directive.substr(0, 60)) +
-                      "\" is not a directive rtwave knows; the one there is: // rtwave: max-depth N");
-        if (depth) throw Error(where + "a second \"// rtwave: max-depth\" line; give the depth once");
-        if (value.size() > 2 || value.find_first_not_of("0123456789") != std::string::npos || std::stoul(std::string(value)) < 1 ||
-            std::stoul(std::string(value)) > kMaxProgramDepth)
-          throw Error(where + "\"// rtwave: max-depth " + std::string(value.substr(0, 20)) +
-                      "\": the depth must be a whole number from 1 to " + std::to_string(kMaxProgramDepth) + " (rounds of TRACE + SHADE)");
-        depth = uint32_t(std::stoul(std::string(value)));
-      }
+      const std::string_view text = trim(std::string_view(source.data() + i + 2, end - i - 2));
       i = end - 1;
+      if (text.substr(0, 7) != "rtwave:") continue;
+      const std::string where = file + ":" + std::to_string(line) + ": ";
+      if (codeOnLine) throw Error(where + "\"// rtwave:\" lines must stand alone: put it on a line of its own, before the code");
+      const std::string_view directive = trim(text.substr(7));
+      std::string_view value, keyword;
+      std::optional<uint32_t>* slot = nullptr;
+      for (auto [name, target] : {std::pair{std::string_view("max-depth"), &out.maxDepth}, std::pair{std::string_view("max_depth"), &out.maxDepth},
+                                  std::pair{std::string_view("min-depth"), &out.minDepth}, std::pair{std::string_view("min_depth"), &out.minDepth}})
+        if (directive.size() > name.size() && directive.substr(0, name.size()) == name &&
+            (directive[name.size()] == ' ' || directive[name.size()] == '\t')) {
+          value = trim(directive.substr(name.size()));
+          keyword = name;
+          slot = target;
+        }
+      if (slot == nullptr || value.empty())
+        throw Error(where + "\"// rtwave: " + std::string(directive.substr(0, 60)) +
+                    "\" is not a directive rtwave knows; there are: // rtwave: max-depth N, // rtwave: min-depth N");
+      if (*slot) throw Error(where + "a second \"// rtwave: " + std::string(keyword) + "\" line; give it once");
+      if (value.size() > 2 || value.find_first_not_of("0123456789") != std::string::npos || std::stoul(std::string(value)) < 1 ||
+          std::stoul(std::string(value)) > kMaxProgramDepth)
+        throw Error(where + "\"// rtwave: " + std::string(keyword) + " " + std::string(value.substr(0, 20)) +
+                    "\": the depth must be a whole number from 1 to " + std::to_string(kMaxProgramDepth) + " (rounds of TRACE + SHADE)");
+      *slot = uint32_t(std::stoul(std::string(value)));
+      if (out.maxDepth && out.minDepth && *out.minDepth > *out.maxDepth)
+        throw Error(where + "min-depth " + std::to_string(*out.minDepth) + " is over the program's max-depth " + std::to_string(*out.maxDepth));
     } else if (nested == 0 && c != ' ' && c != '\t' && c != '\r') {
       codeOnLine = true;
     }
   }
-  return depth;
+  return out;
 }
 
 namespace {

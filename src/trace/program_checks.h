@@ -66,10 +66,14 @@ void rejectRedeclarations(const ProgramText& program, const std::vector<ModulePa
 // structs it holds.
 void checkStageSignatures(const ProgramText& program);
 
-// The depth a program file asks for with a line `// rtwave: max-depth N` (1..kMaxProgramDepth), or
-// nothing when it has none. Any comment starting `rtwave:` is a directive: one that does not parse,
-// or that follows code on its line, is an error at its line.
-[[nodiscard]] std::optional<uint32_t> declaredMaxDepth(const std::string& source, const std::string& file);
+// What a program file's directives say: lines `// rtwave: max-depth N`, the rounds it gets unless
+// the caller says otherwise, and `// rtwave: min-depth N`, the rounds it needs to produce its lighting
+// (the tool warns below it). Each 1..kMaxProgramDepth, at most once. Any comment starting `rtwave:`
+// is a directive: one that does not parse, or that follows code on its line, is an error at its line.
+struct ProgramDirectives {
+  std::optional<uint32_t> maxDepth, minDepth;
+};
+[[nodiscard]] ProgramDirectives readDirectives(const std::string& source, const std::string& file);
 
 // Which stage may call what: rtEmitPrimaryRay only in raygen, rtEmitRay only in closesthit and miss,
 // rtAccumulate in neither resolve. Follows calls through the user's own functions; a misuse is an

@@ -38,8 +38,9 @@ std::array<uint32_t, 2> grid(uint32_t threads, uint32_t maxPerDimension) {
 WavefrontProgram::WavefrontProgram(const gpu::Device& device, const ProgramDesc& desc)
     : file_(desc.file), mode_(desc.mode), maxDepth_(desc.maxDepth) {
   using namespace gpu;
-  const std::optional<uint32_t> declared = declaredMaxDepth(desc.source, desc.file);
-  if (maxDepth_ == 0) maxDepth_ = declared.value_or(kDefaultMaxDepth);
+  const ProgramDirectives directives = readDirectives(desc.source, desc.file);
+  if (maxDepth_ == 0) maxDepth_ = directives.maxDepth.value_or(kDefaultMaxDepth);
+  minDepth_ = directives.minDepth.value_or(0);
   if (maxDepth_ > kMaxProgramDepth)
     throw Error(desc.file + ": maxDepth " + std::to_string(maxDepth_) + " is over rtwave's limit of " + std::to_string(kMaxProgramDepth));
   const ProgramText program(desc.source, desc.file);

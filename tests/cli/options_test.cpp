@@ -66,3 +66,18 @@ TEST_F(Cli, ProgressToALogIsPlainLines) {
 
 }  // namespace
 }  // namespace rtwave
+
+namespace rtwave {
+namespace {
+
+TEST_F(Cli, ADepthBelowWhatTheProgramsLightingNeedsIsAWarning) {
+  const Result r = run("render cubes:2 --program pathtracer --max-depth 1 --size 8x8 -o " + path("dark.png"));
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("warning: pathtracer.wgsl: --max-depth 1 is below the 2 rounds its lighting needs"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(run("render cubes:2 --program pathtracer --max-depth 2 --size 8x8 -o " + path("lit.png")).output.find("lighting needs"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace rtwave

@@ -38,7 +38,7 @@ WGPULimits limits() {
 // Every check a WavefrontProgram makes before compiling.
 void checkAll(const std::string& source, bool allowUserBindings = true) {
   const ProgramText program(source, "user.wgsl");
-  (void)declaredMaxDepth(source, "user.wgsl");
+  (void)readDirectives(source, "user.wgsl");
   checkStageSignatures(program);
   checkStageRules(program);
   (void)parseUserBindings(program, limits(), allowUserBindings);
@@ -62,7 +62,7 @@ void expectAt(const std::string& source, size_t line, const std::string& expect,
 
 void expectDirectiveError(const std::string& source, const std::string& expect) {
   try {
-    (void)declaredMaxDepth(source, "user.wgsl");
+    (void)readDirectives(source, "user.wgsl");
     ADD_FAILURE() << "no error; expected \"" << expect << "\"";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
@@ -128,9 +128,13 @@ TEST(ProgramChecks, DirectivesThatDoNotParseAreErrorsAtTheirLine) {
   expectDirectiveError("\n// rtwave: max-depths 2\n" + kStages, "user.wgsl:2: \"// rtwave: max-depths 2\" is not a directive");
   expectDirectiveError(kStages + "fn f() {} // rtwave: max-depth 2\n", "user.wgsl:5: \"// rtwave:\" lines must stand alone");
   expectDirectiveError("// rtwave: max-depth 0\n", "from 1 to 64");
-  EXPECT_EQ(declaredMaxDepth("  // rtwave: max-depth 3\n" + kStages, "user.wgsl"), 3u);
-  EXPECT_EQ(declaredMaxDepth("/* // rtwave: max-depth 3 */\n" + kStages, "user.wgsl"), std::nullopt) << "inside a block comment";
-  EXPECT_EQ(declaredMaxDepth("// a comment that mentions rtwave: max-depth 3\n" + kStages, "user.wgsl"), std::nullopt);
+  EXPECT_EQ(readDirectives("  // rtwave: max-depth 3\n" + kStages, "user.wgsl").maxDepth, 3u);
+  EXPECT_EQ(readDirectives("/* // rtwave: max-depth 3 */\n" + kStages, "user.wgsl").maxDepth, std::nullopt) << "inside a block comment";
+  EXPECT_EQ(readDirectives("// a comment that mentions rtwave: max-depth 3\n" + kStages, "user.wgsl").maxDepth, std::nullopt);
+  const ProgramDirectives both = readDirectives("// rtwave: max-depth 6\n// rtwave: min-depth 2\n" + kStages, "user.wgsl");
+  EXPECT_EQ(both.maxDepth, 6u);
+  EXPECT_EQ(both.minDepth, 2u);
+  expectDirectiveError("// rtwave: max-depth 2\n// rtwave: min-depth 3\n", "user.wgsl:2: min-depth 3 is over the program's max-depth 2");
 }
 
 TEST(ProgramChecks, ShadowingABuiltInRtwaveUsesIsReportedAtTheUsersDeclaration) {

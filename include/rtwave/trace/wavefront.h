@@ -94,6 +94,9 @@ class WavefrontProgram {
   [[nodiscard]] uint32_t maxDepth() const noexcept { return maxDepth_; }
   [[nodiscard]] uint32_t payloadStride() const noexcept { return payloadStride_; }
   [[nodiscard]] const std::vector<UserBinding>& userBindings() const noexcept { return userBindings_; }
+  // The rounds the program says its lighting needs (`// rtwave: min-depth N`; 0: it says nothing).
+  // With maxDepth() below it the image lacks that lighting: the tool warns.
+  [[nodiscard]] uint32_t minDepth() const noexcept { return minDepth_; }
   [[nodiscard]] ExecutionMode mode() const noexcept { return mode_; }
   [[nodiscard]] const std::string& file() const noexcept { return file_; }
   // Whether the program declares its own resolve stage. Without one its output is linear radiance,
@@ -108,6 +111,7 @@ class WavefrontProgram {
   uint32_t payloadStride_ = 0;
   bool hasResolve_ = false;
   std::vector<UserBinding> userBindings_;
+  uint32_t minDepth_ = 0;
   gpu::BindGroupLayoutHandle group0_, scene_, args_, empty_, user_;
   gpu::ShaderModuleHandle module_;
   gpu::ComputePipelineHandle generate_, prep_, tracePaths_, traceShadows_, shade_, resolve_;  // wavefront
