@@ -1,7 +1,9 @@
 // Per-pass GPU times of one scene natively (`rtwave bench`, Dawn on the CPU adapter) and in headless
 // Chromium and Firefox (the same measurement, measureFrames, in the browser build), as Markdown.
 //   node web/bench.mjs [--scene atrium] [--size 160x90] [--frames 5] [--warmup 1]
-//                      [--site build-web/site] [--native build/rtwave]
+//                      [--site build-web/site] [--native build/rtwave] [--browser chromium|firefox|all]
+// The last row is each column's wall clock per frame over the native one, from the same run: the
+// browser build's goal is at most 1.2 in Firefox (whose adapter is lavapipe, as natively).
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
@@ -34,7 +36,7 @@ columns.push({ title: `native (Dawn, ${native.adapter.name.split(':')[0]})`, pas
                wallMs: native.wall_ms_per_frame, rays: native.rays.traced });
 
 const { server, url } = await serve(path.resolve(args.site ?? 'build-web/site'));
-for (const name of ['chromium', 'firefox']) {
+for (const name of (args.browser ?? 'all') === 'all' ? ['chromium', 'firefox'] : [args.browser]) {
   const browser = await launch(puppeteer, name);
   try {
     const page = await browser.newPage();
@@ -70,3 +72,4 @@ for (const row of [...rows, 'total']) {
 // The CPU's clock around each frame (submit to readback), which backs the timestamps.
 console.log(`| wall clock per frame | ${columns.map((c) => c.wallMs.toFixed(2)).join(' | ')} |`);
 console.log(`| rays traced per frame | ${columns.map((c) => c.rays).join(' | ')} |`);
+console.log(`| wall clock / native | ${columns.map((c) => (c.wallMs / columns[0].wallMs).toFixed(2)).join(' | ')} |`);

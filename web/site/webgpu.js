@@ -5,6 +5,8 @@
 // awaits with the wasm stack suspended (JSPI: WebAssembly.Suspending).
 
 const U64_MAX = (1n << 64n) - 1n;
+// Firefox only: Chromium's Dawn looks for finished work itself (see wgpuInstanceWaitAny).
+const kPokeQueuesWhileWaiting = typeof navigator !== 'undefined' && /Firefox\//.test(navigator.userAgent);
 const U32_MAX = 0xffffffff;
 // A 64-bit argument arrives as a signed BigInt.
 const unsigned64 = (v) => BigInt.asUintN(64, BigInt(v));
@@ -55,6 +57,12 @@ export class WebGpuImports {
     return this.dataView;
   }
   get bytes() { return new Uint8Array(this.wasm.memory.buffer); }
+  // The GPUQueues of the devices the module opened.
+  queues() {
+    const out = new Set();
+    for (const { value } of this.objects.values()) if (value.queue) out.add(value.queue);
+    return out;
+  }
   u32(p) { return this.view.getUint32(p, true); }
   i32(p) { return this.view.getInt32(p, true); }
   u64(p) { return this.view.getBigUint64(p, true); }
@@ -244,7 +252,15 @@ export class WebGpuImports {
         if (!pending.some((f) => f.settled) && timeoutNs !== 0n) {
           const waits = [Promise.race(pending.map((f) => f.promise))];
           if (timeoutNs !== U64_MAX) waits.push(new Promise((r) => setTimeout(r, Number(timeoutNs / 1000000n))));
-          await Promise.race(waits);
+          // Firefox looks for finished GPU work from a 100 ms timer unless its queue is busy, so a
+          // frame would cost at least one 100 ms step: an empty submit every 2 ms while rtwave waits
+          // makes it cost what its GPU work costs (BENCHMARKS.md, "The browser build's waits").
+          const poke = kPokeQueuesWhileWaiting ? setInterval(() => { for (const q of self.queues()) q.submit([]); }, 2) : null;
+          try {
+            await Promise.race(waits);
+          } finally {
+            if (poke !== null) clearInterval(poke);
+          }
         }
         let any = false;
         ids.forEach((id, i) => {

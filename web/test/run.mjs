@@ -205,6 +205,16 @@ for (const name of browsers) {
     }, bombGltf);
     report(bomb.error === nativeBombError && bomb.samples === 1, `${name}: a hostile texture is refused as natively and the page still renders`,
            `browser "${bomb.error}", native "${nativeBombError}"${bomb.after ? `; then: ${bomb.after}` : ''}`);
+    // The browser build decodes neither Draco nor meshopt: it says so, starting with the file's name
+    // as native messages do.
+    for (const seed of ['draco_grid.gltf', 'meshopt_grid.gltf']) {
+      const text = fs.readFileSync(new URL(`../../fuzz/seeds/${seed}`, import.meta.url), 'utf8');
+      const message = await page.evaluate(async ({ text, seed }) => {
+        try { await window.rtwave.loadGltf(new TextEncoder().encode(text), seed); return 'loaded'; } catch (e) { return e.message; }
+      }, { text, seed });
+      report(message.startsWith(`${seed}: `) && /not decoded by the browser build|does not decode/.test(message),
+             `${name}: ${seed} is refused naming the file and the reason`, message);
+    }
     const options = await page.evaluate(async ({ scene, size, spp, options }) => {
       const rt = window.rtwave;
       try {
