@@ -155,12 +155,18 @@ void ImageBudget::charge(uint64_t bytes, const std::string& context) {
   left_ -= bytes;
 }
 
-DecodedImage decodeImage(std::span<const uint8_t> bytes, ImageBudget& budget, const std::string& context) {
+uint64_t declaredImageBytes(std::span<const uint8_t> bytes, const std::string& context) {
   if (const char* format = refusedFormat(bytes))
     throw ImageDecodeError(context, std::string("a ") + format + " image; rtwave reads textures in PNG, JPEG, BMP, TGA or GIF");
   int width = 0, height = 0;
   checkDeclaredSize(bytes, 4, kMaxDecodedImageBytes, width, height, context);
-  const uint64_t decodedBytes = uint64_t(width) * uint64_t(height) * 4;
+  return uint64_t(width) * uint64_t(height) * 4;
+}
+
+DecodedImage decodeImage(std::span<const uint8_t> bytes, ImageBudget& budget, const std::string& context) {
+  const uint64_t decodedBytes = declaredImageBytes(bytes, context);
+  int width = 0, height = 0, components = 0;
+  stbi_info_from_memory(bytes.data(), int(bytes.size()), &width, &height, &components);  // checked just above
   budget.charge(decodedBytes, context);
   const std::function<std::vector<uint8_t>(std::span<const uint8_t>)> decode = [&](std::span<const uint8_t> in) {
     int w = 0, h = 0, c = 0;

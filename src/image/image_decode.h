@@ -58,6 +58,10 @@ struct DecodedHdrImage {
 // `context` starts every message ("scene.gltf: image 3 (\"wood.png\")").
 DecodedImage decodeImage(std::span<const uint8_t> bytes, ImageBudget& budget, const std::string& context);
 
+// What decodeImage would take for `bytes` (width x height x 4), from the image's header alone, with
+// the same refusals for what it cannot or will not decode (format, size over kMaxDecodedImageBytes).
+uint64_t declaredImageBytes(std::span<const uint8_t> bytes, const std::string& context);
+
 // Decodes a Radiance HDR image to linear RGB floats, under kMaxDecodedEnvironmentBytes. Throws
 // ImageDecodeError as decodeImage does, and when the image holds no texels.
 DecodedHdrImage decodeHdrImage(std::span<const uint8_t> bytes, const std::string& context);

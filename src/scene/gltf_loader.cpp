@@ -169,7 +169,33 @@ class GltfReader {
     return t;
   }
 
+  // Every image the materials use, sized from its header before any is decoded: a file whose images
+  // would pass the budget together is refused before it allocates for one of them.
+  void checkImageBudget() {
+    ImageBudget budget;
+    std::set<std::pair<int, bool>> seen;  // (image, sRGB): the decodes textureFor will make
+    auto charge = [&](int textureIndex, bool srgb) {
+      if (textureIndex < 0 || size_t(textureIndex) >= model_.textures.size()) return;  // textureFor names it
+      const int source = model_.textures[size_t(textureIndex)].source;
+      if (source < 0 || size_t(source) >= model_.images.size() || !seen.insert({source, srgb}).second) return;
+      const tinygltf::Image& image = model_.images[size_t(source)];
+      const std::string what = imageName(image, source);
+      budget.charge(declaredImageBytes(encodedBytes(image, what), file_ + ": " + what), file_ + ": " + what);
+    };
+    for (const tinygltf::Material& m : model_.materials) {
+      charge(m.pbrMetallicRoughness.baseColorTexture.index, true);
+      charge(m.pbrMetallicRoughness.metallicRoughnessTexture.index, false);
+      charge(m.emissiveTexture.index, true);
+      charge(m.normalTexture.index, false);
+    }
+  }
+
+  static std::string imageName(const tinygltf::Image& image, int source) {
+    return "image " + std::to_string(source) + (image.uri.empty() || image.uri.rfind("data:", 0) == 0 ? "" : " (\"" + image.uri + "\")");
+  }
+
   void readMaterials() {
+    checkImageBudget();
     std::set<std::string> ignored;
     for (const auto& m : model_.materials) {
       Material out;
@@ -261,7 +287,7 @@ class GltfReader {
       fail("texture " + std::to_string(textureIndex) + " has no valid image source");
     if (auto it = imageToTexture_.find({source, srgb}); it != imageToTexture_.end()) return it->second;
     const tinygltf::Image& image = model_.images[source];
-    const std::string what = "image " + std::to_string(source) + (image.uri.empty() || image.uri.rfind("data:", 0) == 0 ? "" : " (\"" + image.uri + "\")");
+    const std::string what = imageName(image, source);
     DecodedImage decoded = decodeImage(encodedBytes(image, what), imageBudget_, file_ + ": " + what);
     Texture tex;
     tex.name = image.name.empty() ? image.uri : image.name;

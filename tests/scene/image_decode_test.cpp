@@ -17,6 +17,7 @@
 #include "rtwave/error.h"
 #include "rtwave/image/image_io.h"
 #include "rtwave/loaders.h"
+#include "support/meshopt_asset.h"
 
 namespace rtwave {
 namespace {
@@ -201,6 +202,26 @@ TEST(HostileImages, AnImageInAMeshoptFallbackBufferIsCheckedOnTheBufferAsRead) {
   EXPECT_EQ(e.rfind("fallback.gltf", 0), 0u) << e;
   EXPECT_NE(e.find("image 0"), std::string::npos) << e;
   EXPECT_NE(e.find("runs past the end of buffer 1"), std::string::npos) << e;
+}
+
+TEST(HostileImages, AScenesImagesAreChargedToTheBudgetBeforeAnyIsDecoded) {
+  // Nine 8192x8192 PNG headers with no pixels: 9 x 256 MiB is over the 2 GiB a scene may decode. Were
+  // the first decoded before the others were sized, its missing pixels would be the error.
+  std::string images, textures, materials;
+  const std::string png = "data:image/png;base64," + test::base64(std::vector<uint8_t>(pngHeader(8192, 8192).begin(), pngHeader(8192, 8192).end()));
+  for (int i = 0; i < 9; ++i) {
+    images += std::string(i ? "," : "") + R"({"uri": ")" + png + R"("})";
+    textures += std::string(i ? "," : "") + R"({"source": )" + std::to_string(i) + "}";
+    materials += std::string(i ? "," : "") + R"({"pbrMetallicRoughness": {"baseColorTexture": {"index": )" + std::to_string(i) + "}}}";
+  }
+  const std::string gltf = R"({"asset": {"version": "2.0"},
+    "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
+    "bufferViews": [{"buffer": 0, "byteLength": 36}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}],
+    "images": [)" + images + R"(], "textures": [)" + textures + R"(], "materials": [)" + materials + R"(],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "material": 0}]}], "nodes": [{"mesh": 0}]})";
+  const std::string e = errorOf([&] { (void)loadGltfFromMemory(bytesOf(gltf), "nine.gltf"); });
+  EXPECT_EQ(e.rfind("nine.gltf: image 8: the scene's images would decode to more than rtwave's limit of 2 GiB", 0), 0u) << e;
 }
 
 TEST(HostileImages, EnvironmentMapsAreCheckedBeforeDecoding) {
