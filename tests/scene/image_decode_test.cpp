@@ -208,7 +208,8 @@ TEST(HostileImages, AScenesImagesAreChargedToTheBudgetBeforeAnyIsDecoded) {
   // Nine 8192x8192 PNG headers with no pixels: 9 x 256 MiB is over the 2 GiB a scene may decode. Were
   // the first decoded before the others were sized, its missing pixels would be the error.
   std::string images, textures, materials;
-  const std::string png = "data:image/png;base64," + test::base64(std::vector<uint8_t>(pngHeader(8192, 8192).begin(), pngHeader(8192, 8192).end()));
+  const std::string header = pngHeader(8192, 8192);
+  const std::string png = "data:image/png;base64," + test::base64(std::vector<uint8_t>(header.begin(), header.end()));
   for (int i = 0; i < 9; ++i) {
     images += std::string(i ? "," : "") + R"({"uri": ")" + png + R"("})";
     textures += std::string(i ? "," : "") + R"({"source": )" + std::to_string(i) + "}";
