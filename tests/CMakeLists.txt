@@ -134,6 +134,7 @@ if(RTWAVE_FUZZ_SMOKE)
     add_test(NAME fuzz.image COMMAND ${smoke} ${fuzz_bin}/fuzz_image 20 ${artifacts}
              ${CMAKE_SOURCE_DIR}/fuzz/seeds/png_bomb_16384.png ${CMAKE_SOURCE_DIR}/fuzz/seeds/hdr_bomb_13000.hdr
              ${CMAKE_SOURCE_DIR}/fuzz/seeds/hdr_zero_run.hdr ${CMAKE_SOURCE_DIR}/fuzz/seeds/hdr_small.hdr
+             ${CMAKE_SOURCE_DIR}/fuzz/seeds/tga_declares_2056x16136.tga
              ${RTWAVE_GLTF_MODELS}/BoxTextured-glTF/CesiumLogoFlat.png)
     add_test(NAME fuzz.wgsl COMMAND ${smoke} ${fuzz_bin}/fuzz_wgsl 20 ${artifacts}
              ${CMAKE_SOURCE_DIR}/examples/triangle/triangle.wgsl ${CMAKE_SOURCE_DIR}/examples/stress/stress.wgsl

@@ -145,6 +145,23 @@ const char* refusedFormat(std::span<const uint8_t> bytes) {
   return nullptr;
 }
 
+// The most pixels a byte of each format can encode, above its best possible compression: a TGA
+// run packet holds 128 pixels in 2 bytes or more; a BMP (stb reads it uncompressed) 8 pixels a byte
+// at 1 bit each; a baseline or progressive JPEG needs a bit per 8x8 block in its DC scan; GIF's LZW
+// codes of 12 bits stand for at most 4096 pixels. PNG is not bounded: stb fails at once on a short one.
+// An image that declares more pixels than its bytes can hold is truncated, and refused before stb
+// decodes (and pads) megabytes of nothing.
+uint64_t maxPixelsPerByte(std::span<const uint8_t> bytes) {
+  auto startsWith = [&](std::string_view magic) {
+    return bytes.size() >= magic.size() && std::memcmp(bytes.data(), magic.data(), magic.size()) == 0;
+  };
+  if (isPng(bytes)) return UINT64_MAX;
+  if (startsWith("BM")) return 8;
+  if (startsWith("GIF8")) return 4096;
+  if (startsWith("\xff\xd8")) return 512;
+  return 64;  // TGA, which has no magic: stb tries it last
+}
+
 }  // namespace
 
 void ImageBudget::charge(uint64_t bytes, const std::string& context) {
@@ -160,7 +177,11 @@ uint64_t declaredImageBytes(std::span<const uint8_t> bytes, const std::string& c
     throw ImageDecodeError(context, std::string("a ") + format + " image; rtwave reads textures in PNG, JPEG, BMP, TGA or GIF");
   int width = 0, height = 0;
   checkDeclaredSize(bytes, 4, kMaxDecodedImageBytes, width, height, context);
-  return uint64_t(width) * uint64_t(height) * 4;
+  const uint64_t pixels = uint64_t(width) * uint64_t(height), perByte = maxPixelsPerByte(bytes);
+  if (perByte != UINT64_MAX && pixels > uint64_t(bytes.size()) * perByte)
+    throw ImageDecodeError(context, "the image is truncated: its " + std::to_string(bytes.size()) + " bytes cannot hold " +
+                                        std::to_string(width) + "x" + std::to_string(height) + " pixels");
+  return pixels * 4;
 }
 
 DecodedImage decodeImage(std::span<const uint8_t> bytes, ImageBudget& budget, const std::string& context) {

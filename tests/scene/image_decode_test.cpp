@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <unistd.h>
 #include <string>
 
@@ -54,6 +55,12 @@ std::string encoded(const char* format, int w, int h) {
     stbi_write_hdr_to_func(sink, &out, w, h, 3, f.data());
   }
   return out;
+}
+
+double secondsFor(const std::function<void()>& f) {
+  const auto start = std::chrono::steady_clock::now();
+  f();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 std::string errorOf(const std::function<void()>& f) {
@@ -124,6 +131,27 @@ TEST(ImageDecode, HdrRunsOfLengthZeroAreRefusedNotLoopedOn) {
   std::string hdr = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 1 +X 8\n" + std::string("\x02\x02\x00\x08", 4) + std::string(64, '\0');
   const std::string e = errorOf([&] { (void)decodeHdrImage(bytesOf(hdr), "test"); });
   EXPECT_NE(e.find("bad run-length data in scanline 0"), std::string::npos) << e;
+}
+
+TEST(ImageDecode, AnImageDeclaringMorePixelsThanItsBytesCanHoldIsRefusedAtOnce) {
+  // A fuzzing find: 67 bytes that stb reads as a 2056x16136 TGA, which it would decode twice (against
+  // two paddings) before the truncation showed: 2 s in Release, 15 s under ASan.
+  std::ifstream in(std::string(RTWAVE_SOURCE_DIR) + "/fuzz/seeds/tga_declares_2056x16136.tga", std::ios::binary);
+  const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  ASSERT_EQ(bytes.size(), 67u);
+  ImageBudget budget;
+  std::string e;
+  EXPECT_LT(secondsFor([&] { e = errorOf([&] { (void)decodeImage(bytesOf(bytes), budget, "test"); }); }), 0.2);
+  EXPECT_NE(e.find("its 67 bytes cannot hold 2056x16136 pixels"), std::string::npos) << e;
+  // A whole image compressed as far as its format goes still passes: a flat 1024x1024 JPEG and TGA.
+  const std::vector<uint8_t> grey(1024 * 1024 * 3, 128);
+  auto sink = [](void* context, void* data, int size) { static_cast<std::string*>(context)->append(static_cast<char*>(data), size_t(size)); };
+  std::string jpg, tga;
+  stbi_write_jpg_to_func(sink, &jpg, 1024, 1024, 3, grey.data(), 50);
+  stbi_write_tga_with_rle = 1;
+  stbi_write_tga_to_func(sink, &tga, 1024, 1024, 3, grey.data());
+  EXPECT_EQ(decodeImage(bytesOf(jpg), budget, "test").width, 1024u) << jpg.size() << " bytes";
+  EXPECT_EQ(decodeImage(bytesOf(tga), budget, "test").width, 1024u) << tga.size() << " bytes";
 }
 
 TEST(ImageDecode, TheDecodersReasonIsKept) {
