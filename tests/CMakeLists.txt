@@ -157,6 +157,9 @@ if(NOT RTWAVE_SANITIZE)
                        PASS_REGULAR_EXPRESSION "consumer: ok.*consumer: ok.*wrote .*cli.png")
 endif()
 
+# webgpu.js's handling of the module's pointers, in Node (no browser): unsigned past 2 GiB.
+add_test(NAME web.pointers_are_unsigned COMMAND node ${PROJECT_SOURCE_DIR}/web/test/unsigned_pointers.mjs)
+
 # The browser build (build-web/site, which setup.sh makes) in headless Chromium and Firefox: scenes
 # against the native CPU render, and the native error messages (web/test/run.mjs).
 set(RTWAVE_WEB_SITE "${PROJECT_SOURCE_DIR}/build-web/site" CACHE PATH "The browser build's site (cmake -S web -B build-web)")
