@@ -40,6 +40,7 @@ struct Session {
   uint32_t width = 640, height = 360;
   DisplayTransform display;
   ProgramDesc programDesc;          // the program as last set, to set again with another depth
+  uint32_t maxDepthOption = 0;      // --max-depth (0: each program's own), kept across programs
   LightingOptions lighting;         // --env, --env-intensity, --sun, --sun-angle
   std::optional<EnvironmentMap> envMap;  // rtw_set_env_map's, when lighting.env names it
   Sun sceneSun;                     // the scene's own lights, which the options replace or scale
@@ -174,12 +175,12 @@ RTWAVE_EXPORT(rtw_set_program) void rtwSetProgram(const char* name, const char* 
     }
     desc.source = std::string(builtin->source);
     desc.file = builtin->name + ".wgsl";
+    desc.maxDepth = s.maxDepthOption;
   } else {
     desc.source = source;
     desc.file = file;
-    desc.maxDepth = maxDepth;
+    desc.maxDepth = maxDepth != 0 ? maxDepth : s.maxDepthOption;
   }
-  if (s.programDesc.maxDepth != 0 && source == nullptr) desc.maxDepth = s.programDesc.maxDepth;  // --max-depth stays
   dropRenderer();
   s.program.reset();
   s.program = std::make_unique<WavefrontProgram>(device(), desc);
@@ -266,7 +267,8 @@ RTWAVE_EXPORT(rtw_set_option) void rtwSetOption(const char* nameText, const char
     if (!t) throw Error("--tonemap " + value + ": none, reinhard, aces or agx");
     s.display.tonemap = *t;
   } else if (name == "--max-depth") {
-    s.programDesc.maxDepth = uint32_t(number(0));
+    s.maxDepthOption = uint32_t(number(0));
+    s.programDesc.maxDepth = s.maxDepthOption;
     if (s.program) {
       dropRenderer();
       ProgramDesc desc = s.programDesc;
