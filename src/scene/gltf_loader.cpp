@@ -34,7 +34,8 @@ class GltfReader {
  public:
   GltfReader(const std::string& file, const tinygltf::Model& model, Scene& scene,
              const std::map<std::string, std::string>& unreadableFiles, LoadWarnings* warnings)
-      : file_(file), model_(model), scene_(scene), unreadableFiles_(unreadableFiles), warnings_(warnings) {}
+      : file_(file), model_(model), scene_(scene), unreadableFiles_(unreadableFiles), warnings_(warnings),
+        quantized_(std::find(model.extensionsUsed.begin(), model.extensionsUsed.end(), "KHR_mesh_quantization") != model.extensionsUsed.end()) {}
 
   void read() {
     readMaterials();
@@ -612,7 +613,7 @@ class GltfReader {
     if (auto draco = prim.extensions.find("KHR_draco_mesh_compression"); draco != prim.extensions.end())
       return readDracoPrimitive(prim, draco->second, where);
     PrimitiveData d;
-    d.positions = readVec<Vec3, 3>(prim.attributes.at("POSITION"), where + " POSITION");
+    d.positions = readVec<Vec3, 3>(prim.attributes.at("POSITION"), where + " POSITION", quantized_);
     const size_t vertexCount = d.positions.size();
     auto sameCount = [&](size_t n, const char* name) {
       if (n != vertexCount) fail(where + ": " + name + " count differs from POSITION count");
@@ -622,7 +623,7 @@ class GltfReader {
       sameCount(d.normals.size(), "NORMAL");
     }
     if (auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end()) {
-      d.uvs = readVec<Vec2, 2>(it->second, where + " TEXCOORD_0");
+      d.uvs = readVec<Vec2, 2>(it->second, where + " TEXCOORD_0", quantized_);
       sameCount(d.uvs.size(), "TEXCOORD_0");
     }
     if (auto it = prim.attributes.find("TANGENT"); it != prim.attributes.end()) {
@@ -738,8 +739,10 @@ class GltfReader {
     return buffer.data.data() + start;
   }
 
-  // An accessor's `n` components per element as floats (normalized integers mapped to [0, 1] or [-1, 1]).
-  std::vector<float> readFloats(int accessorIndex, const std::string& what, int n) const {
+  // An accessor's `n` components per element as floats: normalized integers mapped to [0, 1] or
+  // [-1, 1]; unnormalized ones as their values where `integerValues` allows them (POSITION and
+  // TEXCOORD under KHR_mesh_quantization, whose node transforms dequantize them).
+  std::vector<float> readFloats(int accessorIndex, const std::string& what, int n, bool integerValues = false) const {
     const tinygltf::Accessor& a = model_.accessors[size_t(accessorIndex)];
     size_t componentSize = 0;
     switch (a.componentType) {
@@ -748,7 +751,10 @@ class GltfReader {
       case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: case TINYGLTF_COMPONENT_TYPE_BYTE: componentSize = 1; break;
       default: fail(what + ": unsupported component type " + std::to_string(a.componentType));
     }
-    if (componentSize != 4 && !a.normalized) fail(what + ": integer components must be normalized");
+    if (componentSize != 4 && !a.normalized && !integerValues)
+      fail(what + ": integer components must be normalized" +
+           std::string(quantized_ ? "" : " (unnormalized POSITION and TEXCOORD need KHR_mesh_quantization in extensionsUsed)"));
+    const bool values = componentSize != 4 && !a.normalized;
     size_t stride = 0, count = 0;
     const unsigned char* data = accessorData(accessorIndex, what, componentSize * size_t(n), &stride, &count);
     std::vector<float> out(count * size_t(n));
@@ -758,10 +764,10 @@ class GltfReader {
         float& c = out[i * size_t(n) + size_t(k)];
         switch (a.componentType) {
           case TINYGLTF_COMPONENT_TYPE_FLOAT: std::memcpy(&c, p, 4); break;
-          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t v; std::memcpy(&v, p, 2); c = v / 65535.0f; break; }
-          case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t v; std::memcpy(&v, p, 2); c = std::max(v / 32767.0f, -1.0f); break; }
-          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: c = *p / 255.0f; break;
-          default: c = std::max(int8_t(*p) / 127.0f, -1.0f); break;
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t v; std::memcpy(&v, p, 2); c = values ? float(v) : v / 65535.0f; break; }
+          case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t v; std::memcpy(&v, p, 2); c = values ? float(v) : std::max(v / 32767.0f, -1.0f); break; }
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: c = values ? float(*p) : *p / 255.0f; break;
+          default: c = values ? float(int8_t(*p)) : std::max(int8_t(*p) / 127.0f, -1.0f); break;
         }
         if (!std::isfinite(c)) fail(what + ": element " + std::to_string(i) + " is not finite");
       }
@@ -776,10 +782,10 @@ class GltfReader {
   }
 
   template <typename V, int N>
-  std::vector<V> readVec(int accessorIndex, const std::string& what) const {
+  std::vector<V> readVec(int accessorIndex, const std::string& what, bool integerValues = false) const {
     const int expectedType = N == 3 ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC2;
     if (accessor(accessorIndex, what).type != expectedType) fail(what + ": expected a VEC" + std::to_string(N) + " accessor");
-    const std::vector<float> f = readFloats(accessorIndex, what, N);
+    const std::vector<float> f = readFloats(accessorIndex, what, N, integerValues);
     std::vector<V> out(f.size() / N);
     for (size_t i = 0; i < out.size(); ++i) {
       if constexpr (N == 3) out[i] = V{f[3 * i], f[3 * i + 1], f[3 * i + 2]};
@@ -834,6 +840,7 @@ class GltfReader {
   Scene& scene_;
   const std::map<std::string, std::string>& unreadableFiles_;  // decoded URI -> why it could not be read
   LoadWarnings* warnings_;
+  bool quantized_;  // KHR_mesh_quantization: POSITION and TEXCOORD may be unnormalized integers
   size_t warned_ = 0, suppressedWarnings_ = 0;
   int defaultMaterial_ = -1;
   std::vector<uint64_t> instancesUnder_;
@@ -939,7 +946,8 @@ void rejectGltf1(const nlohmann::json& doc, std::span<const uint8_t> bytes, bool
 // its author meant, so it is refused, as the glTF specification asks.
 void rejectRequiredExtensions(const nlohmann::json& doc, const std::string& name) {
   static const std::set<std::string> kSupported = {"KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_meshopt_compression",
-                                                   "KHR_materials_emissive_strength", "KHR_texture_transform", "KHR_lights_punctual"};
+                                                   "KHR_materials_emissive_strength", "KHR_texture_transform", "KHR_lights_punctual",
+                                                   "KHR_mesh_quantization"};
   if (!doc.is_object() || !doc.contains("extensionsRequired") || !doc["extensionsRequired"].is_array()) return;
   std::string missing;
   size_t count = 0;

@@ -155,6 +155,51 @@ Scene loadText(const std::string& text, const std::string& name) {
   return loadGltfFromMemory({reinterpret_cast<const uint8_t*>(text.data()), text.size()}, name);
 }
 
+// ---- KHR_mesh_quantization: integer attributes as gltfpack writes them by default ----
+
+// A triangle with int16 unnormalized positions (0..1000, stride 8), int8 normalized normals (stride
+// 4) and uint16 normalized UVs, dequantized by its node's scale of 0.001; `extensions` is the file's
+// extensionsUsed list.
+std::string quantizedTriangle(const std::string& extensions) {
+  std::vector<uint8_t> bin(24 + 12 + 12);
+  const int16_t p[3][4] = {{0, 0, 0, 0}, {1000, 0, 0, 0}, {0, 1000, 0, 0}};
+  std::memcpy(bin.data(), p, 24);
+  const int8_t n[3][4] = {{0, 0, 127, 0}, {0, 0, 127, 0}, {0, 0, 127, 0}};
+  std::memcpy(bin.data() + 24, n, 12);
+  const uint16_t uv[3][2] = {{0, 0}, {65535, 0}, {0, 32768}};
+  std::memcpy(bin.data() + 36, uv, 12);
+  return R"({"asset": {"version": "2.0"}, "extensionsUsed": [)" + extensions + R"(],
+    "buffers": [{"byteLength": 48, "uri": "data:application/octet-stream;base64,)" + test::base64(bin) + R"("}],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 24, "byteStride": 8},
+                    {"buffer": 0, "byteOffset": 24, "byteLength": 12, "byteStride": 4},
+                    {"buffer": 0, "byteOffset": 36, "byteLength": 12, "byteStride": 4}],
+    "accessors": [{"bufferView": 0, "componentType": 5122, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1000, 1000, 0]},
+                  {"bufferView": 1, "componentType": 5120, "normalized": true, "count": 3, "type": "VEC3"},
+                  {"bufferView": 2, "componentType": 5123, "normalized": true, "count": 3, "type": "VEC2"}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2}}]}],
+    "nodes": [{"mesh": 0, "scale": [0.001, 0.001, 0.001]}]})";
+}
+
+TEST(GltfFormats, QuantizedAttributesDecodeAsKhrMeshQuantizationSays) {
+  const Scene scene = loadText(quantizedTriangle(R"("KHR_mesh_quantization")"), "quantized.gltf");
+  const std::vector<WorldTriangle> t = worldTriangles(scene);
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_LT(length(t[0].a - Vec3{0, 0, 0}) + length(t[0].b - Vec3{1, 0, 0}) + length(t[0].c - Vec3{0, 1, 0}), 1e-6f);
+  const Mesh& m = scene.meshes[0];
+  ASSERT_EQ(m.normals.size(), 3u);
+  EXPECT_FLOAT_EQ(m.normals[0].z, 1.0f);
+  ASSERT_EQ(m.uvs.size(), 3u);
+  EXPECT_FLOAT_EQ(m.uvs[1].x, 1.0f);
+  EXPECT_NEAR(m.uvs[2].y, 32768.0f / 65535.0f, 1e-7f);
+  try {
+    (void)loadText(quantizedTriangle(""), "plain.gltf");
+    ADD_FAILURE() << "unnormalized integer positions loaded without KHR_mesh_quantization";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("need KHR_mesh_quantization"), std::string::npos) << e.what();
+  }
+}
+
+
 TEST(GltfFormats, MeshoptCompressedViewsDecodeToTheOriginalMesh) {
   using namespace test;
   const GridMesh g = grid(12);
