@@ -43,6 +43,19 @@ void checkDeclaredSize(std::span<const uint8_t> bytes, uint64_t bytesPerTexel, u
                            " decoded, over rtwave's limit of " + sizeText(maxBytes) + " per image");
 }
 
+// One stb decode of `in` to `channels` values per texel (stbi_load_from_memory or stbi_loadf_from_memory):
+// the pixels, or empty when stb fails or finds another size than the header declared.
+template <typename T, typename Load>
+std::vector<T> stbDecode(Load load, std::span<const uint8_t> in, int width, int height, int channels) {
+  int w = 0, h = 0, c = 0;
+  T* pixels = load(in.data(), int(in.size()), &w, &h, &c, channels);
+  std::vector<T> out;
+  if (pixels == nullptr) return out;
+  if (w == width && h == height) out.assign(pixels, pixels + size_t(width) * size_t(height) * size_t(channels));
+  stbi_image_free(pixels);
+  return out;
+}
+
 // Runs `decode` on `bytes` followed by zeros and again followed by 0xff bytes, and returns the first
 // result when both agree. stb pads a short stream with zeros where its format lets it (JPEG, HDR, BMP,
 // TGA...), so a truncated image decodes "successfully": a decoder that reads past the end of the
@@ -172,31 +185,38 @@ void ImageBudget::charge(uint64_t bytes, const std::string& context) {
   left_ -= bytes;
 }
 
-uint64_t declaredImageBytes(std::span<const uint8_t> bytes, const std::string& context) {
+namespace {
+
+// A texture's size from its header, with every refusal declaredImageBytes documents.
+struct TextureSize {
+  int width = 0, height = 0;
+  uint64_t decodedBytes = 0;  // RGBA8
+};
+TextureSize textureSize(std::span<const uint8_t> bytes, const std::string& context) {
   if (const char* format = refusedFormat(bytes))
     throw ImageDecodeError(context, std::string("a ") + format + " image; rtwave reads textures in PNG, JPEG, BMP, TGA or GIF");
-  int width = 0, height = 0;
-  checkDeclaredSize(bytes, 4, kMaxDecodedImageBytes, width, height, context);
-  const uint64_t pixels = uint64_t(width) * uint64_t(height), perByte = maxPixelsPerByte(bytes);
+  TextureSize size;
+  checkDeclaredSize(bytes, 4, kMaxDecodedImageBytes, size.width, size.height, context);
+  const uint64_t pixels = uint64_t(size.width) * uint64_t(size.height), perByte = maxPixelsPerByte(bytes);
   if (perByte != UINT64_MAX && pixels > uint64_t(bytes.size()) * perByte)
     throw ImageDecodeError(context, "the image is truncated: its " + std::to_string(bytes.size()) + " bytes cannot hold " +
-                                        std::to_string(width) + "x" + std::to_string(height) + " pixels");
-  return pixels * 4;
+                                        std::to_string(size.width) + "x" + std::to_string(size.height) + " pixels");
+  size.decodedBytes = pixels * 4;
+  return size;
+}
+
+}  // namespace
+
+uint64_t declaredImageBytes(std::span<const uint8_t> bytes, const std::string& context) {
+  return textureSize(bytes, context).decodedBytes;
 }
 
 DecodedImage decodeImage(std::span<const uint8_t> bytes, ImageBudget& budget, const std::string& context) {
-  const uint64_t decodedBytes = declaredImageBytes(bytes, context);
-  int width = 0, height = 0, components = 0;
-  stbi_info_from_memory(bytes.data(), int(bytes.size()), &width, &height, &components);  // checked just above
-  budget.charge(decodedBytes, context);
+  const TextureSize size = textureSize(bytes, context);
+  const int width = size.width, height = size.height;
+  budget.charge(size.decodedBytes, context);
   const std::function<std::vector<uint8_t>(std::span<const uint8_t>)> decode = [&](std::span<const uint8_t> in) {
-    int w = 0, h = 0, c = 0;
-    stbi_uc* pixels = stbi_load_from_memory(in.data(), int(in.size()), &w, &h, &c, 4);
-    std::vector<uint8_t> out;
-    if (pixels == nullptr) return out;
-    if (w == width && h == height) out.assign(pixels, pixels + decodedBytes);
-    stbi_image_free(pixels);
-    return out;
+    return stbDecode<stbi_uc>(stbi_load_from_memory, in, width, height, 4);
   };
   DecodedImage image;
   image.width = uint32_t(width);
@@ -214,20 +234,10 @@ DecodedHdrImage decodeHdrImage(std::span<const uint8_t> bytes, const std::string
   int width = 0, height = 0;
   checkDeclaredSize(bytes, 3 * sizeof(float), kMaxDecodedEnvironmentBytes, width, height, context);
   if (const std::string problem = hdrStreamProblem(bytes); !problem.empty()) throw ImageDecodeError(context, problem);
-  const size_t floats = size_t(width) * size_t(height) * 3;
-  const std::function<std::vector<float>(std::span<const uint8_t>)> decode = [&](std::span<const uint8_t> in) {
-    int w = 0, h = 0, c = 0;
-    float* pixels = stbi_loadf_from_memory(in.data(), int(in.size()), &w, &h, &c, 3);
-    std::vector<float> out;
-    if (pixels == nullptr) return out;
-    if (w == width && h == height) out.assign(pixels, pixels + floats);
-    stbi_image_free(pixels);
-    return out;
-  };
   DecodedHdrImage image;
   image.width = uint32_t(width);
   image.height = uint32_t(height);
-  image.rgb = decode(bytes);  // hdrStreamProblem has walked every byte the decoder will read
+  image.rgb = stbDecode<float>(stbi_loadf_from_memory, bytes, width, height, 3);  // hdrStreamProblem walked every byte it reads
   if (image.rgb.empty()) throw ImageDecodeError(context, stbReason());
   return image;
 }

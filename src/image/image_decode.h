@@ -52,9 +52,9 @@ struct DecodedHdrImage {
   std::vector<float> rgb;  // width * height * 3, linear, rows top to bottom
 };
 
-// Decodes a PNG, JPEG, BMP, TGA, GIF (first frame), PSD, PIC, PNM or HDR image to RGBA8. Throws
-// ImageDecodeError with stb's own reason, the image's size when it is over kMaxDecodedImageBytes or
-// `budget`, or "truncated" when its bytes end before its pixels do.
+// Decodes a PNG, JPEG, BMP, TGA or GIF (first frame) image to RGBA8; PSD, PIC, PNM and HDR are
+// refused. Throws ImageDecodeError with stb's own reason, the image's size when it is over
+// kMaxDecodedImageBytes or `budget`, or "truncated" when its bytes end before its pixels do.
 // `context` starts every message ("scene.gltf: image 3 (\"wood.png\")").
 DecodedImage decodeImage(std::span<const uint8_t> bytes, ImageBudget& budget, const std::string& context);
 
