@@ -8,6 +8,7 @@
 
 #include <fstream>
 
+#include "support/draco_asset.h"
 #include "support/meshopt_asset.h"
 
 int main(int argc, char** argv) {
@@ -43,19 +44,9 @@ int main(int argc, char** argv) {
 
   // A Draco size bomb: 1024 triangles with 48 constant int32 vec4 attributes, a few kB of stream that
   // decodes to megabytes; mutations of its counts ask for gigabytes.
-  draco::TriangleSoupMeshBuilder wide;
-  const int wideFaces = 1024;
-  wide.Start(wideFaces);
-  const int widePosition = wide.AddAttribute(draco::GeometryAttribute::POSITION, 3, draco::DT_FLOAT32);
-  std::vector<int> generic;
-  for (int a = 0; a < 48; ++a) generic.push_back(wide.AddAttribute(draco::GeometryAttribute::GENERIC, 4, draco::DT_INT32));
-  const int32_t zero[4] = {0, 0, 0, 0};
-  for (int f = 0; f < wideFaces; ++f) {
-    const float p[3][3] = {{float(f), 0, 0}, {float(f) + 1, 0, 0}, {float(f), 1, 0}};
-    wide.SetAttributeValuesForFace(widePosition, draco::FaceIndex(f), p[0], p[1], p[2]);
-    for (int a : generic) wide.SetAttributeValuesForFace(a, draco::FaceIndex(f), zero, zero, zero);
-  }
-  std::unique_ptr<draco::Mesh> wideMesh = wide.Finalize();
+  const rtwave::test::WideAttributeMesh wide = rtwave::test::wideAttributeMesh(1024, 48);
+  const std::unique_ptr<draco::Mesh>& wideMesh = wide.mesh;
+  const int widePosition = wide.position;
   draco::EncoderBuffer wideBuffer;
   draco::Encoder wideEncoder;
   wideEncoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION, 11);

@@ -12,6 +12,7 @@
 #include "rtwave/error.h"
 #include "rtwave/loaders.h"
 #include "scene/gltf_compression.h"
+#include "support/draco_asset.h"
 #include "support/meshopt_asset.h"
 
 namespace rtwave {
@@ -91,18 +92,9 @@ TEST(Draco, TheAccessorsNormalizationIsAppliedOnce) {
 TEST(Draco, WideAttributesOverTheBudgetAreRefusedBeforeDecoding) {
   // 20000 triangles with 32 constant int32 vec4 attributes: a few kB of stream, 20 MB to decode.
   const int faces = 20000;
-  draco::TriangleSoupMeshBuilder builder;
-  builder.Start(faces);
-  const int position = builder.AddAttribute(draco::GeometryAttribute::POSITION, 3, draco::DT_FLOAT32);
-  std::vector<int> generic;
-  for (int a = 0; a < 32; ++a) generic.push_back(builder.AddAttribute(draco::GeometryAttribute::GENERIC, 4, draco::DT_INT32));
-  const int32_t zero[4] = {0, 0, 0, 0};
-  for (int f = 0; f < faces; ++f) {
-    const float p[3][3] = {{float(f), 0, 0}, {float(f) + 1, 0, 0}, {float(f), 1, 0}};
-    builder.SetAttributeValuesForFace(position, draco::FaceIndex(f), p[0], p[1], p[2]);
-    for (int a : generic) builder.SetAttributeValuesForFace(a, draco::FaceIndex(f), zero, zero, zero);
-  }
-  const std::unique_ptr<draco::Mesh> mesh = builder.Finalize();
+  const test::WideAttributeMesh wide = test::wideAttributeMesh(faces, 32);
+  const std::unique_ptr<draco::Mesh>& mesh = wide.mesh;
+  const int position = wide.position;
   const std::map<std::string, int> ids = {{"POSITION", mesh->attribute(position)->unique_id()}};
   for (const draco::MeshEncoderMethod method : {draco::MESH_SEQUENTIAL_ENCODING, draco::MESH_EDGEBREAKER_ENCODING}) {
     SCOPED_TRACE(method);
