@@ -45,7 +45,8 @@ class BudgetedDecoder : public Base {
  protected:
   bool DecodeConnectivity() override {
     // The counts open the connectivity (draco 1.5: varints from bitstream 2.2, 32-bit words before;
-    // edgebreaker streams before 2.2 put a count of new vertices first).
+    // edgebreaker streams before 2.2 put a count of new vertices first). Only 2.2, what this libdraco
+    // writes, is tested; a peek that fails refuses the stream, it never reads past it.
     draco::DecoderBuffer peek = *this->buffer();
     const uint16_t version = this->bitstream_version();
     auto read = [&](uint32_t& v) {

@@ -5,7 +5,7 @@
 // awaits with the wasm stack suspended (JSPI: WebAssembly.Suspending).
 
 const U64_MAX = (1n << 64n) - 1n;
-// Firefox only: Chromium's Dawn looks for finished work itself (see wgpuInstanceWaitAny).
+// Firefox only: the 100 ms poll was measured there (BENCHMARKS.md); Chromium was not seen to need it.
 const kPokeQueuesWhileWaiting = typeof navigator !== 'undefined' && /Firefox\//.test(navigator.userAgent);
 const U32_MAX = 0xffffffff;
 // A 64-bit argument arrives as a signed BigInt.
