@@ -62,6 +62,9 @@ target_link_libraries(rtwave_core PRIVATE $<BUILD_INTERFACE:PkgConfig::STB> nloh
                                           draco::draco meshoptimizer::meshoptimizer $<BUILD_INTERFACE:rtwave_warnings>)
 add_library(rtwave_internal INTERFACE)
 target_include_directories(rtwave_internal INTERFACE src)
+# Writes src/materials/albedo_tables_data.cpp (run by hand when the microfacet functions change).
+add_executable(make_albedo_tables tools/make_albedo_tables.cpp)
+target_link_libraries(make_albedo_tables PRIVATE rtwave_core rtwave_internal rtwave_warnings)
 
 if(RTWAVE_FUZZ)
   add_subdirectory(fuzz)

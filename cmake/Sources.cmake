@@ -13,10 +13,14 @@ set(RTWAVE_CORE_PORTABLE_SOURCES
   src/cpu/reference_tracer.cpp
   src/image/display.cpp
   src/image/image_decode.cpp
+  src/materials/albedo_tables.cpp
+  src/materials/albedo_tables_data.cpp
+  src/materials/microfacet.cpp
   src/math/math.cpp
   src/scene/camera.cpp
   src/scene/gltf_compression.cpp
   src/scene/gltf_loader.cpp
+  src/scene/gltf_materials.cpp
   src/scene/mesh_builder.cpp
   src/scene/mesh_utils.cpp
   src/scene/procedural.cpp
@@ -56,6 +60,7 @@ set(RTWAVE_WGSL_FILES
   src/accel/tlas_build.wgsl
   src/trace/rt_scene.wgsl
   src/trace/rt_materials.wgsl
+  src/trace/rt_microfacet.wgsl
   src/trace/rt_stages.wgsl
   src/trace/rt_lights.wgsl
   src/trace/wavefront.wgsl

@@ -47,6 +47,7 @@ add_executable(rtwave_scene_tests
   scene/procedural_test.cpp
   scene/hostile_input_test.cpp
   scene/gltf_formats_test.cpp
+  scene/gltf_materials_test.cpp
   scene/image_decode_test.cpp
   scene/draco_test.cpp
   accel/bvh_test.cpp
@@ -74,7 +75,7 @@ target_link_libraries(rtwave_trace_tests PRIVATE rtwave rtwave_internal GTest::g
 gtest_discover_tests(rtwave_trace_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
 # Rendering: the pathtracer program against closed-form answers (lavapipe).
-add_executable(rtwave_render_tests render/pathtracer_test.cpp)
+add_executable(rtwave_render_tests render/pathtracer_test.cpp render/materials_test.cpp render/albedo_tables_test.cpp)
 target_include_directories(rtwave_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rtwave_render_tests PRIVATE rtwave rtwave_internal GTest::gtest GTest::gtest_main rtwave_warnings)
 gtest_discover_tests(rtwave_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")

@@ -179,6 +179,9 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
                   "(commas or spaces, one argument; default: the scene's camera)")
       ->option_text("CAMERA")
       ->check(checkWith([](const std::string& text) { return parseCamera(text, Camera{}); }));
+  cmd->add_option("--variant", o.variant,
+                  "the glTF file's material variant (KHR_materials_variants) to render; `rtwave info SCENE` lists them")
+      ->option_text("NAME");
   cmd->add_option("--aperture", o.aperture,
                   "thin-lens diameter for depth of field, in scene units (0: a pinhole; programs that call "
                   "rtCameraRayLens, such as pathtracer)")
@@ -283,6 +286,7 @@ FrameSetup prepareFrame(const FrameOptions& o, StatusLine& status, const std::st
   s.scene = loadScene(o.scene, &warnings);
   if (!warnings.messages.empty()) StatusLine::clear();
   for (const std::string& w : warnings.messages) std::cerr << "rtwave: warning: " << w << "\n";
+  if (!o.variant.empty()) s.scene.selectVariant(o.variant);
   applyLighting(o, s.scene);
   status.set("building the BVHs of " + std::to_string(s.scene.meshes.size()) + " meshes (" +
              std::to_string(s.scene.meshTriangleCount()) + " triangles)");

@@ -20,6 +20,7 @@ struct FrameOptions {
   std::string program;   // built-in name or .wgsl file; empty: the scene's default
   std::string size = "640x360";
   std::string camera;    // "ex,ey,ez,tx,ty,tz,fov" or "ex,ey,ez,tx,ty,tz,ux,uy,uz,fov"; empty: the scene's
+  std::string variant;   // KHR_materials_variants name; empty: the file's default materials
   uint32_t maxDepth = 0; // 0: the program's own (`// rtwave: max-depth N`, else kDefaultMaxDepth)
   float aperture = 0;       // thin-lens diameter (Camera::aperture)
   float focusDistance = 0;  // 0: the distance from the eye to the camera's target
@@ -39,7 +40,7 @@ struct FrameOptions {
   static constexpr double kDefaultGpuTimeoutSeconds = 600;
 };
 
-// Registers the shared options on `cmd` (SCENE positional, --program, --size, --camera, --max-depth,
+// Registers the shared options on `cmd` (SCENE positional, --program, --size, --camera, --variant, --max-depth,
 // --mode, --tlas, --ray-state-mb, --env, --env-intensity, --sun, --sun-angle, --aperture, --focus-distance, --adapter,
 // --gpu-timeout).
 void addFrameOptions(CLI::App* cmd, FrameOptions& options);

@@ -51,17 +51,26 @@ void printSceneInfo(const std::string& name, const Scene& scene, const LoadWarni
             << "meshes:       " << scene.meshes.size() << " (" << scene.meshTriangleCount() << " triangles)\n"
             << "instances:    " << scene.instances.size() << " (" << scene.instancedTriangleCount() << " triangles placed)\n";
   size_t emissive = 0, masked = 0, blended = 0, metallic = 0, normalMapped = 0, textured = 0;
+  size_t transmissive = 0, volumes = 0, coated = 0, sheen = 0, unlit = 0;
   for (const Material& m : scene.materials) {
     emissive += m.emits();
     masked += m.alphaMode == AlphaMode::Mask;
     blended += m.alphaMode == AlphaMode::Blend;
     metallic += m.metallic > 0;
-    normalMapped += m.normalTexture >= 0;
-    textured += m.baseColorTexture >= 0;
+    normalMapped += m.normalTexture.present();
+    textured += m.baseColorTexture.present();
+    transmissive += m.transmission > 0 || m.diffuseTransmission > 0;
+    volumes += m.thickness > 0;
+    coated += m.clearcoat > 0;
+    sheen += m.sheenColor.x > 0 || m.sheenColor.y > 0 || m.sheenColor.z > 0;
+    unlit += m.unlit;
   }
   std::cout << "materials:    " << scene.materials.size() << " (" << textured << " textured, " << metallic << " metallic, "
             << emissive << " emissive, " << masked << " alpha-masked, " << blended << " alpha-blended, " << normalMapped
-            << " normal-mapped)\n";
+            << " normal-mapped, " << transmissive << " transmissive, " << volumes << " volumes, " << coated
+            << " clearcoated, " << sheen << " with sheen, " << unlit << " unlit)\n";
+  std::cout << "variants:     " << (scene.variants.empty() ? "none" : std::to_string(scene.variants.size()) + " (--variant NAME)") << "\n";
+  for (const std::string& v : scene.variants) std::cout << "  " << v << "\n";
   uint64_t texels = 0;
   for (const Texture& t : scene.textures)
     if (!t.mips.empty()) texels += uint64_t(t.mips[0].width) * t.mips[0].height;

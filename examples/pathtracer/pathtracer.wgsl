@@ -1,8 +1,8 @@
 // pathtracer: unidirectional path tracing with next-event estimation and multiple importance sampling
 // (power heuristic) between BSDF sampling and light sampling; Russian roulette from the fourth bounce.
-// Materials are glTF 2.0 metallic-roughness (include/rtwave/scene.h: Material): a Lambertian diffuse of
-// albedo baseColor (1 - metallic) under a GGX specular layer with the height-correlated Smith term and
-// Schlick's Fresnel. Lights: the environment (rays that miss see it), the sun, KHR_lights_punctual
+// Materials are glTF 2.0's with the KHR_materials_* extensions (include/rtwave/scene.h: Material; the
+// BSDF section below says how they layer), volumes with Beer-Lambert absorption, and dispersion by
+// spectral sampling. Lights: the environment (rays that miss see it), the sun, KHR_lights_punctual
 // point, spot and directional lights, and emissive triangles.
 // Output is linear radiance (no resolve): `.png` gets the display transform, `.pfm`/`.exr` do not.
 //
@@ -15,13 +15,15 @@
 struct Payload {
   throughput: vec3f,  // camera and bounce rays: the path weight; shadow rays: the light's contribution
   kind: u32,          // 0 camera or bounce ray, 1 shadow ray
-  pdf: f32,           // solid-angle density of the BSDF sample that made this ray; 0 for camera rays
+  pdf: f32,           // solid-angle density of the BSDF sample that made this ray; 0: camera ray or delta
+  medium: u32,        // 1 + the material whose volume the ray travels through; 0: none
+  outerMedium: u32,   // the volume around that one (volumes nest two deep)
+  wavelength: f32,    // nm, once a dispersive surface chose one for the path; 0: all (RGB)
 }
 
 const KIND_PATH: u32 = 0u;
 const KIND_SHADOW: u32 = 1u;
 const PI: f32 = 3.14159265358979;
-const MIN_ALPHA: f32 = 0.002;   // GGX alpha floor: roughness 0 stays a (very) sharp lobe, not a delta
 const ROULETTE_FROM: u32 = 3u;  // bounce index from which paths may be ended by Russian roulette
 
 // ---- random numbers: a hash (rtHash) of (pixel, sample, bounce, dimension): reproducible frames ----
@@ -41,60 +43,124 @@ fn random2(seed: u32, dimension: u32) -> vec2f {
 
 fn raygen() {
   let seed = pathSeed();
-  rtEmitPrimaryRay(rtCameraRayLens(random2(seed, 0u), random2(seed, 10u)), Payload(vec3f(1.0), KIND_PATH, 0.0));
+  rtEmitPrimaryRay(rtCameraRayLens(random2(seed, 0u), random2(seed, 10u)), Payload(vec3f(1.0), KIND_PATH, 0.0, 0u, 0u, 0.0));
 }
 
-// ---- the BSDF ----
+// ---- the BSDF: glTF's, layered as its Appendix B and the KHR_materials_* extensions say ----
+//   base   = mix(dielectric, metal, metallic)
+//   metal  = GGX with Schlick's Fresnel from the base colour
+//   dielectric = (1 - transmission) (specular layer over mix(diffuse, diffuse transmission))
+//                + transmission glass (a rough interface: reflection and refraction, exact Fresnel)
+//   then sheen over the base, and clearcoat over that.
+// A layer scales what lies under it by one minus its own albedo seen from v (albedo scaling), and each
+// GGX lobe is compensated for multiple scattering (Turquin 2019: x 1 + F0 (1 - E) / E; the glass by
+// 1 / its albedo), with the albedos E tabulated (rtGgxAlbedo & co.): layers never add energy and a
+// white furnace keeps all of it. Sampling picks one lobe by its estimated albedo; densities and values
+// are those of the whole mixture (one-sample MIS).
 
 struct Surface {
   baseColor: vec3f,
   metallic: f32,
-  alpha: f32,     // GGX roughness parameter
-  specular: f32,
+  roughness: f32,
+  alpha: f32,
+  f0: vec3f,                  // the dielectric layer's Fresnel at normal incidence (ior, specular colour)
+  f90: f32,                   // and at grazing incidence (the specular factor)
+  transmission: f32,
+  thin: bool,                 // thin-walled: transmitted rays leave the far side unbent
+  eta: f32,                   // index beyond the surface over the viewer's side's, for the glass
+  diffuseTransmission: f32,
+  diffuseTransmissionColor: vec3f,
+  sheenColor: vec3f,
+  sheenRoughness: f32,
+  clearcoat: f32,
+  clearcoatRoughness: f32,
+  nc: vec3f,                  // the clearcoat's normal, on the viewer's side
 }
 
-fn schlick(f0: vec3f, cosTheta: f32) -> vec3f {
-  let m = 1.0 - clamp(cosTheta, 0.0, 1.0);
-  let m2 = m * m;
-  return f0 + (vec3f(1.0) - f0) * (m2 * m2 * m);
+// What v sees of each lobe, computed once per hit.
+struct Lobes {
+  coatComp: f32,     // the clearcoat's multiple-scattering factor
+  underCoat: f32,    // what the clearcoat leaves
+  underSheen: f32,   // what the sheen leaves
+  metalComp: vec3f,
+  specComp: vec3f,
+  diffuse: vec3f,    // what the dielectric's specular layer leaves for its diffuse
+  glassNorm: f32,    // 1 / the glass interface's albedo
+  passThrough: bool, // the glass has the same index on both sides: rays go straight on
+  // Selection probabilities, summing to 1 (0 everywhere: nothing scatters).
+  pCoat: f32,
+  pCosine: f32,      // sheen and diffuse reflection, both sampled by the cosine
+  pGgx: f32,         // metal and dielectric specular reflection, both by visible normals
+  pDiffuseT: f32,
+  pGlass: f32,
 }
 
-// The Fresnel term of the specular layer: dielectric (F0 = 0.04, weighted by `specular`) or metal.
-fn fresnel(s: Surface, cosTheta: f32) -> vec3f {
-  return mix(s.specular * schlick(vec3f(0.04), cosTheta), schlick(s.baseColor, cosTheta), s.metallic);
+fn maxOf(c: vec3f) -> f32 {
+  return max(c.x, max(c.y, c.z));
 }
 
-fn ggxD(alpha: f32, cosH: f32) -> f32 {
-  let a2 = alpha * alpha;
-  let d = cosH * cosH * (a2 - 1.0) + 1.0;
-  return a2 / (PI * d * d);
+fn compensation(f0: vec3f, mu: f32, roughness: f32) -> vec3f {
+  let e = max(rtGgxAlbedo(mu, roughness), 1e-3);
+  return 1.0 + f0 * ((1.0 - e) / e);
 }
 
-fn smithLambda(alpha: f32, cosTheta: f32) -> f32 {
-  let c2 = max(cosTheta * cosTheta, 1e-8);
-  return 0.5 * (sqrt(1.0 + alpha * alpha * (1.0 - c2) / c2) - 1.0);
-}
-
-fn smithG1(alpha: f32, cosTheta: f32) -> f32 {
-  return 1.0 / (1.0 + smithLambda(alpha, cosTheta));
-}
-
-// The diffuse lobe's weight: what the specular layer leaves, seen from the viewing direction.
-fn diffuseWeight(s: Surface, nv: f32) -> vec3f {
-  return s.baseColor * (1.0 - s.metallic) * (1.0 - s.specular * schlick(vec3f(0.04), nv).x);
-}
-
-// The probability of sampling the specular lobe, from the lobes' estimated weights.
-fn specularProbability(s: Surface, nv: f32) -> f32 {
-  let spec = rtLuminance(fresnel(s, nv));
-  let diff = rtLuminance(diffuseWeight(s, nv));
-  if (spec <= 0.0) {
-    return 0.0;
+fn lobes(s: Surface, n: vec3f, v: vec3f) -> Lobes {
+  var o: Lobes;
+  let nv = max(dot(n, v), 1e-4);
+  let nvc = max(dot(s.nc, v), 1e-4);
+  o.coatComp = compensation(vec3f(0.04), nvc, s.clearcoatRoughness).x;
+  let coatAlbedo = s.clearcoat * rtGgxSchlickAlbedo(vec3f(0.04), vec3f(1.0), nvc, s.clearcoatRoughness).x * o.coatComp;
+  o.underCoat = max(1.0 - coatAlbedo, 0.0);
+  let sheenAlbedo = s.sheenColor * rtSheenAlbedo(nv, s.sheenRoughness);
+  o.underSheen = max(1.0 - maxOf(sheenAlbedo), 0.0);
+  let base = o.underCoat * o.underSheen;
+  o.metalComp = compensation(s.baseColor, nv, s.roughness);
+  o.specComp = compensation(s.f0, nv, s.roughness);
+  let metalAlbedo = rtGgxSchlickAlbedo(s.baseColor, vec3f(1.0), nv, s.roughness) * o.metalComp;
+  let specAlbedo = rtGgxSchlickAlbedo(s.f0, vec3f(s.f90), nv, s.roughness) * o.specComp;
+  o.diffuse = max(vec3f(1.0) - specAlbedo, vec3f(0.0));
+  o.passThrough = !s.thin && abs(s.eta - 1.0) < 1e-4;
+  o.glassNorm = 1.0 / max(select(rtGlassAlbedo(nv, s.roughness, s.eta), rtGgxAlbedo(nv, s.roughness), s.thin), 1e-3);
+  let opaque = base * (1.0 - s.metallic) * (1.0 - s.transmission);
+  let weights = array<f32, 5>(
+      coatAlbedo,
+      o.underCoat * rtLuminance(sheenAlbedo) + opaque * (1.0 - s.diffuseTransmission) * rtLuminance(o.diffuse * s.baseColor),
+      base * s.metallic * rtLuminance(metalAlbedo) + opaque * rtLuminance(specAlbedo),
+      opaque * s.diffuseTransmission * rtLuminance(o.diffuse * s.diffuseTransmissionColor),
+      base * (1.0 - s.metallic) * s.transmission * max(rtLuminance(s.baseColor), 0.1));
+  let total = weights[0] + weights[1] + weights[2] + weights[3] + weights[4];
+  if (total > 0.0) {
+    o.pCoat = weights[0] / total;
+    o.pCosine = weights[1] / total;
+    o.pGgx = weights[2] / total;
+    o.pDiffuseT = weights[3] / total;
+    o.pGlass = weights[4] / total;
   }
-  if (diff <= 0.0) {
-    return 1.0;
+  return o;
+}
+
+// GGX reflection from v to l about normal n: D G2 / (4 nv nl), the visible-normal density of l, and v.h.
+struct Reflection {
+  dg: f32,
+  pdf: f32,
+  vh: f32,
+}
+
+fn ggxReflection(alpha: f32, n: vec3f, v: vec3f, l: vec3f) -> Reflection {
+  let nv = dot(n, v);
+  let nl = dot(n, l);
+  if (nv <= 0.0 || nl <= 0.0) {
+    return Reflection(0.0, 0.0, 0.0);
   }
-  return clamp(spec / (spec + diff), 0.1, 0.9);
+  let h = normalize(v + l);
+  let d = rtGgxD(alpha, max(dot(n, h), 0.0));
+  let lv = rtSmithLambda(alpha, nv);
+  let g2 = 1.0 / (1.0 + lv + rtSmithLambda(alpha, nl));
+  return Reflection(d * g2 / (4.0 * nv * nl), d / ((1.0 + lv) * 4.0 * nv), max(dot(v, h), 0.0));
+}
+
+fn glassFresnel(s: Surface, cosVH: f32) -> f32 {
+  return s.f90 * rtDielectricFresnel(cosVH, s.eta);
 }
 
 struct BsdfValue {
@@ -102,70 +168,175 @@ struct BsdfValue {
   pdf: f32,   // solid-angle density of sampleBsdf picking l
 }
 
-// f(v, l) and the sampling density, in the frame where n is the shading normal.
-fn evalBsdf(s: Surface, n: vec3f, v: vec3f, l: vec3f) -> BsdfValue {
+// The glass lobe: reflection (nl > 0) or transmission through the interface (Walter et al. 2007,
+// with the radiance scaling 1 / eta^2), the refracted part tinted by the base colour.
+fn glass(s: Surface, n: vec3f, v: vec3f, l: vec3f) -> BsdfValue {
   let nv = dot(n, v);
   let nl = dot(n, l);
-  if (nv <= 0.0 || nl <= 0.0) {
+  if (nl > 0.0) {
+    let r = ggxReflection(s.alpha, n, v, l);
+    let f = glassFresnel(s, r.vh);
+    return BsdfValue(vec3f(f * r.dg), f * r.pdf);
+  }
+  if (s.thin) {
+    let r = ggxReflection(s.alpha, n, v, l - 2.0 * nl * n);
+    let f = glassFresnel(s, r.vh);
+    return BsdfValue(s.baseColor * ((1.0 - f) * r.dg), (1.0 - f) * r.pdf);
+  }
+  if (abs(s.eta - 1.0) < 1e-4) {
+    return BsdfValue(vec3f(0.0), 0.0);  // a delta: only sampleBsdf reaches it
+  }
+  var h = normalize(v + s.eta * l);
+  h = select(h, -h, dot(h, n) < 0.0);
+  let vh = dot(v, h);
+  let lh = dot(l, h);
+  if (vh <= 0.0 || lh >= 0.0) {
     return BsdfValue(vec3f(0.0), 0.0);
   }
-  let pSpec = specularProbability(s, nv);
-  var f = diffuseWeight(s, nv) / PI;
-  var pdf = (1.0 - pSpec) * nl / PI;
-  if (pSpec > 0.0) {
-    let h = normalize(v + l);
-    let nh = max(dot(n, h), 0.0);
-    let vh = max(dot(v, h), 0.0);
-    let d = ggxD(s.alpha, nh);
-    let g2 = 1.0 / (1.0 + smithLambda(s.alpha, nv) + smithLambda(s.alpha, nl));
-    f += fresnel(s, vh) * (d * g2 / (4.0 * nv * nl));
-    // Visible-normal sampling: pdf(l) = G1(v) D(h) / (4 nv).
-    pdf += pSpec * smithG1(s.alpha, nv) * d / (4.0 * nv);
-  }
-  return BsdfValue(f, pdf);
+  let f = glassFresnel(s, vh);
+  let denom = (lh + vh / s.eta) * (lh + vh / s.eta);
+  let d = rtGgxD(s.alpha, dot(n, h));
+  let lv = rtSmithLambda(s.alpha, nv);
+  let g2 = 1.0 / (1.0 + lv + rtSmithLambda(s.alpha, -nl));
+  let ft = d * (1.0 - f) * g2 * abs(lh * vh) / (denom * nv * -nl) / (s.eta * s.eta);
+  let pdf = (1.0 - f) * d * vh / ((1.0 + lv) * nv) * -lh / denom;
+  return BsdfValue(s.baseColor * ft, pdf);
 }
 
-// A microfacet normal from the GGX distribution of normals visible from v (Heitz 2018), in the local
-// frame where the normal is +z.
-fn sampleVisibleNormal(alpha: f32, v: vec3f, u: vec2f) -> vec3f {
-  let vh = normalize(vec3f(alpha * v.x, alpha * v.y, v.z));
-  let len2 = vh.x * vh.x + vh.y * vh.y;
-  let t1 = select(vec3f(1.0, 0.0, 0.0), vec3f(-vh.y, vh.x, 0.0) / sqrt(len2), len2 > 0.0);
-  let t2 = cross(vh, t1);
-  let r = sqrt(u.x);
-  let phi = 2.0 * PI * u.y;
-  let p1 = r * cos(phi);
-  let s = 0.5 * (1.0 + vh.z);
-  let p2 = (1.0 - s) * sqrt(max(0.0, 1.0 - p1 * p1)) + s * r * sin(phi);
-  let nh = p1 * t1 + p2 * t2 + sqrt(max(0.0, 1.0 - p1 * p1 - p2 * p2)) * vh;
-  return normalize(vec3f(alpha * nh.x, alpha * nh.y, max(1e-6, nh.z)));
+// f(v, l) and the sampling density; n is the shading normal, on the viewer's side.
+fn evalBsdf(s: Surface, o: Lobes, n: vec3f, v: vec3f, l: vec3f) -> BsdfValue {
+  let nv = dot(n, v);
+  let nl = dot(n, l);
+  if (nv <= 0.0 || nl == 0.0) {
+    return BsdfValue(vec3f(0.0), 0.0);
+  }
+  var f = vec3f(0.0);
+  var pdf = 0.0;
+  let base = o.underCoat * o.underSheen;
+  let dielectric = base * (1.0 - s.metallic);
+  if (nl > 0.0) {
+    let coat = ggxReflection(rtGgxAlpha(s.clearcoatRoughness), s.nc, v, l);
+    f += vec3f(s.clearcoat * rtSchlick(vec3f(0.04), vec3f(1.0), coat.vh).x * coat.dg * o.coatComp);
+    pdf += o.pCoat * coat.pdf;
+    let h = normalize(v + l);
+    let sheenAlpha = rtSheenAlpha(s.sheenRoughness);
+    f += o.underCoat * s.sheenColor * rtSheenD(sheenAlpha, max(dot(n, h), 0.0)) * rtSheenVisibility(sheenAlpha, nv, nl);
+    f += dielectric * (1.0 - s.transmission) * (1.0 - s.diffuseTransmission) * o.diffuse * s.baseColor / PI;
+    pdf += o.pCosine * nl / PI;
+    let r = ggxReflection(s.alpha, n, v, l);
+    f += base * s.metallic * rtSchlick(s.baseColor, vec3f(1.0), r.vh) * r.dg * o.metalComp;
+    f += dielectric * (1.0 - s.transmission) * rtSchlick(s.f0, vec3f(s.f90), r.vh) * r.dg * o.specComp;
+    pdf += o.pGgx * r.pdf;
+  } else {
+    f += dielectric * (1.0 - s.transmission) * s.diffuseTransmission * o.diffuse * s.diffuseTransmissionColor / PI;
+    pdf += o.pDiffuseT * -nl / PI;
+  }
+  if (s.transmission > 0.0) {
+    let g = glass(s, n, v, l);
+    f += dielectric * s.transmission * o.glassNorm * g.f;
+    pdf += o.pGlass * g.pdf;
+  }
+  return BsdfValue(f, pdf);
 }
 
 struct BsdfSample {
   l: vec3f,
   weight: vec3f,  // f cos / pdf
-  pdf: f32,       // 0: no sample
+  pdf: f32,       // 0: no sample, or (delta) no density for MIS
+  delta: bool,
 }
 
-fn sampleBsdf(s: Surface, n: vec3f, v: vec3f, u: vec3f) -> BsdfSample {
-  let nv = dot(n, v);
+fn cosineDirection(frame: mat3x3f, u: vec2f) -> vec3f {
+  let r = sqrt(u.x);
+  let phi = 2.0 * PI * u.y;
+  return frame * vec3f(r * cos(phi), r * sin(phi), sqrt(max(0.0, 1.0 - u.x)));
+}
+
+fn ggxDirection(alpha: f32, n: vec3f, v: vec3f, u: vec2f) -> vec3f {
   let frame = rtBasis(n);
+  let local = vec3f(dot(v, frame[0]), dot(v, frame[1]), dot(v, n));
+  return frame * reflect(-local, rtSampleGgxVisibleNormal(alpha, local, u));
+}
+
+// u: lobe choice, two for the direction, one for reflect-or-refract.
+fn sampleBsdf(s: Surface, o: Lobes, n: vec3f, v: vec3f, u: vec4f) -> BsdfSample {
+  // A direction a lobe's sampler puts on the side the lobe does not scatter to is no sample (the
+  // albedo tables count it as lost): evalBsdf's densities are those of the directions kept.
   var l: vec3f;
-  if (u.x < specularProbability(s, nv)) {
-    let local = vec3f(dot(v, frame[0]), dot(v, frame[1]), nv);
-    let m = sampleVisibleNormal(s.alpha, local, u.yz);
-    let lLocal = reflect(-local, m);
-    l = frame * lLocal;
+  var valid = true;
+  var pick = u.x;
+  if (pick < o.pCoat) {
+    l = ggxDirection(rtGgxAlpha(s.clearcoatRoughness), s.nc, v, u.yz);
+    valid = dot(s.nc, l) > 0.0 && dot(n, l) > 0.0;
+  } else if (pick < o.pCoat + o.pCosine) {
+    l = cosineDirection(rtBasis(n), u.yz);
+  } else if (pick < o.pCoat + o.pCosine + o.pGgx) {
+    l = ggxDirection(s.alpha, n, v, u.yz);
+    valid = dot(n, l) > 0.0;
+  } else if (pick < o.pCoat + o.pCosine + o.pGgx + o.pDiffuseT) {
+    l = cosineDirection(rtBasis(-n), u.yz);
+  } else if (o.pGlass > 0.0) {
+    if (o.passThrough) {
+      let dielectric = o.underCoat * o.underSheen * (1.0 - s.metallic);
+      return BsdfSample(-v, s.baseColor * (dielectric * s.transmission / o.pGlass), 0.0, true);
+    }
+    let frame = rtBasis(n);
+    let local = vec3f(dot(v, frame[0]), dot(v, frame[1]), dot(v, n));
+    let m = frame * rtSampleGgxVisibleNormal(s.alpha, local, u.yz);
+    l = reflect(-v, m);
+    valid = dot(n, l) > 0.0;
+    if (u.w >= glassFresnel(s, dot(v, m))) {
+      if (s.thin) {
+        l -= 2.0 * dot(n, l) * n;
+      } else {
+        l = refract(-v, m, 1.0 / s.eta);
+        valid = dot(n, l) < 0.0;
+      }
+    }
   } else {
-    let r = sqrt(u.y);
-    let phi = 2.0 * PI * u.z;
-    l = frame * vec3f(r * cos(phi), r * sin(phi), sqrt(max(0.0, 1.0 - u.y)));
+    return BsdfSample(v, vec3f(0.0), 0.0, false);
   }
-  let value = evalBsdf(s, n, v, l);
-  if (value.pdf <= 0.0) {
-    return BsdfSample(l, vec3f(0.0), 0.0);
+  if (!valid) {
+    return BsdfSample(l, vec3f(0.0), 0.0, false);
   }
-  return BsdfSample(l, value.f * dot(n, l) / value.pdf, value.pdf);
+  let value = evalBsdf(s, o, n, v, l);
+  if (value.pdf <= 0.0 || dot(l, l) == 0.0) {
+    return BsdfSample(l, vec3f(0.0), 0.0, false);
+  }
+  return BsdfSample(l, value.f * abs(dot(n, l)) / value.pdf, value.pdf, false);
+}
+
+// ---- media and wavelengths ----
+
+// KHR_materials_dispersion's index at wavelength `nm` (0: the material's ior).
+fn iorAt(material: RtMaterial, nm: f32) -> f32 {
+  if (nm <= 0.0 || material.dispersion <= 0.0) {
+    return material.ior;
+  }
+  let abbe = 20.0 / material.dispersion;
+  return max(material.ior + (material.ior - 1.0) / abbe * (523655.0 / (nm * nm) - 1.5168), 1.0);
+}
+
+// The index of the medium `medium` (1 + a material; 0: vacuum).
+fn mediumIor(medium: u32, nm: f32) -> f32 {
+  return select(1.0, iorAt(rtMaterial(medium - 1u), nm), medium != 0u);
+}
+
+// The linear sRGB weight of wavelength `nm` when wavelengths are drawn uniformly over 380-780 nm: the
+// CIE 1931 observer (Wyman, Sloan and Shirley's fit) in sRGB, clamped to the gamut, scaled so that
+// its mean over the range is white.
+fn spectralWeight(nm: f32) -> vec3f {
+  let x = 1.056 * lobe(nm, 599.8, 37.9, 31.0) + 0.362 * lobe(nm, 442.0, 16.0, 26.7) - 0.065 * lobe(nm, 501.1, 20.4, 26.2);
+  let y = 0.821 * lobe(nm, 568.8, 46.9, 40.5) + 0.286 * lobe(nm, 530.9, 16.3, 31.1);
+  let z = 1.217 * lobe(nm, 437.0, 11.8, 36.0) + 0.681 * lobe(nm, 459.0, 26.0, 13.8);
+  let rgb = vec3f(3.2406 * x - 1.5372 * y - 0.4986 * z, -0.9689 * x + 1.8758 * y + 0.0415 * z,
+                  0.0557 * x - 0.2040 * y + 1.0570 * z);
+  return max(rgb, vec3f(0.0)) * vec3f(2.2703709, 3.4666108, 3.6597811);
+}
+
+fn lobe(x: f32, mu: f32, below: f32, above: f32) -> f32 {
+  let t = (x - mu) / select(above, below, x < mu);
+  return exp(-0.5 * t * t);
 }
 
 // ---- lights ----
@@ -221,11 +392,83 @@ fn powerHeuristic(a: f32, b: f32) -> f32 {
 
 // ---- stages ----
 
+// Whether the ray arrives from a volume's outside: the side its interpolated normals point to (what
+// a modelling tool shows as outside, even where a mesh's winding disagrees).
+fn arrivesOutside(hit: RtHit) -> bool {
+  return dot(hit.normal, hit.rayDirection) < 0.0;
+}
+
+// The material at the hit as the BSDF sees it, its textures applied; for a volume, the index ratio
+// across the boundary from the media the path is in.
+fn surfaceAt(hit: RtHit, material: RtMaterial, payload: Payload, n: vec3f, v: vec3f) -> Surface {
+  let uv = hit.uv;
+  let id = hit.material;
+  var s: Surface;
+  s.baseColor = rtBaseColor(hit).rgb;
+  let mr = rtMaterialTexture(id, RT_METALLIC_ROUGHNESS_TEXTURE, uv);
+  s.metallic = clamp(material.metallic * mr.b, 0.0, 1.0);
+  s.roughness = clamp(material.roughness * mr.g, 0.0, 1.0);
+  s.alpha = rtGgxAlpha(s.roughness);
+  let ior = iorAt(material, payload.wavelength);
+  let r0 = (ior - 1.0) / (ior + 1.0);
+  s.f90 = clamp(material.specular * rtMaterialTexture(id, RT_SPECULAR_TEXTURE, uv).a, 0.0, 1.0);
+  let specularColor = material.specularColor * rtMaterialTexture(id, RT_SPECULAR_COLOR_TEXTURE, uv).rgb;
+  s.f0 = min(vec3f(r0 * r0) * specularColor, vec3f(1.0)) * s.f90;
+  s.transmission = clamp(material.transmission * rtMaterialTexture(id, RT_TRANSMISSION_TEXTURE, uv).r, 0.0, 1.0);
+  s.thin = material.thickness * rtMaterialTexture(id, RT_THICKNESS_TEXTURE, uv).g <= 0.0;
+  s.eta = ior;
+  if (!s.thin) {
+    // Volumes: the index on each side from the media the path is in.
+    let own = hit.material + 1u;
+    if (arrivesOutside(hit)) {
+      s.eta = ior / mediumIor(payload.medium, payload.wavelength);
+    } else {
+      let beyond = select(payload.medium, payload.outerMedium, payload.medium == own);
+      s.eta = mediumIor(beyond, payload.wavelength) / ior;
+    }
+  }
+  s.diffuseTransmission = clamp(material.diffuseTransmission * rtMaterialTexture(id, RT_DIFFUSE_TRANSMISSION_TEXTURE, uv).a, 0.0, 1.0);
+  s.diffuseTransmissionColor = material.diffuseTransmissionColor * rtMaterialTexture(id, RT_DIFFUSE_TRANSMISSION_COLOR_TEXTURE, uv).rgb;
+  // Sheen and clearcoat coat the outside of a volume, both sides of a thin surface.
+  let outside = arrivesOutside(hit) || s.thin;
+  s.sheenColor = select(vec3f(0.0), material.sheenColor * rtMaterialTexture(id, RT_SHEEN_COLOR_TEXTURE, uv).rgb, outside);
+  s.sheenRoughness = clamp(material.sheenRoughness * rtMaterialTexture(id, RT_SHEEN_ROUGHNESS_TEXTURE, uv).a, 0.0, 1.0);
+  s.clearcoat = select(0.0, clamp(material.clearcoat * rtMaterialTexture(id, RT_CLEARCOAT_TEXTURE, uv).r, 0.0, 1.0), outside);
+  s.clearcoatRoughness = clamp(material.clearcoatRoughness * rtMaterialTexture(id, RT_CLEARCOAT_ROUGHNESS_TEXTURE, uv).g, 0.0, 1.0);
+  let coatNormal = rtMappedNormal(hit, RT_CLEARCOAT_NORMAL_TEXTURE, material.clearcoatNormalScale);
+  s.nc = select(-coatNormal, coatNormal, dot(coatNormal, v) > 0.0);
+  if (dot(s.nc, v) <= 1e-4) {
+    s.nc = n;
+  }
+  return s;
+}
+
+// The media after a ray leaves the hit towards the far side of a volume's boundary.
+fn crossBoundary(payload: Payload, hit: RtHit) -> vec2u {
+  let own = hit.material + 1u;
+  if (arrivesOutside(hit)) {
+    return vec2u(own, payload.medium);
+  }
+  if (payload.medium == own) {
+    return vec2u(payload.outerMedium, 0u);
+  }
+  return vec2u(payload.medium, select(payload.outerMedium, 0u, payload.outerMedium == own));
+}
+
 fn closesthit(payload: Payload, hit: RtHit) {
   if (payload.kind == KIND_SHADOW) {
     return;  // the light is blocked
   }
+  var throughput = payload.throughput;
+  if (payload.medium != 0u) {
+    // Beer-Lambert over the distance travelled inside the volume.
+    throughput *= exp(-rtMaterial(payload.medium - 1u).attenuation * (hit.t * length(hit.rayDirection)));
+  }
   let material = rtMaterial(hit.material);
+  if (material.unlit) {
+    rtAccumulate(throughput * rtBaseColor(hit).rgb);  // KHR_materials_unlit: the colour is what is seen
+    return;
+  }
   let v = -normalize(hit.rayDirection);
   // Both sides of a surface shade alike (glTF's back-face culling is a rasteriser's): each normal turns
   // to the side the ray arrives from on its own, so meshes whose vertex normals disagree with their
@@ -243,40 +486,45 @@ fn closesthit(payload: Payload, hit: RtHit) {
     if (payload.pdf > 0.0) {
       w = powerHeuristic(payload.pdf, rtEmissivePdf(hit) / f32(lightKinds()));
     }
-    rtAccumulate(payload.throughput * emitted * w);
+    rtAccumulate(throughput * emitted * w);
   }
   if (!rtCanEmit()) {
     return;
   }
-
-  let base = rtBaseColor(hit);
-  let mr = rtMaterialTexture(hit.material, RT_METALLIC_ROUGHNESS_TEXTURE, hit.uv);
-  let roughness = clamp(material.roughness * mr.g, 0.0, 1.0);
-  let surface = Surface(base.rgb, clamp(material.metallic * mr.b, 0.0, 1.0), max(roughness * roughness, MIN_ALPHA),
-                        material.specular);
   let seed = pathSeed();
+  var path = payload;
+  if (material.dispersion > 0.0 && material.transmission > 0.0 && path.wavelength == 0.0) {
+    // Dispersion: from here on the path carries one wavelength, drawn uniformly.
+    path.wavelength = 380.0 + 400.0 * random(seed, 13u);
+    throughput *= spectralWeight(path.wavelength);
+  }
+  let surface = surfaceAt(hit, material, path, n, v);
+  let o = lobes(surface, n, v);
+  // Reflected rays leave from the smoothed position (no blocky shadow terminator); rays through the
+  // surface from the traced one, which the smoothed one may lie outside of.
   let origin = hit.smoothPosition;
 
   // Next-event estimation.
   let choice = sampleLight(origin, vec4f(random2(seed, 2u), random2(seed, 4u)));
   let light = choice.sample;
-  // The shading normal decides whether the light is in front: near the terminator of a coarse smooth
-  // mesh the facet may already face away. The shadow ray, from the smoothed position, finds out
-  // whether the light is really visible (a flat surface seen from behind blocks it itself).
-  if (light.pdf > 0.0 && dot(n, light.direction) > 0.0) {
-    let value = evalBsdf(surface, n, v, light.direction);
+  // The shading normal decides which side the light is on: near the terminator of a coarse smooth mesh
+  // the facet may already face away. The shadow ray, from the smoothed position on that side, finds
+  // out whether the light is really visible (a flat surface seen from behind blocks it itself).
+  let lightThrough = dot(n, light.direction) < 0.0;
+  if (light.pdf > 0.0) {
+    let value = evalBsdf(surface, o, n, v, light.direction);
     let w = select(1.0, powerHeuristic(light.pdf, value.pdf), choice.mis);
-    let contribution = payload.throughput * value.f * dot(n, light.direction) * light.radiance * (w / light.pdf);
+    let contribution = throughput * value.f * abs(dot(n, light.direction)) * light.radiance * (w / light.pdf);
     if (any(contribution > vec3f(0.0))) {
-      var shadow = rtRay(rtOffsetRayOrigin(origin, ng), light.direction);
+      var shadow = rtRay(rtOffsetRayOrigin(select(origin, hit.position, lightThrough), select(ng, -ng, lightThrough)),
+                         light.direction);
       shadow.tMax = select(light.distance * 0.9999, RT_FAR, light.distance >= RT_FAR);
       shadow.flags = RT_FLAG_TERMINATE_ON_FIRST_HIT | RT_FLAG_SKIP_CLOSEST_HIT;
-      rtEmitRay(shadow, Payload(contribution, KIND_SHADOW, 0.0));
+      rtEmitRay(shadow, Payload(contribution, KIND_SHADOW, 0.0, 0u, 0u, 0.0));
     }
   }
 
   // The path goes on, unless Russian roulette ends it.
-  var throughput = payload.throughput;
   if (rtBounce() >= ROULETTE_FROM) {
     let q = min(max(throughput.x, max(throughput.y, throughput.z)), 0.95);
     if (random(seed, 6u) >= q) {
@@ -284,13 +532,20 @@ fn closesthit(payload: Payload, hit: RtHit) {
     }
     throughput /= q;
   }
-  let s = sampleBsdf(surface, n, v, vec3f(random(seed, 7u), random2(seed, 8u)));
-  if (s.pdf <= 0.0 || dot(ng, s.l) <= 0.0) {
+  let s = sampleBsdf(surface, o, n, v, vec4f(random(seed, 7u), random2(seed, 8u), random(seed, 12u)));
+  let through = dot(n, s.l) < 0.0;
+  if ((s.pdf <= 0.0 && !s.delta) || (dot(ng, s.l) < 0.0) != through) {
     return;
   }
   throughput *= s.weight;
+  if (through && !surface.thin) {
+    let media = crossBoundary(path, hit);
+    path.medium = media.x;
+    path.outerMedium = media.y;
+  }
   if (any(throughput > vec3f(0.0))) {
-    rtEmitRay(rtRay(rtOffsetRayOrigin(origin, ng), s.l), Payload(throughput, KIND_PATH, s.pdf));
+    rtEmitRay(rtRay(rtOffsetRayOrigin(select(origin, hit.position, through), select(ng, -ng, through)), s.l),
+              Payload(throughput, KIND_PATH, s.pdf, path.medium, path.outerMedium, path.wavelength));
   }
 }
 
@@ -299,10 +554,15 @@ fn miss(payload: Payload, ray: RtRayDesc) {
     rtAccumulate(payload.throughput);  // the light is visible
     return;
   }
+  var throughput = payload.throughput;
+  if (payload.medium != 0u) {
+    // Inside an open volume: an infinite path through it keeps only what it does not absorb at all.
+    throughput *= select(vec3f(1.0), vec3f(0.0), rtMaterial(payload.medium - 1u).attenuation > vec3f(0.0));
+  }
   let d = normalize(ray.direction);
   var w = 1.0;
   if (payload.pdf > 0.0 && rtHasEnvironment()) {
     w = powerHeuristic(payload.pdf, rtEnvironmentPdf(d) / f32(lightKinds()));
   }
-  rtAccumulate(payload.throughput * rtEnvironmentRadiance(d) * w);
+  rtAccumulate(throughput * rtEnvironmentRadiance(d) * w);
 }

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rtwave/camera.h"
@@ -27,6 +28,13 @@ struct Mesh {
   std::vector<Vec4> tangents;             // empty or one per position: xyz, w = bitangent sign (glTF TANGENT)
   std::vector<uint32_t> indices;          // 3 per triangle, each < positions.size()
   std::vector<uint32_t> triangleMaterial; // one per triangle: an index into Scene::materials
+  // KHR_materials_variants: the materials a run of triangles (a glTF primitive) takes in variants
+  // other than the file's default (Scene::selectVariant).
+  struct VariantMaterials {
+    uint32_t firstTriangle = 0, triangleCount = 0;
+    std::vector<std::pair<uint32_t, uint32_t>> variantMaterial;  // (index into Scene::variants, material)
+  };
+  std::vector<VariantMaterials> variantMaterials;
 
   [[nodiscard]] size_t triangleCount() const { return indices.size() / 3; }
 };
@@ -45,29 +53,101 @@ struct TextureTransform {
   [[nodiscard]] Vec2 apply(Vec2 uv) const;
 };
 
-// glTF 2.0 metallic-roughness. The BSDF (examples/pathtracer) is a Lambertian diffuse of albedo
-// baseColor * (1 - metallic) under a GGX (Trowbridge-Reitz) specular layer with Smith shadowing,
-// Schlick Fresnel from F0 = mix(0.04 * specular, baseColor, metallic). The default material, and any
-// with metallic 0 and specular 0, is a Lambertian diffuse of albedo = base colour.
+// A material's texture: an index into Scene::textures (-1: none) and its KHR_texture_transform.
+struct TextureRef {
+  int32_t index = -1;
+  TextureTransform transform;
+  [[nodiscard]] bool present() const { return index >= 0; }
+};
+
+// The textures of a material in the order of their GPU slots (RT_*_TEXTURE in rt_materials.wgsl).
+enum class TextureSlot : uint32_t {
+  BaseColor, MetallicRoughness, Emissive, Normal, Specular, SpecularColor, Transmission, Thickness,
+  Clearcoat, ClearcoatRoughness, ClearcoatNormal, SheenColor, SheenRoughness, DiffuseTransmission,
+  DiffuseTransmissionColor, Iridescence, IridescenceThickness, Anisotropy,
+};
+inline constexpr size_t kTextureSlotCount = 18;
+
+// glTF 2.0 metallic-roughness with the ratified KHR_materials_* extensions, as glTF's Appendix B and
+// the extensions layer them (examples/pathtracer implements it; README "Materials" lists it):
+//   dielectric = fresnel_mix(ior, specular, base = mix(mix(diffuse, diffuse transmission), glass, transmission))
+//   base material = mix(dielectric, metal, metallic); then sheen over it, then clearcoat over that.
+// Each factor multiplies its texture's channel (named beside it). Material{} is a white Lambertian
+// (metallic 0, specular 0: MTL "Ks 0 0 0"); gltfDefault() is glTF's default material.
 struct Material {
   std::string name;
-  Vec4 baseColorFactor{1, 1, 1, 1};  // linear RGBA; times the texture and the vertex colour
-  int32_t baseColorTexture = -1;     // index into Scene::textures, -1: none
+  Vec4 baseColorFactor{1, 1, 1, 1};  // linear RGBA; times the texture (sRGB RGBA) and the vertex colour
+  TextureRef baseColorTexture;
   float metallic = 0.0f;
   float roughness = 1.0f;            // perceptual; GGX alpha = roughness^2
-  int32_t metallicRoughnessTexture = -1;  // glTF: G scales roughness, B scales metallic
-  float specular = 0.0f;             // weight of the dielectric specular layer (0: none, 1: glTF's)
+  TextureRef metallicRoughnessTexture;  // G scales roughness, B metallic
   Vec3 emissive{0, 0, 0};            // linear RGB radiance (glTF factor x KHR_materials_emissive_strength)
-  int32_t emissiveTexture = -1;      // multiplies `emissive`
-  int32_t normalTexture = -1;        // tangent-space normal map (linear), with the mesh's tangents
+  TextureRef emissiveTexture;        // sRGB RGB
+  TextureRef normalTexture;          // tangent-space normal map (linear), with the mesh's tangents
   float normalScale = 1.0f;          // scales the map's x and y
-  // Per texture: base colour, metallic-roughness, emissive, normal.
-  TextureTransform baseColorTransform, metallicRoughnessTransform, emissiveTransform, normalTransform;
   bool twoSided = false;             // also emits from the back, when emissive
   AlphaMode alphaMode = AlphaMode::Opaque;
   float alphaCutoff = 0.5f;          // AlphaMode::Mask only
+  bool unlit = false;                // KHR_materials_unlit: the base colour is the radiance seen
+
+  // KHR_materials_ior and KHR_materials_specular: the dielectric's Fresnel F0 = ((ior-1)/(ior+1))^2
+  // x specularColor, F90 = 1, both x specular. specular 0 removes the layer (MTL "Ks 0 0 0").
+  float ior = 1.5f;
+  float specular = 0.0f;
+  TextureRef specularTexture;        // A
+  Vec3 specularColor{1, 1, 1};
+  TextureRef specularColorTexture;   // sRGB RGB
+
+  // KHR_materials_transmission: the share of the dielectric base that is glass (refracting through
+  // the microfacets, tinted by the base colour) rather than diffuse.
+  float transmission = 0.0f;
+  TextureRef transmissionTexture;    // R
+  // KHR_materials_volume: thickness > 0 makes the mesh the boundary of a medium (rays refract into it
+  // and are attenuated by Beer-Lambert over the distance they travel); 0 is thin-walled.
+  float thickness = 0.0f;
+  TextureRef thicknessTexture;       // G (rtwave traces the real thickness; the map only says > 0)
+  Vec3 attenuationColor{1, 1, 1};    // the colour white light has after attenuationDistance inside
+  float attenuationDistance = 0.0f;  // 0: infinite (no attenuation)
+  float dispersion = 0.0f;           // KHR_materials_dispersion: 20 / Abbe number; 0 none
+
+  // KHR_materials_diffuse_transmission: the share of the diffuse lobe that passes to the other side.
+  float diffuseTransmission = 0.0f;
+  TextureRef diffuseTransmissionTexture;       // A
+  Vec3 diffuseTransmissionColor{1, 1, 1};
+  TextureRef diffuseTransmissionColorTexture;  // sRGB RGB
+
+  // KHR_materials_clearcoat: a dielectric (ior 1.5) GGX layer over everything, with its own normal.
+  float clearcoat = 0.0f;
+  TextureRef clearcoatTexture;       // R
+  float clearcoatRoughness = 0.0f;
+  TextureRef clearcoatRoughnessTexture;  // G
+  TextureRef clearcoatNormalTexture;
+  float clearcoatNormalScale = 1.0f;
+
+  // KHR_materials_sheen: a Charlie-distribution layer over the base, albedo-scaled.
+  Vec3 sheenColor{0, 0, 0};
+  TextureRef sheenColorTexture;      // sRGB RGB
+  float sheenRoughness = 0.0f;
+  TextureRef sheenRoughnessTexture;  // A
+
+  // KHR_materials_iridescence: a thin film (ior, thickness in nm) over the base's specular layers.
+  float iridescence = 0.0f;
+  TextureRef iridescenceTexture;     // R
+  float iridescenceIor = 1.3f;
+  float iridescenceThicknessMin = 100.0f, iridescenceThicknessMax = 400.0f;
+  TextureRef iridescenceThicknessTexture;  // G: mix(min, max, g); max without the texture
+
+  // KHR_materials_anisotropy: GGX stretched along the direction `rotation` (radians, from the
+  // tangent towards the bitangent); strength 0 is isotropic.
+  float anisotropyStrength = 0.0f;
+  float anisotropyRotation = 0.0f;
+  TextureRef anisotropyTexture;      // RG: direction in tangent space, B: strength
 
   [[nodiscard]] bool emits() const { return emissive.x > 0 || emissive.y > 0 || emissive.z > 0; }
+  // The textures by TextureSlot.
+  [[nodiscard]] std::array<const TextureRef*, kTextureSlotCount> textureSlots() const;
+  // glTF's default material: base colour 1, metallic 1, roughness 1, with the dielectric layer.
+  [[nodiscard]] static Material gltfDefault();
 };
 
 // An RGBA8 image with its mip chain: mips[0] is the full image, each next level half the size
@@ -142,6 +222,11 @@ struct Scene {
   std::vector<PunctualLight> lights;
   Camera camera;                    // the scene's default view
   bool cameraFramesBounds = false;  // `camera` was placed to frame the world bounds (the file has none)
+  std::vector<std::string> variants;  // KHR_materials_variants names, in the file's order
+
+  // Gives the triangles the materials of variant `name` (KHR_materials_variants); those the variant
+  // does not map keep theirs. Throws rtwave::Error naming the variants there are.
+  void selectVariant(const std::string& name);
 
   // Triangles in the meshes (each mesh once).
   [[nodiscard]] size_t meshTriangleCount() const;

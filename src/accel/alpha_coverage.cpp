@@ -42,10 +42,10 @@ AlphaCoverage::AlphaCoverage(const Scene& scene) {
     a.mode = m.alphaMode;
     a.cutoff = m.alphaCutoff;
     a.factor = m.baseColorFactor.w;
-    a.transform = m.baseColorTransform;
-    if (m.alphaMode != AlphaMode::Opaque && m.baseColorTexture >= 0 && size_t(m.baseColorTexture) < scene.textures.size()) {
-      int32_t& slot = textureSlot[size_t(m.baseColorTexture)];
-      const Texture& tex = scene.textures[size_t(m.baseColorTexture)];
+    a.transform = m.baseColorTexture.transform;
+    if (m.alphaMode != AlphaMode::Opaque && m.baseColorTexture.present() && size_t(m.baseColorTexture.index) < scene.textures.size()) {
+      int32_t& slot = textureSlot[size_t(m.baseColorTexture.index)];
+      const Texture& tex = scene.textures[size_t(m.baseColorTexture.index)];
       if (slot < 0 && !tex.mips.empty()) {
         slot = int32_t(textures_.size());
         AlphaTexture t{tex.mips[0].width, tex.mips[0].height, {}};

@@ -21,6 +21,7 @@
 #include "scene/checked_size.h"
 #include "scene/gltf_compression.h"
 #include "scene/gltf_loader.h"
+#include "scene/gltf_materials.h"
 #include "scene/mesh_utils.h"
 
 namespace rtwave {
@@ -141,35 +142,6 @@ class GltfReader {
       warn(std::to_string(morphed) + " primitive(s) with morph targets render without them (weights are not applied)");
   }
 
-  // Material extensions the loader reads; others are named once in a warning.
-  static bool supportedMaterialExtension(const std::string& name) {
-    return name == "KHR_materials_emissive_strength";
-  }
-
-  // A texture reference's KHR_texture_transform (identity without one). Only TEXCOORD_0 is read.
-  static TextureTransform textureTransform(const tinygltf::ExtensionMap& extensions, int texCoord,
-                                           std::set<std::string>& ignored) {
-    TextureTransform t;
-    if (texCoord > 0) ignored.insert("texCoord " + std::to_string(texCoord) + " (only TEXCOORD_0 is read)");
-    const auto it = extensions.find("KHR_texture_transform");
-    if (it == extensions.end()) return t;
-    const tinygltf::Value& v = it->second;
-    auto number = [&](const tinygltf::Value& x, float fallback) {
-      const double d = x.IsNumber() ? x.GetNumberAsDouble() : fallback;
-      return std::isfinite(d) ? float(d) : fallback;
-    };
-    auto pair = [&](const char* key, Vec2 fallback) {
-      if (!v.Has(key) || !v.Get(key).IsArray() || v.Get(key).ArrayLen() != 2) return fallback;
-      return Vec2{number(v.Get(key).Get(0), fallback.x), number(v.Get(key).Get(1), fallback.y)};
-    };
-    t.offset = pair("offset", {0, 0});
-    t.scale = pair("scale", {1, 1});
-    if (v.Has("rotation")) t.rotation = number(v.Get("rotation"), 0.0f);
-    if (v.Has("texCoord") && v.Get("texCoord").IsNumber() && v.Get("texCoord").GetNumberAsInt() > 0)
-      ignored.insert("KHR_texture_transform texCoord (only TEXCOORD_0 is read)");
-    return t;
-  }
-
   // Every image the materials use, sized from its header before any is decoded: a file whose images
   // would pass the budget together is refused before it allocates for one of them.
   void checkImageBudget() {
@@ -183,12 +155,8 @@ class GltfReader {
       const std::string what = imageName(image, source);
       budget.charge(declaredImageBytes(encodedBytes(image, what), file_ + ": " + what), file_ + ": " + what);
     };
-    for (const tinygltf::Material& m : model_.materials) {
-      charge(m.pbrMetallicRoughness.baseColorTexture.index, true);
-      charge(m.pbrMetallicRoughness.metallicRoughnessTexture.index, false);
-      charge(m.emissiveTexture.index, true);
-      charge(m.normalTexture.index, false);
-    }
+    for (const tinygltf::Material& m : model_.materials)
+      for (const GltfTextureUse& use : gltfMaterialTextures(m)) charge(use.texture, use.srgb);
   }
 
   static std::string imageName(const tinygltf::Image& image, int source) {
@@ -198,58 +166,18 @@ class GltfReader {
   void readMaterials() {
     checkImageBudget();
     std::set<std::string> ignored;
-    for (const auto& m : model_.materials) {
-      Material out;
-      out.name = m.name;
-      const auto& pbr = m.pbrMetallicRoughness;
-      const auto& f = pbr.baseColorFactor;
-      if (f.size() == 4) out.baseColorFactor = {float(f[0]), float(f[1]), float(f[2]), float(f[3])};
-      if (pbr.baseColorTexture.index >= 0) out.baseColorTexture = textureFor(pbr.baseColorTexture.index, m.name, true);
-      out.metallic = std::clamp(float(pbr.metallicFactor), 0.0f, 1.0f);
-      out.roughness = std::clamp(float(pbr.roughnessFactor), 0.0f, 1.0f);
-      if (pbr.metallicRoughnessTexture.index >= 0)
-        out.metallicRoughnessTexture = textureFor(pbr.metallicRoughnessTexture.index, m.name, false);
-      // glTF cannot say "no specular": metallic 0 with roughness 1 (and no texture to change them) is
-      // taken as the Lambertian diffuse it is closest to (SPEC §7).
-      const bool lambertian = out.metallic == 0 && out.roughness == 1 && out.metallicRoughnessTexture < 0;
-      out.specular = lambertian ? 0.0f : 1.0f;
-      if (m.emissiveFactor.size() == 3)
-        out.emissive = {float(m.emissiveFactor[0]), float(m.emissiveFactor[1]), float(m.emissiveFactor[2])};
-      if (auto it = m.extensions.find("KHR_materials_emissive_strength"); it != m.extensions.end() &&
-                                                                          it->second.Has("emissiveStrength")) {
-        const double strength = it->second.Get("emissiveStrength").GetNumberAsDouble();
-        if (std::isfinite(strength) && strength >= 0) out.emissive = out.emissive * float(strength);
-      }
-      if (m.emissiveTexture.index >= 0) out.emissiveTexture = textureFor(m.emissiveTexture.index, m.name, true);
-      if (!isFinite(out.emissive)) fail("material \"" + m.name + "\" has a non-finite emissive factor");
-      out.twoSided = m.doubleSided;
-      if (m.alphaMode == "MASK") out.alphaMode = AlphaMode::Mask;
-      else if (m.alphaMode == "BLEND") out.alphaMode = AlphaMode::Blend;
-      out.alphaCutoff = float(m.alphaCutoff);
-      for (const auto& [name, value] : m.extensions)
-        if (!supportedMaterialExtension(name)) ignored.insert(name);
-      if (m.normalTexture.index >= 0) {
-        out.normalTexture = textureFor(m.normalTexture.index, m.name, false);
-        out.normalScale = std::isfinite(m.normalTexture.scale) ? float(m.normalTexture.scale) : 1.0f;
-        out.normalTransform = textureTransform(m.normalTexture.extensions, m.normalTexture.texCoord, ignored);
-      }
-      out.baseColorTransform = textureTransform(pbr.baseColorTexture.extensions, pbr.baseColorTexture.texCoord, ignored);
-      out.metallicRoughnessTransform =
-          textureTransform(pbr.metallicRoughnessTexture.extensions, pbr.metallicRoughnessTexture.texCoord, ignored);
-      out.emissiveTransform = textureTransform(m.emissiveTexture.extensions, m.emissiveTexture.texCoord, ignored);
-      if (m.occlusionTexture.index >= 0) ignored.insert("occlusionTexture (a path tracer computes occlusion)");
-      scene_.materials.push_back(std::move(out));
-    }
+    GltfMaterialContext context{file_, scene_,
+                                [this](int index, bool srgb, const std::string& material) { return textureFor(index, material, srgb); },
+                                ignored};
+    for (const tinygltf::Material& m : model_.materials) scene_.materials.push_back(readGltfMaterial(m, context));
     for (const std::string& name : ignored) warn("material feature not supported, ignored: " + name);
+    scene_.variants = gltfVariantNames(model_);
   }
 
   uint32_t defaultMaterial() {
     if (defaultMaterial_ < 0) {
       defaultMaterial_ = int(scene_.materials.size());
-      Material m;
-      m.name = "default";
-      m.baseColorFactor = {0.8f, 0.8f, 0.8f, 1.0f};
-      scene_.materials.push_back(m);
+      scene_.materials.push_back(Material::gltfDefault());
     }
     return uint32_t(defaultMaterial_);
   }
@@ -552,6 +480,9 @@ class GltfReader {
         fail(where + " uses material " + std::to_string(prim.material) + ", which does not exist");
       if (mode != TINYGLTF_MODE_TRIANGLES) indices = triangulate(mode, indices);
       for (uint32_t i : indices) out.indices.push_back(base + i);
+      Mesh::VariantMaterials variants{uint32_t(out.triangleMaterial.size()), uint32_t(indices.size() / 3),
+                                      gltfPrimitiveVariants(model_, prim, where)};
+      if (!variants.variantMaterial.empty()) out.variantMaterials.push_back(std::move(variants));
       out.triangleMaterial.insert(out.triangleMaterial.end(), indices.size() / 3, material);
       pendingCounts_.push_back(vertexCount);
     }
@@ -577,7 +508,10 @@ class GltfReader {
     // Normal maps need tangents: the file's, or generated from the UVs (for every vertex of the mesh
     // when any primitive lacks them, so the frame is consistent).
     bool normalMapped = false;
-    for (uint32_t m : out.triangleMaterial) normalMapped = normalMapped || scene_.materials[m].normalTexture >= 0;
+    for (uint32_t m : out.triangleMaterial) {
+      const Material& mat = scene_.materials[m];
+      normalMapped = normalMapped || mat.normalTexture.present() || mat.clearcoatNormalTexture.present() || mat.anisotropyStrength > 0;
+    }
     bool allTangents = anyTangents;
     for (const auto& t : pendingTangents_) allTangents = allTangents && !t.empty();
     if (allTangents) {
@@ -946,13 +880,13 @@ void rejectGltf1(const nlohmann::json& doc, std::span<const uint8_t> bytes, bool
 // its author meant, so it is refused, as the glTF specification asks.
 void rejectRequiredExtensions(const nlohmann::json& doc, const std::string& name) {
   static const std::set<std::string> kSupported = {"KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_meshopt_compression",
-                                                   "KHR_materials_emissive_strength", "KHR_texture_transform", "KHR_lights_punctual",
-                                                   "KHR_mesh_quantization"};
+                                                   "KHR_texture_transform", "KHR_lights_punctual", "KHR_mesh_quantization",
+                                                   "KHR_materials_variants"};
   if (!doc.is_object() || !doc.contains("extensionsRequired") || !doc["extensionsRequired"].is_array()) return;
   std::string missing;
   size_t count = 0;
   for (const nlohmann::json& e : doc["extensionsRequired"])
-    if (e.is_string() && !kSupported.count(e.get<std::string>())) {
+    if (e.is_string() && !kSupported.count(e.get<std::string>()) && !isSupportedMaterialExtension(e.get<std::string>())) {
       missing += (count++ == 0 ? "" : ", ") + e.get<std::string>().substr(0, 100);
       if (count == 8) break;
     }

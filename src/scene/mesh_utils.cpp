@@ -131,6 +131,10 @@ Scene flattenInstances(const Scene& scene) {
       }
     }
     for (uint32_t i : m.indices) mesh.indices.push_back(base + i);
+    for (Mesh::VariantMaterials run : m.variantMaterials) {
+      run.firstTriangle += uint32_t(mesh.triangleMaterial.size());
+      mesh.variantMaterials.push_back(std::move(run));
+    }
     mesh.triangleMaterial.insert(mesh.triangleMaterial.end(), m.triangleMaterial.begin(), m.triangleMaterial.end());
   }
   if (mesh.normals.size() != mesh.positions.size()) mesh.normals = computeVertexNormals(mesh);

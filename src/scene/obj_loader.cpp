@@ -142,7 +142,7 @@ Scene buildObjScene(std::string_view text, tinyobj::MaterialReader& materialRead
         it = textureByPath.emplace(texPath.string(), int32_t(scene.textures.size())).first;
         scene.textures.push_back(std::move(tex));
       }
-      out.baseColorTexture = it->second;
+      out.baseColorTexture.index = it->second;
     }
     scene.materials.push_back(std::move(out));
   }

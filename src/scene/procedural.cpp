@@ -345,7 +345,7 @@ Scene atriumScene() {
   for (uint32_t i = 0; i < kMaterialCount; ++i) {
     Material m;
     m.name = names[i];
-    m.baseColorTexture = int32_t(i);
+    m.baseColorTexture.index = int32_t(i);
     m.twoSided = (i >= kBannerRed && i <= kBannerBlue) || i == kLeaves;  // cloth and leaves: seen from both sides
     if (i == kLeaves) m.alphaMode = AlphaMode::Mask;  // cut out of their cards by the texture's alpha
     if (i == kTiles) {

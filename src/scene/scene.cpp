@@ -1,6 +1,9 @@
 #include "rtwave/scene.h"
 
+#include <algorithm>
 #include <cmath>
+
+#include "rtwave/error.h"
 
 namespace rtwave {
 
@@ -12,6 +15,39 @@ std::array<float, 6> TextureTransform::matrix() const {
 Vec2 TextureTransform::apply(Vec2 uv) const {
   const std::array<float, 6> m = matrix();
   return {m[0] * uv.x + m[1] * uv.y + m[2], m[3] * uv.x + m[4] * uv.y + m[5]};
+}
+
+std::array<const TextureRef*, kTextureSlotCount> Material::textureSlots() const {
+  return {&baseColorTexture, &metallicRoughnessTexture, &emissiveTexture, &normalTexture, &specularTexture,
+          &specularColorTexture, &transmissionTexture, &thicknessTexture, &clearcoatTexture,
+          &clearcoatRoughnessTexture, &clearcoatNormalTexture, &sheenColorTexture, &sheenRoughnessTexture,
+          &diffuseTransmissionTexture, &diffuseTransmissionColorTexture, &iridescenceTexture,
+          &iridescenceThicknessTexture, &anisotropyTexture};
+}
+
+Material Material::gltfDefault() {
+  Material m;
+  m.name = "default";
+  m.metallic = 1.0f;
+  m.roughness = 1.0f;
+  m.specular = 1.0f;
+  return m;
+}
+
+void Scene::selectVariant(const std::string& name) {
+  const auto it = std::find(variants.begin(), variants.end(), name);
+  if (it == variants.end()) {
+    std::string known;
+    for (const std::string& v : variants) known += (known.empty() ? "" : ", ") + ("\"" + v + "\"");
+    throw Error("no material variant \"" + name + "\" in " + (this->name.empty() ? "the scene" : "\"" + this->name + "\"") +
+                (known.empty() ? ": it has none" : "; it has " + known));
+  }
+  const uint32_t variant = uint32_t(it - variants.begin());
+  for (Mesh& mesh : meshes)
+    for (const Mesh::VariantMaterials& run : mesh.variantMaterials)
+      for (const auto& [v, material] : run.variantMaterial)
+        if (v == variant)
+          std::fill_n(mesh.triangleMaterial.begin() + run.firstTriangle, run.triangleCount, material);
 }
 
 Vec3 Environment::mean() const {

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <cstring>
 
 #include "gpu/commands.h"
+#include "materials/albedo_tables.h"
 #include "rtwave/gpu/pipeline.h"
 #include "rtwave/gpu/shader.h"
 #include "rtwave/error.h"
@@ -161,6 +163,39 @@ void packEnvironment(const Environment& env, GpuSceneInfo& info, std::vector<uin
   words.insert(words.end(), conditional.begin(), conditional.end());
 }
 
+// One material record (kMaterialRecordWords; read by rtMaterial in rt_materials.wgsl): the factors,
+// then per TextureSlot the texture index and its transform (TextureTransform::matrix), 8 words each.
+void packMaterial(const Material& mat, std::vector<uint32_t>& words) {
+  const size_t first = words.size();
+  const uint32_t flags = (mat.twoSided ? 1u : 0u) | (uint32_t(mat.alphaMode) << 1) | (mat.unlit ? 8u : 0u);
+  // Beer-Lambert's coefficient per unit length: white light keeps attenuationColor after
+  // attenuationDistance. A channel of colour 0 absorbs all but a trace (1e-6) over that distance.
+  Vec3 attenuation{0, 0, 0};
+  if (mat.attenuationDistance > 0 && std::isfinite(mat.attenuationDistance))
+    for (int k = 0; k < 3; ++k)
+      (&attenuation.x)[k] = -std::log(std::clamp((&mat.attenuationColor.x)[k], 1e-6f, 1.0f)) / mat.attenuationDistance;
+  const auto f = [&](float x) { words.push_back(floatBits(x)); };
+  const auto f3 = [&](Vec3 v) { f(v.x), f(v.y), f(v.z); };
+  f(mat.baseColorFactor.x), f(mat.baseColorFactor.y), f(mat.baseColorFactor.z), f(mat.baseColorFactor.w);
+  f3(mat.emissive);
+  words.push_back(flags);
+  f(mat.alphaCutoff), f(mat.metallic), f(mat.roughness), f(mat.normalScale);
+  f(mat.ior), f(mat.specular), f3(mat.specularColor);                                    // 12
+  f(mat.transmission), f(mat.thickness), f3(attenuation), f(mat.dispersion);            // 17
+  f(mat.diffuseTransmission), f3(mat.diffuseTransmissionColor);                         // 23
+  f(mat.clearcoat), f(mat.clearcoatRoughness), f(mat.clearcoatNormalScale);             // 27
+  f3(mat.sheenColor), f(mat.sheenRoughness);                                            // 30
+  f(mat.iridescence), f(mat.iridescenceIor), f(mat.iridescenceThicknessMin), f(mat.iridescenceThicknessMax);  // 34
+  f(mat.anisotropyStrength), f(mat.anisotropyRotation);                                 // 38
+  words.resize(first + kMaterialFactorWords, 0u);
+  for (const TextureRef* t : mat.textureSlots()) {
+    words.push_back(uint32_t(t->index));
+    for (float x : t->transform.matrix()) f(x);
+    words.push_back(0u);
+  }
+  assert(words.size() - first == kMaterialRecordWords);
+}
+
 // Scene data words; textures are shrunk (largest first, one mip level at a time) to fit `limit`.
 std::vector<uint32_t> packSceneData(const Scene& scene, GpuSceneInfo& info, uint64_t limit,
                                     std::vector<std::string>& notes) {
@@ -218,22 +253,9 @@ std::vector<uint32_t> packSceneData(const Scene& scene, GpuSceneInfo& info, uint
 
   info.materialWord = at();
   info.materialCount = uint32_t(scene.materials.size());
-  for (const Material& mat : scene.materials) {
-    const uint32_t flags = (mat.twoSided ? 1u : 0u) | (uint32_t(mat.alphaMode) << 1);
-    words.insert(words.end(), {floatBits(mat.baseColorFactor.x), floatBits(mat.baseColorFactor.y),
-                               floatBits(mat.baseColorFactor.z), floatBits(mat.baseColorFactor.w),
-                               floatBits(mat.emissive.x), floatBits(mat.emissive.y), floatBits(mat.emissive.z),
-                               uint32_t(mat.baseColorTexture), flags, floatBits(mat.alphaCutoff),
-                               floatBits(mat.metallic), floatBits(mat.roughness), uint32_t(mat.metallicRoughnessTexture),
-                               uint32_t(mat.emissiveTexture), floatBits(mat.specular), uint32_t(mat.normalTexture),
-                               floatBits(mat.normalScale), 0u, 0u, 0u});
-    // Texture transforms (TextureTransform::matrix).
-    for (const TextureTransform* t :
-         {&mat.baseColorTransform, &mat.metallicRoughnessTransform, &mat.emissiveTransform, &mat.normalTransform})
-      for (float f : t->matrix()) words.push_back(floatBits(f));
-    words.insert(words.end(), {0u, 0u, 0u, 0u});
-  }
-  static_assert(kMaterialRecordWords == 20 + 4 * 6 + 4);
+  for (const Material& mat : scene.materials) packMaterial(mat, words);
+  info.albedoTableWord = at();
+  for (float f : albedo::tables()) words.push_back(floatBits(f));
   info.punctualWord = at();
   info.punctualCount = uint32_t(scene.lights.size());
   for (const PunctualLight& l : scene.lights) {

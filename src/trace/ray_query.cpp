@@ -10,7 +10,8 @@ namespace rtwave {
 
 RayQueryProgram::RayQueryProgram(const gpu::Device& device, std::string_view userWgsl, std::string userFile,
                                  WGPUBindGroupLayout userLayout, const RayQueryOptions& options) {
-  const ModuleSource source(userWgsl, userFile, {{"rtwave/rt_scene.wgsl", wgsl::rt_scene}, {"rtwave/rt_materials.wgsl", wgsl::rt_materials}});
+  const ModuleSource source(userWgsl, userFile, {{"rtwave/rt_scene.wgsl", wgsl::rt_scene}, {"rtwave/rt_materials.wgsl", wgsl::rt_materials},
+                                                          {"rtwave/rt_microfacet.wgsl", wgsl::rt_microfacet}});
   module_ = gpu::createShaderModule(device, source.text(), userFile, source.mapper());
   sceneLayout_ = GpuScene::createLayout(device);
   const WGPUBindGroupLayout layouts[] = {userLayout, sceneLayout_.get()};

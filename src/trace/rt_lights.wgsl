@@ -3,7 +3,6 @@
 // Appended with rt_stages.wgsl; the data comes from src/trace/gpu_scene.cpp (packEnvironment,
 // packEmissiveTriangles).
 
-const RT_PI: f32 = 3.14159265358979;
 
 // A direction towards a light, with the radiance arriving along it and the solid-angle density of
 // having chosen it (0: no sample). `distance` bounds the shadow ray (RT_FAR for lights at infinity).

@@ -2,7 +2,8 @@
 // TRACE itself reads to alpha-test hits. Part of every module that traces (wavefront, megakernel and
 // ray queries). Mirrors the records written by src/trace/gpu_scene.cpp.
 
-// glTF 2.0 metallic-roughness, as include/rtwave/scene.h's Material.
+// glTF 2.0 metallic-roughness with the KHR_materials_* extensions, as include/rtwave/scene.h's
+// Material (which documents each field); the textures are read by slot with rtMaterialTexture.
 struct RtMaterial {
   baseColorFactor: vec4f,
   emissive: vec3f,
@@ -14,9 +15,29 @@ struct RtMaterial {
   roughness: f32,                // perceptual: GGX alpha = roughness^2
   metallicRoughnessTexture: i32, // G scales roughness, B metallic
   emissiveTexture: i32,
-  specular: f32,                 // weight of the dielectric specular layer
+  specular: f32,                 // KHR_materials_specular's factor (0: no dielectric layer)
   normalTexture: i32,            // tangent-space normal map, -1: none
   normalScale: f32,
+  unlit: bool,
+  ior: f32,
+  specularColor: vec3f,
+  transmission: f32,
+  thickness: f32,                // > 0: the mesh bounds a medium; 0: thin-walled
+  attenuation: vec3f,            // the medium's Beer-Lambert coefficient per unit length
+  dispersion: f32,               // 20 / Abbe number
+  diffuseTransmission: f32,
+  diffuseTransmissionColor: vec3f,
+  clearcoat: f32,
+  clearcoatRoughness: f32,
+  clearcoatNormalScale: f32,
+  sheenColor: vec3f,
+  sheenRoughness: f32,
+  iridescence: f32,
+  iridescenceIor: f32,
+  iridescenceThicknessMin: f32,  // nm
+  iridescenceThicknessMax: f32,
+  anisotropyStrength: f32,
+  anisotropyRotation: f32,       // radians, from the tangent towards the bitangent
 }
 
 fn rtWordF(word: u32) -> f32 {
@@ -38,14 +59,56 @@ fn rtVertexUv(vertex: u32) -> vec2f {
   return vec2f(rtWordF(rtScene.uvWord + 2u * vertex), rtWordF(rtScene.uvWord + 2u * vertex + 1u));
 }
 
+// The first word of material `id`'s record (packMaterial in src/trace/gpu_scene.cpp): factors, then
+// 8 words per texture slot from RT_MATERIAL_SLOT_WORD.
+fn rtMaterialWord(id: u32) -> u32 {
+  return rtScene.materialWord + min(id, rtScene.materialCount - 1u) * RT_MATERIAL_WORDS;
+}
+
+const RT_MATERIAL_SLOT_WORD: u32 = 48u;
+
+fn rtSlotTexture(w: u32, slot: u32) -> i32 {
+  return bitcast<i32>(rtSceneData[w + RT_MATERIAL_SLOT_WORD + 8u * slot]);
+}
+
 fn rtMaterial(id: u32) -> RtMaterial {
-  let w = rtScene.materialWord + min(id, rtScene.materialCount - 1u) * RT_MATERIAL_WORDS;
-  let flags = rtSceneData[w + 8u];
-  return RtMaterial(vec4f(rtWordF(w), rtWordF(w + 1u), rtWordF(w + 2u), rtWordF(w + 3u)), rtWordVec3(w + 4u),
-                    bitcast<i32>(rtSceneData[w + 7u]), (flags & 1u) != 0u, flags >> 1u, rtWordF(w + 9u),
-                    rtWordF(w + 10u), rtWordF(w + 11u), bitcast<i32>(rtSceneData[w + 12u]),
-                    bitcast<i32>(rtSceneData[w + 13u]), rtWordF(w + 14u), bitcast<i32>(rtSceneData[w + 15u]),
-                    rtWordF(w + 16u));
+  let w = rtMaterialWord(id);
+  let flags = rtSceneData[w + 7u];
+  var m: RtMaterial;
+  m.baseColorFactor = vec4f(rtWordF(w), rtWordF(w + 1u), rtWordF(w + 2u), rtWordF(w + 3u));
+  m.emissive = rtWordVec3(w + 4u);
+  m.twoSided = (flags & 1u) != 0u;
+  m.alphaMode = (flags >> 1u) & 3u;
+  m.unlit = (flags & 8u) != 0u;
+  m.alphaCutoff = rtWordF(w + 8u);
+  m.metallic = rtWordF(w + 9u);
+  m.roughness = rtWordF(w + 10u);
+  m.normalScale = rtWordF(w + 11u);
+  m.ior = rtWordF(w + 12u);
+  m.specular = rtWordF(w + 13u);
+  m.specularColor = rtWordVec3(w + 14u);
+  m.transmission = rtWordF(w + 17u);
+  m.thickness = rtWordF(w + 18u);
+  m.attenuation = rtWordVec3(w + 19u);
+  m.dispersion = rtWordF(w + 22u);
+  m.diffuseTransmission = rtWordF(w + 23u);
+  m.diffuseTransmissionColor = rtWordVec3(w + 24u);
+  m.clearcoat = rtWordF(w + 27u);
+  m.clearcoatRoughness = rtWordF(w + 28u);
+  m.clearcoatNormalScale = rtWordF(w + 29u);
+  m.sheenColor = rtWordVec3(w + 30u);
+  m.sheenRoughness = rtWordF(w + 33u);
+  m.iridescence = rtWordF(w + 34u);
+  m.iridescenceIor = rtWordF(w + 35u);
+  m.iridescenceThicknessMin = rtWordF(w + 36u);
+  m.iridescenceThicknessMax = rtWordF(w + 37u);
+  m.anisotropyStrength = rtWordF(w + 38u);
+  m.anisotropyRotation = rtWordF(w + 39u);
+  m.baseColorTexture = rtSlotTexture(w, RT_BASE_COLOR_TEXTURE);
+  m.metallicRoughnessTexture = rtSlotTexture(w, RT_METALLIC_ROUGHNESS_TEXTURE);
+  m.emissiveTexture = rtSlotTexture(w, RT_EMISSIVE_TEXTURE);
+  m.normalTexture = rtSlotTexture(w, RT_NORMAL_TEXTURE);
+  return m;
 }
 
 fn rtSrgbToLinear(c: vec3f) -> vec3f {
@@ -87,24 +150,46 @@ fn rtSampleTexture(texture: i32, uv: vec2f, level: u32) -> vec4f {
 }
 
 
-// The textures of a material, by slot: each sampled at its own KHR_texture_transform of the UV.
+// The textures of a material, by slot (TextureSlot in include/rtwave/scene.h): each sampled at its
+// own KHR_texture_transform of the UV. The channels each uses are Material's.
 const RT_BASE_COLOR_TEXTURE: u32 = 0u;
 const RT_METALLIC_ROUGHNESS_TEXTURE: u32 = 1u;
 const RT_EMISSIVE_TEXTURE: u32 = 2u;
 const RT_NORMAL_TEXTURE: u32 = 3u;
+const RT_SPECULAR_TEXTURE: u32 = 4u;
+const RT_SPECULAR_COLOR_TEXTURE: u32 = 5u;
+const RT_TRANSMISSION_TEXTURE: u32 = 6u;
+const RT_THICKNESS_TEXTURE: u32 = 7u;
+const RT_CLEARCOAT_TEXTURE: u32 = 8u;
+const RT_CLEARCOAT_ROUGHNESS_TEXTURE: u32 = 9u;
+const RT_CLEARCOAT_NORMAL_TEXTURE: u32 = 10u;
+const RT_SHEEN_COLOR_TEXTURE: u32 = 11u;
+const RT_SHEEN_ROUGHNESS_TEXTURE: u32 = 12u;
+const RT_DIFFUSE_TRANSMISSION_TEXTURE: u32 = 13u;
+const RT_DIFFUSE_TRANSMISSION_COLOR_TEXTURE: u32 = 14u;
+const RT_IRIDESCENCE_TEXTURE: u32 = 15u;
+const RT_IRIDESCENCE_THICKNESS_TEXTURE: u32 = 16u;
+const RT_ANISOTROPY_TEXTURE: u32 = 17u;
+const RT_TEXTURE_SLOTS: u32 = 18u;
 
 fn rtTransformUv(materialWord: u32, slot: u32, uv: vec2f) -> vec2f {
-  let t = materialWord + 20u + 6u * slot;
+  let t = materialWord + RT_MATERIAL_SLOT_WORD + 8u * slot + 1u;
   return vec2f(rtWordF(t) * uv.x + rtWordF(t + 1u) * uv.y + rtWordF(t + 2u),
                rtWordF(t + 3u) * uv.x + rtWordF(t + 4u) * uv.y + rtWordF(t + 5u));
 }
 
+// Whether material `id` has a texture in `slot`.
+fn rtMaterialHasTexture(id: u32, slot: u32) -> bool {
+  return slot < RT_TEXTURE_SLOTS && rtSlotTexture(rtMaterialWord(id), slot) >= 0;
+}
+
 // Texture `slot` of material `id` at `uv` (mip 0): white when the material has none.
 fn rtMaterialTexture(id: u32, slot: u32, uv: vec2f) -> vec4f {
-  let w = rtScene.materialWord + min(id, rtScene.materialCount - 1u) * RT_MATERIAL_WORDS;
-  let words = vec4u(7u, 12u, 13u, 15u);  // the texture index of each slot in the record
-  let texture = bitcast<i32>(rtSceneData[w + words[min(slot, 3u)]]);
-  return rtSampleTexture(texture, rtTransformUv(w, slot, uv), 0u);
+  if (slot >= RT_TEXTURE_SLOTS) {
+    return vec4f(1.0);
+  }
+  let w = rtMaterialWord(id);
+  return rtSampleTexture(rtSlotTexture(w, slot), rtTransformUv(w, slot, uv), 0u);
 }
 
 // ---- alpha testing, inside the traversal (include/rtwave/accel/alpha_coverage.h states the rule) ----
@@ -139,8 +224,8 @@ fn rtAlphaThreshold(ray: RtRayDesc, instance: u32, primitive: u32) -> f32 {
 fn rtAlphaAccepts(ray: RtRayDesc, instance: u32, mesh: u32, primitive: u32, b1: f32, b2: f32) -> bool {
   let m = rtScene.meshWord + mesh * RT_MESH_WORDS;
   let material = rtSceneData[rtScene.triangleMaterialWord + rtSceneData[m + 4u] + primitive];
-  let w = rtScene.materialWord + min(material, rtScene.materialCount - 1u) * RT_MATERIAL_WORDS;
-  let mode = rtSceneData[w + 8u] >> 1u;
+  let w = rtMaterialWord(material);
+  let mode = (rtSceneData[w + 7u] >> 1u) & 3u;
   if (mode == 0u) {
     return true;
   }
@@ -150,13 +235,14 @@ fn rtAlphaAccepts(ray: RtRayDesc, instance: u32, mesh: u32, primitive: u32, b1: 
   if (rtSceneData[m + 3u] != 0u) {
     uv = b0 * rtVertexUv(i.x) + b1 * rtVertexUv(i.y) + b2 * rtVertexUv(i.z);
   }
-  var alpha = rtWordF(w + 3u) * rtSampleTexture(bitcast<i32>(rtSceneData[w + 7u]), rtTransformUv(w, 0u, uv), 0u).a;
+  var alpha = rtWordF(w + 3u) * rtSampleTexture(rtSlotTexture(w, RT_BASE_COLOR_TEXTURE),
+                                                rtTransformUv(w, RT_BASE_COLOR_TEXTURE, uv), 0u).a;
   if (rtSceneData[m + 7u] != 0u) {
     let c = rtScene.colorWord + 3u;
     alpha *= b0 * rtWordF(c + 4u * i.x) + b1 * rtWordF(c + 4u * i.y) + b2 * rtWordF(c + 4u * i.z);
   }
   if (mode == 1u) {
-    return alpha >= rtWordF(w + 9u);
+    return alpha >= rtWordF(w + 8u);
   }
   return alpha > rtAlphaThreshold(ray, instance, primitive);
 }

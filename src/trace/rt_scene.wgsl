@@ -14,7 +14,7 @@ const RT_WIDE_EMPTY: u32 = 0xFFu;     // kWideEmpty
 const RT_STACK: u32 = 64u;            // entries of the TLAS and the BLAS stacks (kMaxBlasDepth; tlas.h)
 const RT_INSTANCE_ROWS: u32 = 7u;
 const RT_MESH_WORDS: u32 = 8u;
-const RT_MATERIAL_WORDS: u32 = 48u;
+const RT_MATERIAL_WORDS: u32 = 192u;  // kMaterialRecordWords
 const RT_TEXTURE_WORDS: u32 = 20u;
 
 // Mirrors GpuSceneInfo in include/rtwave/trace/gpu_scene.h.
@@ -56,6 +56,7 @@ struct RtSceneInfo {
   envColor: vec3f,
   punctualWord: u32,
   tangentWord: u32,
+  albedoTableWord: u32,     // src/materials/albedo_tables.h
 }
 
 @group(1) @binding(0) var<uniform> rtScene: RtSceneInfo;

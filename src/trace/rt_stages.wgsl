@@ -342,12 +342,17 @@ fn rtBaseColor(hit: RtHit) -> vec4f {
 // normalScale): hit.normal when the material has no normal map or the mesh no tangents. Unit, on the
 // side of the winding like hit.normal.
 fn rtShadingNormal(hit: RtHit) -> vec3f {
-  let m = rtMaterial(hit.material);
-  if (m.normalTexture < 0 || hit.tangent.w == 0.0) {
+  return rtMappedNormal(hit, RT_NORMAL_TEXTURE, rtMaterial(hit.material).normalScale);
+}
+
+// hit.normal perturbed by the tangent-space normal map in texture `slot` of the hit's material, its
+// x and y scaled by `scale` (rtShadingNormal's rule; KHR_materials_clearcoat's normal uses it too).
+fn rtMappedNormal(hit: RtHit, slot: u32, scale: f32) -> vec3f {
+  if (!rtMaterialHasTexture(hit.material, slot) || hit.tangent.w == 0.0) {
     return hit.normal;
   }
-  let texel = rtMaterialTexture(hit.material, RT_NORMAL_TEXTURE, hit.uv).xyz * 2.0 - 1.0;
-  let local = vec3f(texel.xy * m.normalScale, texel.z);
+  let texel = rtMaterialTexture(hit.material, slot, hit.uv).xyz * 2.0 - 1.0;
+  let local = vec3f(texel.xy * scale, texel.z);
   let t = normalize(hit.tangent.xyz - hit.normal * dot(hit.normal, hit.tangent.xyz));
   let b = cross(hit.normal, t) * hit.tangent.w;
   let n = t * local.x + b * local.y + hit.normal * local.z;

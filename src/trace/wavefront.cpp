@@ -56,6 +56,7 @@ WavefrontProgram::WavefrontProgram(const gpu::Device& device, const ProgramDesc&
 
   std::vector<ModulePart> parts = {{"rtwave/rt_scene.wgsl", wgsl::rt_scene},
                                    {"rtwave/rt_materials.wgsl", wgsl::rt_materials},
+                                   {"rtwave/rt_microfacet.wgsl", wgsl::rt_microfacet},
                                    {"rtwave/rt_stages.wgsl", wgsl::rt_stages},
                                    {"rtwave/rt_lights.wgsl", wgsl::rt_lights}};
   if (mode_ == ExecutionMode::Wavefront) parts.push_back({"rtwave/wavefront.wgsl", wgsl::wavefront});

@@ -1,12 +1,12 @@
-// The pathtracer program against closed-form answers: white furnaces (diffuse and GGX), the
-// irradiance under an emissive square, and a floor under an importance-sampled HDR environment.
+// The pathtracer program against closed-form answers: a diffuse white furnace, the irradiance under an
+// emissive square and punctual lights, and a floor under an importance-sampled HDR environment
+// (materials_test.cpp holds the material lobes').
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <functional>
 
-#include "gpu/test_device.h"
-#include "programs/builtin_programs.h"
+#include "render/render_support.h"
 #include "rtwave/rtwave.h"
 #include "scene/mesh_builder.h"
 #include "scene/mesh_utils.h"
@@ -14,29 +14,7 @@
 namespace rtwave {
 namespace {
 
-constexpr float kPi = 3.14159265358979f;
-
-// One material's sphere of radius 1 at the origin (`segments` around, half as many rings), smooth
-// normals, under `environment`, no sun.
-Scene sphereScene(const Material& material, const Environment& environment, int segments = 96) {
-  Scene scene;
-  scene.name = "sphere";
-  MeshBuilder b("sphere");
-  b.surface(segments, segments / 2, [](float u, float v) {
-    const float theta = kPi * v, phi = 2 * kPi * u;
-    return Vec3{std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi)};
-  }, 0);
-  Mesh mesh = b.take();
-  // The seam's and poles' duplicated vertices get the exact sphere normal: it is the position.
-  mesh.normals = mesh.positions;
-  scene.meshes.push_back(std::move(mesh));
-  scene.materials.push_back(material);
-  scene.instances.push_back({0, Mat3x4::identity(), 0, 0xFF});
-  scene.environment = environment;
-  scene.sun.enabled = false;
-  scene.camera = {{0, 0, 4}, {0, 0, 0}, {0, 1, 0}, 40.0f};
-  return scene;
-}
+using namespace test;
 
 // A 100 m Lambertian floor of `albedo` at y = 0 in the dark (no environment, no sun), seen through a
 // narrow camera looking down at the origin from above and in front.
@@ -56,84 +34,6 @@ Scene floorScene(const std::string& name, float albedo) {
   return scene;
 }
 
-struct Rendered {
-  uint32_t width, height;
-  std::vector<float> rgba;
-  Vec3 at(uint32_t x, uint32_t y) const {
-    const float* p = &rgba[(size_t(y) * width + x) * 4];
-    return {p[0], p[1], p[2]};
-  }
-  Vec3 mean() const {
-    double sum[3] = {0, 0, 0};
-    for (size_t i = 0; i < size_t(width) * height; ++i)
-      for (int k = 0; k < 3; ++k) sum[k] += rgba[i * 4 + size_t(k)];
-    const double n = double(width) * height;
-    return {float(sum[0] / n), float(sum[1] / n), float(sum[2] / n)};
-  }
-};
-
-Rendered renderPathTraced(const Scene& scene, uint32_t width, uint32_t height, uint32_t spp) {
-  gpu::Device device = test::makeTestDevice();
-  const SceneAccel accel = buildSceneAccel(scene);
-  GpuScene gpuScene(device, scene, accel);
-  const BuiltinProgram pt = *findBuiltinProgram("pathtracer");
-  const WavefrontProgram program(device, {std::string(pt.source), "pathtracer.wgsl"});
-  Renderer renderer(device, program, gpuScene, {width, height});
-  for (uint32_t s = 0; s < spp; ++s) renderer.renderFrame(scene.camera);
-  Rendered out{width, height, renderer.readImage()};
-  device.throwIfError();
-  return out;
-}
-
-// Where the centre ray of pixel (x, y) passes the unit sphere at the origin: its distance from the
-// centre and, when it hits (miss < 1), the sphere's normal there and the direction back to the eye.
-struct PixelOnSphere {
-  float miss;
-  Vec3 normal, toEye;
-};
-
-PixelOnSphere pixelOnUnitSphere(const Camera& camera, uint32_t x, uint32_t y, uint32_t width, uint32_t height) {
-  const Ray ray = primaryRay(camera, x, y, width, height);
-  const Vec3 d = normalize(ray.direction), oc = -ray.origin;
-  const float along = dot(oc, d), miss = length(oc - d * along);
-  const Vec3 n = miss < 1 ? normalize(ray.origin + d * (along - std::sqrt(1 - miss * miss))) : Vec3{0, 0, 0};
-  return {miss, n, -d};
-}
-
-// Mean of the pixels whose centre ray meets the unit sphere well inside its outline, and of those
-// that miss it by a margin.
-struct SphereMeans {
-  Vec3 inside, outside;
-  float maxInside = 0;  // largest channel of any inside pixel
-};
-
-SphereMeans sphereMeans(const Rendered& r, const Camera& camera) {
-  double in[3] = {0, 0, 0}, out[3] = {0, 0, 0};
-  size_t nIn = 0, nOut = 0;
-  SphereMeans m;
-  for (uint32_t y = 0; y < r.height; ++y)
-    for (uint32_t x = 0; x < r.width; ++x) {
-      const float miss = pixelOnUnitSphere(camera, x, y, r.width, r.height).miss;
-      const Vec3 c = r.at(x, y);
-      if (miss < 0.9f) {
-        for (int k = 0; k < 3; ++k) in[k] += (&c.x)[k];
-        m.maxInside = std::max({m.maxInside, c.x, c.y, c.z});
-        ++nIn;
-      } else if (miss > 1.1f) {
-        for (int k = 0; k < 3; ++k) out[k] += (&c.x)[k];
-        ++nOut;
-      }
-    }
-  m.inside = Vec3{float(in[0] / nIn), float(in[1] / nIn), float(in[2] / nIn)};
-  m.outside = Vec3{float(out[0] / nOut), float(out[1] / nOut), float(out[2] / nOut)};
-  return m;
-}
-
-void expectNear(Vec3 got, Vec3 want, float relative, const std::string& what) {
-  for (int k = 0; k < 3; ++k)
-    EXPECT_NEAR((&got.x)[k], (&want.x)[k], relative * (&want.x)[k]) << what << " channel " << k;
-}
-
 TEST(PathTracer, DiffuseWhiteFurnaceRendersAlbedoTimesEnvironment) {
   Material m;
   m.baseColorFactor = {0.2f, 0.5f, 0.8f, 1};  // Lambertian: metallic 0, specular 0
@@ -144,62 +44,6 @@ TEST(PathTracer, DiffuseWhiteFurnaceRendersAlbedoTimesEnvironment) {
   const SphereMeans means = sphereMeans(r, scene.camera);
   expectNear(means.inside, Vec3{0.2f * 0.7f, 0.5f * 1.0f, 0.8f * 1.3f}, 0.02f, "sphere");
   expectNear(means.outside, env.color, 1e-6f, "background");
-}
-
-// The directional albedo of a white GGX metal (Fresnel 1) with the height-correlated Smith term,
-// by quadrature over the hemisphere of l: E(mu) = integral of D G2 / (4 mu cos_l) cos_l.
-double ggxAlbedo(double alpha, double mu) {
-  auto lambda = [&](double c) { return 0.5 * (std::sqrt(1 + alpha * alpha * (1 - c * c) / (c * c)) - 1); };
-  const double a2 = alpha * alpha, sinV = std::sqrt(1 - mu * mu);
-  const int nz = 1024, nphi = 512;
-  double sum = 0;
-  for (int i = 0; i < nz; ++i) {
-    const double z = (i + 0.5) / nz, r = std::sqrt(1 - z * z);
-    for (int j = 0; j < nphi; ++j) {
-      const double phi = 2 * kPi * (j + 0.5) / nphi;
-      const double hx = sinV + r * std::cos(phi), hy = r * std::sin(phi), hz = mu + z;
-      const double ch = hz / std::sqrt(hx * hx + hy * hy + hz * hz);
-      const double d = ch * ch * (a2 - 1) + 1, D = a2 / (kPi * d * d);
-      sum += D / (1 + lambda(mu) + lambda(z)) / (4 * mu);  // f cos_l, with dw = dz dphi
-    }
-  }
-  return sum * (1.0 / nz) * (2 * kPi / nphi);
-}
-
-TEST(PathTracer, GgxMetalFurnaceMatchesTheSingleScatteringAlbedo) {
-  Environment env;
-  env.color = {1, 1, 1};
-  for (float roughness : {0.3f, 1.0f}) {
-    Material m;
-    m.metallic = 1;
-    m.roughness = roughness;
-    m.specular = 1;
-    const Scene scene = sphereScene(m, env);
-    const uint32_t size = 48;
-    const Rendered r = renderPathTraced(scene, size, size, 64);
-    // The expected image: each inside pixel sees E(n.v) of its centre ray's hit on the sphere.
-    const double alpha = double(roughness) * roughness;
-    std::vector<double> table(65);
-    for (size_t i = 0; i < table.size(); ++i) table[i] = ggxAlbedo(alpha, std::max(0.01, double(i) / 64));
-    double want = 0, got = 0;
-    size_t n = 0;
-    for (uint32_t y = 0; y < size; ++y)
-      for (uint32_t x = 0; x < size; ++x) {
-        const PixelOnSphere p = pixelOnUnitSphere(scene.camera, x, y, size, size);
-        if (p.miss >= 0.9f) continue;
-        const double mu = std::clamp(double(dot(p.normal, p.toEye)), 0.0, 1.0) * 64;
-        const size_t i = std::min<size_t>(size_t(mu), 63);
-        want += table[i] + (table[i + 1] - table[i]) * (mu - double(i));
-        got += r.at(x, y).y;
-        ++n;
-      }
-    want /= double(n);
-    got /= double(n);
-    // Single scattering keeps at most the energy that arrives; what it loses (light that would
-    // bounce between microfacets) grows with roughness: E ~ 0.99 at roughness 0.3, ~ 0.37 at 1.
-    EXPECT_NEAR(got, want, 0.02 * want) << "roughness " << roughness;
-    EXPECT_LE(want, 1.0);
-  }
 }
 
 // A dark diffuse floor under an emissive square facing down: the radiance of the floor point under
@@ -265,7 +109,7 @@ TEST(PathTracer, NormalMapTiltsTheShadingNormal) {
   for (int i = 0; i < 16; ++i) std::copy(texel, texel + 4, map.mips[0].rgba.begin() + i * 4);
   map.generateMips();
   scene.textures.push_back(std::move(map));
-  scene.materials[0].normalTexture = 0;
+  scene.materials[0].normalTexture.index = 0;
   PunctualLight above;
   above.type = PunctualLight::Type::Directional;
   above.direction = {0, -1, 0};
@@ -274,7 +118,7 @@ TEST(PathTracer, NormalMapTiltsTheShadingNormal) {
   const Vec3 local{200 / 255.0f * 2 - 1, 128 / 255.0f * 2 - 1, 230 / 255.0f * 2 - 1};
   const float cosTilt = local.z / length(local);
   expectNear(renderPathTraced(scene, 8, 8, 4).mean(), above.intensity * (albedo / kPi * cosTilt), 0.01f, "tilted");
-  scene.materials[0].normalTexture = -1;
+  scene.materials[0].normalTexture.index = -1;
   expectNear(renderPathTraced(scene, 8, 8, 4).mean(), above.intensity * (albedo / kPi), 0.01f, "flat");
 }
 

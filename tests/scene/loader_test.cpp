@@ -58,7 +58,7 @@ TEST(GltfLoader, BoxTexturedCounts) {
   EXPECT_EQ(scene.instances.size(), 1u);
   EXPECT_EQ(scene.materials.size(), 1u);
   ASSERT_EQ(scene.textures.size(), 1u);
-  EXPECT_EQ(scene.materials[0].baseColorTexture, 0);
+  EXPECT_EQ(scene.materials[0].baseColorTexture.index, 0);
   const Texture& tex = scene.textures[0];
   EXPECT_GT(tex.mips.size(), 1u);
   EXPECT_EQ(tex.mips.back().width, 1u);
@@ -220,7 +220,7 @@ TEST(GltfLoader, MetallicRoughnessEmissionAndVertexColoursAreRead) {
   LoadWarnings warnings;
   const Scene s = loadGltfText(triangleGltf(R"({"pbrMetallicRoughness":{"baseColorFactor":[0.5,0.6,0.7,1],
     "metallicFactor":0.25,"roughnessFactor":0.75},"emissiveFactor":[1,0.5,0.25],
-    "extensions":{"KHR_materials_emissive_strength":{"emissiveStrength":4},"KHR_materials_sheen":{}}})"),
+    "extensions":{"KHR_materials_emissive_strength":{"emissiveStrength":4},"EXT_materials_made_up":{}}})"),
                                &warnings);
   ASSERT_EQ(s.materials.size(), 1u);
   const Material& m = s.materials[0];
@@ -234,7 +234,7 @@ TEST(GltfLoader, MetallicRoughnessEmissionAndVertexColoursAreRead) {
   EXPECT_FLOAT_EQ(s.meshes[0].colors[2].w, 0.25f);
   EXPECT_FLOAT_EQ(s.meshes[0].colors[1].y, 1.0f);
   size_t named = 0;
-  for (const std::string& w : warnings.messages) named += w.find("KHR_materials_sheen") != std::string::npos;
+  for (const std::string& w : warnings.messages) named += w.find("EXT_materials_made_up") != std::string::npos;
   EXPECT_EQ(named, 1u) << "an unsupported material extension is named once";
 }
 
@@ -259,15 +259,6 @@ TEST(GltfLoader, PunctualLightsArePlacedByTheirNodes) {
   EXPECT_FLOAT_EQ(s.lights[1].range, 5.0f);
 }
 
-TEST(GltfLoader, MetallicZeroRoughnessOneIsLambertian) {
-  const Scene s = loadGltfText(triangleGltf(R"({"pbrMetallicRoughness":{"metallicFactor":0,"roughnessFactor":1}})"));
-  EXPECT_FLOAT_EQ(s.materials[0].specular, 0.0f);
-  // glTF's defaults are metallic 1, roughness 1: a rough metal, with its specular layer.
-  const Scene d = loadGltfText(triangleGltf("{}"));
-  EXPECT_FLOAT_EQ(d.materials[0].metallic, 1.0f);
-  EXPECT_FLOAT_EQ(d.materials[0].specular, 1.0f);
-}
-
 TEST(ObjLoader, SpiderLoadsWithItsTextures) {
   LoadWarnings warnings;
   const Scene scene = loadObj(test::kSpiderObj, &warnings);
@@ -284,7 +275,7 @@ TEST(ObjLoader, MissingTextureIsAWarning) {
   writeFile(dir.path() / "tex.obj", "mtllib tex.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl painted\nf 1 2 3\n");
   LoadWarnings warnings;
   const Scene scene = loadObj(dir.path() / "tex.obj", &warnings);
-  EXPECT_EQ(scene.materials[0].baseColorTexture, -1);
+  EXPECT_EQ(scene.materials[0].baseColorTexture.index, -1);
   ASSERT_EQ(warnings.messages.size(), 1u);
   EXPECT_NE(warnings.messages[0].find("missing.png"), std::string::npos) << warnings.messages[0];
 }
@@ -308,7 +299,7 @@ TEST(ObjLoader, MtlMapsOntoTheMetallicRoughnessModel) {
 TEST(GltfLoader, FernAssetHasAlphaMaskedFrondsAndItsCamera) {
   const Scene s = loadGltf(fs::path(RTWAVE_SOURCE_DIR) / "examples/assets/fern.gltf");
   bool masked = false;
-  for (const Material& m : s.materials) masked = masked || (m.alphaMode == AlphaMode::Mask && m.baseColorTexture >= 0);
+  for (const Material& m : s.materials) masked = masked || (m.alphaMode == AlphaMode::Mask && m.baseColorTexture.present());
   EXPECT_TRUE(masked);
   EXPECT_NEAR(s.camera.eye.z, 4.2f, 1e-5f) << "the file's camera";
 }
@@ -336,8 +327,8 @@ namespace rtwave {
 namespace {
 
 TEST(GltfLoader, RequiredExtensionsRtwaveLacksAreRefusedByName) {
-  const std::string gltf = R"({"asset": {"version": "2.0"}, "extensionsUsed": ["KHR_materials_transmission", "KHR_texture_transform"],
-    "extensionsRequired": ["KHR_texture_transform", "KHR_materials_transmission", "EXT_made_up"],
+  const std::string gltf = R"({"asset": {"version": "2.0"}, "extensionsUsed": ["KHR_texture_basisu", "KHR_texture_transform"],
+    "extensionsRequired": ["KHR_texture_transform", "KHR_texture_basisu", "EXT_made_up"],
     "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
     "bufferViews": [{"buffer": 0, "byteLength": 36}],
     "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}],
@@ -346,7 +337,7 @@ TEST(GltfLoader, RequiredExtensionsRtwaveLacksAreRefusedByName) {
     (void)loadGltfFromMemory({reinterpret_cast<const uint8_t*>(gltf.data()), gltf.size()}, "required.gltf");
     ADD_FAILURE() << "loaded a file that requires extensions rtwave lacks";
   } catch (const SceneError& e) {
-    EXPECT_NE(std::string(e.what()).find("required.gltf: the file requires the glTF extensions KHR_materials_transmission, EXT_made_up,"),
+    EXPECT_NE(std::string(e.what()).find("required.gltf: the file requires the glTF extensions KHR_texture_basisu, EXT_made_up,"),
               std::string::npos)
         << e.what();
   }

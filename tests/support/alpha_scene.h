@@ -32,7 +32,7 @@ inline Scene alphaCardsScene() {
 
   Material mask;
   mask.name = "leaf mask";
-  mask.baseColorTexture = 0;
+  mask.baseColorTexture.index = 0;
   mask.alphaMode = AlphaMode::Mask;
   mask.alphaCutoff = 0.5f;
   mask.twoSided = true;
@@ -42,7 +42,7 @@ inline Scene alphaCardsScene() {
   blend.alphaMode = AlphaMode::Blend;
   Material fade = mask;
   fade.name = "fading mask";
-  fade.baseColorTexture = -1;
+  fade.baseColorTexture.index = -1;
   Material stone;
   stone.name = "stone";
   scene.materials = {mask, blend, fade, stone};

@@ -19,7 +19,7 @@ TEST(GpuScene, TexturesOverTheBindingLimitLoseTheirLargestLevels) {
   tex.mips.push_back({1024, 1024, std::vector<uint8_t>(size_t(1024) * 1024 * 4, 128)});
   tex.generateMips();
   scene.textures.assign(40, tex);
-  scene.materials[0].baseColorTexture = 39;
+  scene.materials[0].baseColorTexture.index = 39;
   const SceneAccel accel = buildSceneAccel(scene);
   ASSERT_LT(device.limits().maxStorageBufferBindingSize, 40ull * 1024 * 1024 * 4 * 4 / 3);
   GpuScene gpuScene(device, scene, accel);

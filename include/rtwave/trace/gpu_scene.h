@@ -45,7 +45,9 @@ struct GpuSceneInfo {
   uint32_t punctualCount;   // KHR_lights_punctual lights
   float envColor[3];        // the uniform environment (without intensity)
   uint32_t punctualWord;
-  uint32_t tangentWord, pad[3];
+  uint32_t tangentWord;
+  uint32_t albedoTableWord;  // the microfacet albedo tables (src/trace/albedo_tables.h)
+  uint32_t pad[2];
 };
 static_assert(sizeof(GpuSceneInfo) == 192);
 static_assert(offsetof(GpuSceneInfo, sunDirection) % 16 == 0 && offsetof(GpuSceneInfo, sunColor) % 16 == 0 &&
@@ -54,7 +56,8 @@ static_assert(offsetof(GpuSceneInfo, sunDirection) % 16 == 0 && offsetof(GpuScen
 
 // Words per record in sceneData (mirrored in rt_scene.wgsl and rt_materials.wgsl).
 inline constexpr uint32_t kMeshRecordWords = 8;
-inline constexpr uint32_t kMaterialRecordWords = 48;  // 20 + 4 texture transforms (2x3) + 4
+inline constexpr uint32_t kMaterialFactorWords = 48;   // then 8 words per TextureSlot
+inline constexpr uint32_t kMaterialRecordWords = kMaterialFactorWords + 8 * uint32_t(kTextureSlotCount);
 inline constexpr uint32_t kTextureRecordWords = 20;
 inline constexpr uint32_t kPunctualLightWords = 16;  // type, position, direction, intensity, range, cos inner/outer  // width, height, mips, srgb, 16 mip offsets
 inline constexpr uint32_t kMaxTextureMips = 16;

@@ -1,0 +1,208 @@
+// The built-in path tracer's materials (glTF's BRDF with the KHR_materials_* lobes) against closed
+// forms: white furnaces for every lobe (energy is neither lost nor made), the base BRDF's specular at
+// roughness 1, Beer-Lambert through a slab with its internal reflections, total internal reflection
+// in a prism, unlit and diffuse-transmitting surfaces, and dispersion.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "materials/albedo_tables.h"
+#include "render/render_support.h"
+#include "rtwave/rtwave.h"
+#include "scene/mesh_builder.h"
+
+namespace rtwave {
+namespace {
+
+using namespace test;
+
+Environment uniformEnvironment(float radiance) {
+  Environment e;
+  e.color = {radiance, radiance, radiance};
+  return e;
+}
+
+// The share of a white furnace (uniform radiance 0.5) the sphere of material `m` sends back: the mean
+// over the pixels well inside its outline, divided by the furnace's radiance.
+Vec3 furnace(const Material& m, uint32_t spp = 64, uint32_t maxDepth = 0) {
+  const Scene scene = sphereScene(m, uniformEnvironment(0.5f));
+  const Rendered r = renderPathTraced(scene, 48, 48, spp, maxDepth);
+  return sphereMeans(r, scene.camera).inside * 2.0f;
+}
+
+Material dielectric(float roughness) {
+  Material m;
+  m.roughness = roughness;
+  m.specular = 1.0f;  // glTF's dielectric: F0 0.04 from ior 1.5
+  return m;
+}
+
+TEST(Materials, RoughMetalsKeepTheirEnergyInTheFurnace) {
+  for (float roughness : {0.25f, 0.5f, 1.0f}) {
+    Material m = dielectric(roughness);
+    m.metallic = 1.0f;
+    EXPECT_NEAR(furnace(m).y, 1.0f, 0.01f) << "roughness " << roughness;
+  }
+}
+
+TEST(Materials, WhiteDielectricsKeepTheirEnergyAtEveryRoughness) {
+  for (float roughness : {0.0f, 0.5f, 1.0f}) EXPECT_NEAR(furnace(dielectric(roughness)).y, 1.0f, 0.01f) << "roughness " << roughness;
+}
+
+TEST(Materials, ClearcoatAndSheenOverAWhiteBaseNeitherAddNorLose) {
+  Material coated = dielectric(0.6f);
+  coated.clearcoat = 1.0f;
+  coated.clearcoatRoughness = 0.2f;
+  EXPECT_NEAR(furnace(coated).y, 1.0f, 0.01f) << "clearcoat";
+  Material cloth = dielectric(0.8f);
+  cloth.sheenColor = {1, 1, 1};
+  cloth.sheenRoughness = 0.5f;
+  EXPECT_NEAR(furnace(cloth).y, 1.0f, 0.01f) << "sheen";
+  Material both = cloth;
+  both.clearcoat = 1.0f;
+  both.clearcoatRoughness = 0.4f;
+  EXPECT_NEAR(furnace(both).y, 1.0f, 0.01f) << "sheen under clearcoat";
+}
+
+// A sphere of clear glass refracts the uniform environment into itself and out again: it vanishes.
+TEST(Materials, ClearGlassIsInvisibleInTheFurnace) {
+  for (float roughness : {0.0f, 0.5f}) {
+    Material glass = dielectric(roughness);
+    glass.transmission = 1.0f;
+    glass.thickness = 1.0f;
+    EXPECT_NEAR(furnace(glass, 64, 24).y, 1.0f, 0.01f) << "roughness " << roughness;
+  }
+  Material thin = dielectric(0.3f);
+  thin.transmission = 1.0f;  // thin-walled: a soap bubble
+  EXPECT_NEAR(furnace(thin, 64, 24).y, 1.0f, 0.01f) << "thin-walled";
+}
+
+// glTF's Appendix B: a dielectric keeps its Fresnel layer at roughness 1. Black, only that layer is
+// seen: each pixel the layer's albedo at its n.v, [0.04 E + 0.96 E5] (1 + 0.04 (1 - E) / E), by
+// quadrature here (albedo_tables.h), against the shader's tables.
+TEST(Materials, BaseBrdfKeepsItsSpecularAtRoughnessOne) {
+  Material black = dielectric(1.0f);
+  black.baseColorFactor = {0, 0, 0, 1};
+  const Scene scene = sphereScene(black, uniformEnvironment(1.0f));
+  const uint32_t size = 48;
+  const Rendered r = renderPathTraced(scene, size, size, 64);
+  std::vector<double> table(33);
+  for (size_t i = 0; i < table.size(); ++i) {
+    const float mu = std::max(float(i) / 32, 0.01f);
+    const double e = albedo::ggxAlbedo(mu, 1.0f, 96), e5 = albedo::ggxSchlickAlbedo(mu, 1.0f, 96);
+    table[i] = (0.04 * e + 0.96 * e5) * (1 + 0.04 * (1 - e) / e);
+  }
+  double want = 0, got = 0;
+  size_t n = 0;
+  for (uint32_t y = 0; y < size; ++y)
+    for (uint32_t x = 0; x < size; ++x) {
+      const PixelOnSphere p = pixelOnUnitSphere(scene.camera, x, y, size, size);
+      if (p.miss >= 0.9f) continue;
+      const double mu = std::clamp(double(dot(p.normal, p.toEye)), 0.0, 1.0) * 32;
+      const size_t i = std::min<size_t>(size_t(mu), 31);
+      want += table[i] + (table[i + 1] - table[i]) * (mu - double(i));
+      got += r.at(x, y).y;
+      ++n;
+    }
+  want /= double(n);
+  got /= double(n);
+  EXPECT_GT(want, 0.01);  // the old "metallic 0 + roughness 1 is Lambertian" rule rendered 0
+  EXPECT_NEAR(got, want, 0.03 * want);
+}
+
+TEST(Materials, UnlitSurfacesShowTheirBaseColour) {
+  Material m;
+  m.unlit = true;
+  m.baseColorFactor = {0.2f, 0.4f, 0.6f, 1};
+  expectNear(furnace(m, 4), Vec3{0.4f, 0.8f, 1.2f}, 1e-5f, "unlit");
+}
+
+TEST(Materials, DiffuseTransmissionKeepsTheEnergyItPassesOn) {
+  Material leaf;  // a thin Lambertian that lets 60% of its diffuse light through to the other side
+  leaf.diffuseTransmission = 0.6f;
+  EXPECT_NEAR(furnace(leaf, 64, 24).y, 1.0f, 0.015f);
+}
+
+// A closed box mesh from `lo` to `hi` with outward faces.
+Mesh boxMesh(const std::string& name, Vec3 lo, Vec3 hi) {
+  MeshBuilder b(name);
+  b.box(Aabb{lo, hi}, 0);
+  return b.take();
+}
+
+// An emissive square of radiance `radiance` and half-side `half` at z = `z`, facing +z, in an
+// otherwise black scene.
+Scene emitterBehind(float z, float radiance, float half = 20.0f) {
+  Scene scene;
+  scene.name = "emitter";
+  MeshBuilder light("light");
+  light.quad({-half, -half, z}, {half, -half, z}, {half, half, z}, {-half, half, z}, 0);
+  scene.meshes.push_back(light.take());
+  Material emitter;
+  emitter.baseColorFactor = {0, 0, 0, 1};
+  emitter.emissive = {radiance, radiance, radiance};
+  scene.materials.push_back(emitter);
+  scene.instances.push_back({0, Mat3x4::identity(), 0, 0xFF});
+  scene.environment.color = {0, 0, 0};
+  scene.sun.enabled = false;
+  return scene;
+}
+
+// Seen at normal incidence through a smooth absorbing slab (index n, internal transmittance tau), a
+// light keeps (1 - R)^2 tau / (1 - R^2 tau^2) of its radiance, R = ((n - 1) / (n + 1))^2: both faces'
+// Fresnel, the Beer-Lambert absorption and every pair of internal reflections summed. At n = 3 the
+// internal reflections add 1.6%, four times the tolerance.
+TEST(Materials, SlabAttenuatesByBeerLambertWithItsInternalReflections) {
+  const float ior = 3.0f, thickness = 0.5f, tau = 0.5f;
+  Scene scene = emitterBehind(-5.0f, 2.0f);
+  scene.meshes.push_back(boxMesh("slab", {-10, -10, -thickness}, {10, 10, 0}));
+  Material glass = dielectric(0.0f);
+  glass.ior = ior;
+  glass.transmission = 1.0f;
+  glass.thickness = thickness;
+  glass.attenuationColor = {tau, tau, tau};  // over one slab thickness
+  glass.attenuationDistance = thickness;
+  scene.materials.push_back(glass);
+  scene.instances.push_back({1, Mat3x4::identity(), 0, 0xFF});
+  for (Mesh& mesh : scene.meshes) mesh.triangleMaterial.assign(mesh.triangleCount(), uint32_t(&mesh - scene.meshes.data()));
+  scene.camera = {{0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 2.0f};
+  const float r = (ior - 1) * (ior - 1) / ((ior + 1) * (ior + 1));
+  const float want = 2.0f * (1 - r) * (1 - r) * tau / (1 - r * r * tau * tau);
+  EXPECT_NEAR(renderPathTraced(scene, 16, 16, 256, 16).mean().y, want, 0.004f * want);
+}
+
+// A right-angle prism: light entering a leg face at normal incidence meets the hypotenuse at 45
+// degrees and, past the critical angle (41.8 degrees at index 1.5), is reflected entirely, out through
+// the other leg: the light below is seen at (1 - R)^2 of its radiance. At index 1.3 (critical angle
+// 50.3 degrees) most of it leaves through the hypotenuse instead.
+TEST(Materials, PrismReflectsTotallyPastTheCriticalAngle) {
+  auto seen = [](float ior) {
+    // The light: 4 m wide at y = -3 facing +y, under where the totally reflected rays leave (x = 1.2);
+    // those refracted out of the hypotenuse would meet its plane at x = 10.7 (index 1.3).
+    Scene scene = emitterBehind(0.0f, 1.0f, 2.0f);
+    scene.instances[0].objectToWorld = Mat3x4::translation({1.2f, -3, 0}) * Mat3x4::rotation({1, 0, 0}, -kPi / 2);
+    MeshBuilder prism("prism");
+    const Vec3 a0{0, 0, -2}, b0{2, 0, -2}, c0{0, 2, -2}, a1{0, 0, 2}, b1{2, 0, 2}, c1{0, 2, 2};
+    auto triangle = [&](Vec3 p, Vec3 q, Vec3 r) { prism.triangle(prism.vertex(p, {}), prism.vertex(q, {}), prism.vertex(r, {}), 0); };
+    triangle(a0, c0, b0);  // the ends
+    triangle(a1, b1, c1);
+    prism.quad(a0, b0, b1, a1, 0);  // leg y = 0 (faces -y)
+    prism.quad(a0, a1, c1, c0, 0);  // leg x = 0 (faces -x)
+    prism.quad(b0, c0, c1, b1, 0);  // hypotenuse
+    scene.meshes.push_back(prism.take());
+    Material glass = dielectric(0.0f);
+    glass.ior = ior;
+    glass.transmission = 1.0f;
+    glass.thickness = 1.0f;
+    scene.materials.push_back(glass);
+    scene.meshes[1].triangleMaterial.assign(scene.meshes[1].triangleCount(), 1);
+    scene.instances.push_back({1, Mat3x4::identity(), 0, 0xFF});
+    scene.camera = {{-6, 0.8f, 0}, {0, 0.8f, 0}, {0, 1, 0}, 3.0f};
+    return renderPathTraced(scene, 16, 16, 64, 16).mean().y;
+  };
+  EXPECT_NEAR(seen(1.5f), 0.96f * 0.96f, 0.01f);
+  EXPECT_LT(seen(1.3f), 0.5f);
+}
+
+}  // namespace
+}  // namespace rtwave

@@ -1,0 +1,168 @@
+// glTF materials as files write them: the KHR_materials_* extensions with their textures and
+// transforms, specular-glossiness converted, variants, the default material, extensionsRequired.
+#include <gtest/gtest.h>
+
+#include <stb_image_write.h>
+
+#include <string>
+#include <vector>
+
+#include "rtwave/error.h"
+#include "rtwave/loaders.h"
+#include "support/meshopt_asset.h"
+
+namespace rtwave {
+namespace {
+
+Scene loadText(const std::string& gltf, LoadWarnings* warnings = nullptr) {
+  return loadGltfFromMemory({reinterpret_cast<const uint8_t*>(gltf.data()), gltf.size()}, "materials.gltf", warnings);
+}
+
+// A 2x2 RGBA PNG as a data URI: texel alphas 0, 64, 128, 255.
+std::string pngUri() {
+  const uint8_t rgba[16] = {10, 20, 30, 0, 40, 50, 60, 64, 70, 80, 90, 128, 100, 110, 120, 255};
+  std::vector<uint8_t> png;
+  stbi_write_png_to_func([](void* out, void* data, int size) {
+    auto* bytes = static_cast<std::vector<uint8_t>*>(out);
+    bytes->insert(bytes->end(), static_cast<uint8_t*>(data), static_cast<uint8_t*>(data) + size);
+  }, &png, 2, 2, 4, rgba, 8);
+  return "data:image/png;base64," + test::base64(png);
+}
+
+// One triangle whose primitive uses material 0 of `materials` (or none, materialIndex < 0), with one
+// texture (index 0) and `extra` spliced into the root object.
+std::string fileWith(const std::string& materials, int materialIndex = 0, const std::string& extra = "",
+                     const std::string& primitiveExtensions = "") {
+  const std::string material = materialIndex >= 0 ? R"(,"material":)" + std::to_string(materialIndex) : "";
+  return R"({"asset":{"version":"2.0"},)" + extra + R"("scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
+"meshes":[{"primitives":[{"attributes":{"POSITION":0})" + material + primitiveExtensions + R"(}]}],
+"materials":[)" + materials + R"(],"images":[{"uri":")" + pngUri() + R"("}],"textures":[{"source":0}],
+"buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
+"bufferViews":[{"buffer":0,"byteLength":36}],
+"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}]})";
+}
+
+TEST(GltfMaterials, EveryRatifiedExtensionIsRead) {
+  LoadWarnings warnings;
+  const Scene s = loadText(fileWith(R"({"extensions":{
+    "KHR_materials_ior":{"ior":1.7},
+    "KHR_materials_specular":{"specularFactor":0.5,"specularColorFactor":[1,0.5,0.25],"specularColorTexture":{"index":0}},
+    "KHR_materials_transmission":{"transmissionFactor":0.9,"transmissionTexture":{"index":0}},
+    "KHR_materials_volume":{"thicknessFactor":0.2,"attenuationColor":[0.5,0.6,0.7],"attenuationDistance":3},
+    "KHR_materials_dispersion":{"dispersion":0.3},
+    "KHR_materials_clearcoat":{"clearcoatFactor":0.8,"clearcoatRoughnessFactor":0.1,
+      "clearcoatNormalTexture":{"index":0,"scale":0.5,"extensions":{"KHR_texture_transform":{"offset":[0.25,0.5]}}}},
+    "KHR_materials_sheen":{"sheenColorFactor":[0.9,0.8,0.7],"sheenRoughnessFactor":0.4,"sheenRoughnessTexture":{"index":0}},
+    "KHR_materials_diffuse_transmission":{"diffuseTransmissionFactor":0.3,"diffuseTransmissionColorFactor":[1,0.5,0.5]},
+    "KHR_materials_iridescence":{"iridescenceFactor":1,"iridescenceIor":1.4,"iridescenceThicknessMaximum":500},
+    "KHR_materials_anisotropy":{"anisotropyStrength":0.6,"anisotropyRotation":1.5}}})"),
+                           &warnings);
+  ASSERT_EQ(s.materials.size(), 1u);
+  const Material& m = s.materials[0];
+  EXPECT_FLOAT_EQ(m.ior, 1.7f);
+  EXPECT_FLOAT_EQ(m.specular, 0.5f);
+  EXPECT_FLOAT_EQ(m.specularColor.z, 0.25f);
+  ASSERT_TRUE(m.specularColorTexture.present());
+  EXPECT_TRUE(s.textures[size_t(m.specularColorTexture.index)].srgb) << "specular colour is colour";
+  EXPECT_FLOAT_EQ(m.transmission, 0.9f);
+  ASSERT_TRUE(m.transmissionTexture.present());
+  EXPECT_FALSE(s.textures[size_t(m.transmissionTexture.index)].srgb) << "transmission is data";
+  EXPECT_FLOAT_EQ(m.thickness, 0.2f);
+  EXPECT_FLOAT_EQ(m.attenuationColor.y, 0.6f);
+  EXPECT_FLOAT_EQ(m.attenuationDistance, 3.0f);
+  EXPECT_FLOAT_EQ(m.dispersion, 0.3f);
+  EXPECT_FLOAT_EQ(m.clearcoat, 0.8f);
+  EXPECT_FLOAT_EQ(m.clearcoatRoughness, 0.1f);
+  ASSERT_TRUE(m.clearcoatNormalTexture.present());
+  EXPECT_FLOAT_EQ(m.clearcoatNormalScale, 0.5f);
+  EXPECT_FLOAT_EQ(m.clearcoatNormalTexture.transform.offset.y, 0.5f) << "every extension texture has its transform";
+  EXPECT_FLOAT_EQ(m.sheenColor.x, 0.9f);
+  EXPECT_FLOAT_EQ(m.sheenRoughness, 0.4f);
+  EXPECT_TRUE(m.sheenRoughnessTexture.present());
+  EXPECT_FLOAT_EQ(m.diffuseTransmission, 0.3f);
+  EXPECT_FLOAT_EQ(m.diffuseTransmissionColor.y, 0.5f);
+  EXPECT_FLOAT_EQ(m.iridescence, 1.0f);
+  EXPECT_FLOAT_EQ(m.iridescenceIor, 1.4f);
+  EXPECT_FLOAT_EQ(m.iridescenceThicknessMax, 500.0f);
+  EXPECT_FLOAT_EQ(m.anisotropyStrength, 0.6f);
+  EXPECT_FLOAT_EQ(m.anisotropyRotation, 1.5f);
+  EXPECT_EQ(s.meshes[0].tangents.size(), 3u) << "a clearcoat normal map needs tangents";
+}
+
+TEST(GltfMaterials, UnlitIsRead) {
+  const Scene s = loadText(fileWith(R"({"extensions":{"KHR_materials_unlit":{}}})"));
+  EXPECT_TRUE(s.materials[0].unlit);
+}
+
+// KHR_materials_pbrSpecularGlossiness as metallic-roughness: F0 = specular (0.04 x 25 x specular
+// through KHR_materials_specular's colour), roughness = 1 - glossiness (a derived texture when the
+// glossiness comes from the texture's alpha).
+TEST(GltfMaterials, SpecularGlossinessBecomesMetallicRoughness) {
+  const Scene plain = loadText(fileWith(R"({"extensions":{"KHR_materials_pbrSpecularGlossiness":{
+    "diffuseFactor":[0.5,0.4,0.3,1],"specularFactor":[0.04,0.2,0.4],"glossinessFactor":0.25}}})"));
+  const Material& m = plain.materials[0];
+  EXPECT_FLOAT_EQ(m.metallic, 0.0f);
+  EXPECT_FLOAT_EQ(m.baseColorFactor.y, 0.4f);
+  EXPECT_FLOAT_EQ(m.roughness, 0.75f);
+  EXPECT_NEAR(m.specularColor.x * 0.04f, 0.04f, 1e-6f);
+  EXPECT_NEAR(m.specularColor.z * 0.04f, 0.4f, 1e-6f);
+  const Scene textured = loadText(fileWith(R"({"extensions":{"KHR_materials_pbrSpecularGlossiness":{
+    "glossinessFactor":0.5,"specularGlossinessTexture":{"index":0}}}})"));
+  const Material& t = textured.materials[0];
+  ASSERT_TRUE(t.metallicRoughnessTexture.present());
+  EXPECT_FLOAT_EQ(t.roughness, 1.0f);
+  const Texture& rough = textured.textures[size_t(t.metallicRoughnessTexture.index)];
+  EXPECT_FALSE(rough.srgb);
+  // Texel 3 has alpha 255: roughness 1 - 0.5 = 0.5 -> 128 in G.
+  EXPECT_EQ(rough.mips[0].rgba[3 * 4 + 1], 128);
+  EXPECT_EQ(rough.mips[0].rgba[0 * 4 + 1], 255) << "alpha 0: glossiness 0, roughness 1";
+}
+
+TEST(GltfMaterials, VariantsSelectTheirMaterials) {
+  const std::string gltf = fileWith(R"({"name":"red"},{"name":"blue"})", 0,
+                                    R"("extensions":{"KHR_materials_variants":{"variants":[{"name":"plain"},{"name":"ocean"}]}},)",
+                                    R"(,"extensions":{"KHR_materials_variants":{"mappings":[{"material":1,"variants":[1]}]}})");
+  Scene s = loadText(gltf);
+  ASSERT_EQ(s.variants, (std::vector<std::string>{"plain", "ocean"}));
+  EXPECT_EQ(s.meshes[0].triangleMaterial[0], 0u) << "the file's default";
+  s.selectVariant("plain");
+  EXPECT_EQ(s.meshes[0].triangleMaterial[0], 0u) << "unmapped in this variant: unchanged";
+  s.selectVariant("ocean");
+  EXPECT_EQ(s.meshes[0].triangleMaterial[0], 1u);
+  try {
+    s.selectVariant("desert");
+    ADD_FAILURE() << "an unknown variant was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(R"(no material variant "desert")"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(R"("plain", "ocean")"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(loadText(fileWith(R"({"name":"red"})", 0,
+                                 R"("extensions":{"KHR_materials_variants":{"variants":[{"name":"plain"}]}},)",
+                                 R"(,"extensions":{"KHR_materials_variants":{"mappings":[{"material":0,"variants":[3]}]}})")),
+               SceneError);
+}
+
+TEST(GltfMaterials, PrimitivesWithoutAMaterialGetTheGltfDefault) {
+  const Scene s = loadText(fileWith(R"({"name":"unused"})", -1));
+  const Material& m = s.materials[s.meshes[0].triangleMaterial[0]];
+  EXPECT_EQ(m.name, "default");
+  EXPECT_FLOAT_EQ(m.baseColorFactor.x, 1.0f);
+  EXPECT_FLOAT_EQ(m.metallic, 1.0f);
+  EXPECT_FLOAT_EQ(m.roughness, 1.0f);
+  EXPECT_FLOAT_EQ(m.specular, 1.0f);
+}
+
+TEST(GltfMaterials, DielectricsKeepTheirSpecularLayerAtRoughnessOne) {
+  const Scene s = loadText(fileWith(R"({"pbrMetallicRoughness":{"metallicFactor":0,"roughnessFactor":1}})"));
+  EXPECT_FLOAT_EQ(s.materials[0].specular, 1.0f) << "the withdrawn rule made this a Lambertian";
+}
+
+TEST(GltfMaterials, RequiredMaterialExtensionsRtwaveReadsLoad) {
+  const Scene s = loadText(fileWith(R"({"extensions":{"KHR_materials_transmission":{"transmissionFactor":1}}})", 0,
+                                    R"("extensionsUsed":["KHR_materials_transmission","KHR_materials_volume"],
+                                       "extensionsRequired":["KHR_materials_transmission","KHR_materials_volume"],)"));
+  EXPECT_FLOAT_EQ(s.materials[0].transmission, 1.0f);
+}
+
+}  // namespace
+}  // namespace rtwave
