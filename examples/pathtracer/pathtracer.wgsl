@@ -62,7 +62,10 @@ struct Surface {
   baseColor: vec3f,
   metallic: f32,
   roughness: f32,
-  alpha: f32,
+  alpha: f32,                 // GGX alpha of the glass
+  alphas: vec2f,              // of the reflection lobes, along frame's x and y (KHR_materials_anisotropy)
+  frame: mat3x3f,             // tangent, bitangent, normal (the shading normal, on the viewer's side)
+  lobeRoughness: f32,         // the isotropic roughness the reflection lobes' albedos are looked up at
   f0: vec3f,                  // the dielectric layer's Fresnel at normal incidence (ior, specular colour)
   f90: f32,                   // and at grazing incidence (the specular factor)
   transmission: f32,
@@ -114,10 +117,10 @@ fn lobes(s: Surface, n: vec3f, v: vec3f) -> Lobes {
   let sheenAlbedo = s.sheenColor * rtSheenAlbedo(nv, s.sheenRoughness);
   o.underSheen = max(1.0 - maxOf(sheenAlbedo), 0.0);
   let base = o.underCoat * o.underSheen;
-  o.metalComp = compensation(s.baseColor, nv, s.roughness);
-  o.specComp = compensation(s.f0, nv, s.roughness);
-  let metalAlbedo = rtGgxSchlickAlbedo(s.baseColor, vec3f(1.0), nv, s.roughness) * o.metalComp;
-  let specAlbedo = rtGgxSchlickAlbedo(s.f0, vec3f(s.f90), nv, s.roughness) * o.specComp;
+  o.metalComp = compensation(s.baseColor, nv, s.lobeRoughness);
+  o.specComp = compensation(s.f0, nv, s.lobeRoughness);
+  let metalAlbedo = rtGgxSchlickAlbedo(s.baseColor, vec3f(1.0), nv, s.lobeRoughness) * o.metalComp;
+  let specAlbedo = rtGgxSchlickAlbedo(s.f0, vec3f(s.f90), nv, s.lobeRoughness) * o.specComp;
   o.diffuse = max(vec3f(1.0) - specAlbedo, vec3f(0.0));
   o.passThrough = !s.thin && abs(s.eta - 1.0) < 1e-4;
   o.glassNorm = 1.0 / max(select(rtGlassAlbedo(nv, s.roughness, s.eta), rtGgxAlbedo(nv, s.roughness), s.thin), 1e-3);
@@ -139,23 +142,26 @@ fn lobes(s: Surface, n: vec3f, v: vec3f) -> Lobes {
   return o;
 }
 
-// GGX reflection from v to l about normal n: D G2 / (4 nv nl), the visible-normal density of l, and v.h.
+// GGX reflection from v to l in `frame` (tangent, bitangent, normal) with per-axis alphas: D G2 /
+// (4 nv nl), the visible-normal density of l, and v.h.
 struct Reflection {
   dg: f32,
   pdf: f32,
   vh: f32,
 }
 
-fn ggxReflection(alpha: f32, n: vec3f, v: vec3f, l: vec3f) -> Reflection {
+fn ggxReflection(alpha: vec2f, frame: mat3x3f, v: vec3f, l: vec3f) -> Reflection {
+  let n = frame[2];
   let nv = dot(n, v);
   let nl = dot(n, l);
   if (nv <= 0.0 || nl <= 0.0) {
     return Reflection(0.0, 0.0, 0.0);
   }
+  let toLocal = transpose(frame);
   let h = normalize(v + l);
-  let d = rtGgxD(alpha, max(dot(n, h), 0.0));
-  let lv = rtSmithLambda(alpha, nv);
-  let g2 = 1.0 / (1.0 + lv + rtSmithLambda(alpha, nl));
+  let d = rtGgxDAnisotropic(alpha, toLocal * h);
+  let lv = rtSmithLambdaAnisotropic(alpha, toLocal * v);
+  let g2 = 1.0 / (1.0 + lv + rtSmithLambdaAnisotropic(alpha, toLocal * l));
   return Reflection(d * g2 / (4.0 * nv * nl), d / ((1.0 + lv) * 4.0 * nv), max(dot(v, h), 0.0));
 }
 
@@ -174,12 +180,12 @@ fn glass(s: Surface, n: vec3f, v: vec3f, l: vec3f) -> BsdfValue {
   let nv = dot(n, v);
   let nl = dot(n, l);
   if (nl > 0.0) {
-    let r = ggxReflection(s.alpha, n, v, l);
+    let r = ggxReflection(vec2f(s.alpha), s.frame, v, l);
     let f = glassFresnel(s, r.vh);
     return BsdfValue(vec3f(f * r.dg), f * r.pdf);
   }
   if (s.thin) {
-    let r = ggxReflection(s.alpha, n, v, l - 2.0 * nl * n);
+    let r = ggxReflection(vec2f(s.alpha), s.frame, v, l - 2.0 * nl * n);
     let f = glassFresnel(s, r.vh);
     return BsdfValue(s.baseColor * ((1.0 - f) * r.dg), (1.0 - f) * r.pdf);
   }
@@ -215,7 +221,7 @@ fn evalBsdf(s: Surface, o: Lobes, n: vec3f, v: vec3f, l: vec3f) -> BsdfValue {
   let base = o.underCoat * o.underSheen;
   let dielectric = base * (1.0 - s.metallic);
   if (nl > 0.0) {
-    let coat = ggxReflection(rtGgxAlpha(s.clearcoatRoughness), s.nc, v, l);
+    let coat = ggxReflection(vec2f(rtGgxAlpha(s.clearcoatRoughness)), rtBasis(s.nc), v, l);
     f += vec3f(s.clearcoat * rtSchlick(vec3f(0.04), vec3f(1.0), coat.vh).x * coat.dg * o.coatComp);
     pdf += o.pCoat * coat.pdf;
     let h = normalize(v + l);
@@ -223,7 +229,7 @@ fn evalBsdf(s: Surface, o: Lobes, n: vec3f, v: vec3f, l: vec3f) -> BsdfValue {
     f += o.underCoat * s.sheenColor * rtSheenD(sheenAlpha, max(dot(n, h), 0.0)) * rtSheenVisibility(sheenAlpha, nv, nl);
     f += dielectric * (1.0 - s.transmission) * (1.0 - s.diffuseTransmission) * o.diffuse * s.baseColor / PI;
     pdf += o.pCosine * nl / PI;
-    let r = ggxReflection(s.alpha, n, v, l);
+    let r = ggxReflection(s.alphas, s.frame, v, l);
     f += base * s.metallic * rtSchlick(s.baseColor, vec3f(1.0), r.vh) * r.dg * o.metalComp;
     f += dielectric * (1.0 - s.transmission) * rtSchlick(s.f0, vec3f(s.f90), r.vh) * r.dg * o.specComp;
     pdf += o.pGgx * r.pdf;
@@ -252,10 +258,9 @@ fn cosineDirection(frame: mat3x3f, u: vec2f) -> vec3f {
   return frame * vec3f(r * cos(phi), r * sin(phi), sqrt(max(0.0, 1.0 - u.x)));
 }
 
-fn ggxDirection(alpha: f32, n: vec3f, v: vec3f, u: vec2f) -> vec3f {
-  let frame = rtBasis(n);
-  let local = vec3f(dot(v, frame[0]), dot(v, frame[1]), dot(v, n));
-  return frame * reflect(-local, rtSampleGgxVisibleNormal(alpha, local, u));
+fn ggxDirection(alpha: vec2f, frame: mat3x3f, v: vec3f, u: vec2f) -> vec3f {
+  let local = transpose(frame) * v;
+  return frame * reflect(-local, rtSampleGgxVisibleNormalAnisotropic(alpha, local, u));
 }
 
 // u: lobe choice, two for the direction, one for reflect-or-refract.
@@ -266,12 +271,12 @@ fn sampleBsdf(s: Surface, o: Lobes, n: vec3f, v: vec3f, u: vec4f) -> BsdfSample 
   var valid = true;
   var pick = u.x;
   if (pick < o.pCoat) {
-    l = ggxDirection(rtGgxAlpha(s.clearcoatRoughness), s.nc, v, u.yz);
+    l = ggxDirection(vec2f(rtGgxAlpha(s.clearcoatRoughness)), rtBasis(s.nc), v, u.yz);
     valid = dot(s.nc, l) > 0.0 && dot(n, l) > 0.0;
   } else if (pick < o.pCoat + o.pCosine) {
     l = cosineDirection(rtBasis(n), u.yz);
   } else if (pick < o.pCoat + o.pCosine + o.pGgx) {
-    l = ggxDirection(s.alpha, n, v, u.yz);
+    l = ggxDirection(s.alphas, s.frame, v, u.yz);
     valid = dot(n, l) > 0.0;
   } else if (pick < o.pCoat + o.pCosine + o.pGgx + o.pDiffuseT) {
     l = cosineDirection(rtBasis(-n), u.yz);
@@ -280,9 +285,8 @@ fn sampleBsdf(s: Surface, o: Lobes, n: vec3f, v: vec3f, u: vec4f) -> BsdfSample 
       let dielectric = o.underCoat * o.underSheen * (1.0 - s.metallic);
       return BsdfSample(-v, s.baseColor * (dielectric * s.transmission / o.pGlass), 0.0, true);
     }
-    let frame = rtBasis(n);
-    let local = vec3f(dot(v, frame[0]), dot(v, frame[1]), dot(v, n));
-    let m = frame * rtSampleGgxVisibleNormal(s.alpha, local, u.yz);
+    let local = transpose(s.frame) * v;
+    let m = s.frame * rtSampleGgxVisibleNormal(s.alpha, local, u.yz);
     l = reflect(-v, m);
     valid = dot(n, l) > 0.0;
     if (u.w >= glassFresnel(s, dot(v, m))) {
@@ -409,6 +413,28 @@ fn surfaceAt(hit: RtHit, material: RtMaterial, payload: Payload, n: vec3f, v: ve
   s.metallic = clamp(material.metallic * mr.b, 0.0, 1.0);
   s.roughness = clamp(material.roughness * mr.g, 0.0, 1.0);
   s.alpha = rtGgxAlpha(s.roughness);
+  // KHR_materials_anisotropy: the lobe stretched along a direction in the tangent plane (the texture's
+  // RG, turned by the rotation), alpha along it mix(alpha, 1, strength^2).
+  s.frame = rtBasis(n);
+  s.alphas = vec2f(s.alpha);
+  s.lobeRoughness = s.roughness;
+  let aniso = rtMaterialTexture(id, RT_ANISOTROPY_TEXTURE, uv);
+  let strength = clamp(material.anisotropyStrength * aniso.b, 0.0, 1.0);
+  if (strength > 0.0 && hit.tangent.w != 0.0) {
+    let t = normalize(hit.tangent.xyz - n * dot(n, hit.tangent.xyz));
+    let b = cross(n, t) * hit.tangent.w;
+    var dir = select(vec2f(1.0, 0.0), aniso.rg * 2.0 - 1.0, rtMaterialHasTexture(id, RT_ANISOTROPY_TEXTURE));
+    let c = cos(material.anisotropyRotation);
+    let si = sin(material.anisotropyRotation);
+    dir = vec2f(c * dir.x - si * dir.y, si * dir.x + c * dir.y);
+    let ta = t * dir.x + b * dir.y;
+    if (dot(ta, ta) > 1e-8) {
+      let tn = normalize(ta);
+      s.frame = mat3x3f(tn, cross(n, tn), n);
+      s.alphas = vec2f(mix(s.alpha, 1.0, strength * strength), s.alpha);
+      s.lobeRoughness = sqrt(sqrt(0.5 * dot(s.alphas, s.alphas)));
+    }
+  }
   let ior = iorAt(material, payload.wavelength);
   let r0 = (ior - 1.0) / (ior + 1.0);
   s.f90 = clamp(material.specular * rtMaterialTexture(id, RT_SPECULAR_TEXTURE, uv).a, 0.0, 1.0);

@@ -32,7 +32,24 @@ fn rtGgxMaskingWeight(alpha: f32, nv: f32, nl: f32) -> f32 {
 // A microfacet normal from the GGX distribution of normals visible from v (Heitz 2018), in the local
 // frame where the normal is +z; u in [0, 1)^2.
 fn rtSampleGgxVisibleNormal(alpha: f32, v: vec3f, u: vec2f) -> vec3f {
-  let vh = normalize(vec3f(alpha * v.x, alpha * v.y, v.z));
+  return rtSampleGgxVisibleNormalAnisotropic(vec2f(alpha), v, u);
+}
+
+// Anisotropic GGX (KHR_materials_anisotropy) in a local frame (x tangent, y bitangent, z normal) with
+// alphas (along x, along y): the same functions as above when they are equal.
+fn rtGgxDAnisotropic(alpha: vec2f, h: vec3f) -> f32 {
+  let s = vec3f(h.x / alpha.x, h.y / alpha.y, h.z);
+  let d = dot(s, s);
+  return 1.0 / (RT_PI * alpha.x * alpha.y * d * d);
+}
+
+fn rtSmithLambdaAnisotropic(alpha: vec2f, w: vec3f) -> f32 {
+  let z2 = max(w.z * w.z, 1e-8);
+  return 0.5 * (sqrt(1.0 + (alpha.x * alpha.x * w.x * w.x + alpha.y * alpha.y * w.y * w.y) / z2) - 1.0);
+}
+
+fn rtSampleGgxVisibleNormalAnisotropic(alpha: vec2f, v: vec3f, u: vec2f) -> vec3f {
+  let vh = normalize(vec3f(alpha.x * v.x, alpha.y * v.y, v.z));
   let len2 = vh.x * vh.x + vh.y * vh.y;
   let t1 = select(vec3f(1.0, 0.0, 0.0), vec3f(-vh.y, vh.x, 0.0) / sqrt(len2), len2 > 0.0);
   let t2 = cross(vh, t1);
@@ -42,7 +59,7 @@ fn rtSampleGgxVisibleNormal(alpha: f32, v: vec3f, u: vec2f) -> vec3f {
   let s = 0.5 * (1.0 + vh.z);
   let p2 = (1.0 - s) * sqrt(max(0.0, 1.0 - p1 * p1)) + s * r * sin(phi);
   let nh = p1 * t1 + p2 * t2 + sqrt(max(0.0, 1.0 - p1 * p1 - p2 * p2)) * vh;
-  return normalize(vec3f(alpha * nh.x, alpha * nh.y, max(1e-6, nh.z)));
+  return normalize(vec3f(alpha.x * nh.x, alpha.y * nh.y, max(1e-6, nh.z)));
 }
 
 // Unpolarized Fresnel reflectance of a smooth interface: cosI on the incident side,

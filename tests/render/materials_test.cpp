@@ -123,6 +123,45 @@ TEST(Materials, DiffuseTransmissionKeepsTheEnergyItPassesOn) {
   EXPECT_NEAR(furnace(leaf, 64, 24).y, 1.0f, 0.015f);
 }
 
+// KHR_materials_anisotropy: the stretched lobe keeps (nearly: its compensation is looked up at the
+// lobes' mean roughness) the furnace's energy, and its direction matters: turned by 90 degrees on a
+// sphere lit from one side the highlight changes.
+TEST(Materials, AnisotropicMetalKeepsItsEnergyAndFollowsItsDirection) {
+  Material brushed = dielectric(0.3f);
+  brushed.metallic = 1.0f;
+  brushed.anisotropyStrength = 0.8f;
+  auto withTangents = [](Scene scene) {
+    Mesh& mesh = scene.meshes[0];
+    mesh.tangents.clear();
+    for (const Vec3& p : mesh.positions) {  // along the parallels
+      const Vec3 t = normalize(Vec3{-p.z, 0, p.x} + Vec3{1e-6f, 0, 0});
+      mesh.tangents.push_back({t.x, t.y, t.z, 1});
+    }
+    return scene;
+  };
+  const Scene furnaceScene = withTangents(sphereScene(brushed, uniformEnvironment(0.5f)));
+  EXPECT_NEAR(sphereMeans(renderPathTraced(furnaceScene, 48, 48, 64), furnaceScene.camera).inside.y * 2.0f, 1.0f, 0.03f);
+  Environment dark = uniformEnvironment(0.0f);
+  auto lit = [&](float rotation) {
+    Material m = brushed;
+    m.anisotropyRotation = rotation;
+    Scene scene = withTangents(sphereScene(m, dark));
+    PunctualLight light;
+    light.type = PunctualLight::Type::Point;
+    light.position = {2, 2, 3};
+    light.intensity = {20, 20, 20};
+    scene.lights = {light};
+    return renderPathTraced(scene, 32, 32, 16);
+  };
+  const Rendered along = lit(0.0f), across = lit(kPi / 2);
+  double difference = 0, total = 0;
+  for (size_t i = 0; i < along.rgba.size(); i += 4) {
+    difference += std::abs(along.rgba[i + 1] - across.rgba[i + 1]);
+    total += along.rgba[i + 1];
+  }
+  EXPECT_GT(difference, 0.2 * total) << "the highlight did not follow the anisotropy direction";
+}
+
 // A closed box mesh from `lo` to `hi` with outward faces.
 Mesh boxMesh(const std::string& name, Vec3 lo, Vec3 hi) {
   MeshBuilder b(name);
