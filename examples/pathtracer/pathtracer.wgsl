@@ -51,7 +51,8 @@ fn raygen() {
 //   metal  = GGX with Schlick's Fresnel from the base colour
 //   dielectric = (1 - transmission) (specular layer over mix(diffuse, diffuse transmission))
 //                + transmission glass (a rough interface: reflection and refraction, exact Fresnel)
-//   then sheen over the base, and clearcoat over that.
+//   then sheen over the base, and clearcoat over that. Anisotropy stretches the metal's and the
+//   specular layer's GGX; iridescence replaces their Fresnel by a thin film's (in part).
 // A layer scales what lies under it by one minus its own albedo seen from v (albedo scaling), and each
 // GGX lobe is compensated for multiple scattering (Turquin 2019: x 1 + F0 (1 - E) / E; the glass by
 // 1 / its albedo), with the albedos E tabulated (rtGgxAlbedo & co.): layers never add energy and a
@@ -78,6 +79,9 @@ struct Surface {
   clearcoat: f32,
   clearcoatRoughness: f32,
   nc: vec3f,                  // the clearcoat's normal, on the viewer's side
+  iridescence: f32,           // KHR_materials_iridescence: how much of the reflection a thin film makes
+  filmIor: f32,
+  filmThickness: f32,         // nm
 }
 
 // What v sees of each lobe, computed once per hit.
@@ -119,8 +123,14 @@ fn lobes(s: Surface, n: vec3f, v: vec3f) -> Lobes {
   let base = o.underCoat * o.underSheen;
   o.metalComp = compensation(s.baseColor, nv, s.lobeRoughness);
   o.specComp = compensation(s.f0, nv, s.lobeRoughness);
-  let metalAlbedo = rtGgxSchlickAlbedo(s.baseColor, vec3f(1.0), nv, s.lobeRoughness) * o.metalComp;
-  let specAlbedo = rtGgxSchlickAlbedo(s.f0, vec3f(s.f90), nv, s.lobeRoughness) * o.specComp;
+  var metalAlbedo = rtGgxSchlickAlbedo(s.baseColor, vec3f(1.0), nv, s.lobeRoughness) * o.metalComp;
+  var specAlbedo = rtGgxSchlickAlbedo(s.f0, vec3f(s.f90), nv, s.lobeRoughness) * o.specComp;
+  if (s.iridescence > 0.0) {
+    // The film's albedo estimated from its reflectance at n.v (no table spans its parameters).
+    let e = rtGgxAlbedo(nv, s.lobeRoughness);
+    metalAlbedo = mix(metalAlbedo, metalFresnel(s, nv) * e * o.metalComp, s.iridescence);
+    specAlbedo = mix(specAlbedo, dielectricFresnel(s, nv) * e * o.specComp, s.iridescence);
+  }
   o.diffuse = max(vec3f(1.0) - specAlbedo, vec3f(0.0));
   o.passThrough = !s.thin && abs(s.eta - 1.0) < 1e-4;
   o.glassNorm = 1.0 / max(select(rtGlassAlbedo(nv, s.roughness, s.eta), rtGgxAlbedo(nv, s.roughness), s.thin), 1e-3);
@@ -163,6 +173,24 @@ fn ggxReflection(alpha: vec2f, frame: mat3x3f, v: vec3f, l: vec3f) -> Reflection
   let lv = rtSmithLambdaAnisotropic(alpha, toLocal * v);
   let g2 = 1.0 / (1.0 + lv + rtSmithLambdaAnisotropic(alpha, toLocal * l));
   return Reflection(d * g2 / (4.0 * nv * nl), d / ((1.0 + lv) * 4.0 * nv), max(dot(v, h), 0.0));
+}
+
+// The reflection lobes' Fresnel: Schlick's from the metal's base colour or the dielectric's F0, under
+// the iridescent film where there is one.
+fn metalFresnel(s: Surface, cosVH: f32) -> vec3f {
+  let plain = rtSchlick(s.baseColor, vec3f(1.0), cosVH);
+  if (s.iridescence <= 0.0) {
+    return plain;
+  }
+  return mix(plain, rtIridescentFresnel(1.0, s.filmIor, cosVH, s.filmThickness, s.baseColor), s.iridescence);
+}
+
+fn dielectricFresnel(s: Surface, cosVH: f32) -> vec3f {
+  let plain = rtSchlick(s.f0, vec3f(s.f90), cosVH);
+  if (s.iridescence <= 0.0) {
+    return plain;
+  }
+  return mix(plain, rtIridescentFresnel(1.0, s.filmIor, cosVH, s.filmThickness, s.f0) * s.f90, s.iridescence);
 }
 
 fn glassFresnel(s: Surface, cosVH: f32) -> f32 {
@@ -230,8 +258,8 @@ fn evalBsdf(s: Surface, o: Lobes, n: vec3f, v: vec3f, l: vec3f) -> BsdfValue {
     f += dielectric * (1.0 - s.transmission) * (1.0 - s.diffuseTransmission) * o.diffuse * s.baseColor / PI;
     pdf += o.pCosine * nl / PI;
     let r = ggxReflection(s.alphas, s.frame, v, l);
-    f += base * s.metallic * rtSchlick(s.baseColor, vec3f(1.0), r.vh) * r.dg * o.metalComp;
-    f += dielectric * (1.0 - s.transmission) * rtSchlick(s.f0, vec3f(s.f90), r.vh) * r.dg * o.specComp;
+    f += base * s.metallic * metalFresnel(s, r.vh) * r.dg * o.metalComp;
+    f += dielectric * (1.0 - s.transmission) * dielectricFresnel(s, r.vh) * r.dg * o.specComp;
     pdf += o.pGgx * r.pdf;
   } else {
     f += dielectric * (1.0 - s.transmission) * s.diffuseTransmission * o.diffuse * s.diffuseTransmissionColor / PI;
@@ -461,6 +489,13 @@ fn surfaceAt(hit: RtHit, material: RtMaterial, payload: Payload, n: vec3f, v: ve
   s.sheenRoughness = clamp(material.sheenRoughness * rtMaterialTexture(id, RT_SHEEN_ROUGHNESS_TEXTURE, uv).a, 0.0, 1.0);
   s.clearcoat = select(0.0, clamp(material.clearcoat * rtMaterialTexture(id, RT_CLEARCOAT_TEXTURE, uv).r, 0.0, 1.0), outside);
   s.clearcoatRoughness = clamp(material.clearcoatRoughness * rtMaterialTexture(id, RT_CLEARCOAT_ROUGHNESS_TEXTURE, uv).g, 0.0, 1.0);
+  s.iridescence = clamp(material.iridescence * rtMaterialTexture(id, RT_IRIDESCENCE_TEXTURE, uv).r, 0.0, 1.0);
+  s.filmIor = material.iridescenceIor;
+  s.filmThickness = material.iridescenceThicknessMax;
+  if (rtMaterialHasTexture(id, RT_IRIDESCENCE_THICKNESS_TEXTURE)) {
+    s.filmThickness = mix(material.iridescenceThicknessMin, material.iridescenceThicknessMax,
+                          rtMaterialTexture(id, RT_IRIDESCENCE_THICKNESS_TEXTURE, uv).g);
+  }
   let coatNormal = rtMappedNormal(hit, RT_CLEARCOAT_NORMAL_TEXTURE, material.clearcoatNormalScale);
   s.nc = select(-coatNormal, coatNormal, dot(coatNormal, v) > 0.0);
   if (dot(s.nc, v) <= 1e-4) {

@@ -170,3 +170,61 @@ fn rtGlassAlbedo(mu: f32, roughness: f32, eta: f32) -> f32 {
   }
   return mix(planes[0], planes[1], f.z);
 }
+
+// ---- thin-film interference (KHR_materials_iridescence; Belcour and Barla 2017) ----
+
+// The spectral sensitivity of the film's phase term, for optical path difference `opd` (nm) with
+// phase shifts `shift`: the Fourier transform of the CIE XYZ matching functions (Gaussian fits) at
+// the phase frequency, in linear sRGB.
+fn rtFilmSensitivity(opd: f32, shift: vec3f) -> vec3f {
+  let phase = 2.0 * RT_PI * opd * 1e-9;
+  let amplitude = vec3f(5.4856e-13, 4.4201e-13, 5.2481e-13);
+  let centre = vec3f(1.6810e+06, 1.7953e+06, 2.2084e+06);
+  let spread = vec3f(4.3278e+09, 9.3046e+09, 6.6121e+09);
+  var xyz = amplitude * sqrt(2.0 * RT_PI * spread) * cos(centre * phase + shift) * exp(-phase * phase * spread);
+  xyz.x += 9.7470e-14 * sqrt(2.0 * RT_PI * 4.5282e+09) * cos(2.2399e+06 * phase + shift.x) * exp(-4.5282e+09 * phase * phase);
+  xyz /= 1.0685e-7;
+  return mat3x3f(vec3f(3.2404542, -0.9692660, 0.0556434), vec3f(-1.5371385, 1.8760108, -0.2040259),
+                 vec3f(-0.4985314, 0.0415560, 1.0572252)) * xyz;
+}
+
+fn rtIorToF0(transmitted: vec3f, incident: f32) -> vec3f {
+  let r = (transmitted - incident) / (transmitted + incident);
+  return r * r;
+}
+
+// The Fresnel reflectance of a base of normal-incidence reflectance `baseF0` under a film of index
+// `filmIor` and `thickness` nm, seen from a medium of index `outsideIor` at cosine `cosTheta`: the
+// Airy sum of the film's reflections, its spectral integration done analytically (Belcour and Barla's
+// Gaussian fit of the CIE observer), two orders of the series.
+fn rtIridescentFresnel(outsideIor: f32, filmIor: f32, cosTheta: f32, thickness: f32, baseF0: vec3f) -> vec3f {
+  // A vanishing film leaves the base as it is.
+  let n2 = mix(outsideIor, filmIor, smoothstep(0.0, 0.03, thickness));
+  let sin2 = (outsideIor / n2) * (outsideIor / n2) * (1.0 - cosTheta * cosTheta);
+  if (sin2 >= 1.0) {
+    return vec3f(1.0);  // total internal reflection at the film
+  }
+  let cos2 = sqrt(1.0 - sin2);
+  // The film's top is a real dielectric interface (exact Fresnel: none at all as n2 -> outsideIor);
+  // the base's reflectance is glTF's Schlick.
+  let r12 = rtDielectricFresnel(cosTheta, n2 / outsideIor);
+  let t121 = 1.0 - r12;
+  let phi12 = select(0.0, RT_PI, n2 < outsideIor);
+  let phi21 = RT_PI - phi12;
+  let sqrtF0 = sqrt(clamp(baseF0, vec3f(0.0), vec3f(0.9999)));
+  let baseIor = (1.0 + sqrtF0) / (1.0 - sqrtF0);
+  let r23 = rtSchlick(rtIorToF0(baseIor, n2), vec3f(1.0), cos2);
+  let phi23 = select(vec3f(0.0), vec3f(RT_PI), baseIor < vec3f(n2));
+  let opd = 2.0 * n2 * thickness * cos2;
+  let phi = vec3f(phi21) + phi23;
+  let r123 = min(r12 * r23, vec3f(0.9999));
+  let amplitude = sqrt(r123);
+  let rs = t121 * t121 * r23 / (vec3f(1.0) - r123);
+  var reflectance = r12 + rs;
+  var cm = rs - t121;
+  for (var m = 1; m <= 2; m++) {
+    cm *= amplitude;
+    reflectance += cm * 2.0 * rtFilmSensitivity(f32(m) * opd, f32(m) * phi);
+  }
+  return clamp(reflectance, vec3f(0.0), vec3f(1.0));
+}

@@ -162,6 +162,27 @@ TEST(Materials, AnisotropicMetalKeepsItsEnergyAndFollowsItsDirection) {
   EXPECT_GT(difference, 0.2 * total) << "the highlight did not follow the anisotropy direction";
 }
 
+// KHR_materials_iridescence: a thin film colours the reflection by interference. A black dielectric
+// shows only its reflection: without the film it is grey (Schlick's F is the same in every channel);
+// under a 400 nm film the channels part, and the film's hue moves with its thickness.
+TEST(Materials, IridescentFilmsColourTheReflection) {
+  auto reflection = [](float iridescence, float thickness) {
+    Material m = dielectric(0.2f);
+    m.baseColorFactor = {0, 0, 0, 1};
+    m.iridescence = iridescence;
+    m.iridescenceThicknessMax = thickness;
+    const Scene scene = sphereScene(m, uniformEnvironment(1.0f));
+    return sphereMeans(renderPathTraced(scene, 32, 32, 32), scene.camera).inside;
+  };
+  auto spread = [](Vec3 c) { return (std::max({c.x, c.y, c.z}) - std::min({c.x, c.y, c.z})) / std::max({c.x, c.y, c.z}); };
+  const Vec3 plain = reflection(0.0f, 400.0f), thin = reflection(1.0f, 400.0f), thicker = reflection(1.0f, 600.0f);
+  EXPECT_LT(spread(plain), 0.01f) << plain.x << " " << plain.y << " " << plain.z;
+  EXPECT_GT(spread(thin), 0.15f) << thin.x << " " << thin.y << " " << thin.z;
+  EXPECT_GT(std::abs(thin.x / thin.z - thicker.x / thicker.z), 0.1f) << "the hue does not move with the film's thickness";
+  const Vec3 vanishing = reflection(1.0f, 0.0f);
+  expectNear(vanishing, plain, 0.03f, "a film of thickness 0 is no film");
+}
+
 // A closed box mesh from `lo` to `hi` with outward faces.
 Mesh boxMesh(const std::string& name, Vec3 lo, Vec3 hi) {
   MeshBuilder b(name);
@@ -214,33 +235,58 @@ TEST(Materials, SlabAttenuatesByBeerLambertWithItsInternalReflections) {
 // degrees and, past the critical angle (41.8 degrees at index 1.5), is reflected entirely, out through
 // the other leg: the light below is seen at (1 - R)^2 of its radiance. At index 1.3 (critical angle
 // 50.3 degrees) most of it leaves through the hypotenuse instead.
+// The light below a right-angle prism, seen through it: entering a leg face at normal incidence, the
+// camera's rays meet the hypotenuse at 45 degrees (materials of index `ior`, dispersion as given).
+Vec3 seenThroughPrism(float ior, float dispersion) {
+  // The light: 4 m wide at y = -3 facing +y, under where the totally reflected rays leave (x = 1.2);
+  // those refracted out of the hypotenuse meet its plane past x = 5.
+  Scene scene = emitterBehind(0.0f, 1.0f, 2.0f);
+  scene.instances[0].objectToWorld = Mat3x4::translation({1.2f, -3, 0}) * Mat3x4::rotation({1, 0, 0}, -kPi / 2);
+  MeshBuilder prism("prism");
+  const Vec3 a0{0, 0, -2}, b0{2, 0, -2}, c0{0, 2, -2}, a1{0, 0, 2}, b1{2, 0, 2}, c1{0, 2, 2};
+  auto triangle = [&](Vec3 p, Vec3 q, Vec3 r) { prism.triangle(prism.vertex(p, {}), prism.vertex(q, {}), prism.vertex(r, {}), 0); };
+  triangle(a0, c0, b0);  // the ends
+  triangle(a1, b1, c1);
+  prism.quad(a0, b0, b1, a1, 0);  // leg y = 0 (faces -y)
+  prism.quad(a0, a1, c1, c0, 0);  // leg x = 0 (faces -x)
+  prism.quad(b0, c0, c1, b1, 0);  // hypotenuse
+  scene.meshes.push_back(prism.take());
+  Material glass = dielectric(0.0f);
+  glass.ior = ior;
+  glass.dispersion = dispersion;
+  glass.transmission = 1.0f;
+  glass.thickness = 1.0f;
+  scene.materials.push_back(glass);
+  scene.meshes[1].triangleMaterial.assign(scene.meshes[1].triangleCount(), 1);
+  scene.instances.push_back({1, Mat3x4::identity(), 0, 0xFF});
+  scene.camera = {{-6, 0.8f, 0}, {0, 0.8f, 0}, {0, 1, 0}, 3.0f};
+  return renderPathTraced(scene, 16, 16, 64, 16).mean();
+}
+
+// Past the critical angle (41.8 degrees at index 1.5) the hypotenuse reflects everything, out through
+// the other leg: the light is seen at (1 - R)^2 of its radiance. At index 1.3 (critical angle 50.3
+// degrees) most of it leaves through the hypotenuse instead.
 TEST(Materials, PrismReflectsTotallyPastTheCriticalAngle) {
-  auto seen = [](float ior) {
-    // The light: 4 m wide at y = -3 facing +y, under where the totally reflected rays leave (x = 1.2);
-    // those refracted out of the hypotenuse would meet its plane at x = 10.7 (index 1.3).
-    Scene scene = emitterBehind(0.0f, 1.0f, 2.0f);
-    scene.instances[0].objectToWorld = Mat3x4::translation({1.2f, -3, 0}) * Mat3x4::rotation({1, 0, 0}, -kPi / 2);
-    MeshBuilder prism("prism");
-    const Vec3 a0{0, 0, -2}, b0{2, 0, -2}, c0{0, 2, -2}, a1{0, 0, 2}, b1{2, 0, 2}, c1{0, 2, 2};
-    auto triangle = [&](Vec3 p, Vec3 q, Vec3 r) { prism.triangle(prism.vertex(p, {}), prism.vertex(q, {}), prism.vertex(r, {}), 0); };
-    triangle(a0, c0, b0);  // the ends
-    triangle(a1, b1, c1);
-    prism.quad(a0, b0, b1, a1, 0);  // leg y = 0 (faces -y)
-    prism.quad(a0, a1, c1, c0, 0);  // leg x = 0 (faces -x)
-    prism.quad(b0, c0, c1, b1, 0);  // hypotenuse
-    scene.meshes.push_back(prism.take());
-    Material glass = dielectric(0.0f);
-    glass.ior = ior;
-    glass.transmission = 1.0f;
-    glass.thickness = 1.0f;
-    scene.materials.push_back(glass);
-    scene.meshes[1].triangleMaterial.assign(scene.meshes[1].triangleCount(), 1);
-    scene.instances.push_back({1, Mat3x4::identity(), 0, 0xFF});
-    scene.camera = {{-6, 0.8f, 0}, {0, 0.8f, 0}, {0, 1, 0}, 3.0f};
-    return renderPathTraced(scene, 16, 16, 64, 16).mean().y;
-  };
-  EXPECT_NEAR(seen(1.5f), 0.96f * 0.96f, 0.01f);
-  EXPECT_LT(seen(1.3f), 0.5f);
+  EXPECT_NEAR(seenThroughPrism(1.5f, 0.0f).y, 0.96f * 0.96f, 0.01f);
+  EXPECT_LT(seenThroughPrism(1.3f, 0.0f).y, 0.5f);
+}
+
+// KHR_materials_dispersion splits white light: at index 1.42 (critical angle 44.8 degrees) the
+// hypotenuse reflects every wavelength, but with dispersion 2 (Abbe number 10) those past 616 nm
+// fall below index 1.4142, where 45 degrees no longer reflects totally: the light seen loses its red
+// and keeps its blue. Without dispersion it stays white. The spectral weights average to white, so a
+// dispersive glass sphere still vanishes in the furnace.
+TEST(Materials, DispersionSplitsWhiteLightIntoItsSpectrum) {
+  const Vec3 white = seenThroughPrism(1.42f, 0.0f), split = seenThroughPrism(1.42f, 2.0f);
+  EXPECT_NEAR(white.x / white.z, 1.0f, 0.02f) << white.x << " " << white.y << " " << white.z;
+  EXPECT_LT(split.x / split.z, 0.85f) << split.x << " " << split.y << " " << split.z;
+  EXPECT_GT(split.z, 0.8f * white.z) << "blue is reflected totally at every dispersion";
+  Material glass = dielectric(0.0f);
+  glass.transmission = 1.0f;
+  glass.thickness = 1.0f;
+  glass.dispersion = 1.0f;
+  const Vec3 seen = furnace(glass, 64, 24);
+  expectNear(seen, Vec3{1, 1, 1}, 0.02f, "dispersive glass in the furnace");
 }
 
 }  // namespace
