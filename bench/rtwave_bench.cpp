@@ -232,12 +232,12 @@ void megakernelComparison(Session& s) {
   s.results["megakernel"] = rows;
 }
 
-// 2b. Path tracing: the multi-bounce workload the wavefront is for. The two modes' frames alternate
-// (one wavefront frame, one megakernel frame, ...), so that the load of a shared machine drifting
-// during the run falls on both alike; the speed-up is the median of the per-pair ratios.
-void pathTracing(Session& s) {
+// 2b. Path tracing: the multi-bounce workload the wavefront is for, on `scene`. The two modes' frames
+// alternate (one wavefront frame, one megakernel frame, ...), so that the load of a shared machine
+// drifting during the run falls on both alike; the speed-up is the median of the per-pair ratios.
+void pathTracingAb(Session& s, const std::string& scene, const std::string& key) {
   const uint32_t w = 640, h = 360;
-  Prepared p = prepare(s.device, "atrium");
+  Prepared p = prepare(s.device, scene);
   const BuiltinProgram b = *findBuiltinProgram("pathtracer");
   struct Mode {
     std::unique_ptr<WavefrontProgram> program;
@@ -265,7 +265,7 @@ void pathTracing(Session& s) {
   const FrameStats& rays = modes[0].last.rays;
   const double wave = medianOf(modes[0].totals), mega = medianOf(modes[1].totals), speedup = medianOf(ratios);
   auto mrays = [&](double us) { return double(rays.traced) / std::max(1.0, us); };
-  s.md << "## Path tracing: atrium " << w << "x" << h << ", pathtracer program, depth 8\n\n"
+  s.md << "## Path tracing: " << scene << " " << w << "x" << h << ", pathtracer program, depth 8\n\n"
        << "Both modes trace the same rays (" << rays.traced << " per frame: " << rays.primary << " primary, " << rays.secondary
        << " bounce, " << rays.shadow << " shadow) and render the same image. Their frames alternate, one of each per pair.\n\n"
        << "| mode | ms per frame | Mrays/s | TRACE ms | SHADE ms |\n|---|---|---|---|---|\n"
@@ -275,10 +275,17 @@ void pathTracing(Session& s) {
        << "Wavefront speed-up: **" << fmt("%.2f", speedup) << "x** (median over the pairs of megakernel frame time / wavefront "
        << "frame time; " << fmt("%.2f", *std::min_element(ratios.begin(), ratios.end())) << ".."
        << fmt("%.2f", *std::max_element(ratios.begin(), ratios.end())) << "x; goal >= 1.25x).\n\n";
-  s.results["pathtracing"] = {{"traced_rays", rays.traced}, {"wavefront_ms", wave / 1e3}, {"megakernel_ms", mega / 1e3},
+  s.results[key] = {{"traced_rays", rays.traced}, {"wavefront_ms", wave / 1e3}, {"megakernel_ms", mega / 1e3},
                               {"wavefront_mrays", mrays(wave)}, {"megakernel_mrays", mrays(mega)},
                               {"trace_ms", medianOf(modes[0].traces) / 1e3}, {"shade_ms", medianOf(modes[0].shades) / 1e3},
                               {"speedup", speedup}};
+}
+
+// The atrium (mostly diffuse) and the materials scene (glass, clearcoat, sheen, iridescence,
+// anisotropy and metal: where SHADE's divergence costs a megakernel most).
+void pathTracing(Session& s) {
+  pathTracingAb(s, "atrium", "pathtracing");
+  pathTracingAb(s, "materials", "pathtracing_materials");
 }
 
 struct Curve {

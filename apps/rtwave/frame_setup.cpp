@@ -160,7 +160,7 @@ void applyLighting(const FrameOptions& o, Scene& scene) {
 }
 
 void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
-  cmd->add_option("scene", o.scene, "triangle, cubes:N (1..64), atrium, atrium:N (N copies, 1..64), or a .gltf/.glb/.obj file")
+  cmd->add_option("scene", o.scene, "triangle, cubes:N (1..64), atrium, atrium:N (N copies, 1..64), materials, or a .gltf/.glb/.obj file")
       ->required();
   std::string programs;
   for (const BuiltinProgram& p : builtinPrograms()) programs += (programs.empty() ? "" : ", ") + p.name;

@@ -39,7 +39,8 @@ Scene loadObj(const std::filesystem::path& file, LoadWarnings* warnings = nullpt
 Scene loadObjFromMemory(std::string_view obj, std::string_view mtl, const std::string& name,
                         LoadWarnings* warnings = nullptr);
 
-// Built-in scenes, deterministic: "triangle", "cubes:N" (N^3 cube instances, 1 <= N <= 64), "atrium".
+// Built-in scenes, deterministic: "triangle", "cubes:N" (N^3 cube instances, 1 <= N <= 64), "atrium",
+// "atrium:N" (N copies) and "materials" (a sphere per kind of material).
 [[nodiscard]] bool isProceduralScene(std::string_view name);
 Scene makeProceduralScene(std::string_view name);
 

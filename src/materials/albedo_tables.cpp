@@ -112,4 +112,37 @@ void computeTables(float* out, int n2d, int n3d) {
       }
 }
 
+float lookup2d(uint32_t table, float mu, float roughness) {
+  const std::span<const float> t = tables();
+  const float n = float(kSize2d - 1);
+  const float px = std::clamp(mu, 0.0f, 1.0f) * n, py = std::clamp(roughness, 0.0f, 1.0f) * n;
+  const uint32_t ix = std::min(uint32_t(px), kSize2d - 2), iy = std::min(uint32_t(py), kSize2d - 2);
+  const float fx = px - float(ix), fy = py - float(iy);
+  const uint32_t r0 = table + iy * kSize2d + ix, r1 = r0 + kSize2d;
+  const auto mix = [](float a, float b, float f) { return a + (b - a) * f; };
+  return mix(mix(t[r0], t[r0 + 1], fx), mix(t[r1], t[r1 + 1], fx), fy);
+}
+
+float lookupGlass(float mu, float roughness, float eta) {
+  const std::span<const float> t = tables();
+  const float ior = eta >= 1 ? eta : 1 / eta;
+  const uint32_t table = eta >= 1 ? kGlassEnter : kGlassExit;
+  const float n = float(kSize3d - 1);
+  const float p[3] = {std::clamp(mu, 0.0f, 1.0f) * n, std::clamp(roughness, 0.0f, 1.0f) * n,
+                      std::clamp(2 * (ior - 1) / (ior + 1), 0.0f, 1.0f) * n};
+  uint32_t i[3];
+  float f[3];
+  for (int k = 0; k < 3; ++k) {
+    i[k] = std::min(uint32_t(p[k]), kSize3d - 2);
+    f[k] = p[k] - float(i[k]);
+  }
+  const auto mix = [](float a, float b, float w) { return a + (b - a) * w; };
+  float planes[2];
+  for (uint32_t k = 0; k < 2; ++k) {
+    const uint32_t r0 = table + ((i[2] + k) * kSize3d + i[1]) * kSize3d + i[0], r1 = r0 + kSize3d;
+    planes[k] = mix(mix(t[r0], t[r0 + 1], f[0]), mix(t[r1], t[r1 + 1], f[0]), f[1]);
+  }
+  return mix(planes[0], planes[1], f[2]);
+}
+
 }  // namespace rtwave::albedo

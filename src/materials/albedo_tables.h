@@ -37,5 +37,9 @@ inline constexpr uint32_t kTableFloats = kGlassExit + kSize3d * kSize3d * kSize3
 void computeTables(float* out, int n2d, int n3d);
 // The tables as checked in.
 [[nodiscard]] std::span<const float> tables();
+// Their lookups as the shaders make them (rtAlbedo2d, rtGlassAlbedo): bilinear in (mu, roughness) in
+// the 2D table starting at `table`; trilinear for glass, in eta's table (enter or exit).
+[[nodiscard]] float lookup2d(uint32_t table, float mu, float roughness);
+[[nodiscard]] float lookupGlass(float mu, float roughness, float eta);
 
 }  // namespace rtwave::albedo

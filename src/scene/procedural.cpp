@@ -1,4 +1,4 @@
-// The built-in scenes: "triangle", "cubes:N" and "atrium". Deterministic: no clock, no global RNG.
+// The built-in scenes: "triangle", "cubes:N", "atrium" and "materials". Deterministic: no clock, no global RNG.
 #include <charconv>
 #include <cmath>
 
@@ -438,6 +438,103 @@ Scene atriumScene() {
 }
 
 
+// ---- materials ----
+
+// A sphere of radius 1 at the origin with outward normals, and tangents along its parallels (for
+// anisotropic materials).
+Mesh sphereMesh(const std::string& name, uint32_t material) {
+  MeshBuilder b(name);
+  const float pi = 3.14159265358979f;
+  b.surface(64, 32, [pi](float u, float v) {
+    const float theta = pi * (1 - v), phi = 2 * pi * u;
+    return Vec3{std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi)};
+  }, material);
+  Mesh mesh = b.take();
+  mesh.normals = mesh.positions;
+  for (const Vec3& p : mesh.positions) {
+    const float r = std::sqrt(p.x * p.x + p.z * p.z);
+    mesh.tangents.push_back(r > 1e-6f ? Vec4{-p.z / r, 0, p.x / r, 1} : Vec4{1, 0, 0, 1});
+  }
+  return mesh;
+}
+
+// A row of spheres, one per kind of material the path tracer has, on a grey floor before a backdrop:
+// glass (a tinted volume), car paint (clearcoat over a metallic flake base), cloth (sheen), an
+// iridescent coating, brushed (anisotropic) metal and rough gold. The README's gallery and the
+// heavy-material benchmark render it.
+Scene materialsScene() {
+  Scene scene;
+  scene.name = "materials";
+  Material floor;
+  floor.name = "floor";
+  floor.baseColorFactor = {0.45f, 0.45f, 0.45f, 1};
+  floor.specular = 1.0f;
+  floor.roughness = 0.6f;
+  Material glass;
+  glass.name = "glass";
+  glass.baseColorFactor = {1, 1, 1, 1};
+  glass.specular = 1.0f;
+  glass.roughness = 0.0f;
+  glass.transmission = 1.0f;
+  glass.thickness = 2.0f;
+  glass.attenuationColor = {0.55f, 0.8f, 0.95f};
+  glass.attenuationDistance = 2.0f;
+  Material paint;
+  paint.name = "car paint";
+  paint.baseColorFactor = {0.6f, 0.04f, 0.03f, 1};
+  paint.metallic = 0.4f;
+  paint.roughness = 0.45f;
+  paint.specular = 1.0f;
+  paint.clearcoat = 1.0f;
+  paint.clearcoatRoughness = 0.03f;
+  Material cloth;
+  cloth.name = "cloth";
+  cloth.baseColorFactor = {0.05f, 0.08f, 0.3f, 1};
+  cloth.roughness = 1.0f;
+  cloth.specular = 0.3f;
+  cloth.sheenColor = {0.9f, 0.75f, 0.95f};
+  cloth.sheenRoughness = 0.35f;
+  Material film;
+  film.name = "iridescent";
+  film.baseColorFactor = {0.55f, 0.55f, 0.6f, 1};
+  film.metallic = 1.0f;
+  film.roughness = 0.15f;
+  film.specular = 1.0f;
+  film.iridescence = 1.0f;
+  film.iridescenceIor = 1.3f;
+  film.iridescenceThicknessMax = 420.0f;
+  Material brushed;
+  brushed.name = "brushed steel";
+  brushed.baseColorFactor = {0.9f, 0.9f, 0.92f, 1};
+  brushed.metallic = 1.0f;
+  brushed.roughness = 0.3f;
+  brushed.specular = 1.0f;
+  brushed.anisotropyStrength = 0.8f;
+  Material gold;
+  gold.name = "gold";
+  gold.baseColorFactor = {1.0f, 0.72f, 0.3f, 1};
+  gold.metallic = 1.0f;
+  gold.roughness = 0.5f;
+  gold.specular = 1.0f;
+  scene.materials = {floor, glass, paint, cloth, film, brushed, gold};
+
+  MeshBuilder ground("floor");
+  ground.quad({-30, 0, 30}, {30, 0, 30}, {30, 0, -30}, {-30, 0, -30}, 0, {60, 60});
+  ground.quad({-30, 0, -6}, {30, 0, -6}, {30, 20, -6}, {-30, 20, -6}, 0, {60, 20});  // backdrop
+  scene.meshes.push_back(ground.take());
+  scene.instances.push_back({0, Mat3x4::identity(), 0, 0xFF});
+  for (uint32_t m = 1; m < scene.materials.size(); ++m) {
+    scene.meshes.push_back(sphereMesh(scene.materials[m].name, m));
+    const float x = (float(m) - 3.5f) * 2.3f;
+    scene.instances.push_back({m, Mat3x4::translation({x, 1, 0}), m, 0xFF});
+  }
+  scene.sun.direction = normalize(Vec3{-0.4f, 0.8f, 0.6f});
+  scene.sun.color = {2.6f, 2.5f, 2.3f};
+  scene.environment.color = {0.35f, 0.4f, 0.5f};
+  scene.camera = {{0, 2.6f, 8.0f}, {0, 0.9f, 0}, {0, 1, 0}, 42.0f};
+  return scene;
+}
+
 // N copies of the atrium side by side along x, sharing its meshes: N times the instances and triangles.
 Scene atriumCopies(int copies) {
   Scene one = atriumScene();
@@ -468,16 +565,18 @@ int parseCount(std::string_view name, std::string_view prefix, int max) {
 }  // namespace
 
 bool isProceduralScene(std::string_view name) {
-  return name == "triangle" || name == "atrium" || name.rfind("cubes:", 0) == 0 || name.rfind("atrium:", 0) == 0;
+  return name == "triangle" || name == "atrium" || name == "materials" || name.rfind("cubes:", 0) == 0 ||
+         name.rfind("atrium:", 0) == 0;
 }
 
 Scene makeProceduralScene(std::string_view name) {
   if (name == "triangle") return triangleScene();
   if (name == "atrium") return atriumScene();
+  if (name == "materials") return materialsScene();
   if (name.rfind("cubes:", 0) == 0) return cubesScene(parseCount(name, "cubes:", 64));
   if (name.rfind("atrium:", 0) == 0) return atriumCopies(parseCount(name, "atrium:", 64));
   throw SceneError("unknown scene \"" + std::string(name) +
-                   "\": built-in scenes are triangle, cubes:N (1 <= N <= 64), atrium and atrium:N (N copies); or give a .gltf, .glb "
+                   "\": built-in scenes are triangle, cubes:N (1 <= N <= 64), atrium, atrium:N (N copies) and materials; or give a .gltf, .glb "
                    "or .obj file");
 }
 

@@ -45,6 +45,23 @@ TEST(AlbedoTables, QuadratureHasConverged) {
     }
 }
 
+// Between the nodes the lookups stay close to the albedos themselves (what the furnace tests' 1%
+// rests on), away from grazing incidence, where the albedos change fastest.
+TEST(AlbedoTables, InterpolationStaysCloseToTheQuadrature) {
+  double worstGgx = 0, worstSheen = 0, worstGlass = 0;
+  for (float mu = 0.2f; mu <= 1.0f; mu += 0.0937f)
+    for (float roughness = 0.0f; roughness <= 1.0f; roughness += 0.0713f) {
+      worstGgx = std::max(worstGgx, std::abs(lookup2d(kGgx, mu, roughness) - ggxAlbedo(mu, roughness, 128)));
+      worstSheen = std::max(worstSheen, std::abs(lookup2d(kSheen, mu, roughness) - sheenAlbedo(mu, roughness, 128)));
+      for (float eta : {1.33f, 1.5f, 1 / 1.5f})
+        worstGlass = std::max(worstGlass, std::abs(lookupGlass(mu, roughness, eta) - glassAlbedo(mu, roughness, eta, 96)));
+    }
+  EXPECT_LT(worstGgx, 0.005);
+  EXPECT_LT(worstSheen, 0.01);
+  EXPECT_LT(worstGlass, 0.02);
+  std::printf("worst interpolation error for mu >= 0.2: GGX %.4f, sheen %.4f, glass %.4f\n", worstGgx, worstSheen, worstGlass);
+}
+
 // White GGX reflection against an independent quadrature over the hemisphere of l (not of the
 // visible normals the tables integrate over).
 TEST(AlbedoTables, GgxAlbedoMatchesAHemisphereQuadrature) {
