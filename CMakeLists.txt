@@ -47,6 +47,7 @@ endif()
 # and fuzzer builds instrument them too.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+pkg_check_modules(WEBP REQUIRED IMPORTED_TARGET libwebp)  # EXT_texture_webp
 find_package(nlohmann_json REQUIRED)  # tinygltf's JSON parser, also used to check a file before it
 find_package(OpenEXR 3 REQUIRED)      # .exr output
 find_package(draco REQUIRED)          # KHR_draco_mesh_compression
@@ -58,7 +59,8 @@ add_library(rtwave_core STATIC ${RTWAVE_CORE_PORTABLE_SOURCES} ${RTWAVE_CORE_NAT
 # reach through rtwave_internal.
 target_include_directories(rtwave_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
                                        PRIVATE src)
-target_link_libraries(rtwave_core PRIVATE $<BUILD_INTERFACE:PkgConfig::STB> nlohmann_json::nlohmann_json OpenEXR::OpenEXR
+target_link_libraries(rtwave_core PRIVATE $<BUILD_INTERFACE:PkgConfig::STB> $<BUILD_INTERFACE:PkgConfig::WEBP> $<INSTALL_INTERFACE:webp>
+                                          nlohmann_json::nlohmann_json OpenEXR::OpenEXR
                                           draco::draco meshoptimizer::meshoptimizer $<BUILD_INTERFACE:rtwave_warnings>)
 add_library(rtwave_internal INTERFACE)
 target_include_directories(rtwave_internal INTERFACE src)

@@ -29,6 +29,7 @@ set(RTWAVE_CORE_PORTABLE_SOURCES
 )
 set(RTWAVE_CORE_NATIVE_SOURCES
   src/image/image_io.cpp
+  src/image/webp_decode.cpp
   src/scene/draco_decode.cpp
   src/scene/meshopt_decode.cpp
   src/scene/obj_loader.cpp

@@ -56,7 +56,7 @@ add_executable(rtwave_scene_tests
 target_include_directories(rtwave_scene_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(rtwave_scene_tests PRIVATE RTWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(rtwave_scene_tests PRIVATE rtwave rtwave_internal GTest::gtest GTest::gtest_main meshoptimizer::meshoptimizer
-                      draco::draco PkgConfig::STB rtwave_warnings)
+                      draco::draco PkgConfig::STB PkgConfig::WEBP rtwave_warnings)
 gtest_discover_tests(rtwave_scene_tests DISCOVERY_TIMEOUT 60)
 
 # The wavefront pipeline and its GPU structures, against the CPU reference (lavapipe).

@@ -1,4 +1,5 @@
 #include "image/image_decode.h"
+#include "image/webp_decode.h"
 
 #include <stb_image.h>
 
@@ -194,8 +195,18 @@ struct TextureSize {
 };
 TextureSize textureSize(std::span<const uint8_t> bytes, const std::string& context) {
   if (const char* format = refusedFormat(bytes))
-    throw ImageDecodeError(context, std::string("a ") + format + " image; rtwave reads textures in PNG, JPEG, BMP, TGA or GIF");
+    throw ImageDecodeError(context, std::string("a ") + format + " image; rtwave reads textures in PNG, JPEG, BMP, TGA, GIF or WebP");
   TextureSize size;
+  if (isWebp(bytes)) {
+    if (!webpSize(bytes, size.width, size.height, context)) throw ImageDecodeError(context, "not a valid WebP image (its header)");
+    const uint64_t decoded = uint64_t(size.width) * uint64_t(size.height) * 4;
+    if (decoded > kMaxDecodedImageBytes)
+      throw ImageDecodeError(context, "the image is " + std::to_string(size.width) + "x" + std::to_string(size.height) + ", " +
+                                          sizeText(decoded) + " decoded, over rtwave's limit of " + sizeText(kMaxDecodedImageBytes) +
+                                          " per image");
+    size.decodedBytes = decoded;
+    return size;
+  }
   checkDeclaredSize(bytes, 4, kMaxDecodedImageBytes, size.width, size.height, context);
   const uint64_t pixels = uint64_t(size.width) * uint64_t(size.height), perByte = maxPixelsPerByte(bytes);
   if (perByte != UINT64_MAX && pixels > uint64_t(bytes.size()) * perByte)
@@ -221,8 +232,18 @@ DecodedImage decodeImage(std::span<const uint8_t> bytes, ImageBudget& budget, co
   DecodedImage image;
   image.width = uint32_t(width);
   image.height = uint32_t(height);
+  if (isWebp(bytes)) {
+    // libwebp refuses a truncated stream itself: no padding to compare.
+    image.rgba = decodeWebp(bytes, width, height);
+    if (image.rgba.empty()) throw ImageDecodeError(context, "the WebP image could not be decoded (damaged or truncated)");
+    return image;
+  }
   image.rgba = decodeRefusingTruncation(bytes, decode, context);
   return image;
+}
+
+bool isWebp(std::span<const uint8_t> bytes) {
+  return bytes.size() >= 12 && std::memcmp(bytes.data(), "RIFF", 4) == 0 && std::memcmp(bytes.data() + 8, "WEBP", 4) == 0;
 }
 
 bool looksLikeHdr(std::span<const uint8_t> bytes) {

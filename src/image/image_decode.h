@@ -52,8 +52,8 @@ struct DecodedHdrImage {
   std::vector<float> rgb;  // width * height * 3, linear, rows top to bottom
 };
 
-// Decodes a PNG, JPEG, BMP, TGA or GIF (first frame) image to RGBA8; PSD, PIC, PNM and HDR are
-// refused. Throws ImageDecodeError with stb's own reason, the image's size when it is over
+// Decodes a PNG, JPEG, BMP, TGA, GIF (first frame) or WebP (EXT_texture_webp; the native build) image
+// to RGBA8; PSD, PIC, PNM and HDR are refused. Throws ImageDecodeError with stb's own reason, the image's size when it is over
 // kMaxDecodedImageBytes or `budget`, or "truncated" when its bytes end before its pixels do.
 // `context` starts every message ("scene.gltf: image 3 (\"wood.png\")").
 DecodedImage decodeImage(std::span<const uint8_t> bytes, ImageBudget& budget, const std::string& context);
@@ -69,6 +69,9 @@ DecodedHdrImage decodeHdrImage(std::span<const uint8_t> bytes, const std::string
 // An equirectangular environment from a Radiance HDR file's bytes: decodeHdrImage's checks, and
 // texels that are finite and not negative. Messages start "<context>: ".
 EnvironmentMap decodeEnvironmentMap(std::span<const uint8_t> bytes, const std::string& context);
+
+// Whether `bytes` start like a WebP file (RIFF....WEBP).
+bool isWebp(std::span<const uint8_t> bytes);
 
 // Whether `bytes` start like a Radiance HDR file.
 bool looksLikeHdr(std::span<const uint8_t> bytes);

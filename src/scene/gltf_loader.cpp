@@ -149,7 +149,7 @@ class GltfReader {
     std::set<std::pair<int, bool>> seen;  // (image, sRGB): the decodes textureFor will make
     auto charge = [&](int textureIndex, bool srgb) {
       if (textureIndex < 0 || size_t(textureIndex) >= model_.textures.size()) return;  // textureFor names it
-      const int source = model_.textures[size_t(textureIndex)].source;
+      const int source = textureSource(int(textureIndex));
       if (source < 0 || size_t(source) >= model_.images.size() || !seen.insert({source, srgb}).second) return;
       const tinygltf::Image& image = model_.images[size_t(source)];
       const std::string what = imageName(image, source);
@@ -207,13 +207,29 @@ class GltfReader {
     return image.image;
   }
 
+  // The image a texture shows: its EXT_texture_webp source where it has one (the native build decodes
+  // WebP), else its core source (a KHR_texture_basisu texture's fallback, when it has one).
+  int textureSource(int textureIndex) const {
+    const tinygltf::Texture& texture = model_.textures[size_t(textureIndex)];
+    if (const auto it = texture.extensions.find("EXT_texture_webp"); it != texture.extensions.end() && it->second.Has("source")) {
+      const tinygltf::Value& source = it->second.Get("source");
+      const double d = source.IsNumber() ? source.GetNumberAsDouble() : -1;
+      if (d >= 0 && d < double(model_.images.size()) && d == std::floor(d)) return int(d);
+    }
+    return texture.source;
+  }
+
   // `srgb`: colour data (base colour, emission); false for data (metallic-roughness).
   int32_t textureFor(int textureIndex, const std::string& materialName, bool srgb) {
     if (size_t(textureIndex) >= model_.textures.size())
       fail("material \"" + materialName + "\" uses texture " + std::to_string(textureIndex) + ", which does not exist");
-    const int source = model_.textures[textureIndex].source;
+    const int source = textureSource(textureIndex);
     if (source < 0 || size_t(source) >= model_.images.size())
-      fail("texture " + std::to_string(textureIndex) + " has no valid image source");
+      fail("texture " + std::to_string(textureIndex) + " has no valid image source" +
+           (model_.textures[size_t(textureIndex)].extensions.count("KHR_texture_basisu")
+                ? std::string(": it has only a KHR_texture_basisu (KTX2) image, which rtwave does not decode (Debian has no "
+                              "KTX2/Basis Universal decoder); re-export it with PNG, JPEG or WebP textures")
+                : std::string()));
     if (auto it = imageToTexture_.find({source, srgb}); it != imageToTexture_.end()) return it->second;
     const tinygltf::Image& image = model_.images[source];
     const std::string what = imageName(image, source);
@@ -881,7 +897,7 @@ void rejectGltf1(const nlohmann::json& doc, std::span<const uint8_t> bytes, bool
 void rejectRequiredExtensions(const nlohmann::json& doc, const std::string& name) {
   static const std::set<std::string> kSupported = {"KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_meshopt_compression",
                                                    "KHR_texture_transform", "KHR_lights_punctual", "KHR_mesh_quantization",
-                                                   "KHR_materials_variants"};
+                                                   "KHR_materials_variants", "EXT_texture_webp"};
   if (!doc.is_object() || !doc.contains("extensionsRequired") || !doc["extensionsRequired"].is_array()) return;
   std::string missing;
   size_t count = 0;
@@ -1006,6 +1022,25 @@ float viewDepth(const Scene& scene) {
 
 }  // namespace
 
+// tinygltf takes data URIs of the image types it knew (PNG, JPEG, BMP, GIF) only: an embedded WebP
+// (EXT_texture_webp) or KTX2 image is relabelled as plain bytes, which the decoder tells apart by
+// their contents. Returns whether anything changed.
+bool relabelImageDataUris(nlohmann::json& doc) {
+  if (!doc.is_object() || !doc.contains("images") || !doc["images"].is_array()) return false;
+  bool changed = false;
+  for (nlohmann::json& image : doc["images"]) {
+    if (!image.is_object() || !image.contains("uri") || !image["uri"].is_string()) continue;
+    const std::string uri = image["uri"].get<std::string>();
+    for (const char* type : {"data:image/webp;base64,", "data:image/ktx2;base64,"})
+      if (uri.rfind(type, 0) == 0) {
+        image["uri"] = "data:application/octet-stream;base64," + uri.substr(std::strlen(type));
+        changed = true;
+        break;
+      }
+  }
+  return changed;
+}
+
 Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const std::string& baseDir,
                 ExternalFileReader readFile, LoadWarnings* warnings) {
   if (bytes.size() > UINT_MAX) throw SceneError(name + ": larger than 4 GiB, the most tinygltf reads");
@@ -1016,7 +1051,8 @@ Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const s
   rejectGltf1(doc, bytes, binary, name);
   rejectRequiredExtensions(doc, name);
   std::vector<uint8_t> rewritten;  // the file as tinygltf can read it, when it is compressed
-  if (prepareCompressedJson(doc)) {
+  const bool compressed = prepareCompressedJson(doc);
+  if (relabelImageDataUris(doc) || compressed) {
     rewritten = withJson(bytes, binary, doc.dump());
     bytes = rewritten;
   }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <stb_image_write.h>
+#include <webp/encode.h>
 
 #include <string>
 #include <vector>
@@ -162,6 +163,62 @@ TEST(GltfMaterials, RequiredMaterialExtensionsRtwaveReadsLoad) {
                                     R"("extensionsUsed":["KHR_materials_transmission","KHR_materials_volume"],
                                        "extensionsRequired":["KHR_materials_transmission","KHR_materials_volume"],)"));
   EXPECT_FLOAT_EQ(s.materials[0].transmission, 1.0f);
+}
+
+// A 4x2 lossless WebP of known texels.
+std::vector<uint8_t> webpBytes() {
+  uint8_t rgba[4 * 2 * 4];
+  for (int i = 0; i < 8; ++i) {
+    rgba[i * 4] = uint8_t(30 * i);
+    rgba[i * 4 + 1] = uint8_t(255 - 30 * i);
+    rgba[i * 4 + 2] = 7;
+    rgba[i * 4 + 3] = 255;
+  }
+  uint8_t* out = nullptr;
+  const size_t size = WebPEncodeLosslessRGBA(rgba, 4, 2, 16, &out);
+  std::vector<uint8_t> bytes(out, out + size);
+  WebPFree(out);
+  return bytes;
+}
+
+TEST(GltfMaterials, WebpTexturesAreDecoded) {
+  const std::vector<uint8_t> webp = webpBytes();
+  // Image 0: the WebP, image 1: the PNG fallback; the texture's EXT_texture_webp source is 0.
+  std::string gltf = fileWith(R"({"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}})", 0,
+                              R"("extensionsUsed":["EXT_texture_webp"],"extensionsRequired":["EXT_texture_webp"],)");
+  auto replace = [&](const std::string& from, const std::string& to) { gltf.replace(gltf.find(from), from.size(), to); };
+  replace(R"("textures":[{"source":0}])", R"("textures":[{"source":1,"extensions":{"EXT_texture_webp":{"source":0}}}])");
+  replace(R"("images":[{"uri":")", R"("images":[{"uri":"data:image/webp;base64,)" + test::base64(webp) + R"("},{"uri":")");
+  const Scene s = loadText(gltf);
+  ASSERT_EQ(s.textures.size(), 1u);
+  const Texture::Level& level = s.textures[0].mips[0];
+  ASSERT_EQ(level.width, 4u);
+  ASSERT_EQ(level.height, 2u);
+  EXPECT_EQ(level.rgba[5 * 4], 150);
+  EXPECT_EQ(level.rgba[5 * 4 + 1], 105);
+  // Truncated, it is refused by name.
+  std::vector<uint8_t> cut(webp.begin(), webp.begin() + long(webp.size() / 2));
+  std::string truncated = fileWith(R"({"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}})");
+  truncated.replace(truncated.find(R"("images":[{"uri":")"), std::string(R"("images":[{"uri":")").size(),
+                    R"("images":[{"uri":"data:image/webp;base64,)" + test::base64(cut) + R"("},{"uri":")");
+  try {
+    (void)loadText(truncated);
+    ADD_FAILURE() << "a truncated WebP loaded";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("WebP"), std::string::npos) << e.what();
+  }
+}
+
+TEST(GltfMaterials, Ktx2OnlyTexturesAreRefusedByName) {
+  std::string gltf = fileWith(R"({"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}})");
+  const std::string from = R"("textures":[{"source":0}])";
+  gltf.replace(gltf.find(from), from.size(), R"("textures":[{"extensions":{"KHR_texture_basisu":{"source":0}}}])");
+  try {
+    (void)loadText(gltf);
+    ADD_FAILURE() << "a KTX2-only texture loaded";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("KHR_texture_basisu"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

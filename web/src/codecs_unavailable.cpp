@@ -1,5 +1,8 @@
-// The browser build has no Draco or meshoptimizer decoder (Debian ships them only as native
-// libraries): a compressed glTF is refused with the reason, where the native build decodes it.
+// The browser build has no Draco, meshoptimizer or WebP decoder (Debian ships them only as native
+// libraries): a compressed glTF or a WebP texture is refused with the reason, where the native build
+// decodes it.
+#include "image/image_decode.h"
+#include "image/webp_decode.h"
 #include "scene/gltf_compression.h"
 
 #include <tiny_gltf.h>
@@ -16,6 +19,14 @@ void decodeMeshoptBufferViews(tinygltf::Model& model, uint64_t) {
     if (meshoptExtension(model.bufferViews[v].extensions) != nullptr)
       throw DecodeError("buffer view " + std::to_string(v) +
                         " uses EXT_meshopt_compression, which the browser build does not decode (the native rtwave does)");
+}
+
+bool webpSize(std::span<const uint8_t>, int&, int&, const std::string& context) {
+  throw ImageDecodeError(context, "a WebP image (EXT_texture_webp), which the browser build does not decode (the native rtwave does)");
+}
+
+std::vector<uint8_t> decodeWebp(std::span<const uint8_t>, int, int) {
+  return {};
 }
 
 }  // namespace rtwave
