@@ -199,7 +199,8 @@ TEST_F(Cli, ProgressRedrawsAtMostTenTimesASecond) {
 // Long work says what it is doing within a second (loading, compiling, which stage of which sample),
 // and short work says nothing.
 TEST_F(Cli, LongRendersShowProgressWithinASecondAndShortOnesStayQuiet) {
-  const Result slow = run("render atrium --size 320x180 --spp 2 -o " + path("a.png"));
+  // Big enough that the first frame's passes outlast the quiet second on any host this runs on.
+  const Result slow = run("render atrium --size 640x360 --spp 2 -o " + path("a.png"));
   ASSERT_EQ(slow.exitCode, 0) << slow.output;
   EXPECT_NE(slow.output.find("[1 s] "), std::string::npos) << slow.output;
   EXPECT_NE(slow.output.find(" samples"), std::string::npos) << slow.output;
