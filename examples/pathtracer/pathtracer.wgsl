@@ -114,11 +114,19 @@ fn compensation(f0: vec3f, mu: f32, roughness: f32) -> vec3f {
 fn lobes(s: Surface, n: vec3f, v: vec3f) -> Lobes {
   var o: Lobes;
   let nv = max(dot(n, v), 1e-4);
-  let nvc = max(dot(s.nc, v), 1e-4);
-  o.coatComp = compensation(vec3f(0.04), nvc, s.clearcoatRoughness).x;
-  let coatAlbedo = s.clearcoat * rtGgxSchlickAlbedo(vec3f(0.04), vec3f(1.0), nvc, s.clearcoatRoughness).x * o.coatComp;
+  // The layers a material lacks cost no table lookups.
+  var coatAlbedo = 0.0;
+  o.coatComp = 1.0;
+  if (s.clearcoat > 0.0) {
+    let nvc = max(dot(s.nc, v), 1e-4);
+    o.coatComp = compensation(vec3f(0.04), nvc, s.clearcoatRoughness).x;
+    coatAlbedo = s.clearcoat * rtGgxSchlickAlbedo(vec3f(0.04), vec3f(1.0), nvc, s.clearcoatRoughness).x * o.coatComp;
+  }
   o.underCoat = max(1.0 - coatAlbedo, 0.0);
-  let sheenAlbedo = s.sheenColor * rtSheenAlbedo(nv, s.sheenRoughness);
+  var sheenAlbedo = vec3f(0.0);
+  if (maxOf(s.sheenColor) > 0.0) {
+    sheenAlbedo = s.sheenColor * rtSheenAlbedo(nv, s.sheenRoughness);
+  }
   o.underSheen = max(1.0 - maxOf(sheenAlbedo), 0.0);
   let base = o.underCoat * o.underSheen;
   o.metalComp = compensation(s.baseColor, nv, s.lobeRoughness);
@@ -133,7 +141,10 @@ fn lobes(s: Surface, n: vec3f, v: vec3f) -> Lobes {
   }
   o.diffuse = max(vec3f(1.0) - specAlbedo, vec3f(0.0));
   o.passThrough = !s.thin && abs(s.eta - 1.0) < 1e-4;
-  o.glassNorm = 1.0 / max(select(rtGlassAlbedo(nv, s.roughness, s.eta), rtGgxAlbedo(nv, s.roughness), s.thin), 1e-3);
+  o.glassNorm = 1.0;
+  if (s.transmission > 0.0) {
+    o.glassNorm = 1.0 / max(select(rtGlassAlbedo(nv, s.roughness, s.eta), rtGgxAlbedo(nv, s.roughness), s.thin), 1e-3);
+  }
   let opaque = base * (1.0 - s.metallic) * (1.0 - s.transmission);
   let weights = array<f32, 5>(
       coatAlbedo,
@@ -249,12 +260,16 @@ fn evalBsdf(s: Surface, o: Lobes, n: vec3f, v: vec3f, l: vec3f) -> BsdfValue {
   let base = o.underCoat * o.underSheen;
   let dielectric = base * (1.0 - s.metallic);
   if (nl > 0.0) {
-    let coat = ggxReflection(vec2f(rtGgxAlpha(s.clearcoatRoughness)), rtBasis(s.nc), v, l);
-    f += vec3f(s.clearcoat * rtSchlick(vec3f(0.04), vec3f(1.0), coat.vh).x * coat.dg * o.coatComp);
-    pdf += o.pCoat * coat.pdf;
-    let h = normalize(v + l);
-    let sheenAlpha = rtSheenAlpha(s.sheenRoughness);
-    f += o.underCoat * s.sheenColor * rtSheenD(sheenAlpha, max(dot(n, h), 0.0)) * rtSheenVisibility(sheenAlpha, nv, nl);
+    if (s.clearcoat > 0.0) {
+      let coat = ggxReflection(vec2f(rtGgxAlpha(s.clearcoatRoughness)), rtBasis(s.nc), v, l);
+      f += vec3f(s.clearcoat * rtSchlick(vec3f(0.04), vec3f(1.0), coat.vh).x * coat.dg * o.coatComp);
+      pdf += o.pCoat * coat.pdf;
+    }
+    if (maxOf(s.sheenColor) > 0.0) {
+      let h = normalize(v + l);
+      let sheenAlpha = rtSheenAlpha(s.sheenRoughness);
+      f += o.underCoat * s.sheenColor * rtSheenD(sheenAlpha, max(dot(n, h), 0.0)) * rtSheenVisibility(sheenAlpha, nv, nl);
+    }
     f += dielectric * (1.0 - s.transmission) * (1.0 - s.diffuseTransmission) * o.diffuse * s.baseColor / PI;
     pdf += o.pCosine * nl / PI;
     let r = ggxReflection(s.alphas, s.frame, v, l);

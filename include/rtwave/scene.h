@@ -32,6 +32,7 @@ struct Mesh {
   // other than the file's default (Scene::selectVariant).
   struct VariantMaterials {
     uint32_t firstTriangle = 0, triangleCount = 0;
+    uint32_t defaultMaterial = 0;  // the file's, without a variant
     std::vector<std::pair<uint32_t, uint32_t>> variantMaterial;  // (index into Scene::variants, material)
   };
   std::vector<VariantMaterials> variantMaterials;
@@ -225,7 +226,8 @@ struct Scene {
   std::vector<std::string> variants;  // KHR_materials_variants names, in the file's order
 
   // Gives the triangles the materials of variant `name` (KHR_materials_variants); those the variant
-  // does not map keep theirs. Throws rtwave::Error naming the variants there are.
+  // does not map get the file's default, as does every triangle for "". Throws rtwave::Error naming
+  // the variants there are.
   void selectVariant(const std::string& name);
 
   // Triangles in the meshes (each mesh once).

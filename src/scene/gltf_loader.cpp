@@ -496,7 +496,7 @@ class GltfReader {
         fail(where + " uses material " + std::to_string(prim.material) + ", which does not exist");
       if (mode != TINYGLTF_MODE_TRIANGLES) indices = triangulate(mode, indices);
       for (uint32_t i : indices) out.indices.push_back(base + i);
-      Mesh::VariantMaterials variants{uint32_t(out.triangleMaterial.size()), uint32_t(indices.size() / 3),
+      Mesh::VariantMaterials variants{uint32_t(out.triangleMaterial.size()), uint32_t(indices.size() / 3), material,
                                       gltfPrimitiveVariants(model_, prim, where)};
       if (!variants.variantMaterial.empty()) out.variantMaterials.push_back(std::move(variants));
       out.triangleMaterial.insert(out.triangleMaterial.end(), indices.size() / 3, material);

@@ -36,18 +36,20 @@ Material Material::gltfDefault() {
 
 void Scene::selectVariant(const std::string& name) {
   const auto it = std::find(variants.begin(), variants.end(), name);
-  if (it == variants.end()) {
+  if (it == variants.end() && !name.empty()) {
     std::string known;
     for (const std::string& v : variants) known += (known.empty() ? "" : ", ") + ("\"" + v + "\"");
     throw Error("no material variant \"" + name + "\" in " + (this->name.empty() ? "the scene" : "\"" + this->name + "\"") +
                 (known.empty() ? ": it has none" : "; it has " + known));
   }
-  const uint32_t variant = uint32_t(it - variants.begin());
+  const uint32_t variant = uint32_t(it - variants.begin());  // variants.size() for ""
   for (Mesh& mesh : meshes)
-    for (const Mesh::VariantMaterials& run : mesh.variantMaterials)
-      for (const auto& [v, material] : run.variantMaterial)
-        if (v == variant)
-          std::fill_n(mesh.triangleMaterial.begin() + run.firstTriangle, run.triangleCount, material);
+    for (const Mesh::VariantMaterials& run : mesh.variantMaterials) {
+      uint32_t material = run.defaultMaterial;
+      for (const auto& [v, m] : run.variantMaterial)
+        if (v == variant) material = m;
+      std::fill_n(mesh.triangleMaterial.begin() + run.firstTriangle, run.triangleCount, material);
+    }
 }
 
 Vec3 Environment::mean() const {

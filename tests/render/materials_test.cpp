@@ -235,6 +235,44 @@ TEST(Materials, SlabAttenuatesByBeerLambertWithItsInternalReflections) {
 // degrees and, past the critical angle (41.8 degrees at index 1.5), is reflected entirely, out through
 // the other leg: the light below is seen at (1 - R)^2 of its radiance. At index 1.3 (critical angle
 // 50.3 degrees) most of it leaves through the hypotenuse instead.
+// A slab of thickness d turned by theta displaces a ray sideways by d sin(theta - theta_t) / cos
+// theta_t (Snell: sin theta = n sin theta_t) without turning it: through a 45-degree slab of index 1.5
+// and 0.2 m, the edge of a light 10 m away appears 6.6 cm off, 12 pixels of this narrow view.
+TEST(Materials, RefractionShiftsTheImageThroughASlab) {
+  const float thickness = 0.2f, theta = kPi / 4, ior = 1.5f;
+  auto edge = [&](bool slab) {
+    Scene scene = emitterBehind(-5.0f, 1.0f);
+    // Keep the light's half x > 0: an edge through the view's centre.
+    Mesh& light = scene.meshes[0];
+    for (Vec3& p : light.positions) p.x = std::max(p.x, 0.0f);
+    if (slab) {
+      scene.meshes.push_back(boxMesh("slab", {-1, -1, -thickness / 2}, {1, 1, thickness / 2}));
+      Material glass = dielectric(0.0f);
+      glass.ior = ior;
+      glass.transmission = 1.0f;
+      glass.thickness = thickness;
+      scene.materials.push_back(glass);
+      scene.meshes[1].triangleMaterial.assign(scene.meshes[1].triangleCount(), 1);
+      scene.instances.push_back({1, Mat3x4::rotation({0, 1, 0}, theta), 0, 0xFF});
+    }
+    scene.camera = {{0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 2.0f};
+    const uint32_t size = 64;
+    const Rendered r = renderPathTraced(scene, size, size, 16, 16);
+    // The lit share of each row (antialiased: sub-pixel), scaled by the lit plateau's radiance.
+    double plateau = 0, lit = 0;
+    for (uint32_t y = 0; y < size; ++y) plateau += r.at(size - 1, y).y + r.at(size - 2, y).y;
+    plateau /= 2.0 * size;
+    for (uint32_t y = 0; y < size; ++y)
+      for (uint32_t x = 0; x < size; ++x) lit += r.at(x, y).y / plateau;
+    return lit / size;  // lit pixels per row
+  };
+  const double pixel = 10.0 * 2.0 * std::tan(1.0 * kPi / 180) / 64;  // ray spacing at the light
+  const double thetaT = std::asin(std::sin(theta) / ior);
+  const double want = thickness * std::sin(theta - thetaT) / std::cos(thetaT);
+  const double got = (edge(false) - edge(true)) * pixel;
+  EXPECT_NEAR(got, want, 0.08 * want) << "shift " << got << " m, Snell's " << want << " m";
+}
+
 // The light below a right-angle prism, seen through it: entering a leg face at normal incidence, the
 // camera's rays meet the hypotenuse at 45 degrees (materials of index `ior`, dispersion as given).
 Vec3 seenThroughPrism(float ior, float dispersion) {

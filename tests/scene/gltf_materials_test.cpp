@@ -130,6 +130,11 @@ TEST(GltfMaterials, VariantsSelectTheirMaterials) {
   EXPECT_EQ(s.meshes[0].triangleMaterial[0], 0u) << "unmapped in this variant: unchanged";
   s.selectVariant("ocean");
   EXPECT_EQ(s.meshes[0].triangleMaterial[0], 1u);
+  s.selectVariant("plain");
+  EXPECT_EQ(s.meshes[0].triangleMaterial[0], 0u) << "a variant that does not map it restores the default";
+  s.selectVariant("ocean");
+  s.selectVariant("");
+  EXPECT_EQ(s.meshes[0].triangleMaterial[0], 0u) << "no variant: the file's default";
   try {
     s.selectVariant("desert");
     ADD_FAILURE() << "an unknown variant was accepted";

@@ -3,7 +3,7 @@
 // camera moves like the CLI's (apps/rtwave/view_command.cpp): drag looks, WASD/QE move.
 // URL parameters: ?scene=atrium&program=pathtracer&size=320x180&spp=256&tonemap=agx (the tests set
 // them), and `rtwave render`'s lighting and display options by their CLI names: env, env-intensity,
-// sun, sun-angle, exposure, max-depth, aperture, focus-distance (?sun=off&env=0.5,0.5,0.5&exposure=1).
+// sun, sun-angle, exposure, max-depth, variant, aperture, focus-distance (?sun=off&env=0.5,0.5,0.5&exposure=1).
 import { Rtwave, missingWebGpu } from './rtwave.js';
 
 const $ = (id) => document.getElementById(id);
@@ -11,7 +11,7 @@ const canvas = $('canvas'), hud = $('hud'), message = $('message');
 const params = new URLSearchParams(location.search);
 const TONE_NAMES = ['none', 'reinhard', 'aces', 'agx'];  // ?tonemap=3 as well as ?tonemap=agx
 if (/^[0-3]$/.test(params.get('tonemap') ?? '')) params.set('tonemap', TONE_NAMES[Number(params.get('tonemap'))]);
-const OPTIONS = ['env', 'env-intensity', 'sun', 'sun-angle', 'exposure', 'max-depth', 'aperture', 'focus-distance'];
+const OPTIONS = ['env', 'env-intensity', 'sun', 'sun-angle', 'exposure', 'max-depth', 'variant', 'aperture', 'focus-distance'];
 for (const id of ['scene', 'program', 'size', 'spp', 'tonemap'])
   if (params.has(id)) {
     const el = $(id);

@@ -222,6 +222,7 @@ RTWAVE_EXPORT(rtw_scene_json) const char* rtwSceneJson() {
                       {"meshes", s.scene.meshes.size()},
                       {"instances", s.scene.instances.size()},
                       {"triangles", s.scene.meshTriangleCount()},
+                      {"variants", s.scene.variants},
                       {"program", s.programFile}};
   return give(j.dump());
 }
@@ -237,7 +238,8 @@ RTWAVE_EXPORT(rtw_set_display) void rtwSetDisplay(uint32_t tonemap, float exposu
 // One option of `rtwave render`, by its CLI name, its value as the CLI takes it and checked the same
 // way (the same words when refused): --env R,G,B (or the name rtw_set_env_map gave), --env-intensity,
 // --sun off|x,y,z[,r,g,b], --sun-angle (these re-light the scene), --exposure, --tonemap, --max-depth
-// (the program's rounds), --aperture, --focus-distance. An empty value restores the default.
+// (the program's rounds), --variant (a KHR_materials_variants name), --aperture, --focus-distance. An
+// empty value restores the default.
 RTWAVE_EXPORT(rtw_set_option) void rtwSetOption(const char* nameText, const char* valueText) {
   Session& s = session();
   const std::string name = nameText, value = valueText;
@@ -275,13 +277,22 @@ RTWAVE_EXPORT(rtw_set_option) void rtwSetOption(const char* nameText, const char
       s.program.reset();
       s.program = std::make_unique<WavefrontProgram>(device(), desc);
     }
+  } else if (name == "--variant") {
+    // Materials decide which instances are alpha-tested: the acceleration structures follow them.
+    s.scene.selectVariant(value);
+    dropRenderer();
+    s.gpuScene.reset();
+    BlasBuildSettings blasSettings;
+    blasSettings.maxRecordBytes = device().limits().maxStorageBufferBindingSize;
+    s.accel = buildSceneAccel(s.scene, blasSettings);
+    uploadScene();
   } else if (name == "--aperture") {
     s.camera.aperture = number(0);
   } else if (name == "--focus-distance") {
     s.camera.focusDistance = number(0);
   } else {
     throw Error(name + ": not an option rtw_set_option takes (--env, --env-intensity, --sun, --sun-angle, --exposure, --tonemap, "
-                "--max-depth, --aperture, --focus-distance)");
+                "--max-depth, --variant, --aperture, --focus-distance)");
   }
   if (s.renderer) s.renderer->resetAccumulation();
 }

@@ -114,6 +114,17 @@ function report(ok, what, detail) {
 const { server, url } = await serve(site);
 const box = '/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb';
 const references = new Map(scenes.map((s) => [s.scene, nativeRender(s)]));
+// One triangle whose material has two KHR_materials_variants ("plain" keeps it, "ocean" swaps it).
+const variantsGltf = JSON.stringify({
+  asset: { version: '2.0' }, scenes: [{ nodes: [0] }], nodes: [{ mesh: 0 }],
+  extensions: { KHR_materials_variants: { variants: [{ name: 'plain' }, { name: 'ocean' }] } },
+  meshes: [{ primitives: [{ attributes: { POSITION: 0 }, material: 0,
+                            extensions: { KHR_materials_variants: { mappings: [{ material: 1, variants: [1] }] } } }] }],
+  materials: [{ name: 'sand' }, { name: 'sea', pbrMetallicRoughness: { baseColorFactor: [0, 0.2, 0.6, 1] } }],
+  buffers: [{ byteLength: 36, uri: 'data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA' }],
+  bufferViews: [{ buffer: 0, byteLength: 36 }],
+  accessors: [{ bufferView: 0, componentType: 5126, count: 3, type: 'VEC3', min: [0, 0, 0], max: [1, 1, 0] }],
+});
 const badGltf = '{"asset": {"version": "2.0"}, "meshes": [{"primitives": [{"attributes": {"POSITION": 7}}]}], "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}]';
 fs.writeFileSync(path.join(work, 'bad.gltf'), badGltf);
 const badWgsl = fs.readFileSync(new URL('./bad_program.wgsl', import.meta.url), 'utf8');
@@ -215,6 +226,20 @@ for (const name of browsers) {
       report(message.startsWith(`${seed}: `) && /not decoded by the browser build|does not decode/.test(message),
              `${name}: ${seed} is refused naming the file and the reason`, message);
     }
+    const variants = await page.evaluate(async (text) => {
+      const rt = window.rtwave;
+      try {
+        await rt.loadGltf(new TextEncoder().encode(text), 'variants.gltf');
+        const names = (await rt.scene()).variants;
+        await rt.setOption('--variant', 'ocean');
+        let refused = 'accepted';
+        try { await rt.setOption('--variant', 'desert'); } catch (e) { refused = e.message; }
+        await rt.setOption('--variant', '');
+        return { names, refused };
+      } catch (e) { return { error: e.message }; }
+    }, variantsGltf);
+    report(!variants.error && variants.names?.join(',') === 'plain,ocean' && /no material variant "desert"/.test(variants.refused ?? ''),
+           `${name}: KHR_materials_variants are listed and --variant selects them`, JSON.stringify(variants));
     const options = await page.evaluate(async ({ scene, size, spp, options }) => {
       const rt = window.rtwave;
       try {
