@@ -210,7 +210,7 @@ fn glassFresnel(s: Surface, cosVH: f32) -> f32 {
 
 struct BsdfValue {
   f: vec3f,   // BSDF value (without the cosine)
-  pdf: f32,   // solid-angle density of sampleBsdf picking l
+  pdf: f32,   // solid-angle density of sampleDirection picking l
 }
 
 // The glass lobe: reflection (nl > 0) or transmission through the interface (Walter et al. 2007,
@@ -229,7 +229,7 @@ fn glass(s: Surface, n: vec3f, v: vec3f, l: vec3f) -> BsdfValue {
     return BsdfValue(s.baseColor * ((1.0 - f) * r.dg), (1.0 - f) * r.pdf);
   }
   if (abs(s.eta - 1.0) < 1e-4) {
-    return BsdfValue(vec3f(0.0), 0.0);  // a delta: only sampleBsdf reaches it
+    return BsdfValue(vec3f(0.0), 0.0);  // a delta: only sampleDirection reaches it
   }
   var h = normalize(v + s.eta * l);
   h = select(h, -h, dot(h, n) < 0.0);
@@ -288,11 +288,13 @@ fn evalBsdf(s: Surface, o: Lobes, n: vec3f, v: vec3f, l: vec3f) -> BsdfValue {
   return BsdfValue(f, pdf);
 }
 
-struct BsdfSample {
+// A direction from one lobe (sampleDirection): evalBsdf gives its value and density, except for a
+// delta lobe (glass between equal indices), whose weight comes with it.
+struct DirectionSample {
   l: vec3f,
-  weight: vec3f,  // f cos / pdf
-  pdf: f32,       // 0: no sample, or (delta) no density for MIS
+  valid: bool,
   delta: bool,
+  deltaWeight: vec3f,  // f cos / pdf of the delta lobe
 }
 
 fn cosineDirection(frame: mat3x3f, u: vec2f) -> vec3f {
@@ -307,7 +309,7 @@ fn ggxDirection(alpha: vec2f, frame: mat3x3f, v: vec3f, u: vec2f) -> vec3f {
 }
 
 // u: lobe choice, two for the direction, one for reflect-or-refract.
-fn sampleBsdf(s: Surface, o: Lobes, n: vec3f, v: vec3f, u: vec4f) -> BsdfSample {
+fn sampleDirection(s: Surface, o: Lobes, n: vec3f, v: vec3f, u: vec4f) -> DirectionSample {
   // A direction a lobe's sampler puts on the side the lobe does not scatter to is no sample (the
   // albedo tables count it as lost): evalBsdf's densities are those of the directions kept.
   var l: vec3f;
@@ -326,7 +328,7 @@ fn sampleBsdf(s: Surface, o: Lobes, n: vec3f, v: vec3f, u: vec4f) -> BsdfSample 
   } else if (o.pGlass > 0.0) {
     if (o.passThrough) {
       let dielectric = o.underCoat * o.underSheen * (1.0 - s.metallic);
-      return BsdfSample(-v, s.baseColor * (dielectric * s.transmission / o.pGlass), 0.0, true);
+      return DirectionSample(-v, true, true, s.baseColor * (dielectric * s.transmission / o.pGlass));
     }
     let local = transpose(s.frame) * v;
     let m = s.frame * rtSampleGgxVisibleNormal(s.alpha, local, u.yz);
@@ -341,16 +343,9 @@ fn sampleBsdf(s: Surface, o: Lobes, n: vec3f, v: vec3f, u: vec4f) -> BsdfSample 
       }
     }
   } else {
-    return BsdfSample(v, vec3f(0.0), 0.0, false);
+    valid = false;
   }
-  if (!valid) {
-    return BsdfSample(l, vec3f(0.0), 0.0, false);
-  }
-  let value = evalBsdf(s, o, n, v, l);
-  if (value.pdf <= 0.0 || dot(l, l) == 0.0) {
-    return BsdfSample(l, vec3f(0.0), 0.0, false);
-  }
-  return BsdfSample(l, value.f * abs(dot(n, l)) / value.pdf, value.pdf, false);
+  return DirectionSample(l, valid && dot(l, l) > 0.0, false, vec3f(0.0));
 }
 
 // ---- media and wavelengths ----
@@ -448,11 +443,11 @@ fn arrivesOutside(hit: RtHit) -> bool {
 // The material at the hit as the BSDF sees it, its textures applied; for a volume, the index ratio
 // across the boundary from the media the path is in.
 fn surfaceAt(hit: RtHit, material: RtMaterial, payload: Payload, n: vec3f, v: vec3f) -> Surface {
-  let uv = hit.uv;
   let id = hit.material;
+  let tex = rtMaterialTextures(id, hit.uv);
   var s: Surface;
-  s.baseColor = rtBaseColor(hit).rgb;
-  let mr = rtMaterialTexture(id, RT_METALLIC_ROUGHNESS_TEXTURE, uv);
+  s.baseColor = material.baseColorFactor.rgb * tex[RT_BASE_COLOR_TEXTURE].rgb * hit.color.rgb;  // rtBaseColor's rule
+  let mr = tex[RT_METALLIC_ROUGHNESS_TEXTURE];
   s.metallic = clamp(material.metallic * mr.b, 0.0, 1.0);
   s.roughness = clamp(material.roughness * mr.g, 0.0, 1.0);
   s.alpha = rtGgxAlpha(s.roughness);
@@ -461,7 +456,7 @@ fn surfaceAt(hit: RtHit, material: RtMaterial, payload: Payload, n: vec3f, v: ve
   s.frame = rtBasis(n);
   s.alphas = vec2f(s.alpha);
   s.lobeRoughness = s.roughness;
-  let aniso = rtMaterialTexture(id, RT_ANISOTROPY_TEXTURE, uv);
+  let aniso = tex[RT_ANISOTROPY_TEXTURE];
   let strength = clamp(material.anisotropyStrength * aniso.b, 0.0, 1.0);
   if (strength > 0.0 && hit.tangent.w != 0.0) {
     let t = normalize(hit.tangent.xyz - n * dot(n, hit.tangent.xyz));
@@ -480,11 +475,11 @@ fn surfaceAt(hit: RtHit, material: RtMaterial, payload: Payload, n: vec3f, v: ve
   }
   let ior = iorAt(material, payload.wavelength);
   let r0 = (ior - 1.0) / (ior + 1.0);
-  s.f90 = clamp(material.specular * rtMaterialTexture(id, RT_SPECULAR_TEXTURE, uv).a, 0.0, 1.0);
-  let specularColor = material.specularColor * rtMaterialTexture(id, RT_SPECULAR_COLOR_TEXTURE, uv).rgb;
+  s.f90 = clamp(material.specular * tex[RT_SPECULAR_TEXTURE].a, 0.0, 1.0);
+  let specularColor = material.specularColor * tex[RT_SPECULAR_COLOR_TEXTURE].rgb;
   s.f0 = min(vec3f(r0 * r0) * specularColor, vec3f(1.0)) * s.f90;
-  s.transmission = clamp(material.transmission * rtMaterialTexture(id, RT_TRANSMISSION_TEXTURE, uv).r, 0.0, 1.0);
-  s.thin = material.thickness * rtMaterialTexture(id, RT_THICKNESS_TEXTURE, uv).g <= 0.0;
+  s.transmission = clamp(material.transmission * tex[RT_TRANSMISSION_TEXTURE].r, 0.0, 1.0);
+  s.thin = material.thickness * tex[RT_THICKNESS_TEXTURE].g <= 0.0;
   s.eta = ior;
   if (!s.thin) {
     // Volumes: the index on each side from the media the path is in.
@@ -496,20 +491,20 @@ fn surfaceAt(hit: RtHit, material: RtMaterial, payload: Payload, n: vec3f, v: ve
       s.eta = mediumIor(beyond, payload.wavelength) / ior;
     }
   }
-  s.diffuseTransmission = clamp(material.diffuseTransmission * rtMaterialTexture(id, RT_DIFFUSE_TRANSMISSION_TEXTURE, uv).a, 0.0, 1.0);
-  s.diffuseTransmissionColor = material.diffuseTransmissionColor * rtMaterialTexture(id, RT_DIFFUSE_TRANSMISSION_COLOR_TEXTURE, uv).rgb;
+  s.diffuseTransmission = clamp(material.diffuseTransmission * tex[RT_DIFFUSE_TRANSMISSION_TEXTURE].a, 0.0, 1.0);
+  s.diffuseTransmissionColor = material.diffuseTransmissionColor * tex[RT_DIFFUSE_TRANSMISSION_COLOR_TEXTURE].rgb;
   // Sheen and clearcoat coat the outside of a volume, both sides of a thin surface.
   let outside = arrivesOutside(hit) || s.thin;
-  s.sheenColor = select(vec3f(0.0), material.sheenColor * rtMaterialTexture(id, RT_SHEEN_COLOR_TEXTURE, uv).rgb, outside);
-  s.sheenRoughness = clamp(material.sheenRoughness * rtMaterialTexture(id, RT_SHEEN_ROUGHNESS_TEXTURE, uv).a, 0.0, 1.0);
-  s.clearcoat = select(0.0, clamp(material.clearcoat * rtMaterialTexture(id, RT_CLEARCOAT_TEXTURE, uv).r, 0.0, 1.0), outside);
-  s.clearcoatRoughness = clamp(material.clearcoatRoughness * rtMaterialTexture(id, RT_CLEARCOAT_ROUGHNESS_TEXTURE, uv).g, 0.0, 1.0);
-  s.iridescence = clamp(material.iridescence * rtMaterialTexture(id, RT_IRIDESCENCE_TEXTURE, uv).r, 0.0, 1.0);
+  s.sheenColor = select(vec3f(0.0), material.sheenColor * tex[RT_SHEEN_COLOR_TEXTURE].rgb, outside);
+  s.sheenRoughness = clamp(material.sheenRoughness * tex[RT_SHEEN_ROUGHNESS_TEXTURE].a, 0.0, 1.0);
+  s.clearcoat = select(0.0, clamp(material.clearcoat * tex[RT_CLEARCOAT_TEXTURE].r, 0.0, 1.0), outside);
+  s.clearcoatRoughness = clamp(material.clearcoatRoughness * tex[RT_CLEARCOAT_ROUGHNESS_TEXTURE].g, 0.0, 1.0);
+  s.iridescence = clamp(material.iridescence * tex[RT_IRIDESCENCE_TEXTURE].r, 0.0, 1.0);
   s.filmIor = material.iridescenceIor;
   s.filmThickness = material.iridescenceThicknessMax;
   if (rtMaterialHasTexture(id, RT_IRIDESCENCE_THICKNESS_TEXTURE)) {
     s.filmThickness = mix(material.iridescenceThicknessMin, material.iridescenceThicknessMax,
-                          rtMaterialTexture(id, RT_IRIDESCENCE_THICKNESS_TEXTURE, uv).g);
+                          tex[RT_IRIDESCENCE_THICKNESS_TEXTURE].g);
   }
   let coatNormal = rtMappedNormal(hit, RT_CLEARCOAT_NORMAL_TEXTURE, material.clearcoatNormalScale);
   s.nc = select(-coatNormal, coatNormal, dot(coatNormal, v) > 0.0);
@@ -580,15 +575,22 @@ fn closesthit(payload: Payload, hit: RtHit) {
   // surface from the traced one, which the smoothed one may lie outside of.
   let origin = hit.smoothPosition;
 
-  // Next-event estimation.
+  // Next-event estimation's light, and the direction the path goes on in.
   let choice = sampleLight(origin, vec4f(random2(seed, 2u), random2(seed, 4u)));
   let light = choice.sample;
+  let sampled = sampleDirection(surface, o, n, v, vec4f(random(seed, 7u), random2(seed, 8u), random(seed, 12u)));
+  // One loop evaluates the BSDF in both directions: its code is inlined once, and lavapipe compiles
+  // the shader in a fraction of the time two copies take.
+  var values: array<BsdfValue, 2>;
+  for (var k = 0u; k < 2u; k++) {
+    values[k] = evalBsdf(surface, o, n, v, select(light.direction, sampled.l, k == 1u));
+  }
   // The shading normal decides which side the light is on: near the terminator of a coarse smooth mesh
   // the facet may already face away. The shadow ray, from the smoothed position on that side, finds
   // out whether the light is really visible (a flat surface seen from behind blocks it itself).
   let lightThrough = dot(n, light.direction) < 0.0;
   if (light.pdf > 0.0) {
-    let value = evalBsdf(surface, o, n, v, light.direction);
+    let value = values[0];
     let w = select(1.0, powerHeuristic(light.pdf, value.pdf), choice.mis);
     let contribution = throughput * value.f * abs(dot(n, light.direction)) * light.radiance * (w / light.pdf);
     if (any(contribution > vec3f(0.0))) {
@@ -608,20 +610,21 @@ fn closesthit(payload: Payload, hit: RtHit) {
     }
     throughput /= q;
   }
-  let s = sampleBsdf(surface, o, n, v, vec4f(random(seed, 7u), random2(seed, 8u), random(seed, 12u)));
-  let through = dot(n, s.l) < 0.0;
-  if ((s.pdf <= 0.0 && !s.delta) || (dot(ng, s.l) < 0.0) != through) {
+  let value = values[1];
+  let through = dot(n, sampled.l) < 0.0;
+  if (!sampled.valid || (!sampled.delta && value.pdf <= 0.0) || (dot(ng, sampled.l) < 0.0) != through) {
     return;
   }
-  throughput *= s.weight;
+  let pdf = select(value.pdf, 0.0, sampled.delta);  // a delta sample has no density to weigh by MIS
+  throughput *= select(value.f * abs(dot(n, sampled.l)) / value.pdf, sampled.deltaWeight, sampled.delta);
   if (through && !surface.thin) {
     let media = crossBoundary(path, hit);
     path.medium = media.x;
     path.outerMedium = media.y;
   }
   if (any(throughput > vec3f(0.0))) {
-    rtEmitRay(rtRay(rtOffsetRayOrigin(select(origin, hit.position, through), select(ng, -ng, through)), s.l),
-              Payload(throughput, KIND_PATH, s.pdf, path.medium, path.outerMedium, path.wavelength));
+    rtEmitRay(rtRay(rtOffsetRayOrigin(select(origin, hit.position, through), select(ng, -ng, through)), sampled.l),
+              Payload(throughput, KIND_PATH, pdf, path.medium, path.outerMedium, path.wavelength));
   }
 }
 

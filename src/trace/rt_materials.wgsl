@@ -192,6 +192,22 @@ fn rtMaterialTexture(id: u32, slot: u32, uv: vec2f) -> vec4f {
   return rtSampleTexture(rtSlotTexture(w, slot), rtTransformUv(w, slot, uv), 0u);
 }
 
+// Every texture of material `id` at `uv`, by slot (white where it has none): one loop, so that a
+// shader reading many slots carries one copy of the sampler (lavapipe compiles it in a fraction of the
+// time 18 inlined copies take).
+fn rtMaterialTextures(id: u32, uv: vec2f) -> array<vec4f, RT_TEXTURE_SLOTS> {
+  let w = rtMaterialWord(id);
+  var texels: array<vec4f, RT_TEXTURE_SLOTS>;
+  for (var slot = 0u; slot < RT_TEXTURE_SLOTS; slot++) {
+    texels[slot] = vec4f(1.0);
+    let texture = rtSlotTexture(w, slot);
+    if (texture >= 0) {
+      texels[slot] = rtSampleTexture(texture, rtTransformUv(w, slot, uv), 0u);
+    }
+  }
+  return texels;
+}
+
 // ---- alpha testing, inside the traversal (include/rtwave/accel/alpha_coverage.h states the rule) ----
 
 const RT_INSTANCE_ALPHA_TESTED: u32 = 256u;  // kInstanceAlphaTested, in the instance's mask word

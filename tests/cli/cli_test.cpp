@@ -425,9 +425,12 @@ void expectSameRender(const std::string& common, const std::string& a, const std
   EXPECT_EQ(readAll(outA), readAll(outB)) << a << " vs " << b;
 }
 
-TEST_F(Cli, WavefrontAndMegakernelModesRenderTheSamePathTracedImage) {
-  expectSameRender("render atrium --size 32x18 --spp 2 --max-depth 4", "--mode wavefront", "--mode megakernel", path("w.pfm"),
-                   path("m.pfm"));
+// Bounces in every round, from a small program of the tests' own (the built-in path tracer's full
+// BSDF takes lavapipe over a minute to compile as a megakernel).
+TEST_F(Cli, WavefrontAndMegakernelModesRenderTheSameMultiBounceImage) {
+  const std::string program = std::string(RTWAVE_SOURCE_DIR) + "/tests/cli/programs/diffuse_bounces.wgsl";
+  expectSameRender("render atrium --size 32x18 --spp 2 --program " + program, "--mode wavefront", "--mode megakernel",
+                   path("w.pfm"), path("m.pfm"));
 }
 
 // The two TLAS builders make different trees over the same instances; the tie rule makes the closest
