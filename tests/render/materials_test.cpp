@@ -10,6 +10,7 @@
 #include "render/render_support.h"
 #include "rtwave/rtwave.h"
 #include "scene/mesh_builder.h"
+#include "support/test_paths.h"
 
 namespace rtwave {
 namespace {
@@ -181,6 +182,37 @@ TEST(Materials, IridescentFilmsColourTheReflection) {
   EXPECT_GT(std::abs(thin.x / thin.z - thicker.x / thicker.z), 0.1f) << "the hue does not move with the film's thickness";
   const Vec3 vanishing = reflection(1.0f, 0.0f);
   expectNear(vanishing, plain, 0.03f, "a film of thickness 0 is no film");
+}
+
+// Khronos' ClearCoatTest (as Debian ships it): its coated sample must not look like its base sample
+// (the issue this was built for). Each seen close up from the front, lit by a wide sun (10 degrees)
+// behind the camera: the smooth coat (roughness 0.03) mirrors it as a bright disc, which the rough
+// base (roughness 0.44) spreads into a dim highlight.
+TEST(Materials, KhronosClearCoatTestShowsItsCoat) {
+  Scene scene = loadGltf(test::kClearCoatTest);
+  scene.environment.color = {0.05f, 0.05f, 0.05f};
+  const Vec3 back{0, 0, 1};  // the samples face +z
+  scene.sun = {true, back, {3, 3, 3}, 10.0f};
+  scene.lights.clear();
+  auto brightest = [&](uint32_t node) {  // the instance of glTF node `node` (its custom index)
+    const auto it = std::find_if(scene.instances.begin(), scene.instances.end(),
+                                 [&](const Instance& i) { return i.customIndex == node; });
+    EXPECT_NE(it, scene.instances.end()) << "node " << node;
+    const Aabb box = scene.meshes[it->mesh].triangleCount() ? [&] {
+      Aabb b;
+      for (const Vec3& p : scene.meshes[it->mesh].positions) b.grow(it->objectToWorld.transformPoint(p));
+      return b;
+    }() : Aabb{};
+    Scene view = scene;
+    const Vec3 centre = (box.lo + box.hi) * 0.5f;
+    view.camera = {centre + back * (2.5f * length(box.hi - box.lo)), centre, {0, 1, 0}, 20.0f};
+    const Rendered r = renderPathTraced(view, 48, 48, 16);
+    float most = 0;
+    for (size_t i = 0; i < r.rgba.size(); i += 4) most = std::max(most, r.rgba[i + 1]);
+    return most;
+  };
+  const float base = brightest(0), coated = brightest(1);  // BaseLayerSample, ClearCoatSample
+  EXPECT_GT(coated, 3.0f * base) << "brightest pixel of the coated sample " << coated << ", of the base sample " << base;
 }
 
 // A closed box mesh from `lo` to `hi` with outward faces.

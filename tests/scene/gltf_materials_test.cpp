@@ -11,6 +11,7 @@
 #include "rtwave/error.h"
 #include "rtwave/loaders.h"
 #include "support/meshopt_asset.h"
+#include "support/test_paths.h"
 
 namespace rtwave {
 namespace {
@@ -117,6 +118,40 @@ TEST(GltfMaterials, SpecularGlossinessBecomesMetallicRoughness) {
   // Texel 3 has alpha 255: roughness 1 - 0.5 = 0.5 -> 128 in G.
   EXPECT_EQ(rough.mips[0].rgba[3 * 4 + 1], 128);
   EXPECT_EQ(rough.mips[0].rgba[0 * 4 + 1], 255) << "alpha 0: glossiness 0, roughness 1";
+}
+
+// Khronos' ClearCoatTest as Debian ships it: every coated material's clearcoat, with its textures
+// (the coat's factor, roughness and normal maps), read without a warning about it.
+TEST(GltfMaterials, KhronosClearCoatTestIsReadWithItsTextures) {
+  LoadWarnings warnings;
+  const Scene s = loadGltf(test::kClearCoatTest, &warnings);
+  for (const std::string& w : warnings.messages) EXPECT_EQ(w.find("clearcoat"), std::string::npos) << w;
+  auto material = [&](const std::string& name) -> const Material& {
+    for (const Material& m : s.materials)
+      if (m.name == name) return m;
+    ADD_FAILURE() << "no material " << name;
+    return s.materials[0];
+  };
+  EXPECT_FLOAT_EQ(material("Simple_Coated").clearcoat, 1.0f);
+  EXPECT_FLOAT_EQ(material("Simple_Coated").clearcoatRoughness, 0.03f);
+  EXPECT_FLOAT_EQ(material("Simple_Base").clearcoat, 0.0f);
+  EXPECT_TRUE(material("Partial_Coated").clearcoatTexture.present());
+  EXPECT_TRUE(material("RoughVariations_Coated").clearcoatRoughnessTexture.present());
+  EXPECT_TRUE(material("CoatNorm_Coated").clearcoatNormalTexture.present());
+  EXPECT_FALSE(material("CoatNorm_Coated").normalTexture.present()) << "the coat's normal map is its own";
+  EXPECT_TRUE(material("SharedNorm_Coated").clearcoatNormalTexture.present());
+}
+
+// The specular-glossiness BoxTextured: diffuse texture as base colour, specular 0.2 as F0 (a specular
+// colour of 5 over ior 1.5's 0.04), glossiness 1 as roughness 0.
+TEST(GltfMaterials, KhronosSpecularGlossinessBoxIsConverted) {
+  const Scene s = loadGltf(test::kBoxSpecularGlossiness);
+  ASSERT_EQ(s.materials.size(), 1u);
+  const Material& m = s.materials[0];
+  EXPECT_TRUE(m.baseColorTexture.present());
+  EXPECT_FLOAT_EQ(m.metallic, 0.0f);
+  EXPECT_NEAR(m.roughness, 0.0f, 1e-6f);
+  EXPECT_NEAR(m.specularColor.x * 0.04f, 0.2f, 1e-6f);
 }
 
 TEST(GltfMaterials, VariantsSelectTheirMaterials) {
