@@ -124,6 +124,37 @@ TEST_F(Cli, InfoNamesAGuessedCameraLargeUnitsAndTheLoadersWarnings) {
   EXPECT_NE(r.output.find("LINES (mode 1), not triangles; skipped"), std::string::npos) << r.output;
 }
 
+// KHR_materials_variants: `info` lists them, `--variant` picks one (its material changes the image),
+// and a name the file lacks is refused in one line naming those it has.
+TEST_F(Cli, MaterialVariantsAreListedAndSelected) {
+  std::ofstream(path("variants.gltf")) << R"({"asset": {"version": "2.0"},
+    "extensions": {"KHR_materials_variants": {"variants": [{"name": "plain"}, {"name": "ocean"}]}},
+    "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}],
+    "materials": [{"name": "sand", "pbrMetallicRoughness": {"baseColorFactor": [0.9, 0.8, 0.5, 1]}},
+                  {"name": "sea", "pbrMetallicRoughness": {"baseColorFactor": [0.0, 0.2, 0.6, 1]}}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "material": 0,
+                                "extensions": {"KHR_materials_variants": {"mappings": [{"material": 1, "variants": [1]}]}}}]}],
+    "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0})";
+  const Result info = run("info " + path("variants.gltf"));
+  ASSERT_EQ(info.exitCode, 0) << info.output;
+  EXPECT_NE(field(info.output, "variants").find("2 (--variant NAME)"), std::string::npos) << info.output;
+  EXPECT_NE(info.output.find("  ocean\n"), std::string::npos) << info.output;
+  const std::string common = "render " + path("variants.gltf") + " --program sponza --size 16x16 ";
+  ASSERT_EQ(run(common + "-o " + path("default.pfm")).exitCode, 0);
+  const Result ocean = run(common + "--variant ocean -o " + path("ocean.pfm"));
+  ASSERT_EQ(ocean.exitCode, 0) << ocean.output;
+  EXPECT_NE(readAll(path("default.pfm")), readAll(path("ocean.pfm"))) << "the variant did not change the material";
+  const Result plain = run(common + "--variant plain -o " + path("plain.pfm"));
+  ASSERT_EQ(plain.exitCode, 0) << plain.output;
+  EXPECT_EQ(readAll(path("default.pfm")), readAll(path("plain.pfm"))) << "a variant that maps nothing keeps the defaults";
+  const Result bad = run(common + "--variant desert -o " + path("x.pfm"));
+  EXPECT_NE(bad.exitCode, 0);
+  EXPECT_EQ(ownLines(bad.output), 1u) << bad.output;
+  EXPECT_NE(bad.output.find(R"(no material variant "desert")"), std::string::npos) << bad.output;
+}
+
 // How many percent more `records` are than `triangles`, as `info --bvh` prints it.
 std::string percentMore(size_t records, size_t triangles) {
   std::ostringstream text;
