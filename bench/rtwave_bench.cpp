@@ -248,7 +248,8 @@ void pathTracingAb(Session& s, const std::string& scene, const std::string& key)
   Mode modes[2];
   for (int m = 0; m < 2; ++m) {
     const ExecutionMode mode = m == 0 ? ExecutionMode::Wavefront : ExecutionMode::Megakernel;
-    modes[m].program = std::make_unique<WavefrontProgram>(s.device, ProgramDesc{std::string(b.source), "pathtracer.wgsl", 0, true, mode});
+    // Depth 8, the A/B's reference depth (the program's own is 16).
+    modes[m].program = std::make_unique<WavefrontProgram>(s.device, ProgramDesc{std::string(b.source), "pathtracer.wgsl", 8, true, mode});
     modes[m].renderer = std::make_unique<Renderer>(s.device, *modes[m].program, *p.gpuScene, RenderTargetDesc{w, h});
     measureFrames(*modes[m].renderer, p.scene.camera, s.options.warmup, 0);
   }

@@ -71,11 +71,11 @@ TEST(Materials, ClearGlassIsInvisibleInTheFurnace) {
     Material glass = dielectric(roughness);
     glass.transmission = 1.0f;
     glass.thickness = 1.0f;
-    EXPECT_NEAR(furnace(glass, 64, 24).y, 1.0f, 0.01f) << "roughness " << roughness;
+    EXPECT_NEAR(furnace(glass).y, 1.0f, 0.01f) << "roughness " << roughness;  // at the program's own depth
   }
   Material thin = dielectric(0.3f);
   thin.transmission = 1.0f;  // thin-walled: a soap bubble
-  EXPECT_NEAR(furnace(thin, 64, 24).y, 1.0f, 0.01f) << "thin-walled";
+  EXPECT_NEAR(furnace(thin).y, 1.0f, 0.01f) << "thin-walled";
 }
 
 // glTF's Appendix B: a dielectric keeps its Fresnel layer at roughness 1. Black, only that layer is
