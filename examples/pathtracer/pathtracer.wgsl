@@ -446,7 +446,9 @@ fn arrivesOutside(hit: RtHit) -> bool {
 // across the boundary from the media the path is in.
 fn surfaceAt(hit: RtHit, material: RtMaterial, payload: Payload, n: vec3f, v: vec3f) -> Surface {
   let id = hit.material;
-  let tex = rtMaterialTextures(id, hit.uv);
+  // Every slot but those rtEmission and the normal maps (rtShadingNormal, rtMappedNormal) sample.
+  let slots = ~((1u << RT_EMISSIVE_TEXTURE) | (1u << RT_NORMAL_TEXTURE) | (1u << RT_CLEARCOAT_NORMAL_TEXTURE));
+  let tex = rtMaterialTextures(id, hit.uv, slots);
   var s: Surface;
   s.baseColor = material.baseColorFactor.rgb * tex[RT_BASE_COLOR_TEXTURE].rgb * hit.color.rgb;  // rtBaseColor's rule
   let mr = tex[RT_METALLIC_ROUGHNESS_TEXTURE];

@@ -1030,10 +1030,11 @@ bool relabelImageDataUris(nlohmann::json& doc) {
   bool changed = false;
   for (nlohmann::json& image : doc["images"]) {
     if (!image.is_object() || !image.contains("uri") || !image["uri"].is_string()) continue;
-    const std::string uri = image["uri"].get<std::string>();
+    const std::string& uri = image["uri"].get_ref<const std::string&>();
     for (const char* type : {"data:image/webp;base64,", "data:image/ktx2;base64,"})
       if (uri.rfind(type, 0) == 0) {
-        image["uri"] = "data:application/octet-stream;base64," + uri.substr(std::strlen(type));
+        std::string relabelled = "data:application/octet-stream;base64," + uri.substr(std::strlen(type));
+        image["uri"] = std::move(relabelled);  // `uri` refers to the old string: not read again
         changed = true;
         break;
       }

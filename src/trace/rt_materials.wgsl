@@ -192,16 +192,16 @@ fn rtMaterialTexture(id: u32, slot: u32, uv: vec2f) -> vec4f {
   return rtSampleTexture(rtSlotTexture(w, slot), rtTransformUv(w, slot, uv), 0u);
 }
 
-// Every texture of material `id` at `uv`, by slot (white where it has none): one loop, so that a
-// shader reading many slots carries one copy of the sampler (lavapipe compiles it in a fraction of the
-// time 18 inlined copies take).
-fn rtMaterialTextures(id: u32, uv: vec2f) -> array<vec4f, RT_TEXTURE_SLOTS> {
+// The textures of material `id` at `uv` in the slots whose bits `slots` sets (bit k: slot k), white
+// where it has none or the bit is clear: one loop, so that a shader reading many slots carries one
+// copy of the sampler (lavapipe compiles it in a fraction of the time 18 inlined copies take).
+fn rtMaterialTextures(id: u32, uv: vec2f, slots: u32) -> array<vec4f, RT_TEXTURE_SLOTS> {
   let w = rtMaterialWord(id);
   var texels: array<vec4f, RT_TEXTURE_SLOTS>;
   for (var slot = 0u; slot < RT_TEXTURE_SLOTS; slot++) {
     texels[slot] = vec4f(1.0);
     let texture = rtSlotTexture(w, slot);
-    if (texture >= 0) {
+    if (texture >= 0 && (slots & (1u << slot)) != 0u) {
       texels[slot] = rtSampleTexture(texture, rtTransformUv(w, slot, uv), 0u);
     }
   }
