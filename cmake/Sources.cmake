@@ -17,7 +17,9 @@ set(RTWAVE_CORE_PORTABLE_SOURCES
   src/materials/albedo_tables_data.cpp
   src/materials/microfacet.cpp
   src/math/math.cpp
+  src/scene/animation.cpp
   src/scene/camera.cpp
+  src/scene/gltf_animation.cpp
   src/scene/gltf_compression.cpp
   src/scene/gltf_loader.cpp
   src/scene/gltf_materials.cpp
@@ -44,6 +46,7 @@ set(RTWAVE_GPU_PORTABLE_SOURCES
   src/gpu/shader_message.cpp
   src/gpu/strings.cpp
   src/gpu/timestamps.cpp
+  src/trace/gpu_deform.cpp
   src/trace/gpu_scene.cpp
   src/trace/module_source.cpp
   src/trace/program_checks.cpp
@@ -58,7 +61,10 @@ set(RTWAVE_GPU_NATIVE_SOURCES
   src/gpu/platform_native.cpp
 )
 set(RTWAVE_WGSL_FILES
+  src/accel/wide_grid.wgsl
   src/accel/tlas_build.wgsl
+  src/accel/blas_refit.wgsl
+  src/trace/deform.wgsl
   src/trace/rt_scene.wgsl
   src/trace/rt_materials.wgsl
   src/trace/rt_microfacet.wgsl

@@ -44,6 +44,7 @@ add_test(NAME examples.triangle_refuses_an_output_it_cannot_write
 # Scenes, acceleration structures and the CPU reference: no GPU needed.
 add_executable(rtwave_scene_tests
   scene/loader_test.cpp
+  scene/animation_test.cpp
   scene/procedural_test.cpp
   scene/hostile_input_test.cpp
   scene/gltf_formats_test.cpp

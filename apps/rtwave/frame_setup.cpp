@@ -71,6 +71,57 @@ CLI::Validator numberIn(double lo, double hi, bool integer) {
       std::string(integer ? "INT" : "NUMBER") + " in [" + formatFloat(float(lo)) + ", " + formatFloat(float(hi)) + "]");
 }
 
+std::vector<int64_t> FrameRange::frames() const {
+  std::vector<int64_t> out;
+  for (int64_t f = first; f <= last; f += step) out.push_back(f);
+  return out;
+}
+
+FrameRange parseFrames(const std::string& text) {
+  FrameRange r;
+  long long a = 0, b = 0, step = 1;
+  char c1 = 0, c2 = 0, extra = 0;
+  std::istringstream in(text);
+  const bool ok = bool(in >> a >> c1 >> b) && c1 == ':' && (!(in >> c2) || (c2 == ':' && bool(in >> step))) && !(in >> extra);
+  if (!ok || step < 1 || b < a || a < -1000000 || b > 1000000 || (b - a) / step >= 100000)
+    throw CLI::ValidationError("\"" + text + "\" is not FIRST:LAST[:STEP] (whole frame numbers within +-10^6, FIRST <= LAST, "
+                               "STEP >= 1, at most 100000 frames), e.g. 0:47 or 0:240:10");
+  r.first = a, r.last = b, r.step = step;
+  return r;
+}
+
+std::string frameFileName(const std::string& pattern, int64_t frame) {
+  std::string out;
+  int fields = 0;
+  for (size_t i = 0; i < pattern.size(); ++i) {
+    if (pattern[i] != '%') {
+      out += pattern[i];
+      continue;
+    }
+    if (i + 1 < pattern.size() && pattern[i + 1] == '%') {
+      out += '%';
+      ++i;
+      continue;
+    }
+    size_t j = i + 1;
+    const bool zeros = j < pattern.size() && pattern[j] == '0';
+    if (zeros) ++j;
+    int width = 0;
+    while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j])) && width < 100) width = width * 10 + (pattern[j++] - '0');
+    if (j >= pattern.size() || pattern[j] != 'd' || width > 32)
+      throw CLI::ValidationError("\"" + pattern + "\": a % must start a frame number such as %d or %04d (%% for a percent sign)");
+    std::string number = std::to_string(frame < 0 ? -frame : frame);
+    if (number.size() + (frame < 0) < size_t(width)) number.insert(0, size_t(width) - number.size() - (frame < 0), zeros ? '0' : ' ');
+    out += (frame < 0 ? "-" : "") + number;
+    ++fields;
+    i = j;
+  }
+  if (fields != 1)
+    throw CLI::ValidationError("\"" + pattern + "\": with --frames the output needs one frame number, such as out_%04d.png (it has " +
+                               std::to_string(fields) + ")");
+  return out;
+}
+
 std::pair<uint32_t, uint32_t> parseSize(const std::string& text) {
   unsigned w = 0, h = 0;
   char x = 0, extra = 0;
@@ -182,6 +233,13 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
   cmd->add_option("--variant", o.variant,
                   "the glTF file's material variant (KHR_materials_variants) to render; `rtwave info SCENE` lists them")
       ->option_text("NAME");
+  cmd->add_option("--time", o.time,
+                  "seconds: the pose of the scene's glTF animations, all on one clock, held at their ends (default 0)")
+      ->option_text("SECONDS")
+      ->check(numberIn("--time"));
+  cmd->add_option("--animation", o.animation,
+                  "play only this glTF animation (its name or index; `rtwave info SCENE` lists them; default: all)")
+      ->option_text("NAME|INDEX");
   cmd->add_option("--aperture", o.aperture,
                   "thin-lens diameter for depth of field, in scene units (0: a pinhole; programs that call "
                   "rtCameraRayLens, such as pathtracer)")
@@ -287,6 +345,7 @@ FrameSetup prepareFrame(const FrameOptions& o, StatusLine& status, const std::st
   if (!warnings.messages.empty()) StatusLine::clear();
   for (const std::string& w : warnings.messages) std::cerr << "rtwave: warning: " << w << "\n";
   if (!o.variant.empty()) s.scene.selectVariant(o.variant);
+  if (!o.animation.empty()) s.scene.animation.select(o.animation);
   applyLighting(o, s.scene);
   status.set("building the BVHs of " + std::to_string(s.scene.meshes.size()) + " meshes (" +
              std::to_string(s.scene.meshTriangleCount()) + " triangles)");
@@ -299,6 +358,7 @@ FrameSetup prepareFrame(const FrameOptions& o, StatusLine& status, const std::st
   s.gpuScene = std::make_unique<GpuScene>(s.device, s.scene, s.accel);
   if (!s.gpuScene->notes().empty()) StatusLine::clear();
   for (const std::string& note : s.gpuScene->notes()) std::cerr << "rtwave: note: " << note << "\n";
+  s.setTime(o.time);
   status.set("compiling shaders for " + file + " (the first run compiles them; the driver caches them for later runs)");
   const ExecutionMode mode = o.mode == "megakernel" ? ExecutionMode::Megakernel : ExecutionMode::Wavefront;
   ProgramDesc desc{source, file, maxDepth, true, mode};
@@ -314,6 +374,10 @@ FrameSetup prepareFrame(const FrameOptions& o, StatusLine& status, const std::st
   s.camera.aperture = o.aperture;
   s.camera.focusDistance = o.focusDistance;
   return s;
+}
+
+void FrameSetup::setTime(double seconds) {
+  if (scene.animation.moves()) gpuScene->setPose(scene, evaluatePose(scene.animation, seconds));
 }
 
 void showStageProgress(Renderer& renderer, StatusLine& status, bool firstFrameOnly) {

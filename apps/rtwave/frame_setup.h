@@ -21,6 +21,8 @@ struct FrameOptions {
   std::string size = "640x360";
   std::string camera;    // "ex,ey,ez,tx,ty,tz,fov" or "ex,ey,ez,tx,ty,tz,ux,uy,uz,fov"; empty: the scene's
   std::string variant;   // KHR_materials_variants name; empty: the file's default materials
+  double time = 0;       // seconds (SPEC §9): the pose of the scene's animations
+  std::string animation; // the one animation to play (name or index); empty: all
   uint32_t maxDepth = 0; // 0: the program's own (`// rtwave: max-depth N`, else kDefaultMaxDepth)
   float aperture = 0;       // thin-lens diameter (Camera::aperture)
   float focusDistance = 0;  // 0: the distance from the eye to the camera's target
@@ -40,7 +42,7 @@ struct FrameOptions {
   static constexpr double kDefaultGpuTimeoutSeconds = 600;
 };
 
-// Registers the shared options on `cmd` (SCENE positional, --program, --size, --camera, --variant, --max-depth,
+// Registers the shared options on `cmd` (SCENE positional, --program, --size, --camera, --variant, --time, --animation, --max-depth,
 // --mode, --tlas, --ray-state-mb, --env, --env-intensity, --sun, --sun-angle, --aperture, --focus-distance, --adapter,
 // --gpu-timeout).
 void addFrameOptions(CLI::App* cmd, FrameOptions& options);
@@ -62,6 +64,9 @@ struct FrameSetup {
   uint32_t width = 0, height = 0;
   uint64_t maxRayStateBytes = kDefaultRayStateBytes;
 
+  // Poses the scene at `seconds` for the frames rendered next (a scene that does not move stays).
+  void setTime(double seconds);
+
   // The frame's render target: its size and ray-state bound, `raysPerPixel` slots per pixel.
   [[nodiscard]] RenderTargetDesc target(uint32_t raysPerPixel = 2) const {
     return {width, height, raysPerPixel, 0, maxRayStateBytes};
@@ -69,7 +74,9 @@ struct FrameSetup {
 };
 
 // Loads the scene, builds its structures, compiles the program (or `sourceOverride`, at the depth it
-// declares), saying on `status` which. Throws rtwave::Error with a one-line message.
+// declares), saying on `status` which. A scene that moves is posed at --time on the GPU (setPose), as
+// every frame of a sequence is, so that a frame rendered alone and in a sequence are the same.
+// Throws rtwave::Error with a one-line message.
 FrameSetup prepareFrame(const FrameOptions& options, StatusLine& status, const std::string* sourceOverride = nullptr);
 
 // Shows, as the status line's detail, each stage of the renderer's frames as the GPU finishes it: the
@@ -132,6 +139,16 @@ std::string cameraOption(const Camera& c);
 CLI::Validator numberIn(double lo, double hi, bool integer = false);
 // The check of one of the shared numeric options (scene/render_options.h: kNumberOptions).
 CLI::Validator numberIn(std::string_view name);
+
+// --frames A:B[:STEP] (SPEC §9): frames A..B inclusive, every STEP-th; throws CLI::ValidationError.
+struct FrameRange {
+  int64_t first = 0, last = 0, step = 1;
+  [[nodiscard]] std::vector<int64_t> frames() const;
+};
+FrameRange parseFrames(const std::string& text);
+// `pattern` with its one printf-style frame number (%d, %04d; %% is a percent sign) replaced by
+// `frame`; throws CLI::ValidationError when it has none, or more than one.
+std::string frameFileName(const std::string& pattern, int64_t frame);
 
 // "WxH" -> (W, H); throws CLI::ValidationError.
 std::pair<uint32_t, uint32_t> parseSize(const std::string& text);

@@ -46,6 +46,32 @@ void printAdapterInfo(const gpu::Device& device) {
   for (const std::string& note : device.limitNotes()) std::cout << "note: " << note << "\n";
 }
 
+
+// Animations (name, keys' span, channels), skins (joints), morph targets, and what cannot be played.
+void printAnimation(const SceneAnimation& a) {
+  size_t morphed = 0, skinned = 0, targets = 0;
+  for (const MeshDeformation& d : a.deformations) {
+    morphed += !d.targets.empty();
+    skinned += d.skin != kNoNode;
+    targets += d.targets.size();
+  }
+  std::cout << "animations:   " << (a.animations.empty() ? std::string("none") : std::to_string(a.animations.size()) +
+                                    " on one clock (--time SECONDS; --animation NAME|INDEX plays one)") << "\n";
+  for (size_t i = 0; i < a.animations.size(); ++i) {
+    const Animation& anim = a.animations[i];
+    std::cout << "  " << i << (anim.name.empty() ? "" : " \"" + anim.name + "\"") << ": " << formatFloat(anim.start) << " .. "
+              << formatFloat(anim.end) << " s, " << anim.channels.size() << " channels\n";
+  }
+  std::cout << "skins:        " << a.skins.size();
+  for (size_t i = 0; i < a.skins.size(); ++i) std::cout << (i ? ", " : " (") << a.skins[i].name << ": " << a.skins[i].joints.size() << " joints";
+  std::cout << (a.skins.empty() ? "" : ")") << "; " << skinned << " skinned meshes\n";
+  std::cout << "morphs:       " << morphed << " meshes with morph targets (" << targets << " targets)\n";
+  if (!a.unplayable.empty()) {
+    std::cout << "not played:   " << a.unplayable.size() << "\n";
+    for (const std::string& line : a.unplayable) std::cout << "  " << line << "\n";
+  }
+}
+
 void printSceneInfo(const std::string& name, const Scene& scene, const LoadWarnings& warnings) {
   std::cout << "scene:        " << name << "\n"
             << "meshes:       " << scene.meshes.size() << " (" << scene.meshTriangleCount() << " triangles)\n"
@@ -71,6 +97,7 @@ void printSceneInfo(const std::string& name, const Scene& scene, const LoadWarni
             << " clearcoated, " << sheen << " with sheen, " << unlit << " unlit)\n";
   std::cout << "variants:     " << (scene.variants.empty() ? "none" : std::to_string(scene.variants.size()) + " (--variant NAME)") << "\n";
   for (const std::string& v : scene.variants) std::cout << "  " << v << "\n";
+  printAnimation(scene.animation);
   uint64_t texels = 0;
   for (const Texture& t : scene.textures)
     if (!t.mips.empty()) texels += uint64_t(t.mips[0].width) * t.mips[0].height;

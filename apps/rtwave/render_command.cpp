@@ -20,6 +20,8 @@ struct RenderOptions {
   uint32_t spp = 1;
   std::string output = "render.png";
   std::string aov;
+  std::string frames;  // --frames A:B[:STEP]: a sequence at times frame / fps
+  double fps = 24;
   std::vector<std::string> given;  // the options on the command line, to warn about those that do not apply
 };
 
@@ -56,9 +58,29 @@ std::vector<uint8_t> aovToPng(Aov kind, const std::vector<float>& rgba) {
   return toRgba8(shown);
 }
 
+// The frames to render: (time, output file) each; one without --frames.
+std::vector<std::pair<double, std::string>> framesToRender(const RenderOptions& o) {
+  if (o.frames.empty()) return {{o.frame.time, o.output}};
+  warnIgnored(o.given, {"--time"}, "--frames renders at the frames' times (frame / --fps)");
+  std::vector<std::pair<double, std::string>> out;
+  for (int64_t f : parseFrames(o.frames).frames()) out.push_back({double(f) / o.fps, frameFileName(o.output, f)});
+  return out;
+}
+
 int runRender(const RenderOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   StatusLine status;
+  if (o.frames.empty()) warnIgnored(o.given, {"--fps"}, "it gives the times of --frames");
+  const std::vector<std::pair<double, std::string>> frames = framesToRender(o);
+  const auto frameLabel = [&](size_t i) {
+    return frames.size() == 1 ? std::string() : "frame " + std::to_string(i + 1) + "/" + std::to_string(frames.size()) + ": ";
+  };
+  const auto report = [&](const std::string& path, std::chrono::steady_clock::time_point since) {
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+    StatusLine::clear();
+    std::cout << "wrote " << path << " (" << o.frame.size << ", " << (o.aov.empty() ? std::to_string(o.spp) + " spp" : "aov " + o.aov)
+              << ", " << std::fixed << std::setprecision(seconds < 10 ? 2 : 1) << seconds << " s)" << std::endl;
+  };
   if (!o.aov.empty()) {
     warnIgnored(o.given, {"--spp", "--program", "--tonemap", "--exposure"}, "--aov writes a first-hit quantity");
     const Aov kind = *parseAov(o.aov);
@@ -74,16 +96,22 @@ int runRender(const RenderOptions& o) {
     gpu::Buffer out = gpu::Buffer::create(s.device, bytes, WGPUBufferUsage_Storage | WGPUBufferUsage_CopySrc | WGPUBufferUsage_CopyDst, "aov");
     const uint32_t k[4] = {uint32_t(kind), 0, 0, 0};
     gpu::uploadArray<uint32_t>(s.device, params, k);
-    gpu::fillWords(s.device, out, 0x7FC00000u);  // NaN: a pixel no stage wrote stays visible
     renderer.setUserBuffer(0, params.get());
     renderer.setUserBufferPerPixel(1, out.get(), 16);
     showStageProgress(renderer, status);
-    status.set("rendering the " + o.aov + " AOV");
-    renderer.renderFrame(s.camera);
-    renderer.waitFrame();
-    const std::vector<float> values = gpu::readArray<float>(s.device, out, size_t(s.width) * s.height * 4);
-    writeImage(o.output, s.width, s.height, values, kind == Aov::Normal ? 3 : 1,
-               [kind](const std::vector<float>& v) { return aovToPng(kind, v); });
+    for (size_t f = 0; f < frames.size(); ++f) {
+      const auto start = f == 0 ? t0 : std::chrono::steady_clock::now();
+      s.setTime(frames[f].first);
+      gpu::fillWords(s.device, out, 0x7FC00000u);  // NaN: a pixel no stage wrote stays visible
+      status.set(frameLabel(f) + "rendering the " + o.aov + " AOV");
+      renderer.resetAccumulation();
+      renderer.renderFrame(s.camera);
+      renderer.waitFrame();
+      const std::vector<float> values = gpu::readArray<float>(s.device, out, size_t(s.width) * s.height * 4);
+      writeImage(frames[f].second, s.width, s.height, values, kind == Aov::Normal ? 3 : 1,
+                 [kind](const std::vector<float>& v) { return aovToPng(kind, v); });
+      report(frames[f].second, start);
+    }
   } else {
     FrameSetup s = prepareFrame(o.frame, status);
     if (s.program->hasResolve())
@@ -92,21 +120,23 @@ int runRender(const RenderOptions& o) {
       warnIgnored(o.given, {"--tonemap", "--exposure"}, o.output + " holds linear radiance");
     Renderer renderer(s.device, *s.program, *s.gpuScene, s.target());
     showStageProgress(renderer, status);
-    const auto start = std::chrono::steady_clock::now();
-    for (uint32_t i = 0; i < o.spp; ++i) {
-      status.set(sampleBar(i, o.spp, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()));
-      renderer.renderFrame(s.camera);
-      renderer.waitFrame();
+    for (size_t f = 0; f < frames.size(); ++f) {
+      const auto start = std::chrono::steady_clock::now();
+      s.setTime(frames[f].first);
+      renderer.resetAccumulation();
+      for (uint32_t i = 0; i < o.spp; ++i) {
+        status.set(frameLabel(f) + sampleBar(i, o.spp, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()));
+        renderer.renderFrame(s.camera);
+        renderer.waitFrame();
+      }
+      status.set(frameLabel(f) + sampleBar(o.spp, o.spp, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()));
+      const std::vector<float> image = renderer.readImage();
+      warnAboutLostRays(renderer.readStats(), *s.program);
+      writeImage(frames[f].second, s.width, s.height, image, 3,
+                 [&](const std::vector<float>& v) { return displayPixels(*s.program, v, o.display); });
+      report(frames[f].second, f == 0 ? t0 : start);
     }
-    status.set(sampleBar(o.spp, o.spp, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()));
-    const std::vector<float> image = renderer.readImage();
-    warnAboutLostRays(renderer.readStats(), *s.program);
-    writeImage(o.output, s.width, s.height, image, 3,
-               [&](const std::vector<float>& v) { return displayPixels(*s.program, v, o.display); });
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::cout << "wrote " << o.output << " (" << o.frame.size << ", " << (o.aov.empty() ? std::to_string(o.spp) + " spp" : "aov " + o.aov)
-            << ", " << std::fixed << std::setprecision(seconds < 10 ? 2 : 1) << seconds << " s)\n";
   return 0;
 }
 
@@ -130,6 +160,15 @@ Command addRenderCommand(CLI::App& app) {
                   "write a first-hit quantity instead: depth (hit distance along the normalized ray; +inf for a miss), "
                   "normal (world shading normal; 0 for a miss), instance or primitive (index; -1 for a miss)")
       ->check(CLI::IsMember({"depth", "normal", "instance", "primitive"}));
+  cmd->add_option("--frames", o->frames,
+                  "render a sequence: frames FIRST..LAST (inclusive, every STEP-th) at times frame / --fps, one pipeline and "
+                  "scene upload for all, into -o with a frame number (out_%04d.png)")
+      ->option_text("A:B[:STEP]")
+      ->check(checkWith(parseFrames));
+  cmd->add_option("--fps", o->fps, "frames per second of --frames")
+      ->option_text("F")
+      ->capture_default_str()
+      ->check(numberIn("--fps"));
   return {cmd, [o, cmd] {
             o->given = givenOptions(*cmd);
             return runRender(*o);

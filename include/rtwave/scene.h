@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "rtwave/animation.h"
 #include "rtwave/camera.h"
 #include "rtwave/math.h"
 
@@ -224,6 +225,7 @@ struct Scene {
   Camera camera;                    // the scene's default view
   bool cameraFramesBounds = false;  // `camera` was placed to frame the world bounds (the file has none)
   std::vector<std::string> variants;  // KHR_materials_variants names, in the file's order
+  SceneAnimation animation;           // what moves (empty for a static scene); poseScene applies it
 
   // Gives the triangles the materials of variant `name` (KHR_materials_variants); those the variant
   // does not map get the file's default, as does every triangle for "". Throws rtwave::Error naming

@@ -62,11 +62,8 @@ fn fromOrderable(u: u32) -> f32 {
 }
 
 // Infinity or NaN, from the bits: compilers may assume floats are never NaN and fold a comparison.
-fn notFinite(x: f32) -> bool { return (bitcast<u32>(x) & 0x7F800000u) == 0x7F800000u; }
 fn anyNotFinite(v: vec3f) -> bool { return notFinite(v.x) || notFinite(v.y) || notFinite(v.z); }
 
-fn padLow(x: f32) -> f32 { return x - max(abs(x) * 0x1p-20f, 0x1p-100f); }
-fn padHigh(x: f32) -> f32 { return x + max(abs(x) * 0x1p-20f, 0x1p-100f); }
 
 fn keysAt() -> u32 { return 0u; }
 fn valuesAt() -> u32 { return build.paddedCount; }
@@ -750,45 +747,7 @@ fn tlasPloc(@builtin(local_invocation_id) lid: vec3u) {
   }
 }
 
-// ---- The widened tree (widen in tlas.cpp, makeWideNode in wide_node.cpp) ----
-
-struct GridAxis {
-  origin: f32,
-  step: f32,
-  e: i32,
-  f: i32,  // step = (4 + f) * 2^(e - 2)
-}
-
-fn powerOfTwo(e: i32) -> f32 { return ldexp(1.0, e); }
-
-// gridOf in wide_node.cpp: only exact operations decide the grid.
-fn gridOf(lo: f32, hi: f32) -> GridAxis {
-  var e = -100;
-  let extent = hi - lo;
-  if (extent > 0.0 && !notFinite(extent)) {
-    e = max(e, frexp(extent).exp - 1 - 8);
-  }
-  loop {
-    let unit = powerOfTwo(e - 2);
-    let scaled = lo * powerOfTwo(2 - e);
-    var k = floor(scaled);
-    if (abs(scaled) < 1.0) {
-      k = select(0.0, -1.0, lo < 0.0);
-    }
-    // A zero origin as +0 from the bits: a driver free to ignore the sign of zero (lavapipe is) may
-    // make -0 of 0 * unit.
-    let origin = select(k * unit, 0.0, (bitcast<u32>(k * unit) & 0x7FFFFFFFu) == 0u);
-    for (var f = 0; f < 4; f++) {
-      let units = f32(4 + f);
-      let step = units * unit;
-      if (e >= 126 || (abs(k) + 255.0 * units < 16777216.0 && origin + 255.0 * step >= hi)) {
-        return GridAxis(origin, step, e, f);
-      }
-    }
-    e++;
-  }
-  return GridAxis(0.0, 0.0, 0, 0);  // not reached
-}
+// ---- The widened tree (widen in tlas.cpp; the grids are wide_grid.wgsl's) ----
 
 struct WideSlots {
   lo: array<vec3f, 4>,
@@ -814,8 +773,6 @@ fn addSlot(slots: ptr<function, WideSlots>, row: u32) {
   (*slots).child[k] = child;
   (*slots).count = k + 1u;
 }
-
-fn packBytes(b: vec4u) -> u32 { return b.x | (b.y << 8u) | (b.z << 16u) | (b.w << 24u); }
 
 @compute @workgroup_size(GROUP_SIZE)
 fn tlasWiden(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
@@ -867,52 +824,7 @@ fn tlasWiden(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups)
     addSlot(&slots, inner * 4u);
     addSlot(&slots, inner * 4u + 2u);
   }
-  var allLo = vec3f(0.0);
-  var allHi = vec3f(0.0);
-  if (slots.count > 0u) {
-    allLo = slots.lo[0];
-    allHi = slots.hi[0];
-    for (var c = 1u; c < slots.count; c++) {
-      allLo = min(allLo, slots.lo[c]);
-      allHi = max(allHi, slots.hi[c]);
-    }
-  }
-  var origin: vec3f;
-  var exponents = vec4u(0u);
-  var qlo: array<vec4u, 3>;
-  var qhi: array<vec4u, 3>;
-  for (var a = 0u; a < 3u; a++) {
-    let grid = gridOf(allLo[a], allHi[a]);
-    origin[a] = grid.origin;
-    exponents[a] = u32(grid.e + 127);
-    exponents.w |= u32(grid.f) << (2u * a);  // the fractions byte
-    let step = grid.step;
-    for (var c = 0u; c < 4u; c++) {
-      if (c >= slots.count) {
-        qlo[a][c] = 255u;
-        qhi[a][c] = 0u;
-        continue;
-      }
-      let lo = slots.lo[c][a];
-      let hi = slots.hi[c][a];
-      var ql = i32(clamp(floor((lo - grid.origin) / step), 0.0, 255.0));
-      while (ql > 0 && grid.origin + f32(ql) * step > lo) {
-        ql--;
-      }
-      while (ql < 255 && grid.origin + f32(ql + 1) * step <= lo) {
-        ql++;
-      }
-      var qh = i32(clamp(ceil((hi - grid.origin) / step), 0.0, 255.0));
-      while (qh < 255 && grid.origin + f32(qh) * step < hi) {
-        qh++;
-      }
-      while (qh > 0 && grid.origin + f32(qh - 1) * step >= hi) {
-        qh--;
-      }
-      qlo[a][c] = u32(ql);
-      qhi[a][c] = u32(qh);
-    }
-  }
+  let fit = fitWideGrid(slots.lo, slots.hi, (1u << slots.count) - 1u);
   var metas = vec4u(0xFFu);
   var refs = vec4u(SENTINEL);
   for (var c = 0u; c < slots.count; c++) {
@@ -920,8 +832,8 @@ fn tlasWiden(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups)
     refs[c] = slots.child[c];
   }
   let row = build.wideRow + k * 4u;
-  accel[row] = vec4u(bitcast<vec3u>(origin), packBytes(metas));
-  accel[row + 1u] = vec4u(packBytes(qlo[0]), packBytes(qlo[1]), packBytes(qlo[2]), packBytes(qhi[0]));
-  accel[row + 2u] = vec4u(packBytes(qhi[1]), packBytes(qhi[2]), packBytes(exponents), 0u);
+  accel[row] = vec4u(bitcast<vec3u>(fit.origin), packBytes(metas));
+  accel[row + 1u] = fit.row1;
+  accel[row + 2u] = vec4u(fit.row2.xyz, 0u);
   accel[row + 3u] = refs;
 }

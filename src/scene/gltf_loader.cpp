@@ -19,6 +19,7 @@
 #include "rtwave/loaders.h"
 #include "image/image_decode.h"
 #include "scene/checked_size.h"
+#include "scene/gltf_animation.h"
 #include "scene/gltf_compression.h"
 #include "scene/gltf_loader.h"
 #include "scene/gltf_materials.h"
@@ -40,6 +41,9 @@ class GltfReader {
 
   void read() {
     readMaterials();
+    scene_.animation = readGltfAnimation(
+        model_, [this](int a, const std::string& what, int n) { return readFloats(a, what, n); },
+        [this](const std::string& what) { warn(what); });
     std::vector<int> roots;
     if (model_.scenes.empty()) {
       // No scene: every node without a parent is a root.
@@ -79,7 +83,7 @@ class GltfReader {
     cameraBelow_.assign(model_.nodes.size(), kUnknown);
     for (int root : roots)
       if (!camera_ && findCamera(root, Mat3x4::identity(), 0)) break;
-    warnAboutMotion();
+    finishAnimation();
     if (suppressedWarnings_ > 0 && warnings_ != nullptr)
       warnings_->messages.push_back(file_ + ": " + std::to_string(suppressedWarnings_) + " more warnings like these");
   }
@@ -129,17 +133,30 @@ class GltfReader {
     return out;
   }
 
-  // What rtwave does not pose yet: the file renders as it is at rest, and says so.
-  void warnAboutMotion() {
-    size_t morphed = 0;
-    for (const tinygltf::Mesh& mesh : model_.meshes)
-      for (const tinygltf::Primitive& prim : mesh.primitives) morphed += !prim.targets.empty();
-    if (!model_.animations.empty())
-      warn(std::to_string(model_.animations.size()) + " animation(s) not played: rtwave renders the nodes as they are at rest");
-    if (!model_.skins.empty())
-      warn(std::to_string(model_.skins.size()) + " skin(s) not applied: skinned meshes render in their bind pose");
-    if (morphed > 0)
-      warn(std::to_string(morphed) + " primitive(s) with morph targets render without them (weights are not applied)");
+  // Instances follow their nodes when something animates; a scene where nothing moves keeps no
+  // animation data (static scenes pay nothing).
+  void finishAnimation() {
+    SceneAnimation& anim = scene_.animation;
+    if (!anim.moves()) {
+      std::vector<std::string> unplayable = std::move(anim.unplayable);
+      anim = {};
+      anim.unplayable = std::move(unplayable);
+      return;
+    }
+    anim.instanceNode = std::move(instanceNode_);
+    // A mesh only deforming nodes use was copied for each of them: the original goes.
+    std::vector<uint32_t> remap(scene_.meshes.size(), kNoNode);
+    for (const Instance& inst : scene_.instances) remap[inst.mesh] = 0;
+    uint32_t kept = 0;
+    for (size_t m = 0; m < scene_.meshes.size(); ++m)
+      if (remap[m] == 0) {
+        remap[m] = kept;
+        if (kept != m) scene_.meshes[kept] = std::move(scene_.meshes[m]);
+        ++kept;
+      }
+    scene_.meshes.resize(kept);
+    for (Instance& inst : scene_.instances) inst.mesh = remap[inst.mesh];
+    for (MeshDeformation& d : anim.deformations) d.mesh = remap[d.mesh];
   }
 
   // Every image the materials use, sized from its header before any is decoded: a file whose images
@@ -437,10 +454,69 @@ class GltfReader {
         else if (!transformAabb(world, meshBounds(meshIndex)).finite())
           warn("node " + std::to_string(index) + " places its mesh beyond the range of float coordinates; skipped");
         else
-          scene_.instances.push_back({uint32_t(meshIndex), world, uint32_t(index), 0xFF});
+          placeMesh(index, meshIndex, world);
       }
     }
     for (int child : node.children) visitNode(child, world, depth + 1);
+  }
+
+  // An instance of mesh `meshIndex` at node `index`. A node that skins or morphs its mesh gets a copy
+  // of its own (a MeshDeformation): the vertices move per node. A skinned mesh's vertices are posed in
+  // world space, so its instance is the identity.
+  void placeMesh(int index, int meshIndex, const Mat3x4& world) {
+    const tinygltf::Node& node = model_.nodes[size_t(index)];
+    SceneAnimation& anim = scene_.animation;
+    const MeshMotion& motion = meshMotion_[meshIndex];
+    const bool nodesKnown = !anim.nodes.empty();
+    const bool skinned = nodesKnown && node.skin >= 0 && size_t(node.skin) < anim.skins.size() &&
+                         !anim.skins[size_t(node.skin)].joints.empty() && motion.influences > 0;
+    if (nodesKnown && node.skin >= 0 && !skinned)
+      anim.unplayable.push_back("node " + std::to_string(index) + "'s skin " + std::to_string(node.skin) +
+                                (motion.influences == 0 ? " has no JOINTS_0/WEIGHTS_0 in its mesh" : " cannot be played") +
+                                ": the mesh stays at rest");
+    const bool morphed = nodesKnown && !motion.targets.empty();
+    if (!skinned && !morphed) {
+      scene_.instances.push_back({uint32_t(meshIndex), world, uint32_t(index), 0xFF});
+      instanceNode_.push_back(uint32_t(index));
+      return;
+    }
+    MeshDeformation d;
+    d.mesh = uint32_t(scene_.meshes.size());
+    d.instance = uint32_t(scene_.instances.size());
+    d.node = uint32_t(index);
+    Mesh copy = scene_.meshes[size_t(meshIndex)];
+    d.restPositions = copy.positions;
+    d.restNormals = copy.normals;
+    d.restTangents = copy.tangents;
+    d.targets = motion.targets;
+    if (skinned) {
+      d.skin = uint32_t(node.skin);
+      const uint32_t joints = uint32_t(anim.skins[d.skin].joints.size());
+      d.influences = motion.influences;
+      d.joints = motion.joints;
+      d.weights = motion.weights;
+      size_t outOfRange = 0;
+      for (size_t v = 0; v < copy.positions.size(); ++v) {
+        double sum = 0;
+        for (uint32_t k = 0; k < d.influences; ++k) {
+          const size_t i = v * d.influences + k;
+          if (d.joints[i] >= joints && d.weights[i] != 0) ++outOfRange, d.weights[i] = 0;
+          sum += std::max(0.0f, d.weights[i]);
+        }
+        for (uint32_t k = 0; k < d.influences; ++k) {
+          const size_t i = v * d.influences + k;
+          d.weights[i] = sum > 0 ? float(std::max(0.0f, d.weights[i]) / sum) : (k == 0 ? 1.0f : 0.0f);
+          if (sum == 0 && k == 0) d.joints[i] = joints;  // no weight: follows the mesh node
+        }
+      }
+      if (outOfRange > 0)
+        warn("node " + std::to_string(index) + ": " + std::to_string(outOfRange) + " skin influences name joints past skin " +
+             std::to_string(node.skin) + "'s " + std::to_string(joints) + "; ignored");
+    }
+    scene_.meshes.push_back(std::move(copy));
+    scene_.instances.push_back({d.mesh, skinned ? Mat3x4::identity() : world, uint32_t(index), 0xFF});
+    instanceNode_.push_back(skinned ? kNoNode : uint32_t(index));
+    anim.deformations.push_back(std::move(d));
   }
 
   const Aabb& meshBounds(int meshIndex) {
@@ -471,6 +547,7 @@ class GltfReader {
         continue;
       }
       PrimitiveData data = readPrimitive(prim, where);
+      pendingMotion_.push_back({std::move(data.targets), data.influences, std::move(data.joints), std::move(data.weights)});
       const uint32_t base = uint32_t(out.positions.size());
       const size_t vertexCount = data.positions.size();
       out.positions.insert(out.positions.end(), data.positions.begin(), data.positions.end());
@@ -535,15 +612,18 @@ class GltfReader {
     } else if (normalMapped) {
       out.tangents = computeVertexTangents(out);
     }
+    MeshMotion motion = mergeMotion();
     pendingNormals_.clear();
     pendingUvs_.clear();
     pendingColors_.clear();
     pendingTangents_.clear();
     pendingCounts_.clear();
+    pendingMotion_.clear();
     int result = -1;
     if (!out.indices.empty()) {
       result = int(scene_.meshes.size());
       scene_.meshes.push_back(std::move(out));
+      meshMotion_[result] = std::move(motion);
     }
     gltfToMesh_[index] = result;
     return result;
@@ -554,7 +634,106 @@ class GltfReader {
     std::vector<Vec2> uvs;
     std::vector<Vec4> tangents, colors;
     std::vector<uint32_t> indices;  // as the primitive's mode lists them, each < positions.size()
+    std::vector<MeshDeformation::Target> targets;
+    uint32_t influences = 0;        // JOINTS_n/WEIGHTS_n: 4 per set, per vertex
+    std::vector<uint32_t> joints;
+    std::vector<float> weights;
   };
+
+  // What makes a mesh's vertices move, merged over its primitives (zeros where one lacks it).
+  struct MeshMotion {
+    std::vector<MeshDeformation::Target> targets;
+    uint32_t influences = 0;
+    std::vector<uint32_t> joints;
+    std::vector<float> weights;
+  };
+
+  // The pending primitives' motion over the mesh's `vertexCount` vertices.
+  MeshMotion mergeMotion() const {
+    MeshMotion m;
+    size_t targets = 0;
+    for (const MeshMotion& p : pendingMotion_) {
+      targets = std::max(targets, p.targets.size());
+      m.influences = std::max(m.influences, p.influences);
+    }
+    m.targets.resize(targets);
+    for (size_t t = 0; t < targets; ++t) {
+      bool has[3] = {false, false, false};
+      for (const MeshMotion& p : pendingMotion_)
+        if (t < p.targets.size())
+          has[0] = has[0] || !p.targets[t].positions.empty(), has[1] = has[1] || !p.targets[t].normals.empty(),
+          has[2] = has[2] || !p.targets[t].tangents.empty();
+      std::vector<Vec3>* outs[3] = {&m.targets[t].positions, &m.targets[t].normals, &m.targets[t].tangents};
+      for (int a = 0; a < 3; ++a) {
+        if (!has[a]) continue;
+        for (size_t p = 0; p < pendingMotion_.size(); ++p) {
+          const MeshMotion& pm = pendingMotion_[p];
+          const std::vector<Vec3>* in = nullptr;
+          if (t < pm.targets.size()) in = a == 0 ? &pm.targets[t].positions : a == 1 ? &pm.targets[t].normals : &pm.targets[t].tangents;
+          if (in != nullptr && !in->empty()) outs[a]->insert(outs[a]->end(), in->begin(), in->end());
+          else outs[a]->insert(outs[a]->end(), pendingCounts_[p], Vec3{});
+        }
+      }
+    }
+    if (m.influences > 0)
+      for (size_t p = 0; p < pendingMotion_.size(); ++p) {
+        const MeshMotion& pm = pendingMotion_[p];
+        for (size_t v = 0; v < pendingCounts_[p]; ++v)
+          for (uint32_t k = 0; k < m.influences; ++k) {
+            const bool has = k < pm.influences;
+            m.joints.push_back(has ? pm.joints[v * pm.influences + k] : 0u);
+            m.weights.push_back(has ? pm.weights[v * pm.influences + k] : 0.0f);
+          }
+      }
+    return m;
+  }
+
+  // Morph targets and skin influences of a primitive with accessors (the vertex count known).
+  void readMotion(const tinygltf::Primitive& prim, const std::string& where, PrimitiveData& d) const {
+    const size_t vertexCount = d.positions.size();
+    for (size_t t = 0; t < prim.targets.size(); ++t) {
+      MeshDeformation::Target target;
+      const std::string what = where + " target " + std::to_string(t);
+      for (const auto& [name, acc] : prim.targets[t]) {
+        std::vector<Vec3>* into = name == "POSITION" ? &target.positions : name == "NORMAL" ? &target.normals
+                                  : name == "TANGENT" ? &target.tangents : nullptr;
+        if (into == nullptr) continue;
+        *into = readVec<Vec3, 3>(acc, what + " " + name, quantized_ && name == "POSITION");
+        if (into->size() != vertexCount) fail(what + ": " + name + " count differs from POSITION count");
+      }
+      d.targets.push_back(std::move(target));
+    }
+    for (uint32_t set = 0;; ++set) {
+      const auto joints = prim.attributes.find("JOINTS_" + std::to_string(set));
+      const auto weights = prim.attributes.find("WEIGHTS_" + std::to_string(set));
+      if (joints == prim.attributes.end() || weights == prim.attributes.end()) break;
+      const std::string what = where + " JOINTS_" + std::to_string(set);
+      const tinygltf::Accessor& j = accessor(joints->second, what);
+      if (j.type != TINYGLTF_TYPE_VEC4 || j.normalized ||
+          (j.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && j.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT))
+        fail(what + ": expected a VEC4 of unsigned bytes or shorts");
+      if (accessor(weights->second, where + " WEIGHTS").type != TINYGLTF_TYPE_VEC4) fail(where + " WEIGHTS_" + std::to_string(set) + ": expected a VEC4 accessor");
+      const std::vector<float> jf = readFloats(joints->second, what, 4, true);
+      const std::vector<float> wf = readFloats(weights->second, where + " WEIGHTS_" + std::to_string(set), 4);
+      if (jf.size() != 4 * vertexCount || wf.size() != 4 * vertexCount) fail(what + ": count differs from POSITION count");
+      d.influences += 4;
+      d.joints.insert(d.joints.end(), jf.begin(), jf.end());  // per set; interleaved below
+      d.weights.insert(d.weights.end(), wf.begin(), wf.end());
+    }
+    if (d.influences > 4) {  // set-major to vertex-major
+      const uint32_t sets = d.influences / 4;
+      std::vector<uint32_t> joints(d.joints.size());
+      std::vector<float> weights(d.weights.size());
+      for (uint32_t s = 0; s < sets; ++s)
+        for (size_t v = 0; v < vertexCount; ++v)
+          for (int k = 0; k < 4; ++k) {
+            joints[v * d.influences + s * 4 + k] = d.joints[(s * vertexCount + v) * 4 + k];
+            weights[v * d.influences + s * 4 + k] = d.weights[(s * vertexCount + v) * 4 + k];
+          }
+      d.joints = std::move(joints);
+      d.weights = std::move(weights);
+    }
+  }
 
   // A primitive's vertices and indices, from its accessors or its Draco-compressed data. Attributes
   // other than POSITION are empty when absent; every present one has one element per position.
@@ -585,6 +764,7 @@ class GltfReader {
       d.colors = readColors(it->second, where + " COLOR_0");
       sameCount(d.colors.size(), "COLOR_0");
     }
+    readMotion(prim, where, d);
     if (prim.indices >= 0) {
       d.indices = readIndices(prim.indices, where);
     } else {
@@ -809,6 +989,9 @@ class GltfReader {
   std::vector<std::vector<Vec2>> pendingUvs_;
   std::vector<std::vector<Vec4>> pendingColors_, pendingTangents_;
   std::vector<size_t> pendingCounts_;
+  std::vector<MeshMotion> pendingMotion_;
+  std::map<int, MeshMotion> meshMotion_;  // per mesh index: what deforms it
+  std::vector<uint32_t> instanceNode_;    // per instance: SceneAnimation::instanceNode
   std::vector<std::string> skippedPrimitives_;
 };
 
@@ -1089,6 +1272,7 @@ Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const s
   scene.name = std::filesystem::path(name).stem().string();
   GltfReader reader(name, model, scene, files.unreadable, warnings);
   reader.read();
+  poseScene(scene, 0.0);  // SPEC §9: without --time a scene is at time 0, its weights applied
   refuseOutOfRangeCoordinates(scene, name);
   scene.camera = reader.camera().value_or(defaultCameraFor(scene));
   if (reader.camera()) scene.camera.target = scene.camera.eye + normalize(scene.camera.target - scene.camera.eye) * viewDepth(scene);

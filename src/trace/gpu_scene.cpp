@@ -12,6 +12,7 @@
 #include "rtwave/gpu/shader.h"
 #include "rtwave/error.h"
 #include "rtwave_wgsl.h"
+#include "trace/gpu_deform.h"
 
 namespace rtwave {
 
@@ -385,6 +386,8 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   centroidBounds_ = Buffer::create(device, 32, WGPUBufferUsage_Storage, "tlas centroid bounds");
 
   meshRoots_ = accel.meshRoot;
+  firstVertex_.assign(1, 0);
+  for (const Mesh& mesh : scene.meshes) firstVertex_.push_back(firstVertex_.back() + uint32_t(mesh.positions.size()));
   for (uint32_t m = 0; m < meshCount_; ++m) meshAlphaTested_.push_back(accel.alpha.meshTested(m));
   std::vector<BuildPassParams> params;
   uint32_t log2n = 0;
@@ -392,7 +395,7 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   const BuildPassParams base{n, padded, 0, 0, 0, clusterWord, info_.instanceRow, kMaxTlasDepth - log2n, 0, tlasNodeCount_, info_.tlasWideRow, 0};
   paramStride_ = std::max<uint32_t>(sizeof(BuildPassParams), device.limits().minUniformBufferOffsetAlignment);
 
-  buildModule_ = createShaderModule(device, wgsl::tlas_build, "tlas_build.wgsl");
+  buildModule_ = createShaderModule(device, std::string(wgsl::wide_grid) + std::string(wgsl::tlas_build), "tlas_build.wgsl");
   const BufferSlot buildSlots[] = {{0, WGPUBufferBindingType_Uniform, true, sizeof(BuildPassParams)},
                                    {1, WGPUBufferBindingType_Storage},
                                    {2, WGPUBufferBindingType_Storage},
@@ -465,6 +468,30 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
                                          {2, work_.get()},
                                          {3, centroidBounds_.get()}};
   buildGroup_ = createBindGroup(device, buildLayout_.get(), buildBindings, "tlas build");
+  if (!scene.animation.deformations.empty())
+    deformer_ = std::make_unique<GpuDeformer>(device, scene, accel, info_, sceneData_, blas_, work_, 2 * padded + 8 * n);
+}
+
+GpuScene::~GpuScene() = default;
+
+void GpuScene::setPose(const Scene& scene, const ScenePose& pose) {
+  const std::vector<uint32_t>& nodes = scene.animation.instanceNode;
+  std::vector<Instance> instances = scene.instances;
+  bool moved = false;
+  for (size_t i = 0; i < instances.size() && i < nodes.size(); ++i)
+    if (nodes[i] != kNoNode && nodes[i] < pose.world.size()) {
+      placeAtPose(instances[i], pose.world[nodes[i]]);
+      moved = true;
+    }
+  if (moved) setInstances(instances);
+  if (deformer_) deformer_->setPose(pose);
+}
+
+void GpuScene::recordDeformation(WGPUCommandEncoder encoder, const WGPUPassTimestampWrites* deformTimestamps,
+                                 const WGPUPassTimestampWrites* refitTimestamps) const {
+  if (!deformer_) return;
+  deformer_->recordDeform(encoder, deformTimestamps);
+  deformer_->recordRefit(encoder, refitTimestamps);
 }
 
 void GpuScene::setInstances(const std::vector<Instance>& instances) {
@@ -488,6 +515,16 @@ void GpuScene::recordTlasBuild(WGPUCommandEncoder encoder, const WGPUPassTimesta
     const uint32_t gx = std::min(groups, maxX), gy = gpu::groupsFor(groups, gx);
     pass.pipeline(step.pipeline).bindGroup(0, buildGroup_.get(), {step.ringIndex * paramStride_}).dispatch(gx, gy);
   }
+}
+
+std::vector<Vec3> GpuScene::readPositions(uint32_t mesh) const {
+  if (mesh + 1 >= firstVertex_.size()) throw Error("readPositions: no mesh " + std::to_string(mesh));
+  const uint32_t count = firstVertex_[mesh + 1] - firstVertex_[mesh];
+  return gpu::readArray<Vec3>(*device_, sceneData_, count, (uint64_t(info_.positionWord) + 3ull * firstVertex_[mesh]) * 4);
+}
+
+std::vector<BlasRecord> GpuScene::readBlasRecords() const {
+  return gpu::readArray<BlasRecord>(*device_, blas_, size_t(blas_.size() / sizeof(BlasRecord)));
 }
 
 GpuTlas GpuScene::readTlas() const {

@@ -198,6 +198,7 @@ Renderer::Renderer(const gpu::Device& device, const WavefrontProgram& program, G
   userBytesPerPixel_.assign(program.userBindings().size(), 0);
   if (program.userBindings().empty()) rebuildUserGroup();
 
+  if (scene.deforms()) passNames_.insert(passNames_.end(), {"DEFORM", "BLAS refit"});
   passNames_.push_back("TLAS build");
   for (uint32_t t = 0; t < tileCount; ++t) {
     const std::string suffix = tileCount > 1 ? " (tile " + std::to_string(t) + ")" : "";
@@ -310,7 +311,7 @@ void Renderer::renderFrame(const Camera& camera) {
   // Stages a checked frame is cut into: the TLAS build, per tile GENERATE + TRACE and SHADE per round
   // (or MEGAKERNEL) and RESOLVE.
   const uint32_t perTile = program_.mode() == ExecutionMode::Megakernel ? 2 : 2 + 2 * program_.maxDepth();
-  const uint32_t stagesTotal = 1 + uint32_t(tiles_.size()) * perTile;
+  const uint32_t stagesTotal = (scene_.deforms() ? 2 : 1) + uint32_t(tiles_.size()) * perTile;
   uint32_t stagesDone = 0;
   CommandEncoder encoder(device_, "rtwave frame");
   auto cut = [&](const std::string& stage) {
@@ -320,6 +321,11 @@ void Renderer::renderFrame(const Camera& camera) {
     waitFrame();
     encoder = CommandEncoder(device_, "rtwave frame");
   };
+  if (scene_.deforms()) {
+    const WGPUPassTimestampWrites* deform = timer_->pass(timed++);
+    scene_.recordDeformation(encoder.get(), deform, timer_->pass(timed++));
+    cut("DEFORM and BLAS refit");
+  }
   scene_.recordTlasBuild(encoder.get(), timer_->pass(timed++));
   cut("TLAS build");
   wgpuCommandEncoderClearBuffer(encoder.get(), counters_.get(), 0, counters_.size());

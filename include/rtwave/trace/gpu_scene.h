@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -70,14 +71,25 @@ struct GpuTlas {
   std::vector<BvhWideNode> wideNodes;                   // as many again
 };
 
+class GpuDeformer;
+
 class GpuScene {
  public:
   // Uploads everything. Throws rtwave::Error when a buffer would exceed the device's limits
   // (textures are first shrunk by dropping their largest mip levels; see notes()).
   GpuScene(const gpu::Device& device, const Scene& scene, const SceneAccel& accel);
+  ~GpuScene();
 
   // New transforms for the same instances (same meshes); the next recordTlasBuild uses them.
   void setInstances(const std::vector<Instance>& instances);
+  // Whether meshes deform (skins, morph targets): recordDeformation then has work.
+  [[nodiscard]] bool deforms() const noexcept { return deformer_ != nullptr; }
+  // The scene at `pose` (evaluatePose(scene.animation, t)): its moved instances now (setInstances),
+  // its deforming meshes at the next recordDeformation. `scene` is the one uploaded.
+  void setPose(const Scene& scene, const ScenePose& pose);
+  // Records DEFORM and the BLAS refit (SPEC §9) as two compute passes; nothing without deforming meshes.
+  void recordDeformation(WGPUCommandEncoder encoder, const WGPUPassTimestampWrites* deformTimestamps = nullptr,
+                         const WGPUPassTimestampWrites* refitTimestamps = nullptr) const;
   // Records the TLAS build (SPEC §3) into `encoder`, as compute passes labelled "TLAS build".
   void recordTlasBuild(WGPUCommandEncoder encoder, const WGPUPassTimestampWrites* timestamps = nullptr) const;
 
@@ -89,6 +101,10 @@ class GpuScene {
 
   // Blocks: the TLAS as the last recorded build left it.
   GpuTlas readTlas() const;
+  // Blocks: mesh `mesh`'s vertex positions and every BLAS record, as the GPU holds them (tests: what
+  // DEFORM and the refit wrote).
+  std::vector<Vec3> readPositions(uint32_t mesh) const;
+  std::vector<BlasRecord> readBlasRecords() const;
 
   // The bind group layout of group 1 (same for every scene).
   static gpu::BindGroupLayoutHandle createLayout(const gpu::Device& device);
@@ -115,9 +131,11 @@ class GpuScene {
       plocCount_, plocScan_, plocWrite_, widen_;
   std::vector<Step> steps_;
   std::vector<uint32_t> meshRoots_;  // BLAS root record per mesh
+  std::vector<uint32_t> firstVertex_;  // per mesh, and the total at the end
   std::vector<bool> meshAlphaTested_;
   uint32_t paramStride_ = 256;
   std::vector<std::string> notes_;
+  std::unique_ptr<GpuDeformer> deformer_;
 };
 
 }  // namespace rtwave

@@ -1,0 +1,51 @@
+// The GPU side of SPEC §9's deformation, owned by GpuScene: DEFORM (deform.wgsl) skins and morphs
+// every deforming mesh into the scene data, and the BLAS refit (blas_refit.wgsl) fits each such
+// mesh's BLAS to it and hands the TLAS build the new mesh bounds. Static meshes are in neither list.
+//
+// Rebuild policy: refit only. The tree keeps the topology of the pose it was built for (the pose of
+// the first frame, --time), and its cost grows as the mesh moves away from it; tests/trace/
+// deform_gpu_test.cpp measures the SAH cost of refitted trees against fresh builds of the same poses.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "rtwave/accel/scene_accel.h"
+#include "rtwave/gpu/buffer.h"
+#include "rtwave/gpu/device.h"
+#include "rtwave/gpu/handle.h"
+#include "rtwave/trace/gpu_scene.h"
+
+namespace rtwave {
+
+class GpuDeformer {
+ public:
+  // `sceneData`, `blas` and `work` are GpuScene's buffers; `meshBoundsWord` is where the TLAS build
+  // work buffer holds the mesh bounds.
+  GpuDeformer(const gpu::Device& device, const Scene& scene, const SceneAccel& accel, const GpuSceneInfo& info,
+              const gpu::Buffer& sceneData, const gpu::Buffer& blas, const gpu::Buffer& work, uint32_t meshBoundsWord);
+
+  // Uploads the pose's morph weights and joint matrices (evaluatePose of the scene's animation).
+  void setPose(const ScenePose& pose);
+  void recordDeform(WGPUCommandEncoder encoder, const WGPUPassTimestampWrites* timestamps) const;
+  void recordRefit(WGPUCommandEncoder encoder, const WGPUPassTimestampWrites* timestamps) const;
+
+ private:
+  const gpu::Device* device_;
+  std::vector<MeshDeformation> deformations_;  // their targets and skins (setPose's layout)
+  std::vector<uint32_t> poseWeightWord_, poseMatrixWord_;
+  uint32_t poseWords_ = 0, vertexThreads_ = 0;
+  struct Level {
+    uint32_t ringEntry, count;
+  };
+  uint32_t triangleRecords_ = 0;
+  std::vector<Level> levels_;  // deepest first
+  uint32_t paramStride_ = 256;
+  gpu::Buffer deformParams_, deformData_, pose_, refitParams_, entries_, boxes_;
+  gpu::BindGroupLayoutHandle deformLayout_, refitLayout_;
+  gpu::BindGroupHandle deformGroup_, refitGroup_;
+  gpu::ShaderModuleHandle deformModule_, refitModule_;
+  gpu::ComputePipelineHandle deform_, refitTriangles_, refitNodes_;
+};
+
+}  // namespace rtwave
