@@ -66,12 +66,14 @@ add_executable(rtwave_trace_tests
   trace/trace_gpu_test.cpp
   trace/pipeline_test.cpp
   trace/gpu_scene_test.cpp
+  trace/deform_gpu_test.cpp
   trace/program_checks_test.cpp
 )
 rtwave_embed_wgsl(rtwave_trace_tests NAMESPACE rtwave::test_wgsl FILES
   trace/kernels/trace_rays.wgsl
 )
 target_include_directories(rtwave_trace_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(rtwave_trace_tests PRIVATE RTWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(rtwave_trace_tests PRIVATE rtwave rtwave_internal GTest::gtest GTest::gtest_main rtwave_warnings)
 gtest_discover_tests(rtwave_trace_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 

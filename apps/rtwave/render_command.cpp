@@ -169,6 +169,10 @@ Command addRenderCommand(CLI::App& app) {
       ->option_text("F")
       ->capture_default_str()
       ->check(numberIn("--fps"));
+  // Checked while parsing, so that a sequence without a frame number in -o exits 2 as options do.
+  cmd->callback([o] {
+    if (!o->frames.empty()) frameFileName(o->output, 0);
+  });
   return {cmd, [o, cmd] {
             o->given = givenOptions(*cmd);
             return runRender(*o);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iomanip>
@@ -186,6 +187,36 @@ TEST_F(Cli, InfoWithBvhPrintsTheAccelerationStructures) {
   EXPECT_NE(r.output.find("--bvh requires scene"), std::string::npos) << r.output;
 }
 
+
+// SPEC §9: a sequence (one pipeline, posed on the GPU frame after frame) gives, frame for frame, the
+// bytes single --time renders give; `info` lists what moves.
+TEST_F(Cli, SequenceFramesEqualSingleTimeRenders) {
+  const std::string cube = (test::kModels / "glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf").string();
+  Result r = run("render " + cube + " --size 24x24 --aov depth --frames 2:6:2 --fps 4 -o " + path("seq_%03d.pfm"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  std::string previous;
+  for (int frame : {2, 4, 6}) {
+    char name[32];
+    std::snprintf(name, sizeof name, "seq_%03d.pfm", frame);
+    const std::string single = path(std::string("single_") + name);
+    r = run("render " + cube + " --size 24x24 --aov depth --time " + std::to_string(frame / 4.0) + " -o " + single);
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const std::string inSequence = readAll(path(name));
+    EXPECT_EQ(inSequence, readAll(single)) << "frame " << frame;
+    EXPECT_NE(inSequence, previous) << "frame " << frame << " is the frame before it: nothing moved";
+    previous = inSequence;
+  }
+  r = run("render " + cube + " --size 8x8 --frames 0:3 -o " + path("no_number.png"));
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("needs one frame number"), std::string::npos) << r.output;
+  r = run("info " + cube);
+  EXPECT_NE(r.output.find("animations:   1 on one clock"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("morphs:       1 meshes with morph targets (2 targets)"), std::string::npos) << r.output;
+  r = run("render " + cube + " --size 8x8 --animation walk -o " + path("x.png"));
+  EXPECT_EQ(r.exitCode, 1) << r.output;
+  EXPECT_NE(r.output.find("no animation \"walk\""), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace rtwave
 
@@ -237,6 +268,7 @@ TEST_F(Cli, HugeModelsAreTracedAsSmallOnesAndTooHugeOnesRefusedNamingTheExtent) 
   EXPECT_NE(r.output.find(path("huge.gltf") + ": mesh"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("reaches 1e+20 units from the origin, past the 1e+18"), std::string::npos) << r.output;
 }
+
 
 }  // namespace
 }  // namespace rtwave
