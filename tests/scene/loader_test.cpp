@@ -343,13 +343,25 @@ TEST(GltfLoader, RequiredExtensionsRtwaveLacksAreRefusedByName) {
   }
 }
 
-TEST(GltfLoader, AnimationsAndSkinsThatAreNotPlayedAreNamedInWarnings) {
+TEST(GltfLoader, AnimationsThatAreNotPlayedAreNamed) {
+  // simple_skin plays whole: nothing to warn about.
   LoadWarnings warnings;
-  (void)loadGltf(test::kModels / "glTF2/simple_skin/simple_skin.gltf", &warnings);
-  std::string all;
-  for (const std::string& w : warnings.messages) all += w + "\n";
-  EXPECT_NE(all.find("1 animation(s) not played"), std::string::npos) << all;
-  EXPECT_NE(all.find("1 skin(s) not applied"), std::string::npos) << all;
+  Scene skin = loadGltf(test::kModels / "glTF2/simple_skin/simple_skin.gltf", &warnings);
+  EXPECT_TRUE(warnings.messages.empty()) << warnings.messages.front();
+  EXPECT_TRUE(skin.animation.unplayable.empty());
+  // A channel rtwave cannot play is named, in the warnings and in what `info` lists.
+  std::ifstream in(RTWAVE_SOURCE_DIR "/tests/data/khronos/AnimatedTriangle.gltf");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t at = text.find("\"path\" : \"rotation\"");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 20, "\"path\" : \"pointer\"");
+  LoadWarnings pointer;
+  const Scene scene = loadGltfFromMemory({reinterpret_cast<const uint8_t*>(text.data()), text.size()}, "pointer.gltf", &pointer);
+  ASSERT_EQ(scene.animation.unplayable.size(), 1u);
+  EXPECT_NE(scene.animation.unplayable[0].find("animates \"pointer\", which rtwave does not play"), std::string::npos)
+      << scene.animation.unplayable[0];
+  ASSERT_FALSE(pointer.messages.empty());
+  EXPECT_NE(pointer.messages[0].find("pointer.gltf: animation 0 channel 0"), std::string::npos) << pointer.messages[0];
 }
 
 }  // namespace
