@@ -475,11 +475,24 @@ class GltfReader {
                                 (motion.influences == 0 ? " has no JOINTS_0/WEIGHTS_0 in its mesh" : " cannot be played") +
                                 ": the mesh stays at rest");
     const bool morphed = nodesKnown && !motion.targets.empty();
+    // Each deforming node copies its mesh: a file whose nodes share one could otherwise multiply it
+    // a million times. Past the budget, nodes show the mesh at rest.
+    const size_t vertices = scene_.meshes[size_t(meshIndex)].positions.size();
+    if ((skinned || morphed) && deformedVertices_ + vertices > kMaxDeformedVertices) {
+      if (!warnedDeformBudget_)
+        anim.unplayable.push_back("node " + std::to_string(index) + " and later deforming nodes stay at rest: their copies would pass " +
+                                  std::to_string(kMaxDeformedVertices) + " deformed vertices");
+      warnedDeformBudget_ = true;
+      scene_.instances.push_back({uint32_t(meshIndex), world, uint32_t(index), 0xFF});
+      instanceNode_.push_back(uint32_t(index));
+      return;
+    }
     if (!skinned && !morphed) {
       scene_.instances.push_back({uint32_t(meshIndex), world, uint32_t(index), 0xFF});
       instanceNode_.push_back(uint32_t(index));
       return;
     }
+    deformedVertices_ += vertices;
     MeshDeformation d;
     d.mesh = uint32_t(scene_.meshes.size());
     d.instance = uint32_t(scene_.instances.size());
@@ -992,6 +1005,9 @@ class GltfReader {
   std::vector<MeshMotion> pendingMotion_;
   std::map<int, MeshMotion> meshMotion_;  // per mesh index: what deforms it
   std::vector<uint32_t> instanceNode_;    // per instance: SceneAnimation::instanceNode
+  static constexpr size_t kMaxDeformedVertices = size_t{1} << 24;
+  size_t deformedVertices_ = 0;
+  bool warnedDeformBudget_ = false;
   std::vector<std::string> skippedPrimitives_;
 };
 
