@@ -80,7 +80,11 @@ int runView(const ViewOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   auto last = start, lastHud = start;
   uint64_t rays = 0;
-  bool cWasDown = false;
+  bool cWasDown = false, spaceWasDown = false;
+  // The scene's animations play from --time, looping over their span; space pauses and resumes.
+  const SceneAnimation& animation = s.scene.animation;
+  bool playing = !animation.animations.empty();
+  double sceneTime = o.frame.time;
   for (uint32_t frame = 0; o.frames == 0 || frame < o.frames; ++frame) {
     glfwPollEvents();
     if (window.shouldClose() || glfwGetKey(window.window(), GLFW_KEY_ESCAPE) == GLFW_PRESS) break;
@@ -110,6 +114,15 @@ int runView(const ViewOptions& o) {
     const bool cDown = glfwGetKey(window.window(), GLFW_KEY_C) == GLFW_PRESS;
     if (cDown && !cWasDown) std::cout << "camera: --camera " << cameraOption(fly.camera()) << std::endl;
     cWasDown = cDown;
+    const bool spaceDown = glfwGetKey(window.window(), GLFW_KEY_SPACE) == GLFW_PRESS;
+    if (spaceDown && !spaceWasDown && !animation.animations.empty()) playing = !playing;
+    spaceWasDown = spaceDown;
+    if (playing) {
+      sceneTime += dt;
+      if (const double span = animation.duration(); span > 0 && sceneTime > span) sceneTime = std::fmod(sceneTime, span);
+      s.setTime(sceneTime);
+      moved = true;
+    }
     if (o.animate) {
       // Instances move every frame: the GPU rebuilds the TLAS from the new transforms.
       s.gpuScene->setInstances(animated(s.scene, std::chrono::duration<float>(now - start).count()));
@@ -141,7 +154,8 @@ int runView(const ViewOptions& o) {
 }  // namespace
 
 Command addViewCommand(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand("view", "Open an interactive window (mouse drag looks, WASD/QE move, Esc quits)");
+  CLI::App* cmd = app.add_subcommand("view", "Open an interactive window (mouse drag looks, WASD/QE move, space pauses the "
+                                               "scene's animations, Esc quits)");
   auto o = std::make_shared<ViewOptions>();
   addFrameOptions(cmd, o->frame);
   addDisplayOptions(cmd, o->display);

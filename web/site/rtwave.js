@@ -151,10 +151,13 @@ export class Rtwave {
   async setDisplay(tonemap, exposureEv = 0) { await this.invoke('rtw_set_display', tonemapIndex(tonemap), exposureEv); }
   // One of `rtwave render`'s options by its CLI name, with its value as the CLI takes it, checked as
   // the CLI checks it: setOption('--sun', 'off'), setOption('--env', '0.5,0.5,0.5'), '--exposure',
-  // '--env-intensity', '--sun-angle', '--tonemap', '--max-depth', '--variant', '--aperture', '--focus-distance'.
+  // '--env-intensity', '--sun-angle', '--tonemap', '--max-depth', '--variant', '--aperture', '--focus-distance', '--time', '--animation'.
   // An empty value restores the default.
   async setOption(name, value) { await this.invoke('rtw_set_option', name.startsWith('--') ? name : `--${name}`, String(value ?? '')); }
   // Several at once: { env: '1,1,1', sun: 'off', exposure: 1 } (names with or without "--").
+  // The pose of the scene's glTF animations at `seconds` (SPEC §9), as `rtwave render --time` gives
+  // it; (await scene()).animations and .duration say what plays.
+  async setTime(seconds) { await this.setOption('--time', seconds); }
   async setOptions(options) { for (const [name, value] of Object.entries(options)) await this.setOption(name, value); }
   // An equirectangular Radiance .hdr environment from its bytes, used as --env `name`.
   async setEnvironmentMap(bytes, name) { await this.invoke('rtw_set_env_map', bytes, bytes.byteLength, name); }

@@ -3,7 +3,8 @@
 // camera moves like the CLI's (apps/rtwave/view_command.cpp): drag looks, WASD/QE move.
 // URL parameters: ?scene=atrium&program=pathtracer&size=320x180&spp=256&tonemap=agx (the tests set
 // them), and `rtwave render`'s lighting and display options by their CLI names: env, env-intensity,
-// sun, sun-angle, exposure, max-depth, variant, aperture, focus-distance (?sun=off&env=0.5,0.5,0.5&exposure=1).
+// sun, sun-angle, exposure, max-depth, variant, aperture, focus-distance, time
+// (?sun=off&env=0.5,0.5,0.5&exposure=1); a scene's animations play from ?time=, space pauses them.
 import { Rtwave, missingWebGpu } from './rtwave.js';
 
 const $ = (id) => document.getElementById(id);
@@ -11,7 +12,7 @@ const canvas = $('canvas'), hud = $('hud'), message = $('message');
 const params = new URLSearchParams(location.search);
 const TONE_NAMES = ['none', 'reinhard', 'aces', 'agx'];  // ?tonemap=3 as well as ?tonemap=agx
 if (/^[0-3]$/.test(params.get('tonemap') ?? '')) params.set('tonemap', TONE_NAMES[Number(params.get('tonemap'))]);
-const OPTIONS = ['env', 'env-intensity', 'sun', 'sun-angle', 'exposure', 'max-depth', 'variant', 'aperture', 'focus-distance'];
+const OPTIONS = ['env', 'env-intensity', 'sun', 'sun-angle', 'exposure', 'max-depth', 'variant', 'aperture', 'focus-distance', 'time'];
 for (const id of ['scene', 'program', 'size', 'spp', 'tonemap'])
   if (params.has(id)) {
     const el = $(id);
@@ -20,7 +21,7 @@ for (const id of ['scene', 'program', 'size', 'spp', 'tonemap'])
   }
 
 // What the tests and the screenshot read: samples so far, the HUD line, the last error.
-window.viewer = { samples: 0, hud: '', error: null, ready: false, display: null, scene: null, moved: 0 };
+window.viewer = { samples: 0, hud: '', error: null, ready: false, display: null, scene: null, moved: 0, time: 0, duration: 0, playing: false };
 
 function fail(text) {
   message.textContent = text;
@@ -80,6 +81,9 @@ async function main() {
     await rt.setProgram(chosen);
     const scene = await rt.scene();
     window.viewer.scene = scene.name;
+    window.viewer.duration = scene.duration;
+    window.viewer.time = scene.time;
+    window.viewer.playing = scene.duration > 0;
     fly = new FlyCamera(scene);
     for (const w of await rt.warnings()) console.warn(w);
     dirty = true;
@@ -110,7 +114,11 @@ async function main() {
     fly.pitch = Math.max(-1.5, Math.min(1.5, fly.pitch - e.movementY * 0.004));
     dirty = true;
   };
-  addEventListener('keydown', (e) => { if (!(e.target instanceof HTMLInputElement)) keys.add(e.key.toLowerCase()); });
+  addEventListener('keydown', (e) => {
+    if (e.target instanceof HTMLInputElement) return;
+    if (e.key === ' ') { window.viewer.playing = !window.viewer.playing; e.preventDefault(); return; }  // space: pause / play
+    keys.add(e.key.toLowerCase());
+  });
   addEventListener('keyup', (e) => keys.delete(e.key.toLowerCase()));
 
   await configure();
@@ -129,6 +137,12 @@ async function main() {
         for (const [key, dir] of [['w', f], ['s', f.map((x) => -x)], ['d', r], ['a', r.map((x) => -x)], ['e', fly.up], ['q', fly.up.map((x) => -x)]])
           if (keys.has(key)) { fly.eye = fly.eye.map((x, i) => x + dir[i] * step); dirty = true; }
         if (dirty) ++window.viewer.moved;
+      }
+      // The scene's animations play from ?time=, looping over their span (space pauses).
+      if (fly && window.viewer.playing && window.viewer.duration > 0) {
+        window.viewer.time = (window.viewer.time + dt) % window.viewer.duration;
+        await rt.setTime(window.viewer.time);  // restarts accumulation
+        window.viewer.samples = 0;
       }
       if (fly && dirty) {
         await rt.setCamera(fly.eye, fly.target(), fly.up, fly.fov);  // restarts accumulation

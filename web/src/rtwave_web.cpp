@@ -42,6 +42,7 @@ struct Session {
   ProgramDesc programDesc;          // the program as last set, to set again with another depth
   uint32_t maxDepthOption = 0;      // --max-depth (0: each program's own), kept across programs
   LightingOptions lighting;         // --env, --env-intensity, --sun, --sun-angle
+  double time = 0;                  // --time: the pose of the scene's animations (SPEC §9)
   std::optional<EnvironmentMap> envMap;  // rtw_set_env_map's, when lighting.env names it
   Sun sceneSun;                     // the scene's own lights, which the options replace or scale
   Environment sceneEnvironment;
@@ -72,6 +73,8 @@ void dropRenderer() {
 }
 
 // Uploads the scene with the lighting options applied to its own lights (as the CLI does).
+void poseScene();
+
 void uploadScene() {
   Session& s = session();
   dropRenderer();
@@ -81,6 +84,13 @@ void uploadScene() {
   applyLighting(s.lighting, s.scene, s.envMap ? &*s.envMap : nullptr);
   s.gpuScene = std::make_unique<GpuScene>(device(), s.scene, s.accel);
   for (const std::string& note : s.gpuScene->notes()) s.warnings.push_back("note: " + note);
+  poseScene();
+}
+
+// The GPU scene at --time, as `rtwave render --time` poses it.
+void poseScene() {
+  Session& s = session();
+  if (s.gpuScene && s.scene.animation.moves()) s.gpuScene->setPose(s.scene, evaluatePose(s.scene.animation, s.time));
 }
 
 void useScene(Scene scene, const std::string& name) {
@@ -208,6 +218,12 @@ RTWAVE_EXPORT(rtw_set_camera) void rtwSetCamera(const float* v) {
   if (s.renderer) s.renderer->resetAccumulation();
 }
 
+nlohmann::json animationsJson(const SceneAnimation& a) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const Animation& anim : a.animations) out.push_back({{"name", anim.name}, {"start", anim.start}, {"end", anim.end}});
+  return out;
+}
+
 // The scene: its name, camera, bounds (for the fly camera's speed), mesh and triangle counts.
 RTWAVE_EXPORT(rtw_scene_json) const char* rtwSceneJson() {
   const Session& s = session();
@@ -223,6 +239,9 @@ RTWAVE_EXPORT(rtw_scene_json) const char* rtwSceneJson() {
                       {"instances", s.scene.instances.size()},
                       {"triangles", s.scene.meshTriangleCount()},
                       {"variants", s.scene.variants},
+                      {"animations", animationsJson(s.scene.animation)},
+                      {"duration", s.scene.animation.duration()},
+                      {"time", s.time},
                       {"program", s.programFile}};
   return give(j.dump());
 }
@@ -238,8 +257,9 @@ RTWAVE_EXPORT(rtw_set_display) void rtwSetDisplay(uint32_t tonemap, float exposu
 // One option of `rtwave render`, by its CLI name, its value as the CLI takes it and checked the same
 // way (the same words when refused): --env R,G,B (or the name rtw_set_env_map gave), --env-intensity,
 // --sun off|x,y,z[,r,g,b], --sun-angle (these re-light the scene), --exposure, --tonemap, --max-depth
-// (the program's rounds), --variant (a KHR_materials_variants name), --aperture, --focus-distance. An
-// empty value restores the default.
+// (the program's rounds), --variant (a KHR_materials_variants name), --aperture, --focus-distance,
+// --time (seconds: the pose of the scene's animations), --animation (the one to play). An empty value
+// restores the default.
 RTWAVE_EXPORT(rtw_set_option) void rtwSetOption(const char* nameText, const char* valueText) {
   Session& s = session();
   const std::string name = nameText, value = valueText;
@@ -286,13 +306,19 @@ RTWAVE_EXPORT(rtw_set_option) void rtwSetOption(const char* nameText, const char
     blasSettings.maxRecordBytes = device().limits().maxStorageBufferBindingSize;
     s.accel = buildSceneAccel(s.scene, blasSettings);
     uploadScene();
+  } else if (name == "--time") {
+    s.time = number(0);
+    poseScene();
+  } else if (name == "--animation") {
+    s.scene.animation.select(value);
+    poseScene();
   } else if (name == "--aperture") {
     s.camera.aperture = number(0);
   } else if (name == "--focus-distance") {
     s.camera.focusDistance = number(0);
   } else {
     throw Error(name + ": not an option rtw_set_option takes (--env, --env-intensity, --sun, --sun-angle, --exposure, --tonemap, "
-                "--max-depth, --variant, --aperture, --focus-distance)");
+                "--max-depth, --variant, --aperture, --focus-distance, --time, --animation)");
   }
   if (s.renderer) s.renderer->resetAccumulation();
 }

@@ -240,6 +240,23 @@ for (const name of browsers) {
     }, variantsGltf);
     report(!variants.error && variants.names?.join(',') === 'plain,ocean' && /no material variant "desert"/.test(variants.refused ?? ''),
            `${name}: KHR_materials_variants are listed and --variant selects them`, JSON.stringify(variants));
+    // SPEC §9 in the browser: setTime poses the scene's animations; back at a time, the same image.
+    const animatedText = fs.readFileSync(new URL('../../tests/data/khronos/AnimatedTriangle.gltf', import.meta.url), 'utf8');
+    const timed = await page.evaluate(async (text) => {
+      const rt = window.rtwave;
+      try {
+        await rt.loadGltf(new TextEncoder().encode(text), 'AnimatedTriangle.gltf');
+        await rt.setProgram('triangle');
+        await rt.setSize(24, 24);
+        const at = async (t) => { await rt.setTime(t); await rt.reset(); await rt.render(1); return Array.from(await rt.image(24, 24)).join(','); };
+        const start = await at(0), quarter = await at(0.25), again = await at(0);
+        const scene = await rt.scene();
+        await rt.setTime(0);
+        return { moved: start !== quarter, same: start === again, duration: scene.duration, animations: scene.animations.length };
+      } catch (e) { return { error: e.message }; }
+    }, animatedText);
+    report(!timed.error && timed.moved && timed.same && timed.duration === 1 && timed.animations === 1,
+           `${name}: setTime poses the glTF animation (and a time gives the same image again)`, JSON.stringify(timed));
     const options = await page.evaluate(async ({ scene, size, spp, options }) => {
       const rt = window.rtwave;
       try {
