@@ -63,7 +63,8 @@ void printAnimation(const SceneAnimation& a) {
               << formatFloat(anim.end) << " s, " << anim.channels.size() << " channels\n";
   }
   std::cout << "skins:        " << a.skins.size();
-  for (size_t i = 0; i < a.skins.size(); ++i) std::cout << (i ? ", " : " (") << a.skins[i].name << ": " << a.skins[i].joints.size() << " joints";
+  for (size_t i = 0; i < a.skins.size() && i < 4; ++i) std::cout << (i ? ", " : " (") << a.skins[i].name << ": " << a.skins[i].joints.size() << " joints";
+  if (a.skins.size() > 4) std::cout << ", and " << a.skins.size() - 4 << " more";
   std::cout << (a.skins.empty() ? "" : ")") << "; " << skinned << " skinned meshes\n";
   std::cout << "morphs:       " << morphed << " meshes with morph targets (" << targets << " targets)\n";
   if (!a.unplayable.empty()) {

@@ -232,6 +232,9 @@ struct Scene {
   // the variants there are.
   void selectVariant(const std::string& name);
 
+  // Removes the meshes no instance uses (the indices of instances and deformations follow).
+  void dropUnusedMeshes();
+
   // Triangles in the meshes (each mesh once).
   [[nodiscard]] size_t meshTriangleCount() const;
   // Triangles in the world (each mesh once per instance).

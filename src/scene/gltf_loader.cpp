@@ -144,19 +144,7 @@ class GltfReader {
       return;
     }
     anim.instanceNode = std::move(instanceNode_);
-    // A mesh only deforming nodes use was copied for each of them: the original goes.
-    std::vector<uint32_t> remap(scene_.meshes.size(), kNoNode);
-    for (const Instance& inst : scene_.instances) remap[inst.mesh] = 0;
-    uint32_t kept = 0;
-    for (size_t m = 0; m < scene_.meshes.size(); ++m)
-      if (remap[m] == 0) {
-        remap[m] = kept;
-        if (kept != m) scene_.meshes[kept] = std::move(scene_.meshes[m]);
-        ++kept;
-      }
-    scene_.meshes.resize(kept);
-    for (Instance& inst : scene_.instances) inst.mesh = remap[inst.mesh];
-    for (MeshDeformation& d : anim.deformations) d.mesh = remap[d.mesh];
+    scene_.dropUnusedMeshes();  // a mesh only deforming nodes use was copied for each of them
   }
 
   // Every image the materials use, sized from its header before any is decoded: a file whose images

@@ -1,6 +1,8 @@
 // The built-in scenes: "triangle", "cubes:N", "atrium" and "materials". Deterministic: no clock, no global RNG.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <functional>
 
 #include "rtwave/error.h"
 #include "rtwave/loaders.h"
@@ -309,6 +311,110 @@ std::vector<Vec3> colonnade(float step) {
   return out;
 }
 
+// The atrium moves (SPEC §9): its banners ripple in the wind, a travelling wave from two morph targets
+// (sin and cos of the phase along the cloth, weighted cos(wt) - 1 and -sin(wt), so that the hem moves
+// by sin(phase - wt) - sin(phase)), and its plants sway on a two-joint skin (the pot rigid, the leaves
+// bending more the higher they are). At time 0 every weight and joint is at rest. 10 s of keys.
+constexpr float kAtriumSeconds = 10.0f;
+
+AnimationSampler keysOver(float seconds, uint32_t keys, uint32_t width, const std::function<void(float, float*)>& value) {
+  AnimationSampler s;
+  s.width = width;
+  for (uint32_t k = 0; k < keys; ++k) {
+    const float t = seconds * float(k) / float(keys - 1);
+    s.times.push_back(t);
+    s.values.resize(s.values.size() + width);
+    value(t, &s.values[s.values.size() - width]);
+  }
+  return s;
+}
+
+void animateAtrium(Scene& scene, const std::vector<uint32_t>& banners, const std::vector<uint32_t>& plants) {
+  SceneAnimation& anim = scene.animation;
+  Animation wind;
+  wind.name = "wind";
+  wind.end = kAtriumSeconds;
+  const auto addNode = [&](AnimationNode node) {
+    anim.nodes.push_back(std::move(node));
+    return uint32_t(anim.nodes.size() - 1);
+  };
+  for (size_t b = 0; b < banners.size(); ++b) {
+    const Instance& inst = scene.instances[banners[b]];
+    const Mesh& mesh = scene.meshes[inst.mesh];
+    MeshDeformation d;
+    d.mesh = inst.mesh;
+    d.instance = banners[b];
+    d.restPositions = mesh.positions;
+    d.restNormals = mesh.normals;
+    MeshDeformation::Target sinWave, cosWave;
+    const float omega = 2 * kPi / (2.2f + 0.25f * float(b % 4)), k = 2 * kPi * 0.8f, amplitude = 0.22f;
+    for (size_t v = 0; v < mesh.positions.size(); ++v) {
+      const Vec3 p = mesh.positions[v];
+      const float down = std::clamp(-p.y / 3.6f, 0.0f, 1.0f), a = amplitude * down * down;
+      const float phase = k * p.x + 2.5f * down, side = mesh.normals.empty() || mesh.normals[v].z >= 0 ? 1.0f : -1.0f;
+      // z moves by a sin(phase) (and cos); the normal tilts by the field's slope along x and y.
+      sinWave.positions.push_back({0, 0, a * std::sin(phase)});
+      cosWave.positions.push_back({0, 0, a * std::cos(phase)});
+      const float dadY = -amplitude * 2 * down / 3.6f, dphaseY = -2.5f / 3.6f;
+      sinWave.normals.push_back(Vec3{-a * k * std::cos(phase), -(dadY * std::sin(phase) + a * std::cos(phase) * dphaseY), 0} * side);
+      cosWave.normals.push_back(Vec3{a * k * std::sin(phase), -(dadY * std::cos(phase) - a * std::sin(phase) * dphaseY), 0} * side);
+    }
+    d.targets = {std::move(sinWave), std::move(cosWave)};
+    AnimationNode node;
+    node.weights = {0, 0};
+    d.node = addNode(node);
+    wind.samplers.push_back(keysOver(kAtriumSeconds, 161, 2, [omega](float t, float* w) {
+      w[0] = std::cos(omega * t) - 1, w[1] = -std::sin(omega * t);
+    }));
+    wind.channels.push_back({uint32_t(wind.samplers.size() - 1), d.node, AnimationPath::Weights});
+    anim.deformations.push_back(std::move(d));
+  }
+  for (size_t p = 0; p < plants.size(); ++p) {
+    Instance& inst = scene.instances[plants[p]];
+    const Mat3x4 placement = inst.objectToWorld;
+    MeshDeformation d;
+    d.mesh = uint32_t(scene.meshes.size());
+    scene.meshes.push_back(scene.meshes[inst.mesh]);  // skinned in world space: a mesh per plant
+    inst.mesh = d.mesh;
+    inst.objectToWorld = Mat3x4::identity();
+    d.instance = plants[p];
+    const Mesh& mesh = scene.meshes[d.mesh];
+    d.restPositions = mesh.positions;
+    d.restNormals = mesh.normals;
+    d.restTangents = mesh.tangents;
+    AnimationNode root, stem;
+    root.local.hasMatrix = true;
+    root.local.matrix = placement;
+    const uint32_t rootNode = addNode(root);
+    stem.parent = rootNode;
+    stem.local.translation = {0, 0.5f, 0};
+    const uint32_t stemNode = addNode(stem);
+    d.node = rootNode;
+    d.skin = uint32_t(anim.skins.size());
+    anim.skins.push_back({"plant " + std::to_string(p), {rootNode, stemNode},
+                          {placement.inverse(), (placement * Mat3x4::translation({0, 0.5f, 0})).inverse()}});
+    d.influences = 4;
+    for (const Vec3& v : mesh.positions) {
+      const float bend = std::clamp((v.y - 0.6f) / 0.9f, 0.0f, 1.0f);
+      d.joints.insert(d.joints.end(), {1, 0, 0, 0});
+      d.weights.insert(d.weights.end(), {bend, 1 - bend, 0, 0});
+    }
+    const float omega = 2 * kPi / (3.0f + 0.4f * float(p % 5)), heading = float(p) * 1.3f;
+    const Vec3 axis{std::cos(heading), 0, std::sin(heading)};
+    wind.samplers.push_back(keysOver(kAtriumSeconds, 161, 4, [=](float t, float* q) {
+      const float half = 0.5f * 0.14f * std::sin(omega * t);
+      q[0] = axis.x * std::sin(half), q[1] = 0, q[2] = axis.z * std::sin(half), q[3] = std::cos(half);
+    }));
+    wind.channels.push_back({uint32_t(wind.samplers.size() - 1), stemNode, AnimationPath::Rotation});
+    anim.deformations.push_back(std::move(d));
+  }
+  for (AnimationSampler& sampler : wind.samplers) sampler.interpolation = Interpolation::Linear;
+  anim.animations.push_back(std::move(wind));
+  anim.instanceNode.assign(scene.instances.size(), kNoNode);  // the instances stay; their vertices move
+  scene.dropUnusedMeshes();  // the plants' shared meshes, copied per plant
+  poseScene(scene, 0.0);
+}
+
 Scene atriumScene() {
   using L = AtriumLayout;
   Scene scene;
@@ -369,7 +475,8 @@ Scene atriumScene() {
                                   L::roofY - 0.3f - (L::galleryY + L::upperHeight) + upperRise, 0.56f));
   scene.meshes.push_back(balusterMesh());
   scene.meshes.push_back(wallsMesh());
-  for (uint32_t i = 0; i < 6; ++i) scene.meshes.push_back(bannerMesh(kBannerRed + i % 3, 1.6f, 3.6f, 17 * i + 3));
+  // One mesh per banner: each deforms on its own (animateAtrium).
+  for (uint32_t i = 0; i < 10; ++i) scene.meshes.push_back(bannerMesh(kBannerRed + i % 3, 1.6f, 3.6f, 17 * (i % 6) + 3));
   const uint32_t kPlant0 = uint32_t(scene.meshes.size());
   for (uint32_t i = 0; i < 3; ++i) scene.meshes.push_back(plantMesh(101 + 7 * i));
 
@@ -415,20 +522,28 @@ Scene atriumScene() {
 
   // Banners hanging from the gallery handrail into the court, in the middle of alternate bays.
   int banner = 0;
+  std::vector<uint32_t> banners, plants;
   for (float z : {L::courtZ - 0.15f, -L::courtZ + 0.15f})
     for (int bay = 1; bay < 10; bay += 2, ++banner) {
       const float x = -L::courtX + (float(bay) + 0.5f) * step;
       const Mat3x4 facing = z > 0 ? Mat3x4::rotation({0, 1, 0}, kPi) : Mat3x4::identity();
-      place(kBanner0 + uint32_t(banner % 6), Mat3x4::translation({x, L::galleryY + 1.0f, z}) * facing);
+      banners.push_back(uint32_t(scene.instances.size()));
+      place(kBanner0 + uint32_t(banner), Mat3x4::translation({x, L::galleryY + 1.0f, z}) * facing);
     }
 
   // Potted plants in the court, in front of alternate bays, and at its two ends.
   int plant = 0;
   for (float z : {L::courtZ - 1.0f, -L::courtZ + 1.0f})
-    for (int bay = 0; bay < 10; bay += 2, ++plant)
+    for (int bay = 0; bay < 10; bay += 2, ++plant) {
+      plants.push_back(uint32_t(scene.instances.size()));
       place(kPlant0 + uint32_t(plant % 3),
             Mat3x4::translation({-L::courtX + (float(bay) + 0.5f) * step, 0, z}) * Mat3x4::rotation({0, 1, 0}, float(plant)));
-  for (float x : {L::courtX - 1.2f, -L::courtX + 1.2f}) place(kPlant0 + uint32_t(plant++ % 3), Mat3x4::translation({x, 0, 0}));
+    }
+  for (float x : {L::courtX - 1.2f, -L::courtX + 1.2f}) {
+    plants.push_back(uint32_t(scene.instances.size()));
+    place(kPlant0 + uint32_t(plant++ % 3), Mat3x4::translation({x, 0, 0}));
+  }
+  animateAtrium(scene, banners, plants);
 
   scene.sun.direction = normalize(Vec3{0.35f, 1.0f, 0.22f});
   scene.sun.color = {3.2f, 3.0f, 2.7f};
@@ -549,6 +664,8 @@ Scene atriumCopies(int copies) {
       i.customIndex = custom++;
       scene.instances.push_back(i);
     }
+  // The copies share the first's moving meshes (which move in place: none follows a node).
+  scene.animation.instanceNode.assign(scene.instances.size(), kNoNode);
   return scene;
 }
 

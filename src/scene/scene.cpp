@@ -117,4 +117,19 @@ Aabb Scene::worldBounds() const {
   return out;
 }
 
+void Scene::dropUnusedMeshes() {
+  std::vector<uint32_t> remap(meshes.size(), kNoNode);
+  for (const Instance& inst : instances) remap[inst.mesh] = 0;
+  uint32_t kept = 0;
+  for (size_t m = 0; m < meshes.size(); ++m)
+    if (remap[m] == 0) {
+      remap[m] = kept;
+      if (kept != m) meshes[kept] = std::move(meshes[m]);
+      ++kept;
+    }
+  meshes.resize(kept);
+  for (Instance& inst : instances) inst.mesh = remap[inst.mesh];
+  for (MeshDeformation& d : animation.deformations) d.mesh = remap[d.mesh];
+}
+
 }  // namespace rtwave
