@@ -7,7 +7,9 @@
 //      BLAS build against triangles;
 //   3b. the two TLAS builders (PLOC, LBVH): build time and TRACE time on the trees they make;
 //   3c. ray state at 1920x1080 with the default bound and without, and the frame time of each;
-//   4. per-ray work (BVH nodes and triangles visited, from the CPU twin of the same traversal).
+//   4. per-ray work (BVH nodes and triangles visited, from the CPU twin of the same traversal);
+//   5. motion: the atrium's deformation, refit and TLAS build as a share of a path-traced frame, and
+//      the refit against a CPU rebuild of the same meshes.
 // Figures are medians over frames after a warm-up, with min..max; every comparison is a ratio of two
 // figures measured in this run. Writes OUT/results.md, OUT/results.json and, where gnuplot is
 // installed, OUT/*.png.
@@ -47,7 +49,7 @@ struct Options {
   uint32_t warmup = 2;
   bool quick = false;
   std::string adapter;
-  std::string only;  // one section: embree, megakernel, pathtracing, scaling, tlas or work
+  std::string only;  // one section: embree, megakernel, pathtracing, scaling, tlas, raystate, work or motion
 };
 
 using bench::measureCpu;
@@ -287,6 +289,52 @@ void pathTracingAb(Session& s, const std::string& scene, const std::string& key)
 void pathTracing(Session& s) {
   pathTracingAb(s, "atrium", "pathtracing");
   pathTracingAb(s, "materials", "pathtracing_materials");
+}
+
+// 5. Motion (SPEC §9): the atrium animated, a new time every frame (1/24 s apart), path-traced at
+// 640x360 and depth 8: DEFORM + BLAS refit + TLAS build as a share of the frame; and the GPU refit
+// against building the same meshes' BLASes on the CPU at the same pose (one thread).
+void motion(Session& s) {
+  const uint32_t w = 640, h = 360;
+  Prepared p = prepare(s.device, "atrium");
+  const BuiltinProgram b = *findBuiltinProgram("pathtracer");
+  WavefrontProgram program(s.device, ProgramDesc{std::string(b.source), "pathtracer.wgsl", 8, true, ExecutionMode::Wavefront});
+  Renderer renderer(s.device, program, *p.gpuScene, RenderTargetDesc{w, h});
+  const SceneAnimation& anim = p.scene.animation;
+  uint32_t frame = 0;
+  const FrameTimings t = measureFrames(renderer, p.scene.camera, s.options.warmup, s.options.frames, [&](uint32_t, bool) {
+    p.gpuScene->setPose(p.scene, evaluatePose(anim, double(frame++) / 24.0));
+    renderer.resetAccumulation();
+  });
+  const PassStat deform = passSum(t, "DEFORM"), refit = passSum(t, "BLAS refit"), tlas = passSum(t, "TLAS build");
+  const double motionUs = deform.medianUs + refit.medianUs + tlas.medianUs, share = motionUs / std::max(1.0, t.total.medianUs);
+  // The CPU rebuild of every deforming mesh at a pose mid-animation, the best of three.
+  Scene posed = p.scene;
+  poseScene(posed, 2.5);
+  size_t triangles = 0, vertices = 0;
+  double rebuildUs = 1e30;
+  for (int run = 0; run < 3; ++run) {
+    const auto start = std::chrono::steady_clock::now();
+    for (const MeshDeformation& d : anim.deformations) {
+      const Blas blas = buildBlas(posed.meshes[d.mesh]);
+      if (run == 0) triangles += posed.meshes[d.mesh].triangleCount(), vertices += d.restPositions.size();
+      (void)blas;
+    }
+    rebuildUs = std::min(rebuildUs, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() * 1e6);
+  }
+  const double refitRatio = refit.medianUs / std::max(1.0, rebuildUs);
+  s.md << "## Motion: atrium " << w << "x" << h << ", pathtracer depth 8, a new pose every frame\n\n"
+       << anim.deformations.size() << " deforming meshes (" << vertices << " vertices, " << triangles << " triangles: 10 banners "
+       << "with two morph targets each, 12 skinned plants); the other " << p.scene.meshTriangleCount() - triangles
+       << " unique triangles are static and pay nothing.\n\n"
+       << "| pass | ms per frame |\n|---|---|\n| DEFORM | " << spread(deform) << " |\n| BLAS refit | " << spread(refit) << " |\n"
+       << "| TLAS build | " << spread(tlas) << " |\n| whole frame | " << spread(t.total) << " |\n\n"
+       << "DEFORM + refit + TLAS build: **" << fmt("%.1f", 100 * share) << "%** of the frame (goal <= 10%). "
+       << "Refit " << fmt("%.3f", refit.medianUs / 1e3) << " ms against a CPU rebuild of the same meshes (binned SAH, one thread) of "
+       << fmt("%.2f", rebuildUs / 1e3) << " ms: **1/" << fmt("%.0f", 1 / std::max(1e-9, refitRatio)) << "** (goal <= 1/20).\n\n";
+  s.results["motion"] = {{"deform_ms", deform.medianUs / 1e3}, {"refit_ms", refit.medianUs / 1e3}, {"tlas_ms", tlas.medianUs / 1e3},
+                         {"frame_ms", t.total.medianUs / 1e3}, {"share", share}, {"cpu_rebuild_ms", rebuildUs / 1e3},
+                         {"refit_over_rebuild", refitRatio}, {"deformed_triangles", triangles}};
 }
 
 struct Curve {
@@ -578,7 +626,7 @@ int main(int argc, char** argv) {
     using Section = void (*)(Session&);
     const std::pair<const char*, Section> sections[] = {
         {"embree", embreeComparison}, {"megakernel", megakernelComparison}, {"pathtracing", pathTracing},
-        {"scaling", scaling}, {"tlas", tlasBuilders}, {"raystate", rayState}, {"work", workCounters}};
+        {"scaling", scaling}, {"tlas", tlasBuilders}, {"raystate", rayState}, {"work", workCounters}, {"motion", motion}};
     for (auto [title, section] : sections) {
       if (!o.only.empty() && o.only != title) continue;
       std::cerr << "rtwave-bench: " << title << "...\n";

@@ -12,6 +12,7 @@
 #include <iostream>
 #include <limits>
 #include <sstream>
+#include <tuple>
 
 #include "programs/builtin_programs.h"
 #include "scene/render_options.h"
@@ -120,6 +121,20 @@ std::string frameFileName(const std::string& pattern, int64_t frame) {
     throw CLI::ValidationError("\"" + pattern + "\": with --frames the output needs one frame number, such as out_%04d.png (it has " +
                                std::to_string(fields) + ")");
   return out;
+}
+
+std::pair<double, double> parseShutter(const std::string& text) {
+  const size_t colon = text.find(':');
+  const auto bad = [&] {
+    return CLI::ValidationError("\"" + text + "\" is not OPEN:CLOSE (seconds from the frame's time, finite, |x| <= 10^6, "
+                                "OPEN <= CLOSE), e.g. 0:0.02 or -0.01:0.01");
+  };
+  if (colon == std::string::npos) throw bad();
+  const std::string a = text.substr(0, colon), b = text.substr(colon + 1);
+  if (numberProblem(a, -1e6, 1e6, false) || numberProblem(b, -1e6, 1e6, false)) throw bad();
+  const double open = std::strtod(a.c_str(), nullptr), close = std::strtod(b.c_str(), nullptr);
+  if (!(open <= close)) throw bad();
+  return {open, close};
 }
 
 std::pair<uint32_t, uint32_t> parseSize(const std::string& text) {
@@ -237,6 +252,11 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
                   "seconds: the pose of the scene's glTF animations, all on one clock, held at their ends (default 0)")
       ->option_text("SECONDS")
       ->check(numberIn("--time"));
+  cmd->add_option("--shutter", o.shutter,
+                  "motion blur: each camera ray gets a time in [OPEN, CLOSE] seconds from the frame's time, and moving "
+                  "instances and deforming meshes are met where they are then")
+      ->option_text("OPEN:CLOSE")
+      ->check(checkWith(parseShutter));
   cmd->add_option("--animation", o.animation,
                   "play only this glTF animation (its name or index; `rtwave info SCENE` lists them; default: all)")
       ->option_text("NAME|INDEX");
@@ -358,6 +378,7 @@ FrameSetup prepareFrame(const FrameOptions& o, StatusLine& status, const std::st
   s.gpuScene = std::make_unique<GpuScene>(s.device, s.scene, s.accel);
   if (!s.gpuScene->notes().empty()) StatusLine::clear();
   for (const std::string& note : s.gpuScene->notes()) std::cerr << "rtwave: note: " << note << "\n";
+  if (!o.shutter.empty()) std::tie(s.shutterOpen, s.shutterClose) = parseShutter(o.shutter);
   s.setTime(o.time);
   status.set("compiling shaders for " + file + " (the first run compiles them; the driver caches them for later runs)");
   const ExecutionMode mode = o.mode == "megakernel" ? ExecutionMode::Megakernel : ExecutionMode::Wavefront;
@@ -377,7 +398,12 @@ FrameSetup prepareFrame(const FrameOptions& o, StatusLine& status, const std::st
 }
 
 void FrameSetup::setTime(double seconds) {
-  if (scene.animation.moves()) gpuScene->setPose(scene, evaluatePose(scene.animation, seconds));
+  if (!scene.animation.moves()) return;
+  if (shutterClose > shutterOpen)
+    gpuScene->setMotion(scene, evaluatePose(scene.animation, seconds + shutterOpen), evaluatePose(scene.animation, seconds + shutterClose),
+                        seconds + shutterOpen, seconds + shutterClose);
+  else
+    gpuScene->setPose(scene, evaluatePose(scene.animation, seconds + shutterOpen));
 }
 
 void showStageProgress(Renderer& renderer, StatusLine& status, bool firstFrameOnly) {

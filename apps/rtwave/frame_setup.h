@@ -23,6 +23,7 @@ struct FrameOptions {
   std::string variant;   // KHR_materials_variants name; empty: the file's default materials
   double time = 0;       // seconds (SPEC §9): the pose of the scene's animations
   std::string animation; // the one animation to play (name or index); empty: all
+  std::string shutter;   // "OPEN:CLOSE", seconds from each frame's time (SPEC §9): motion blur; empty: none
   uint32_t maxDepth = 0; // 0: the program's own (`// rtwave: max-depth N`, else kDefaultMaxDepth)
   float aperture = 0;       // thin-lens diameter (Camera::aperture)
   float focusDistance = 0;  // 0: the distance from the eye to the camera's target
@@ -63,8 +64,10 @@ struct FrameSetup {
   Camera camera;
   uint32_t width = 0, height = 0;
   uint64_t maxRayStateBytes = kDefaultRayStateBytes;
+  double shutterOpen = 0, shutterClose = 0;  // --shutter, from each frame's time
 
-  // Poses the scene at `seconds` for the frames rendered next (a scene that does not move stays).
+  // Poses the scene at `seconds` for the frames rendered next (a scene that does not move stays),
+  // blurred over --shutter.
   void setTime(double seconds);
 
   // The frame's render target: its size and ray-state bound, `raysPerPixel` slots per pixel.
@@ -149,6 +152,9 @@ FrameRange parseFrames(const std::string& text);
 // `pattern` with its one printf-style frame number (%d, %04d; %% is a percent sign) replaced by
 // `frame`; throws CLI::ValidationError when it has none, or more than one.
 std::string frameFileName(const std::string& pattern, int64_t frame);
+
+// --shutter OPEN:CLOSE -> (open, close), seconds, OPEN <= CLOSE; throws CLI::ValidationError.
+std::pair<double, double> parseShutter(const std::string& text);
 
 // "WxH" -> (W, H); throws CLI::ValidationError.
 std::pair<uint32_t, uint32_t> parseSize(const std::string& text);

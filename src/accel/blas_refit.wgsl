@@ -15,12 +15,12 @@ struct RefitParams {
   positionWord: u32,
   meshWord: u32,
   meshBoundsWord: u32, // the TLAS build work buffer's mesh bounds (8 words each)
+  motionPositionWord: u32,  // motion blur: the open key's positions, which leaf boxes hold too; NONE: off
   _pad0: u32,
-  _pad1: u32,
 }
 
 const NONE: u32 = 0xFFFFFFFFu;
-const NODE_ENTRY: u32 = 8u;  // record, box slot, root mesh (NONE), 0, child box slots[4]
+const NODE_ENTRY: u32 = 8u;  // record, box slot, root mesh (NONE), mesh, child box slots[4]
 
 @group(0) @binding(0) var<uniform> refit: RefitParams;
 @group(0) @binding(1) var<storage, read_write> blas: array<vec4u>;
@@ -91,6 +91,16 @@ fn refitNodes(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups
         let p = bitcast<vec3f>(blas[tri + k].xyz);
         lo = min(lo, p);
         hi = max(hi, p);
+      }
+      if (refit.motionPositionWord != NONE) {
+        let mesh = refit.meshWord + entries[entry + 3u] * 8u;
+        let index = refit.indexWord + sceneData[mesh] + 3u * blas[tri].w;
+        for (var k = 0u; k < 3u; k++) {
+          let w = refit.motionPositionWord + 3u * (sceneData[mesh + 1u] + sceneData[index + k]);
+          let p = vec3f(bitcast<f32>(sceneData[w]), bitcast<f32>(sceneData[w + 1u]), bitcast<f32>(sceneData[w + 2u]));
+          lo = min(lo, p);
+          hi = max(hi, p);
+        }
       }
     }
     los[c] = padLo(lo);

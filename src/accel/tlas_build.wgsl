@@ -34,7 +34,7 @@ struct BuildPass {
   plocSlot: u32,   // tlasPloc*: the state slot the round reads (plocStateWord)
   nodeCount: u32,  // tlasWiden: binary nodes (and wide nodes), the wide ones from row wideRow
   wideRow: u32,
-  _pad0: u32,
+  motionRow: u32,  // moving instances' open-key transforms (3 accel rows each); 0xFFFFFFFF: none
 }
 
 @group(0) @binding(0) var<uniform> build: BuildPass;
@@ -103,7 +103,9 @@ fn tlasBounds(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups
   var hi = vec3f(EMPTY_HI);
   let empty = objLo.x > objHi.x || objLo.y > objHi.y || objLo.z > objHi.z;
   if (!empty) {
-    // transformAabb (Arvo), then padBounds, as in math.cpp.
+    // transformAabb (Arvo), then padBounds, as in math.cpp. A moving instance (kInstanceMoving) spans
+    // its open key too: the transforms between the keys keep every point between its two ends.
+    let moving = build.motionRow != SENTINEL && (accel[record + 6u].w & 512u) != 0u;
     for (var r = 0u; r < 3u; r++) {
       let row = bitcast<vec4f>(accel[record + r]);
       var l = row.w;
@@ -113,6 +115,19 @@ fn tlasBounds(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups
         let q = row[c] * objHi[c];
         l += min(p, q);
         h += max(p, q);
+      }
+      if (moving) {
+        let open = bitcast<vec4f>(accel[build.motionRow + i * 3u + r]);
+        var lOpen = open.w;
+        var hOpen = open.w;
+        for (var c = 0u; c < 3u; c++) {
+          let p = open[c] * objLo[c];
+          let q = open[c] * objHi[c];
+          lOpen += min(p, q);
+          hOpen += max(p, q);
+        }
+        l = min(l, lOpen);
+        h = max(h, hOpen);
       }
       lo[r] = padLow(l);
       hi[r] = padHigh(h);

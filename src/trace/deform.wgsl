@@ -7,8 +7,8 @@
 struct DeformParams {
   deformationCount: u32,
   threads: u32,        // vertices of all deforming meshes
-  positionWord: u32,   // GpuSceneInfo's sections of the scene data
-  normalWord: u32,
+  positionWord: u32,   // GpuSceneInfo's sections of the scene data (the open key's positions alone
+  normalWord: u32,     // for motion blur, normals and tangents NONE)
   tangentWord: u32,
   _pad0: u32,
   _pad1: u32,
@@ -120,10 +120,10 @@ fn deformVertices(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgr
     t = vec3f(dot(r0.xyz, t), dot(r1.xyz, t), dot(r2.xyz, t));
   }
   storeScene3(params.positionWord + 3u * sceneVertex, p);
-  if (restNormalWord != NONE) {
+  if (restNormalWord != NONE && params.normalWord != NONE) {
     storeScene3(params.normalWord + 3u * sceneVertex, safeNormalize(n, restN));
   }
-  if (restTangentWord != NONE) {
+  if (restTangentWord != NONE && params.tangentWord != NONE) {
     storeScene3(params.tangentWord + 4u * sceneVertex, safeNormalize(t, restT.xyz));
     sceneData[params.tangentWord + 4u * sceneVertex + 3u] = bitcast<u32>(restT.w);
   }

@@ -69,18 +69,23 @@ double medianOf(const FrameTimings& t, const std::string& prefix) {
 }
 
 std::string hudLine(const std::vector<std::string>& names, const gpu::PassTimings& t, uint64_t rays) {
-  double generate = 0, trace = 0, shade = 0, total = 0;
+  double generate = 0, trace = 0, shade = 0, total = 0, deform = 0;
+  bool deforms = false;
   for (size_t i = 0; i < t.microseconds.size() && i < names.size(); ++i) {
     const double us = t.microseconds[i];
     total += us;
+    if (names[i] == "DEFORM" || names[i] == "BLAS refit") deform += us, deforms = true;
     if (names[i].rfind("GENERATE", 0) == 0) generate += us;
     if (names[i].rfind("TRACE", 0) == 0) trace += us;
     if (names[i].rfind("SHADE", 0) == 0) shade += us;
   }
-  char buf[200];
+  char buf[240];
   std::snprintf(buf, sizeof buf, "GENERATE %.2f ms | TRACE %.2f ms | SHADE %.2f ms | total %.2f ms | %.1f Mrays/s",
                 generate / 1000, trace / 1000, shade / 1000, total / 1000, total > 0 ? rays / total : 0.0);
-  return buf;
+  if (!deforms) return buf;
+  char motion[64];
+  std::snprintf(motion, sizeof motion, "DEFORM + refit %.2f ms | ", deform / 1000);
+  return motion + std::string(buf);
 }
 
 }  // namespace rtwave

@@ -23,8 +23,9 @@ struct DeformParams {  // deform.wgsl
   uint32_t deformationCount, threads, positionWord, normalWord, tangentWord, pad[3];
 };
 struct RefitParams {  // blas_refit.wgsl
-  uint32_t firstEntry, count, indexWord, positionWord, meshWord, meshBoundsWord, pad[2];
+  uint32_t firstEntry, count, indexWord, positionWord, meshWord, meshBoundsWord, motionPositionWord, pad;
 };
+static_assert(sizeof(RefitParams) == 32);
 
 uint32_t floatBits(float f) {
   uint32_t u;
@@ -98,9 +99,17 @@ GpuDeformer::GpuDeformer(const gpu::Device& device, const Scene& scene, const Sc
   deformData_ = Buffer::create(device, data.size() * 4, storage, "deformation data");
   uploadArray<uint32_t>(device, deformData_, data);
   pose_ = Buffer::create(device, std::max<uint64_t>(poseWords_, 1) * 4, storage, "deformation pose");
+  openPose_ = Buffer::create(device, std::max<uint64_t>(poseWords_, 1) * 4, storage, "deformation pose at shutter open");
   const DeformParams deformParams{uint32_t(deformations_.size()), vertexThreads_, info.positionWord, info.normalWord, info.tangentWord, {}};
   deformParams_ = Buffer::create(device, sizeof deformParams, WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst, "deform params");
   upload(device, deformParams_, std::as_bytes(std::span(&deformParams, 1)));
+  // The open key: positions only, into the copy of the positions section.
+  motionPositionWord_ = info.motionPositionWord;
+  const DeformParams openParams{uint32_t(deformations_.size()), vertexThreads_, info.motionPositionWord, kNone, kNone, {}};
+  openParams_ = Buffer::create(device, sizeof openParams, WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst, "deform params at shutter open");
+  upload(device, openParams_, std::as_bytes(std::span(&openParams, 1)));
+  deformedMesh_.assign(scene.meshes.size(), false);
+  for (const MeshDeformation& d : deformations_) deformedMesh_[d.mesh] = true;
 
   // The refit's entries: every triangle record of a deforming mesh's BLAS, then its nodes by level,
   // deepest first, each with the box slots of its inner children (found breadth first from the roots).
@@ -115,7 +124,7 @@ GpuDeformer::GpuDeformer(const gpu::Device& device, const Scene& scene, const Sc
     for (size_t q = 0; q < queue.size(); ++q) {
       const Pending at = queue[q];
       const BlasNode& node = accel.blasRecords[at.record].node;
-      uint32_t entry[kNodeEntryWords] = {at.record, at.slot, at.record == root ? def.mesh : kNone, 0, kNone, kNone, kNone, kNone};
+      uint32_t entry[kNodeEntryWords] = {at.record, at.slot, at.record == root ? def.mesh : kNone, def.mesh, kNone, kNone, kNone, kNone};
       uint32_t record = node.firstChild;
       for (uint32_t c = 0; c < kBlasWidth; ++c) {
         const uint8_t meta = node.meta[c];
@@ -136,7 +145,7 @@ GpuDeformer::GpuDeformer(const gpu::Device& device, const Scene& scene, const Sc
   std::vector<uint32_t> entries = std::move(triangles);
   entries.resize((entries.size() + kNodeEntryWords - 1) / kNodeEntryWords * kNodeEntryWords, 0u);
   paramStride_ = std::max<uint32_t>(sizeof(RefitParams), device.limits().minUniformBufferOffsetAlignment);
-  const RefitParams base{0, triangleRecords_, info.indexWord, info.positionWord, info.meshWord, meshBoundsWord, {}};
+  const RefitParams base{0, triangleRecords_, info.indexWord, info.positionWord, info.meshWord, meshBoundsWord, kNone, 0};
   std::vector<RefitParams> params{base};
   for (size_t depth = byDepth.size(); depth-- > 0;) {
     RefitParams p = base;
@@ -150,10 +159,14 @@ GpuDeformer::GpuDeformer(const gpu::Device& device, const Scene& scene, const Sc
   entries_ = Buffer::create(device, entries.size() * 4, storage, "refit entries");
   uploadArray<uint32_t>(device, entries_, entries);
   boxes_ = Buffer::create(device, std::max<uint64_t>(slots, 1) * 32, WGPUBufferUsage_Storage, "refit boxes");
-  std::vector<std::byte> ring(params.size() * paramStride_);
-  for (size_t i = 0; i < params.size(); ++i) std::memcpy(ring.data() + i * paramStride_, &params[i], sizeof(RefitParams));
-  refitParams_ = Buffer::create(device, ring.size(), WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst, "refit params");
-  upload(device, refitParams_, ring);
+  for (RefitParams& p : params) p.motionPositionWord = kNone;
+  for (const RefitParams& p : params) {
+    std::array<uint32_t, 8> words;
+    std::memcpy(words.data(), &p, sizeof p);
+    refitParams.push_back(words);
+  }
+  refitParams_ = Buffer::create(device, params.size() * paramStride_, WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst, "refit params");
+  uploadRefitParams();
 
   const BufferSlot deformSlots[] = {{0, WGPUBufferBindingType_Uniform},
                                     {1, WGPUBufferBindingType_Storage},
@@ -162,6 +175,8 @@ GpuDeformer::GpuDeformer(const gpu::Device& device, const Scene& scene, const Sc
   deformLayout_ = createBindGroupLayout(device, deformSlots, "deform");
   const BufferBinding deformBindings[] = {{0, deformParams_.get()}, {1, sceneData.get()}, {2, deformData_.get()}, {3, pose_.get()}};
   deformGroup_ = createBindGroup(device, deformLayout_.get(), deformBindings, "deform");
+  const BufferBinding openBindings[] = {{0, openParams_.get()}, {1, sceneData.get()}, {2, deformData_.get()}, {3, openPose_.get()}};
+  openGroup_ = createBindGroup(device, deformLayout_.get(), openBindings, "deform at shutter open");
   deformModule_ = createShaderModule(device, wgsl::deform, "deform.wgsl");
   const WGPUBindGroupLayout deformLayouts[] = {deformLayout_.get()};
   deform_ = createComputePipeline(device, deformModule_.get(), "deformVertices", deformLayouts, "DEFORM");
@@ -182,7 +197,7 @@ GpuDeformer::GpuDeformer(const gpu::Device& device, const Scene& scene, const Sc
   refitNodes_ = createComputePipeline(device, refitModule_.get(), "refitNodes", refitLayouts, "BLAS refit nodes");
 }
 
-void GpuDeformer::setPose(const ScenePose& pose) {
+std::vector<uint32_t> GpuDeformer::packPose(const ScenePose& pose) const {
   std::vector<float> words(std::max<uint32_t>(poseWords_, 1), 0.0f);
   for (size_t d = 0; d < deformations_.size(); ++d) {
     const MeshDeformation& def = deformations_[d];
@@ -194,11 +209,35 @@ void GpuDeformer::setPose(const ScenePose& pose) {
       for (size_t j = 0; j < pose.jointMatrices[d].size(); ++j)
         std::memcpy(&words[poseMatrixWord_[d] + 12 * j], pose.jointMatrices[d][j].m, 48);
   }
-  gpu::uploadArray<float>(*device_, pose_, words);
+  std::vector<uint32_t> bits(words.size());
+  std::memcpy(bits.data(), words.data(), words.size() * 4);
+  return bits;
+}
+
+void GpuDeformer::setPose(const ScenePose& pose, const ScenePose* open) {
+  gpu::uploadArray<uint32_t>(*device_, pose_, packPose(pose));
+  if (open != nullptr) gpu::uploadArray<uint32_t>(*device_, openPose_, packPose(*open));
+  if (blur_ != (open != nullptr)) {
+    blur_ = open != nullptr;
+    for (auto& p : refitParams) p[6] = blur_ ? motionPositionWord_ : kNone;
+    uploadRefitParams();
+  }
+}
+
+bool GpuDeformer::deforms(uint32_t mesh) const { return mesh < deformedMesh_.size() && deformedMesh_[mesh]; }
+
+void GpuDeformer::uploadRefitParams() {
+  std::vector<std::byte> ring(refitParams.size() * paramStride_);
+  for (size_t i = 0; i < refitParams.size(); ++i) std::memcpy(ring.data() + i * paramStride_, refitParams[i].data(), 32);
+  gpu::upload(*device_, refitParams_, ring);
 }
 
 void GpuDeformer::recordDeform(WGPUCommandEncoder encoder, const WGPUPassTimestampWrites* timestamps) const {
   gpu::ComputePass pass(encoder, "DEFORM", timestamps);
+  if (blur_) {
+    pass.pipeline(deform_.get()).bindGroup(0, openGroup_.get());
+    dispatch1D(pass, *device_, vertexThreads_);
+  }
   pass.pipeline(deform_.get()).bindGroup(0, deformGroup_.get());
   dispatch1D(pass, *device_, vertexThreads_);
 }

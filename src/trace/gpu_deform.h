@@ -7,6 +7,7 @@
 // deform_gpu_test.cpp measures the SAH cost of refitted trees against fresh builds of the same poses.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -25,14 +26,21 @@ class GpuDeformer {
   GpuDeformer(const gpu::Device& device, const Scene& scene, const SceneAccel& accel, const GpuSceneInfo& info,
               const gpu::Buffer& sceneData, const gpu::Buffer& blas, const gpu::Buffer& work, uint32_t meshBoundsWord);
 
-  // Uploads the pose's morph weights and joint matrices (evaluatePose of the scene's animation).
-  void setPose(const ScenePose& pose);
+  // Uploads the pose's morph weights and joint matrices (evaluatePose of the scene's animation); with
+  // `open`, motion blur: DEFORM also writes the vertices at `open` into the open-key copy of the
+  // positions, and the refit bounds both.
+  void setPose(const ScenePose& pose, const ScenePose* open);
+  [[nodiscard]] bool deforms(uint32_t mesh) const;
   void recordDeform(WGPUCommandEncoder encoder, const WGPUPassTimestampWrites* timestamps) const;
   void recordRefit(WGPUCommandEncoder encoder, const WGPUPassTimestampWrites* timestamps) const;
 
  private:
   const gpu::Device* device_;
   std::vector<MeshDeformation> deformations_;  // their targets and skins (setPose's layout)
+  std::vector<bool> deformedMesh_;
+  bool blur_ = false;
+  std::vector<uint32_t> packPose(const ScenePose& pose) const;
+  void uploadRefitParams();
   std::vector<uint32_t> poseWeightWord_, poseMatrixWord_;
   uint32_t poseWords_ = 0, vertexThreads_ = 0;
   struct Level {
@@ -40,10 +48,12 @@ class GpuDeformer {
   };
   uint32_t triangleRecords_ = 0;
   std::vector<Level> levels_;  // deepest first
+  std::vector<std::array<uint32_t, 8>> refitParams;  // RefitParams, one per ring entry
   uint32_t paramStride_ = 256;
-  gpu::Buffer deformParams_, deformData_, pose_, refitParams_, entries_, boxes_;
+  uint32_t motionPositionWord_ = 0;
+  gpu::Buffer deformParams_, openParams_, deformData_, pose_, openPose_, refitParams_, entries_, boxes_;
   gpu::BindGroupLayoutHandle deformLayout_, refitLayout_;
-  gpu::BindGroupHandle deformGroup_, refitGroup_;
+  gpu::BindGroupHandle deformGroup_, openGroup_, refitGroup_;
   gpu::ShaderModuleHandle deformModule_, refitModule_;
   gpu::ComputePipelineHandle deform_, refitTriangles_, refitNodes_;
 };

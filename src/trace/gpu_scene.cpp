@@ -5,6 +5,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstring>
+#include <numeric>
 
 #include "gpu/commands.h"
 #include "materials/albedo_tables.h"
@@ -27,7 +28,7 @@ constexpr uint32_t kNodeRows = 4;
 // Mirrors struct BuildPass in tlas_build.wgsl.
 struct BuildPassParams {
   uint32_t instanceCount, paddedCount, k, j, level, clusterWord, instanceRow, heightCap;
-  uint32_t plocSlot, nodeCount, wideRow, pad0;
+  uint32_t plocSlot, nodeCount, wideRow, motionRow;
 };
 
 constexpr uint32_t kPlocGroup = 64;    // PLOC_GROUP in tlas_build.wgsl
@@ -349,8 +350,12 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   info_.sunCosHalfAngle = float(std::cos(std::clamp(double(scene.sun.angularDiameterDegrees), 0.0, 180.0) * 0.5 *
                                          3.14159265358979 / 180.0));
 
-  // accel rows: TLAS nodes are written by the build; the rest is uploaded now.
-  const uint64_t accelRows = uint64_t(info_.instanceRow) + uint64_t(n) * kInstanceRows;
+  // accel rows: TLAS nodes are written by the build; the rest is uploaded now. A scene that moves
+  // also keeps every instance's open-key transform for motion blur (setMotion).
+  const bool moves = scene.animation.moves();
+  info_.motionInstanceRow = moves ? info_.instanceRow + n * kInstanceRows : kNoMotion;
+  info_.motionPositionWord = kNoMotion;
+  const uint64_t accelRows = uint64_t(info_.instanceRow) + uint64_t(n) * kInstanceRows + (moves ? uint64_t(n) * 3 : 0);
   const uint64_t blasBytes = accel.blasRecords.size() * sizeof(BlasRecord);
   checkBinding(device, accelRows * 16, "TLAS nodes and instance records");
   checkBinding(device, blasBytes, "BLAS nodes and triangles");
@@ -361,7 +366,15 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   upload(device, accel_, std::as_bytes(std::span(accel.instances)), uint64_t(info_.instanceRow) * 16);
   upload(device, blas_, std::as_bytes(std::span(accel.blasRecords)));
 
-  const std::vector<uint32_t> data = packSceneData(scene, info_, device.limits().maxStorageBufferBindingSize, notes_);
+  std::vector<uint32_t> data = packSceneData(scene, info_, device.limits().maxStorageBufferBindingSize, notes_);
+  if (!scene.animation.deformations.empty()) {
+    // Deforming vertices' open key for motion blur: a copy of the positions (setMotion writes it).
+    info_.motionPositionWord = uint32_t(data.size());
+    const size_t words = 3 * size_t(std::accumulate(scene.meshes.begin(), scene.meshes.end(), size_t{0},
+                                                    [](size_t a, const Mesh& m) { return a + m.positions.size(); }));
+    data.insert(data.end(), data.begin() + info_.positionWord, data.begin() + info_.positionWord + words);
+    checkBinding(device, data.size() * 4, "scene data with the deforming meshes' open-key vertices");
+  }
   sceneData_ = Buffer::create(device, data.size() * 4, storage, "rtwave scene data");
   uploadArray<uint32_t>(device, sceneData_, data);
   infoBuffer_ = Buffer::create(device, sizeof(GpuSceneInfo), WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst,
@@ -392,7 +405,8 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
   std::vector<BuildPassParams> params;
   uint32_t log2n = 0;
   while ((1ull << log2n) < n) ++log2n;
-  const BuildPassParams base{n, padded, 0, 0, 0, clusterWord, info_.instanceRow, kMaxTlasDepth - log2n, 0, tlasNodeCount_, info_.tlasWideRow, 0};
+  const BuildPassParams base{n, padded, 0, 0, 0, clusterWord, info_.instanceRow, kMaxTlasDepth - log2n, 0, tlasNodeCount_,
+                             info_.tlasWideRow, info_.motionInstanceRow};
   paramStride_ = std::max<uint32_t>(sizeof(BuildPassParams), device.limits().minUniformBufferOffsetAlignment);
 
   buildModule_ = createShaderModule(device, std::string(wgsl::wide_grid) + std::string(wgsl::tlas_build), "tlas_build.wgsl");
@@ -474,17 +488,52 @@ GpuScene::GpuScene(const gpu::Device& device, const Scene& scene, const SceneAcc
 
 GpuScene::~GpuScene() = default;
 
-void GpuScene::setPose(const Scene& scene, const ScenePose& pose) {
+namespace {
+
+// The scene's instances at `pose`: those placed by a node take its world transform.
+std::vector<Instance> instancesAt(const Scene& scene, const ScenePose& pose) {
   const std::vector<uint32_t>& nodes = scene.animation.instanceNode;
   std::vector<Instance> instances = scene.instances;
-  bool moved = false;
   for (size_t i = 0; i < instances.size() && i < nodes.size(); ++i)
-    if (nodes[i] != kNoNode && nodes[i] < pose.world.size()) {
-      placeAtPose(instances[i], pose.world[nodes[i]]);
-      moved = true;
-    }
-  if (moved) setInstances(instances);
-  if (deformer_) deformer_->setPose(pose);
+    if (nodes[i] != kNoNode && nodes[i] < pose.world.size()) placeAtPose(instances[i], pose.world[nodes[i]]);
+  return instances;
+}
+
+}  // namespace
+
+void GpuScene::uploadInfo() { gpu::upload(*device_, infoBuffer_, std::as_bytes(std::span(&info_, 1))); }
+
+void GpuScene::setPose(const Scene& scene, const ScenePose& pose) {
+  if (!scene.animation.instanceNode.empty()) setInstances(instancesAt(scene, pose));
+  if (deformer_) deformer_->setPose(pose, nullptr);
+  info_.shutterOpen = info_.shutterClose = float(pose.time);
+  uploadInfo();
+}
+
+void GpuScene::setMotion(const Scene& scene, const ScenePose& open, const ScenePose& close, double openTime, double closeTime) {
+  if (!(closeTime > openTime)) {
+    setPose(scene, close);
+    return;
+  }
+  const std::vector<Instance> opened = instancesAt(scene, open), closed = instancesAt(scene, close);
+  std::vector<InstanceRecord> records(closed.size());
+  std::vector<float> openRows;
+  for (size_t i = 0; i < closed.size(); ++i) {
+    records[i] = makeInstanceRecord(closed[i], meshRoots_[closed[i].mesh], meshAlphaTested_[closed[i].mesh]);
+    const bool moving = info_.motionInstanceRow != kNoMotion && std::memcmp(&opened[i].objectToWorld, &closed[i].objectToWorld, sizeof(Mat3x4)) != 0;
+    if (moving) records[i].mask |= kInstanceMoving;
+    if (deformer_ && deformer_->deforms(closed[i].mesh)) records[i].mask |= kInstanceDeforming;
+    // Hidden at either end (a node scaled to nothing): hidden over the shutter.
+    if (opened[i].mask == 0) records[i].mask &= ~0xFFu;
+    for (const auto& row : opened[i].objectToWorld.m) openRows.insert(openRows.end(), row, row + 4);
+  }
+  gpu::upload(*device_, accel_, std::as_bytes(std::span(records)), uint64_t(info_.instanceRow) * 16);
+  if (info_.motionInstanceRow != kNoMotion)
+    gpu::uploadArray<float>(*device_, accel_, openRows, uint64_t(info_.motionInstanceRow) * 16);
+  if (deformer_) deformer_->setPose(close, &open);
+  info_.shutterOpen = float(openTime);
+  info_.shutterClose = float(closeTime);
+  uploadInfo();
 }
 
 void GpuScene::recordDeformation(WGPUCommandEncoder encoder, const WGPUPassTimestampWrites* deformTimestamps,

@@ -31,7 +31,7 @@ fn rtPush(ray: RtRayDesc, payload: Payload, depth: u32, kindCounter: u32) {
     return;
   }
   rtStack[rtStacked] = RtQueued(RtRayState(ray.origin, ray.tMin, ray.direction, min(ray.tMax, RT_FAR), rtPixel, ray.flags,
-                                           ray.mask, 0.0, RT_NO_HIT, RT_NO_HIT, 0.0, 0.0), payload, depth);
+                                           rtPackMask(ray), 0.0, RT_NO_HIT, RT_NO_HIT, 0.0, 0.0), payload, depth);
   rtStacked++;
   atomicAdd(&rtCounters[kindCounter], 1u);
 }
@@ -58,6 +58,7 @@ fn rtMegakernel(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgrou
   rtPixel = rtParams.tileFirst + i;
   rtDepth = 0u;
   rtStacked = 0u;
+  rtSampleShutter();
   raygen();
   var traced = 0u;
   while (rtStacked > 0u) {
@@ -72,6 +73,7 @@ fn rtMegakernel(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgrou
     ray.hitPrimitive = hit.primitive;
     ray.hitB1 = hit.b1;
     ray.hitB2 = hit.b2;
+    rtCurrentTime = rtRayTime(ray);
     if (ray.hitInstance == RT_NO_HIT) {
       miss(payload, rtDescOf(ray));
     } else if ((ray.flags & RT_FLAG_SKIP_CLOSEST_HIT) == 0u) {

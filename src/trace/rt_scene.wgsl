@@ -57,7 +57,14 @@ struct RtSceneInfo {
   punctualWord: u32,
   tangentWord: u32,
   albedoTableWord: u32,     // src/materials/albedo_tables.h
+  shutterOpen: f32,         // scene seconds; == shutterClose: no motion blur
+  shutterClose: f32,
+  motionInstanceRow: u32,   // moving instances' open-key objectToWorld, 3 rows each
+  motionPositionWord: u32,  // deforming vertices' open-key positions (as positionWord)
 }
+
+const RT_INSTANCE_MOVING: u32 = 512u;      // kInstanceMoving
+const RT_INSTANCE_DEFORMING: u32 = 1024u;  // kInstanceDeforming
 
 @group(1) @binding(0) var<uniform> rtScene: RtSceneInfo;
 @group(1) @binding(1) var<storage, read> rtAccel: array<vec4u>;
@@ -71,15 +78,20 @@ struct RtRayDesc {
   direction: vec3f,
   tMax: f32,
   flags: u32,  // RT_FLAG_* and, in bits 8..15, a user ray type
-  mask: u32,   // instances whose mask shares no bit are skipped
+  mask: u32,   // instances whose mask shares no bit are skipped (bits 0..7)
+  time: f32,   // scene seconds: where moving geometry is met (SPEC §9), within the frame's shutter
 }
+
+// The time rtRay gives: in raygen a time of the frame's shutter, drawn per pixel and sample; in
+// closesthit and miss the time of the ray they run for, which the rays they emit inherit.
+var<private> rtCurrentTime: f32;
 
 const RT_FLAG_TERMINATE_ON_FIRST_HIT: u32 = 1u;  // any hit is enough (shadow rays)
 const RT_FLAG_SKIP_CLOSEST_HIT: u32 = 2u;        // SHADE runs only miss for this ray
 
 // A ray with the defaults: from tMin = 0 to RT_FAR, every instance, no flags.
 fn rtRay(origin: vec3f, direction: vec3f) -> RtRayDesc {
-  return RtRayDesc(origin, 0.0, direction, RT_FAR, 0u, 0xFFu);
+  return RtRayDesc(origin, 0.0, direction, RT_FAR, 0u, 0xFFu, rtCurrentTime);
 }
 
 // What a traversal found. instance == RT_NO_HIT for a miss.
@@ -149,9 +161,34 @@ struct RtTriangleHit {
 }
 
 fn rtIntersectTriangle(r: RtTriangleRay, row: u32, tMin: f32, tMax: f32) -> RtTriangleHit {
-  let v0 = bitcast<vec3f>(rtBlas[row].xyz) - r.o;
-  let v1 = bitcast<vec3f>(rtBlas[row + 1u].xyz) - r.o;
-  let v2 = bitcast<vec3f>(rtBlas[row + 2u].xyz) - r.o;
+  return rtIntersectVertices(r, bitcast<vec3f>(rtBlas[row].xyz), bitcast<vec3f>(rtBlas[row + 1u].xyz),
+                             bitcast<vec3f>(rtBlas[row + 2u].xyz), tMin, tMax);
+}
+
+// The shutter position of `time`, in [0, 1] (0 without motion blur).
+fn rtShutterFraction(time: f32) -> f32 {
+  let span = rtScene.shutterClose - rtScene.shutterOpen;
+  return select(0.0, clamp((time - rtScene.shutterOpen) / span, 0.0, 1.0), span > 0.0);
+}
+
+// A deforming mesh's vertex at shutter position u: between its open key and its close key (the
+// scene's positions, which the BLAS records copy).
+fn rtVertexAt(vertex: u32, close: vec3f, u: f32) -> vec3f {
+  return mix(rtWordVec3(rtScene.motionPositionWord + 3u * vertex), close, u);
+}
+
+// The triangle of BLAS record `row` of a deforming mesh (record `meshRecord`) at shutter position u.
+fn rtIntersectTriangleAt(r: RtTriangleRay, row: u32, meshRecord: u32, u: f32, tMin: f32, tMax: f32) -> RtTriangleHit {
+  let i = rtTriangleVertices(meshRecord, rtBlas[row].w);
+  return rtIntersectVertices(r, rtVertexAt(i.x, bitcast<vec3f>(rtBlas[row].xyz), u),
+                             rtVertexAt(i.y, bitcast<vec3f>(rtBlas[row + 1u].xyz), u),
+                             rtVertexAt(i.z, bitcast<vec3f>(rtBlas[row + 2u].xyz), u), tMin, tMax);
+}
+
+fn rtIntersectVertices(r: RtTriangleRay, p0: vec3f, p1: vec3f, p2: vec3f, tMin: f32, tMax: f32) -> RtTriangleHit {
+  let v0 = p0 - r.o;
+  let v1 = p1 - r.o;
+  let v2 = p2 - r.o;
   let ax = v0[r.kx];
   let ay = v0[r.ky];
   let az = v0[r.kz];
@@ -199,6 +236,40 @@ fn rtWorldToObject(instance: u32) -> mat3x4f {
 fn rtObjectToWorld(instance: u32) -> mat3x4f {
   let row = rtScene.instanceRow + instance * RT_INSTANCE_ROWS;
   return mat3x4f(bitcast<vec4f>(rtAccel[row]), bitcast<vec4f>(rtAccel[row + 1u]), bitcast<vec4f>(rtAccel[row + 2u]));
+}
+
+// A moving instance's objectToWorld at shutter position u: between its open key and its close key.
+fn rtObjectToWorldAt(instance: u32, u: f32) -> mat3x4f {
+  let close = rtObjectToWorld(instance);
+  if ((rtInstanceInfo(instance).w & RT_INSTANCE_MOVING) == 0u) {
+    return close;
+  }
+  let row = rtScene.motionInstanceRow + instance * 3u;
+  return mat3x4f(mix(bitcast<vec4f>(rtAccel[row]), close[0], u), mix(bitcast<vec4f>(rtAccel[row + 1u]), close[1], u),
+                 mix(bitcast<vec4f>(rtAccel[row + 2u]), close[2], u));
+}
+
+// The inverse of an affine transform (3x3 part by its adjugate; the caller's is invertible).
+fn rtInverseAffine(m: mat3x4f) -> mat3x4f {
+  let a = m[0].xyz;
+  let b = m[1].xyz;
+  let c = m[2].xyz;
+  let c0 = cross(b, c);
+  let c1 = cross(c, a);
+  let c2 = cross(a, b);
+  let invDet = 1.0 / dot(a, c0);
+  let r0 = vec3f(c0.x, c1.x, c2.x) * invDet;
+  let r1 = vec3f(c0.y, c1.y, c2.y) * invDet;
+  let r2 = vec3f(c0.z, c1.z, c2.z) * invDet;
+  let t = vec3f(m[0].w, m[1].w, m[2].w);
+  return mat3x4f(vec4f(r0, -dot(r0, t)), vec4f(r1, -dot(r1, t)), vec4f(r2, -dot(r2, t)));
+}
+
+fn rtWorldToObjectAt(instance: u32, u: f32) -> mat3x4f {
+  if ((rtInstanceInfo(instance).w & RT_INSTANCE_MOVING) == 0u) {
+    return rtWorldToObject(instance);
+  }
+  return rtInverseAffine(rtObjectToWorldAt(instance, u));
 }
 
 // (blasRoot, mesh, customIndex, mask) of an instance; mask holds Instance::mask in bits 0..7 and
@@ -350,7 +421,14 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
     return false;
   }
   let alphaTested = (info.w & RT_INSTANCE_ALPHA_TESTED) != 0u;
-  let w2o = rtWorldToObject(instance);
+  // Motion blur: a moving instance's transform and a deforming mesh's vertices at the ray's time.
+  let u = rtShutterFraction(ray.time);
+  let deforming = (info.w & RT_INSTANCE_DEFORMING) != 0u;
+  let meshRecord = rtScene.meshWord + info.y * RT_MESH_WORDS;
+  var w2o = rtWorldToObject(instance);
+  if ((info.w & RT_INSTANCE_MOVING) != 0u) {
+    w2o = rtInverseAffine(rtObjectToWorldAt(instance, u));
+  }
   let o = rtTransformPoint(w2o, ray.origin);
   let d = rtTransformVector(w2o, ray.direction);
   let inv = rtSafeInverse(d);
@@ -363,7 +441,12 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
     var descended = false;
     if (curCount > 0u) {
       for (var i = cur; i < cur + curCount; i++) {
-        let h = rtIntersectTriangle(triRay, i * 3u, ray.tMin, (*best).t);
+        var h: RtTriangleHit;
+        if (deforming) {
+          h = rtIntersectTriangleAt(triRay, i * 3u, meshRecord, u, ray.tMin, (*best).t);
+        } else {
+          h = rtIntersectTriangle(triRay, i * 3u, ray.tMin, (*best).t);
+        }
         if (h.hit) {
           let primitive = rtBlas[i * 3u].w;
           if (rtBeats(h.t, instance, primitive, *best) &&

@@ -269,10 +269,18 @@ fn rtMakeHit(ray: RtRayState) -> RtHit {
   let tri = ray.hitPrimitive;
   let i = rtTriangleVertices(m, tri);
   let w = vec3f(1.0 - ray.hitB1 - ray.hitB2, ray.hitB1, ray.hitB2);
-  let p0 = rtWordVec3(rtScene.positionWord + 3u * i.x);
-  let p1 = rtWordVec3(rtScene.positionWord + 3u * i.y);
-  let p2 = rtWordVec3(rtScene.positionWord + 3u * i.z);
-  let w2o = rtWorldToObject(ray.hitInstance);
+  var p0 = rtWordVec3(rtScene.positionWord + 3u * i.x);
+  var p1 = rtWordVec3(rtScene.positionWord + 3u * i.y);
+  var p2 = rtWordVec3(rtScene.positionWord + 3u * i.z);
+  // Where the ray met moving geometry: its transform and vertices at the ray's time.
+  let u = rtRayFraction(ray);
+  if ((info.w & RT_INSTANCE_DEFORMING) != 0u) {
+    p0 = rtVertexAt(i.x, p0, u);
+    p1 = rtVertexAt(i.y, p1, u);
+    p2 = rtVertexAt(i.z, p2, u);
+  }
+  let w2o = rtWorldToObjectAt(ray.hitInstance, u);
+  let o2w = rtObjectToWorldAt(ray.hitInstance, u);
   let ng = rtNormalToWorld(w2o, cross(p1 - p0, p2 - p0));
   var n = ng;
   let pObject = w.x * p0 + w.y * p1 + w.z * p2;
@@ -304,7 +312,7 @@ fn rtMakeHit(ray: RtRayState) -> RtHit {
                                   rtSceneData[t + 4u * i.x + 3u]));
     let t1 = bitcast<vec3f>(vec3u(rtSceneData[t + 4u * i.y], rtSceneData[t + 4u * i.y + 1u], rtSceneData[t + 4u * i.y + 2u]));
     let t2 = bitcast<vec3f>(vec3u(rtSceneData[t + 4u * i.z], rtSceneData[t + 4u * i.z + 1u], rtSceneData[t + 4u * i.z + 2u]));
-    let tw = rtTransformVector(rtObjectToWorld(ray.hitInstance), w.x * t0.xyz + w.y * t1 + w.z * t2);
+    let tw = rtTransformVector(o2w, w.x * t0.xyz + w.y * t1 + w.z * t2);
     if (dot(tw, tw) > 0.0) {
       tangent = vec4f(normalize(tw), select(-1.0, 1.0, t0.w >= 0.0));
     }
@@ -324,7 +332,7 @@ fn rtMakeHit(ray: RtRayState) -> RtHit {
   var smoothPosition = position;
   if (hasNormals) {
     // The offset in world space added to the traced position (exact on the surface up to rounding).
-    smoothPosition = position + rtTransformVector(rtObjectToWorld(ray.hitInstance), smoothObject - pObject);
+    smoothPosition = position + rtTransformVector(o2w, smoothObject - pObject);
   }
   return RtHit(ray.hitT, ray.hitInstance, tri, info.z, mesh, material, vec2f(ray.hitB1, ray.hitB2), position,
                dot(ng, ray.direction) < 0.0, ng, n, uv, ray.origin, ray.direction, ray.flags, color, smoothPosition,
@@ -388,8 +396,30 @@ fn rtThreadIndex(gid: vec3u, groups: vec3u) -> u32 {
   return gid.x + gid.y * groups.x * RT_GROUP_SIZE;
 }
 
+// A ray's time travels in its mask word's upper half, as its shutter position in 1/65535ths.
+fn rtPackMask(ray: RtRayDesc) -> u32 {
+  return (ray.mask & 0xFFu) | (u32(round(rtShutterFraction(ray.time) * 65535.0)) << 16u);
+}
+
+fn rtRayFraction(ray: RtRayState) -> f32 {
+  return f32(ray.mask >> 16u) / 65535.0;
+}
+
+fn rtRayTime(ray: RtRayState) -> f32 {
+  return mix(rtScene.shutterOpen, rtScene.shutterClose, rtRayFraction(ray));
+}
+
 fn rtDescOf(ray: RtRayState) -> RtRayDesc {
-  return RtRayDesc(ray.origin, ray.tMin, ray.direction, ray.tMax, ray.flags, ray.mask);
+  return RtRayDesc(ray.origin, ray.tMin, ray.direction, ray.tMax, ray.flags, ray.mask & 0xFFu, rtRayTime(ray));
+}
+
+// Raygen's time for the current pixel and sample: uniform over the shutter (a hash of both).
+fn rtSampleShutter() {
+  var h = (rtPixel * 0x9E3779B9u) ^ (rtParams.sampleIndex * 0x85EBCA6Bu + 0x27D4EB2Du);
+  h = (h ^ (h >> 16u)) * 0x7FEB352Du;
+  h = (h ^ (h >> 15u)) * 0x846CA68Bu;
+  h = h ^ (h >> 16u);
+  rtCurrentTime = mix(rtScene.shutterOpen, rtScene.shutterClose, f32(h >> 8u) / 16777216.0);
 }
 
 @compute @workgroup_size(RT_GROUP_SIZE)

@@ -25,7 +25,7 @@ fn rtCanEmit() -> bool {
 
 fn rtWriteRay(index: u32, ray: RtRayDesc, payload: Payload) {
   rtRays[index] = RtRayState(ray.origin, ray.tMin, ray.direction, min(ray.tMax, RT_FAR), rtPixel, ray.flags,
-                             ray.mask, 0.0, RT_NO_HIT, RT_NO_HIT, 0.0, 0.0);
+                             rtPackMask(ray), 0.0, RT_NO_HIT, RT_NO_HIT, 0.0, 0.0);
   rtPayloads[index] = payload;
 }
 
@@ -135,6 +135,7 @@ fn rtGenerate(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups
     return;
   }
   rtPixel = rtParams.tileFirst + i;
+  rtSampleShutter();
   raygen();
 }
 
@@ -253,6 +254,7 @@ fn rtShade(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) g
   let ray = rtRays[index];
   let payload = rtPayloads[index];
   rtPixel = ray.pixel;
+  rtCurrentTime = rtRayTime(ray);
   if (ray.hitInstance == RT_NO_HIT) {
     miss(payload, rtDescOf(ray));
   } else if ((ray.flags & RT_FLAG_SKIP_CLOSEST_HIT) == 0u) {

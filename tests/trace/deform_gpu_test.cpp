@@ -251,5 +251,95 @@ fn miss(p: Payload, ray: RtRayDesc) { rtAccumulate(vec3f(-1.0)); }
   }
 }
 
+
+// Motion blur (SPEC §9) against the analytic coverage of a moving square: over a shutter [0, 1] s a
+// unit square sliding one unit along x covers the point x for the share 1 - |x - 0.5| of the
+// shutter (a tent from -0.5 to 1.5). One square moves as a rigid instance (a translation channel),
+// the other deforms (a morph target of the same shift): both must give the tent, and without the
+// shutter the frame at time 1 shows the squares sharp where they end.
+Scene slidingSquares() {
+  Scene scene;
+  scene.materials.push_back(Material{});
+  const auto square = [](float y0, float y1) {
+    Mesh m;
+    m.positions = {{-0.5f, y0, 0}, {0.5f, y0, 0}, {0.5f, y1, 0}, {-0.5f, y1, 0}};
+    m.indices = {0, 1, 2, 0, 2, 3};
+    m.triangleMaterial = {0, 0};
+    return m;
+  };
+  scene.meshes = {square(0.1f, 0.9f), square(-0.9f, -0.1f)};
+  scene.instances = {{0, Mat3x4::identity(), 0, 0xFF}, {1, Mat3x4::identity(), 1, 0xFF}};
+  SceneAnimation& anim = scene.animation;
+  anim.nodes.resize(2);
+  anim.nodes[1].weights = {0};
+  MeshDeformation d;
+  d.mesh = 1;
+  d.instance = 1;
+  d.node = 1;
+  d.restPositions = scene.meshes[1].positions;
+  d.targets.push_back({std::vector<Vec3>(4, Vec3{1, 0, 0}), {}, {}});
+  anim.deformations.push_back(d);
+  anim.instanceNode = {0, kNoNode};
+  Animation slide;
+  AnimationSampler move, morph;
+  move.times = morph.times = {0, 1};
+  move.values = {0, 0, 0, 1, 0, 0};
+  move.width = 3;
+  morph.values = {0, 1};
+  morph.width = 1;
+  slide.samplers = {move, morph};
+  slide.channels = {{0, 0, AnimationPath::Translation}, {1, 1, AnimationPath::Weights}};
+  slide.end = 1;
+  anim.animations.push_back(slide);
+  scene.camera = {{0.5f, 0, 4}, {0.5f, 0, 0}, {0, 1, 0}, 30};
+  return scene;
+}
+
+TEST(MotionBlur, AMovingEdgeCoversAsTheShutterSays) {
+  gpu::Device device = test::makeTestDevice();
+  const char* program = R"(
+struct Payload { unused: u32 }
+fn raygen() { rtEmitPrimaryRay(rtCameraRay(vec2f(0.5)), Payload(0u)); }
+fn closesthit(p: Payload, hit: RtHit) { rtAccumulate(vec3f(1.0, hit.position.x, 0.0)); }
+fn miss(p: Payload, ray: RtRayDesc) { rtAccumulate(vec3f(0.0)); }
+)";
+  WavefrontProgram prog(device, {program, "coverage.wgsl", 1, true});
+  Scene scene = slidingSquares();
+  const SceneAccel accel = buildSceneAccel(scene);
+  GpuScene gpuScene(device, scene, accel);
+  constexpr uint32_t kSize = 48, kSpp = 512;
+  Renderer renderer(device, prog, gpuScene, {kSize, kSize});
+  gpuScene.setMotion(scene, evaluatePose(scene.animation, 0.0), evaluatePose(scene.animation, 1.0), 0.0, 1.0);
+  for (uint32_t i = 0; i < kSpp; ++i) renderer.renderFrame(scene.camera);
+  const std::vector<float> blurred = renderer.readImage();
+  gpuScene.setPose(scene, evaluatePose(scene.animation, 1.0));
+  renderer.resetAccumulation();
+  renderer.renderFrame(scene.camera);
+  const std::vector<float> sharp = renderer.readImage();
+  for (const bool deforming : {false, true}) {
+    double sumError = 0, worst = 0;
+    size_t ramp = 0;
+    const uint32_t y = deforming ? kSize * 3 / 4 : kSize / 4;  // the rigid square above, the morphed one below
+    for (uint32_t x = 0; x < kSize; ++x) {
+      const Ray ray = primaryRay(scene.camera, x, y, kSize, kSize);
+      const float t = -ray.origin.z / ray.direction.z;
+      const float wx = ray.origin.x + t * ray.direction.x;
+      const double want = std::max(0.0, 1.0 - std::abs(double(wx) - 0.5));
+      const float got = blurred[(y * kSize + x) * 4];
+      const double error = std::abs(got - want);
+      sumError += error, worst = std::max(worst, error);
+      ramp += want > 0 && want < 1;
+      // Sharp at time 1: the square spans x in [0.5, 1.5].
+      const float sharpWant = wx >= 0.5f && wx <= 1.5f ? 1.0f : 0.0f;
+      if (std::abs(wx - 0.5f) > 0.05f && std::abs(wx - 1.5f) > 0.05f)
+        EXPECT_EQ(sharp[(y * kSize + x) * 4], sharpWant) << (deforming ? "deforming" : "rigid") << " pixel " << x;
+    }
+    EXPECT_GT(ramp, 20u);
+    EXPECT_LT(worst, 0.1) << (deforming ? "deforming" : "rigid") << ": the coverage ramp is off (512 samples: sigma <= 0.022)";
+    EXPECT_LT(sumError / kSize, 0.02) << (deforming ? "deforming" : "rigid");
+  }
+  device.throwIfError();
+}
+
 }  // namespace
 }  // namespace rtwave

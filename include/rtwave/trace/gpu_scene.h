@@ -48,12 +48,23 @@ struct GpuSceneInfo {
   uint32_t punctualWord;
   uint32_t tangentWord;
   uint32_t albedoTableWord;  // the microfacet albedo tables (src/trace/albedo_tables.h)
+  // Motion blur (SPEC §9): the shutter in scene seconds (open == close: none; both the frame's time),
+  // the open key of moving instances (3 accel rows each, after the instance records) and of deformed
+  // vertices (a copy of the positions section); kNoMotion where the scene has nothing that moves.
+  float shutterOpen, shutterClose;
+  uint32_t motionInstanceRow, motionPositionWord;
   uint32_t pad[2];
 };
-static_assert(sizeof(GpuSceneInfo) == 192);
+static_assert(sizeof(GpuSceneInfo) == 208);
 static_assert(offsetof(GpuSceneInfo, sunDirection) % 16 == 0 && offsetof(GpuSceneInfo, sunColor) % 16 == 0 &&
                   offsetof(GpuSceneInfo, ambient) % 16 == 0 && offsetof(GpuSceneInfo, envColor) % 16 == 0,
               "WGSL aligns a vec3f to 16 bytes");
+
+inline constexpr uint32_t kNoMotion = 0xFFFFFFFFu;
+// Instance mask-word bits (beside Instance::mask and kInstanceAlphaTested): its transform moves over
+// the shutter (its open key in the accel motion rows), its mesh deforms (open vertices in sceneData).
+inline constexpr uint32_t kInstanceMoving = 1u << 9;
+inline constexpr uint32_t kInstanceDeforming = 1u << 10;
 
 // Words per record in sceneData (mirrored in rt_scene.wgsl and rt_materials.wgsl).
 inline constexpr uint32_t kMeshRecordWords = 8;
@@ -87,6 +98,10 @@ class GpuScene {
   // The scene at `pose` (evaluatePose(scene.animation, t)): its moved instances now (setInstances),
   // its deforming meshes at the next recordDeformation. `scene` is the one uploaded.
   void setPose(const Scene& scene, const ScenePose& pose);
+  // Motion blur over a shutter from `openTime` to `closeTime` (scene seconds): the scene at `close`
+  // as setPose gives it, and each moving instance's transform and deforming mesh's vertices at
+  // `open` too, for TRACE to interpolate at each ray's time. setPose ends it.
+  void setMotion(const Scene& scene, const ScenePose& open, const ScenePose& close, double openTime, double closeTime);
   // Records DEFORM and the BLAS refit (SPEC §9) as two compute passes; nothing without deforming meshes.
   void recordDeformation(WGPUCommandEncoder encoder, const WGPUPassTimestampWrites* deformTimestamps = nullptr,
                          const WGPUPassTimestampWrites* refitTimestamps = nullptr) const;
@@ -136,6 +151,7 @@ class GpuScene {
   uint32_t paramStride_ = 256;
   std::vector<std::string> notes_;
   std::unique_ptr<GpuDeformer> deformer_;
+  void uploadInfo();
 };
 
 }  // namespace rtwave
