@@ -209,6 +209,14 @@ TEST_F(Cli, SequenceFramesEqualSingleTimeRenders) {
   r = run("render " + cube + " --size 8x8 --frames 0:3 -o " + path("no_number.png"));
   EXPECT_EQ(r.exitCode, 2) << r.output;
   EXPECT_NE(r.output.find("needs one frame number"), std::string::npos) << r.output;
+  // --shutter blurs what moves (the AOV's depth is the first hit at each ray's time); a shutter that
+  // closes before it opens is refused as options are.
+  r = run("render " + cube + " --size 24x24 --aov depth --time 1 --shutter 0:0.5 -o " + path("blur.pfm"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(readAll(path("blur.pfm")), readAll(path("seq_004.pfm")));
+  r = run("render " + cube + " --size 8x8 --shutter 0.5:0 -o " + path("x.png"));
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("is not OPEN:CLOSE"), std::string::npos) << r.output;
   r = run("info " + cube);
   EXPECT_NE(r.output.find("animations:   1 on one clock"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("morphs:       1 meshes with morph targets (2 targets)"), std::string::npos) << r.output;
