@@ -20,6 +20,8 @@ namespace {
 
 struct BenchOptions {
   FrameOptions frame;
+  std::string framesText = "20";  // N, or A:B[:STEP]: animated frames at times frame / fps
+  double fps = 24;
   uint32_t frames = 20;
   uint32_t warmup = 3;
   std::string json;
@@ -38,9 +40,17 @@ int runBench(const BenchOptions& o) {
   Renderer renderer(s.device, *s.program, *s.gpuScene, s.target());
   // The driver compiles the pipelines in the first frame: before anything is timed.
   renderFirstFrame(renderer, s.camera, *status, "first frame (not measured)");
-  const FrameTimings t = measureFrames(renderer, s.camera, o.warmup, o.frames, [&](uint32_t frame, bool warmup) {
+  // --frames A:B[:STEP]: each measured frame a new pose (the warm-up at the first), so DEFORM, the
+  // refit and the TLAS build are measured as an animation runs them.
+  const std::vector<int64_t> sequence = o.framesText.find(':') != std::string::npos ? parseFrames(o.framesText).frames() : std::vector<int64_t>{};
+  const uint32_t measured = sequence.empty() ? o.frames : uint32_t(sequence.size());
+  const FrameTimings t = measureFrames(renderer, s.camera, o.warmup, measured, [&](uint32_t frame, bool warmup) {
     status->set(warmup ? "warm-up frame " + std::to_string(frame + 1) + "/" + std::to_string(o.warmup)
-                       : "measuring frame " + std::to_string(frame + 1) + "/" + std::to_string(o.frames));
+                       : "measuring frame " + std::to_string(frame + 1) + "/" + std::to_string(measured));
+    if (!sequence.empty()) {
+      s.setTime(double(sequence[warmup ? 0 : frame]) / o.fps);
+      renderer.resetAccumulation();
+    }
   });
   status.reset();
   const gpu::AdapterInfo& adapter = s.device.adapterInfo();
@@ -48,7 +58,7 @@ int runBench(const BenchOptions& o) {
             << gpu::adapterTypeName(adapter.type) << ")\n"
             << "scene: " << o.frame.scene << " (" << s.scene.instances.size() << " instances, "
             << s.scene.instancedTriangleCount() << " triangles), program " << s.programName << ", " << o.frame.size
-            << ", " << o.frames << " frames after " << o.warmup << " warm-up frames\n";
+            << ", " << measured << (sequence.empty() ? "" : " animated") << " frames after " << o.warmup << " warm-up frames\n";
   if (s.program->mode() == ExecutionMode::Wavefront)
     std::cout << "ray state: " << std::fixed << std::setprecision(1) << double(renderer.rayStateBytes()) / 1e6 << " MB ("
               << renderer.rayCapacity() << " slots per buffer, payload " << s.program->payloadStride() << " bytes), "
@@ -87,7 +97,8 @@ int runBench(const BenchOptions& o) {
     j["scene"] = {{"name", o.frame.scene}, {"instances", s.scene.instances.size()}, {"triangles", s.scene.instancedTriangleCount()}};
     j["program"] = s.programName;
     j["size"] = {{"width", s.width}, {"height", s.height}};
-    j["frames"] = o.frames;
+    j["frames"] = measured;
+    if (!sequence.empty()) j["animated_frames"] = {{"first", sequence.front()}, {"last", sequence.back()}, {"fps", o.fps}};
     j["warmup"] = o.warmup;
     j["timestamps"] = t.timestamps;
     j["untimed_passes"] = t.untimedPasses;
@@ -114,13 +125,28 @@ Command addBenchCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("bench", "Time every pass of a frame with GPU timestamp queries");
   auto o = std::make_shared<BenchOptions>();
   addFrameOptions(cmd, o->frame);
-  cmd->add_option("--frames", o->frames, "frames measured")
-      ->option_text("N")->capture_default_str()->check(numberIn(1, 100000, true));
+  cmd->add_option("--frames", o->framesText,
+                  "frames measured: N (at --time), or A:B[:STEP] to measure an animation's frames at times frame / --fps, "
+                  "posed frame after frame")
+      ->option_text("N|A:B[:STEP]")
+      ->capture_default_str()
+      ->check([](const std::string& text) -> std::string {
+        if (text.find(':') != std::string::npos) return checkWith(parseFrames)(text);
+        std::string copy = text;
+        return numberIn(1, 100000, true)(copy);
+      });
+  cmd->add_option("--fps", o->fps, "frames per second of --frames A:B")
+      ->option_text("F")
+      ->capture_default_str()
+      ->check(numberIn("--fps"));
   cmd->add_option("--warmup", o->warmup, "frames rendered before measuring")
       ->option_text("N")->capture_default_str()->check(numberIn(0, 1000, true));
   cmd->add_option("--json", o->json, "also write the figures, adapter, scene, size and date to this JSON file")
       ->option_text("FILE");
-  return {cmd, [o] { return runBench(*o); }};
+  return {cmd, [o] {
+            if (o->framesText.find(':') == std::string::npos) o->frames = uint32_t(std::stoul(o->framesText));
+            return runBench(*o);
+          }};
 }
 
 }  // namespace rtwave::cli

@@ -17,6 +17,7 @@ namespace {
 constexpr uint32_t kNone = 0xFFFFFFFFu;
 constexpr uint32_t kDeformRecordWords = 16;  // DEFORM_RECORD in deform.wgsl
 constexpr uint32_t kNodeEntryWords = 8;      // NODE_ENTRY in blas_refit.wgsl
+constexpr uint32_t kLeafEntryWords = 4;      // LEAF_ENTRY
 constexpr uint32_t kGroupSize = 64;
 
 struct DeformParams {  // deform.wgsl
@@ -111,9 +112,9 @@ GpuDeformer::GpuDeformer(const gpu::Device& device, const Scene& scene, const Sc
   deformedMesh_.assign(scene.meshes.size(), false);
   for (const MeshDeformation& d : deformations_) deformedMesh_[d.mesh] = true;
 
-  // The refit's entries: every triangle record of a deforming mesh's BLAS, then its nodes by level,
-  // deepest first, each with the box slots of its inner children (found breadth first from the roots).
-  std::vector<uint32_t> triangles;
+  // The refit's entries: every leaf of a deforming mesh's BLAS, then its nodes by level, deepest
+  // first, each with the box slots of its children (found breadth first from the roots).
+  std::vector<uint32_t> leaves;
   std::vector<std::vector<uint32_t>> byDepth;
   uint32_t slots = 0;
   for (const MeshDeformation& def : deformations_) {
@@ -129,23 +130,20 @@ GpuDeformer::GpuDeformer(const gpu::Device& device, const Scene& scene, const Sc
       for (uint32_t c = 0; c < kBlasWidth; ++c) {
         const uint8_t meta = node.meta[c];
         if (meta == kWideEmpty) continue;
-        if (meta == 0) {
-          entry[4 + c] = slots;
-          queue.push_back({record, slots++, at.depth + 1});
-        } else {
-          for (uint32_t t = 0; t < meta; ++t) triangles.insert(triangles.end(), {record + t, def.mesh});
-        }
+        entry[4 + c] = slots;
+        if (meta == 0) queue.push_back({record, slots++, at.depth + 1});
+        else leaves.insert(leaves.end(), {record, uint32_t(meta), def.mesh, slots++});
         record += blasChildSpan(meta);
       }
       if (byDepth.size() <= at.depth) byDepth.resize(at.depth + 1);
       byDepth[at.depth].insert(byDepth[at.depth].end(), entry, entry + kNodeEntryWords);
     }
   }
-  triangleRecords_ = uint32_t(triangles.size() / 2);
-  std::vector<uint32_t> entries = std::move(triangles);
+  leafCount_ = uint32_t(leaves.size() / kLeafEntryWords);
+  std::vector<uint32_t> entries = std::move(leaves);
   entries.resize((entries.size() + kNodeEntryWords - 1) / kNodeEntryWords * kNodeEntryWords, 0u);
   paramStride_ = std::max<uint32_t>(sizeof(RefitParams), device.limits().minUniformBufferOffsetAlignment);
-  const RefitParams base{0, triangleRecords_, info.indexWord, info.positionWord, info.meshWord, meshBoundsWord, kNone, 0};
+  const RefitParams base{0, leafCount_, info.indexWord, info.positionWord, info.meshWord, meshBoundsWord, kNone, 0};
   std::vector<RefitParams> params{base};
   for (size_t depth = byDepth.size(); depth-- > 0;) {
     RefitParams p = base;
@@ -193,7 +191,7 @@ GpuDeformer::GpuDeformer(const gpu::Device& device, const Scene& scene, const Sc
   refitGroup_ = createBindGroup(device, refitLayout_.get(), refitBindings, "blas refit");
   refitModule_ = createShaderModule(device, std::string(wgsl::wide_grid) + std::string(wgsl::blas_refit), "blas_refit.wgsl");
   const WGPUBindGroupLayout refitLayouts[] = {refitLayout_.get()};
-  refitTriangles_ = createComputePipeline(device, refitModule_.get(), "refitTriangles", refitLayouts, "BLAS refit triangles");
+  refitLeaves_ = createComputePipeline(device, refitModule_.get(), "refitLeaves", refitLayouts, "BLAS refit leaves");
   refitNodes_ = createComputePipeline(device, refitModule_.get(), "refitNodes", refitLayouts, "BLAS refit nodes");
 }
 
@@ -244,8 +242,8 @@ void GpuDeformer::recordDeform(WGPUCommandEncoder encoder, const WGPUPassTimesta
 
 void GpuDeformer::recordRefit(WGPUCommandEncoder encoder, const WGPUPassTimestampWrites* timestamps) const {
   gpu::ComputePass pass(encoder, "BLAS refit", timestamps);
-  pass.pipeline(refitTriangles_.get()).bindGroup(0, refitGroup_.get(), {0u});
-  dispatch1D(pass, *device_, triangleRecords_);
+  pass.pipeline(refitLeaves_.get()).bindGroup(0, refitGroup_.get(), {0u});
+  dispatch1D(pass, *device_, leafCount_);
   pass.pipeline(refitNodes_.get());
   for (const Level& level : levels_) {
     pass.bindGroup(0, refitGroup_.get(), {level.ringEntry * paramStride_});

@@ -46,7 +46,7 @@ class GpuDeformer {
   struct Level {
     uint32_t ringEntry, count;
   };
-  uint32_t triangleRecords_ = 0;
+  uint32_t leafCount_ = 0;
   std::vector<Level> levels_;  // deepest first
   std::vector<std::array<uint32_t, 8>> refitParams;  // RefitParams, one per ring entry
   uint32_t paramStride_ = 256;
@@ -55,7 +55,7 @@ class GpuDeformer {
   gpu::BindGroupLayoutHandle deformLayout_, refitLayout_;
   gpu::BindGroupHandle deformGroup_, openGroup_, refitGroup_;
   gpu::ShaderModuleHandle deformModule_, refitModule_;
-  gpu::ComputePipelineHandle deform_, refitTriangles_, refitNodes_;
+  gpu::ComputePipelineHandle deform_, refitLeaves_, refitNodes_;
 };
 
 }  // namespace rtwave
