@@ -123,20 +123,6 @@ std::string frameFileName(const std::string& pattern, int64_t frame) {
   return out;
 }
 
-std::pair<double, double> parseShutter(const std::string& text) {
-  const size_t colon = text.find(':');
-  const auto bad = [&] {
-    return CLI::ValidationError("\"" + text + "\" is not OPEN:CLOSE (seconds from the frame's time, finite, |x| <= 10^6, "
-                                "OPEN <= CLOSE), e.g. 0:0.02 or -0.01:0.01");
-  };
-  if (colon == std::string::npos) throw bad();
-  const std::string a = text.substr(0, colon), b = text.substr(colon + 1);
-  if (numberProblem(a, -1e6, 1e6, false) || numberProblem(b, -1e6, 1e6, false)) throw bad();
-  const double open = std::strtod(a.c_str(), nullptr), close = std::strtod(b.c_str(), nullptr);
-  if (!(open <= close)) throw bad();
-  return {open, close};
-}
-
 std::pair<uint32_t, uint32_t> parseSize(const std::string& text) {
   unsigned w = 0, h = 0;
   char x = 0, extra = 0;
@@ -256,7 +242,7 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
                   "motion blur: each camera ray gets a time in [OPEN, CLOSE] seconds from the frame's time, and moving "
                   "instances and deforming meshes are met where they are then")
       ->option_text("OPEN:CLOSE")
-      ->check(checkWith(parseShutter));
+      ->check(checkWith([](const std::string& text) { return rtwave::parseShutter(text); }));
   cmd->add_option("--animation", o.animation,
                   "play only this glTF animation (its name or index; `rtwave info SCENE` lists them; default: all)")
       ->option_text("NAME|INDEX");
@@ -378,7 +364,7 @@ FrameSetup prepareFrame(const FrameOptions& o, StatusLine& status, const std::st
   s.gpuScene = std::make_unique<GpuScene>(s.device, s.scene, s.accel);
   if (!s.gpuScene->notes().empty()) StatusLine::clear();
   for (const std::string& note : s.gpuScene->notes()) std::cerr << "rtwave: note: " << note << "\n";
-  if (!o.shutter.empty()) std::tie(s.shutterOpen, s.shutterClose) = parseShutter(o.shutter);
+  if (!o.shutter.empty()) std::tie(s.shutterOpen, s.shutterClose) = rtwave::parseShutter(o.shutter);
   s.setTime(o.time);
   status.set("compiling shaders for " + file + " (the first run compiles them; the driver caches them for later runs)");
   const ExecutionMode mode = o.mode == "megakernel" ? ExecutionMode::Megakernel : ExecutionMode::Wavefront;

@@ -153,9 +153,6 @@ FrameRange parseFrames(const std::string& text);
 // `frame`; throws CLI::ValidationError when it has none, or more than one.
 std::string frameFileName(const std::string& pattern, int64_t frame);
 
-// --shutter OPEN:CLOSE -> (open, close), seconds, OPEN <= CLOSE; throws CLI::ValidationError.
-std::pair<double, double> parseShutter(const std::string& text);
-
 // "WxH" -> (W, H); throws CLI::ValidationError.
 std::pair<uint32_t, uint32_t> parseSize(const std::string& text);
 Camera parseCamera(const std::string& text, const Camera& fallback);

@@ -68,6 +68,16 @@ float parseNumberOption(std::string_view name, std::string_view text) {
   return float(std::strtod(std::string(text).c_str(), nullptr));
 }
 
+std::pair<double, double> parseShutter(std::string_view text) {
+  const size_t colon = text.find(':');
+  const std::string a(text.substr(0, colon)), b(colon == std::string_view::npos ? "" : text.substr(colon + 1));
+  if (colon == std::string_view::npos || numberProblem(a, -1e6, 1e6) || numberProblem(b, -1e6, 1e6) ||
+      !(std::strtod(a.c_str(), nullptr) <= std::strtod(b.c_str(), nullptr)))
+    throw Error("\"" + std::string(text) + "\" is not OPEN:CLOSE (seconds from the frame's time, finite, |x| <= 10^6, "
+                "OPEN <= CLOSE), e.g. 0:0.02 or -0.01:0.01");
+  return {std::strtod(a.c_str(), nullptr), std::strtod(b.c_str(), nullptr)};
+}
+
 std::vector<float> parseNumberList(std::string_view text) {
   std::vector<float> v;
   std::string item;

@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <string_view>
 #include <vector>
 
@@ -29,6 +30,10 @@ inline constexpr NumberOption kNumberOptions[] = {
 
 // Why `text` is not a number (a whole one when `integer`), finite as a float, in [lo, hi]; nullopt
 // when it is. NaN and infinities never pass; subnormals do.
+// --shutter OPEN:CLOSE (SPEC §9): seconds from each frame's time, finite, |x| <= 10^6, OPEN <= CLOSE;
+// throws rtwave::Error with the one-line reason.
+std::pair<double, double> parseShutter(std::string_view text);
+
 [[nodiscard]] std::optional<std::string> numberProblem(std::string_view text, double lo, double hi, bool integer = false);
 
 // `text` as the option `name` of kNumberOptions takes it; throws rtwave::Error("<name>: <why>").

@@ -151,7 +151,7 @@ export class Rtwave {
   async setDisplay(tonemap, exposureEv = 0) { await this.invoke('rtw_set_display', tonemapIndex(tonemap), exposureEv); }
   // One of `rtwave render`'s options by its CLI name, with its value as the CLI takes it, checked as
   // the CLI checks it: setOption('--sun', 'off'), setOption('--env', '0.5,0.5,0.5'), '--exposure',
-  // '--env-intensity', '--sun-angle', '--tonemap', '--max-depth', '--variant', '--aperture', '--focus-distance', '--time', '--animation'.
+  // '--env-intensity', '--sun-angle', '--tonemap', '--max-depth', '--variant', '--aperture', '--focus-distance', '--time', '--animation', '--shutter'.
   // An empty value restores the default.
   async setOption(name, value) { await this.invoke('rtw_set_option', name.startsWith('--') ? name : `--${name}`, String(value ?? '')); }
   // Several at once: { env: '1,1,1', sun: 'off', exposure: 1 } (names with or without "--").

@@ -4,7 +4,8 @@
 // URL parameters: ?scene=atrium&program=pathtracer&size=320x180&spp=256&tonemap=agx (the tests set
 // them), and `rtwave render`'s lighting and display options by their CLI names: env, env-intensity,
 // sun, sun-angle, exposure, max-depth, variant, aperture, focus-distance, time
-// (?sun=off&env=0.5,0.5,0.5&exposure=1); a scene's animations play from ?time=, space pauses them.
+// (?sun=off&env=0.5,0.5,0.5&exposure=1); a scene's animations play from ?time= (?play=0: paused), space
+// pauses and resumes them.
 import { Rtwave, missingWebGpu } from './rtwave.js';
 
 const $ = (id) => document.getElementById(id);
@@ -83,7 +84,7 @@ async function main() {
     window.viewer.scene = scene.name;
     window.viewer.duration = scene.duration;
     window.viewer.time = scene.time;
-    window.viewer.playing = scene.duration > 0;
+    window.viewer.playing = scene.duration > 0 && params.get('play') !== '0';  // ?play=0 starts paused
     fly = new FlyCamera(scene);
     for (const w of await rt.warnings()) console.warn(w);
     dirty = true;

@@ -8,6 +8,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -43,6 +44,7 @@ struct Session {
   uint32_t maxDepthOption = 0;      // --max-depth (0: each program's own), kept across programs
   LightingOptions lighting;         // --env, --env-intensity, --sun, --sun-angle
   double time = 0;                  // --time: the pose of the scene's animations (SPEC §9)
+  double shutterOpen = 0, shutterClose = 0;  // --shutter, seconds from --time
   std::optional<EnvironmentMap> envMap;  // rtw_set_env_map's, when lighting.env names it
   Sun sceneSun;                     // the scene's own lights, which the options replace or scale
   Environment sceneEnvironment;
@@ -90,7 +92,13 @@ void uploadScene() {
 // The GPU scene at --time, as `rtwave render --time` poses it.
 void poseScene() {
   Session& s = session();
-  if (s.gpuScene && s.scene.animation.moves()) s.gpuScene->setPose(s.scene, evaluatePose(s.scene.animation, s.time));
+  if (!s.gpuScene || !s.scene.animation.moves()) return;
+  const SceneAnimation& a = s.scene.animation;
+  if (s.shutterClose > s.shutterOpen)
+    s.gpuScene->setMotion(s.scene, evaluatePose(a, s.time + s.shutterOpen), evaluatePose(a, s.time + s.shutterClose),
+                          s.time + s.shutterOpen, s.time + s.shutterClose);
+  else
+    s.gpuScene->setPose(s.scene, evaluatePose(a, s.time + s.shutterOpen));
 }
 
 void useScene(Scene scene, const std::string& name) {
@@ -258,7 +266,8 @@ RTWAVE_EXPORT(rtw_set_display) void rtwSetDisplay(uint32_t tonemap, float exposu
 // way (the same words when refused): --env R,G,B (or the name rtw_set_env_map gave), --env-intensity,
 // --sun off|x,y,z[,r,g,b], --sun-angle (these re-light the scene), --exposure, --tonemap, --max-depth
 // (the program's rounds), --variant (a KHR_materials_variants name), --aperture, --focus-distance,
-// --time (seconds: the pose of the scene's animations), --animation (the one to play). An empty value
+// --time (seconds: the pose of the scene's animations), --animation (the one to play), --shutter
+// OPEN:CLOSE (motion blur, seconds from --time). An empty value
 // restores the default.
 RTWAVE_EXPORT(rtw_set_option) void rtwSetOption(const char* nameText, const char* valueText) {
   Session& s = session();
@@ -309,6 +318,10 @@ RTWAVE_EXPORT(rtw_set_option) void rtwSetOption(const char* nameText, const char
   } else if (name == "--time") {
     s.time = number(0);
     poseScene();
+  } else if (name == "--shutter") {
+    if (value.empty()) s.shutterOpen = s.shutterClose = 0;
+    else std::tie(s.shutterOpen, s.shutterClose) = parseShutter(value);
+    poseScene();
   } else if (name == "--animation") {
     s.scene.animation.select(value);
     poseScene();
@@ -318,7 +331,7 @@ RTWAVE_EXPORT(rtw_set_option) void rtwSetOption(const char* nameText, const char
     s.camera.focusDistance = number(0);
   } else {
     throw Error(name + ": not an option rtw_set_option takes (--env, --env-intensity, --sun, --sun-angle, --exposure, --tonemap, "
-                "--max-depth, --variant, --aperture, --focus-distance, --time, --animation)");
+                "--max-depth, --variant, --aperture, --focus-distance, --time, --animation, --shutter)");
   }
   if (s.renderer) s.renderer->resetAccumulation();
 }

@@ -83,7 +83,8 @@ function compare(browser, ref, { tolerance, maxBadPixels }) {
 // the file picker, and the fly camera's W key moves the eye (which restarts accumulation).
 async function viewerChecks(name, browser) {
   const page = await browser.newPage();
-  await page.goto(`${url}/?scene=atrium&size=64x36&spp=2`);
+  // Paused (the atrium moves, and a playing scene starts over every frame); space plays it below.
+  await page.goto(`${url}/?scene=atrium&size=64x36&spp=2&play=0`);
   const settle = (samples) => page.waitForFunction((n) => window.viewer.error || (window.viewer.samples >= n && window.viewer.hud), { timeout: 300000, polling: 200 }, samples);
   await settle(2);
   let v = await page.evaluate(() => window.viewer);
@@ -96,6 +97,12 @@ async function viewerChecks(name, browser) {
   await settle(2);
   v = await page.evaluate(() => window.viewer);
   report(!v.error && v.moved > 0 && v.samples === 2, `${name}: W moves the fly camera and accumulation starts over`, v.error ?? `moved ${v.moved} frames`);
+  await page.keyboard.press(' ');
+  await page.waitForFunction(() => window.viewer.error || window.viewer.time > 0.2, { timeout: 120000, polling: 100 });
+  await page.keyboard.press(' ');
+  v = await page.evaluate(() => window.viewer);
+  report(!v.error && v.time > 0.2 && !v.playing && v.duration === 10, `${name}: space plays the atrium's animation and pauses it`,
+         v.error ?? `time ${v.time.toFixed(2)} of ${v.duration} s`);
   const input = await page.$('#file');
   await input.uploadFile(box);
   await page.waitForFunction(() => window.viewer.error || window.viewer.scene === 'BoxTextured.glb', { timeout: 120000, polling: 200 });
@@ -250,13 +257,24 @@ for (const name of browsers) {
         await rt.setSize(24, 24);
         const at = async (t) => { await rt.setTime(t); await rt.reset(); await rt.render(1); return Array.from(await rt.image(24, 24)).join(','); };
         const start = await at(0), quarter = await at(0.25), again = await at(0);
+        // Motion blur: the quarter turn blurred over the quarter second before it.
+        await rt.setOption('--shutter', '-0.25:0');
+        await rt.setTime(0.25);
+        await rt.reset();
+        await rt.render(16);
+        const blurred = Array.from(await rt.image(24, 24)).join(',');
+        let refused = 'accepted';
+        try { await rt.setOption('--shutter', '1:0'); } catch (e) { refused = e.message; }
+        await rt.setOption('--shutter', '');
         const scene = await rt.scene();
         await rt.setTime(0);
-        return { moved: start !== quarter, same: start === again, duration: scene.duration, animations: scene.animations.length };
+        return { moved: start !== quarter, same: start === again, blurred: blurred !== quarter && blurred !== start, refused,
+                 duration: scene.duration, animations: scene.animations.length };
       } catch (e) { return { error: e.message }; }
     }, animatedText);
-    report(!timed.error && timed.moved && timed.same && timed.duration === 1 && timed.animations === 1,
-           `${name}: setTime poses the glTF animation (and a time gives the same image again)`, JSON.stringify(timed));
+    report(!timed.error && timed.moved && timed.same && timed.blurred && /is not OPEN:CLOSE/.test(timed.refused ?? '') &&
+           timed.duration === 1 && timed.animations === 1,
+           `${name}: setTime poses the glTF animation (a time gives the same image again) and --shutter blurs it`, JSON.stringify(timed));
     const options = await page.evaluate(async ({ scene, size, spp, options }) => {
       const rt = window.rtwave;
       try {
