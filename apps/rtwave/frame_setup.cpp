@@ -364,8 +364,6 @@ FrameSetup prepareFrame(const FrameOptions& o, StatusLine& status, const std::st
   s.gpuScene = std::make_unique<GpuScene>(s.device, s.scene, s.accel);
   if (!s.gpuScene->notes().empty()) StatusLine::clear();
   for (const std::string& note : s.gpuScene->notes()) std::cerr << "rtwave: note: " << note << "\n";
-  if (!o.shutter.empty()) std::tie(s.shutterOpen, s.shutterClose) = rtwave::parseShutter(o.shutter);
-  s.setTime(o.time);
   status.set("compiling shaders for " + file + " (the first run compiles them; the driver caches them for later runs)");
   const ExecutionMode mode = o.mode == "megakernel" ? ExecutionMode::Megakernel : ExecutionMode::Wavefront;
   ProgramDesc desc{source, file, maxDepth, true, mode};
@@ -380,16 +378,26 @@ FrameSetup prepareFrame(const FrameOptions& o, StatusLine& status, const std::st
   s.camera = parseCamera(o.camera, s.scene.camera);
   s.camera.aperture = o.aperture;
   s.camera.focusDistance = o.focusDistance;
+  s.cameraFollowsScene = o.camera.empty();
+  if (!o.shutter.empty()) std::tie(s.shutterOpen, s.shutterClose) = rtwave::parseShutter(o.shutter);
+  s.setTime(o.time);
   return s;
 }
 
 void FrameSetup::setTime(double seconds) {
-  if (!scene.animation.moves()) return;
+  const SceneAnimation& a = scene.animation;
+  if (!a.moves()) return;
+  if (cameraFollowsScene) {  // the file's camera, where its node is at the frame's time
+    Camera c = cameraAtPose(a, evaluatePose(a, seconds), scene.camera);
+    c.aperture = camera.aperture;
+    c.focusDistance = camera.focusDistance;
+    camera = c;
+  }
   if (shutterClose > shutterOpen)
-    gpuScene->setMotion(scene, evaluatePose(scene.animation, seconds + shutterOpen), evaluatePose(scene.animation, seconds + shutterClose),
-                        seconds + shutterOpen, seconds + shutterClose);
+    gpuScene->setMotion(scene, evaluatePose(a, seconds + shutterOpen), evaluatePose(a, seconds + shutterClose), seconds + shutterOpen,
+                        seconds + shutterClose);
   else
-    gpuScene->setPose(scene, evaluatePose(scene.animation, seconds + shutterOpen));
+    gpuScene->setPose(scene, evaluatePose(a, seconds + shutterOpen));
 }
 
 void showStageProgress(Renderer& renderer, StatusLine& status, bool firstFrameOnly) {

@@ -65,6 +65,7 @@ struct FrameSetup {
   uint32_t width = 0, height = 0;
   uint64_t maxRayStateBytes = kDefaultRayStateBytes;
   double shutterOpen = 0, shutterClose = 0;  // --shutter, from each frame's time
+  bool cameraFollowsScene = true;             // no --camera: an animated file camera moves with setTime
 
   // Poses the scene at `seconds` for the frames rendered next (a scene that does not move stays),
   // blurred over --shutter.

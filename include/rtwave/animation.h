@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "rtwave/camera.h"
 #include "rtwave/math.h"
 
 namespace rtwave {
@@ -102,6 +103,7 @@ struct SceneAnimation {
   std::vector<Skin> skins;
   std::vector<MeshDeformation> deformations;
   std::vector<uint32_t> instanceNode;      // per Scene instance, the node that places it (kNoNode: fixed)
+  uint32_t cameraNode = kNoNode;           // the node of the scene's camera (Scene::camera), when it has one
   std::vector<std::string> unplayable;     // animated content left at rest, one line each
   int selected = -1;                       // the animation played (-1: all)
 
@@ -124,6 +126,11 @@ struct ScenePose {
 };
 
 ScenePose evaluatePose(const SceneAnimation& animation, double time);
+
+// The scene's camera at `pose`: its node's world transform applied to the camera as it is at rest
+// (`rest`, which that transform placed), looking down the node's -z with its +y up; `rest` when the
+// camera has no node.
+Camera cameraAtPose(const SceneAnimation& animation, const ScenePose& pose, const Camera& rest);
 
 // Poses `scene` at `time` on the CPU: moved instances get their node's world transform, deforming
 // meshes their morphed and skinned vertices (the reference the GPU deformation is checked against).

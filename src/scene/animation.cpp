@@ -263,6 +263,18 @@ void deformMesh(const MeshDeformation& d, const std::vector<float>& weights, con
   }
 }
 
+Camera cameraAtPose(const SceneAnimation& animation, const ScenePose& pose, const Camera& rest) {
+  if (animation.cameraNode >= pose.world.size()) return rest;
+  const Mat3x4& world = pose.world[animation.cameraNode];
+  Camera c = rest;
+  c.eye = world.transformPoint({0, 0, 0});
+  const Vec3 forward = world.transformVector({0, 0, -1}), up = world.transformVector({0, 1, 0});
+  if (!isFinite(c.eye) || !(length(forward) > 0) || !(length(cross(forward, up)) > 0)) return rest;
+  c.target = c.eye + normalize(forward) * length(rest.target - rest.eye);
+  c.up = normalize(up);
+  return c;
+}
+
 void poseScene(Scene& scene, double time) {
   SceneAnimation& anim = scene.animation;
   if (!anim.moves()) return;
@@ -270,6 +282,7 @@ void poseScene(Scene& scene, double time) {
   for (size_t i = 0; i < scene.instances.size() && i < anim.instanceNode.size(); ++i)
     if (anim.instanceNode[i] != kNoNode && anim.instanceNode[i] < pose.world.size())
       placeAtPose(scene.instances[i], pose.world[anim.instanceNode[i]]);
+  scene.camera = cameraAtPose(anim, pose, scene.camera);
   static const std::vector<float> kNoWeights;
   for (size_t d = 0; d < anim.deformations.size(); ++d) {
     const MeshDeformation& def = anim.deformations[d];

@@ -17,13 +17,13 @@ Mat3x4 fromColumnMajor(const float* m) {
   return out;
 }
 
-bool hasCameraOrLightBelow(const tinygltf::Model& model, int node, std::vector<uint8_t>& seen) {
+bool hasLightBelow(const tinygltf::Model& model, int node, std::vector<uint8_t>& seen) {
   if (node < 0 || size_t(node) >= model.nodes.size() || seen[size_t(node)]) return false;
   seen[size_t(node)] = 1;
   const tinygltf::Node& n = model.nodes[size_t(node)];
-  if (n.camera >= 0 || n.extensions.count("KHR_lights_punctual")) return true;
+  if (n.extensions.count("KHR_lights_punctual")) return true;
   for (int child : n.children)
-    if (hasCameraOrLightBelow(model, child, seen)) return true;
+    if (hasLightBelow(model, child, seen)) return true;
   return false;
 }
 
@@ -157,8 +157,8 @@ class AnimationReader {
         continue;
       }
       std::fill(seen.begin(), seen.end(), 0);
-      if (path != AnimationPath::Weights && hasCameraOrLightBelow(model_, ch.target_node, seen))
-        unplayable(what + " moves a camera or light (node " + std::to_string(ch.target_node) + " or below): they stay where they are at rest");
+      if (path != AnimationPath::Weights && hasLightBelow(model_, ch.target_node, seen))
+        unplayable(what + " moves a light (node " + std::to_string(ch.target_node) + " or below): lights stay where they are at rest");
       if (ch.sampler < 0 || size_t(ch.sampler) >= in.samplers.size()) {
         unplayable(what + " uses sampler " + std::to_string(ch.sampler) + ", which does not exist");
         continue;

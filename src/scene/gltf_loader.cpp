@@ -144,6 +144,7 @@ class GltfReader {
       return;
     }
     anim.instanceNode = std::move(instanceNode_);
+    anim.cameraNode = cameraNode_;
     scene_.dropUnusedMeshes();  // a mesh only deforming nodes use was copied for each of them
   }
 
@@ -414,6 +415,7 @@ class GltfReader {
       if (isFinite(c.eye) && isFinite(forward) && isFinite(c.up) && c.fovYDegrees > 0 && c.fovYDegrees < 180 &&
           length(cross(forward, c.up)) > 1e-6f) {
         camera_ = c;
+        cameraNode_ = uint32_t(index);
         return true;
       }
       warn("camera " + std::to_string(node.camera) + " (node " + std::to_string(index) + ") is degenerate; ignored");
@@ -986,6 +988,7 @@ class GltfReader {
   size_t lightVisits_ = 0;
   static constexpr size_t kMaxLightVisits = size_t{1} << 20;
   std::optional<Camera> camera_;  // (image, sRGB) -> texture
+  uint32_t cameraNode_ = kNoNode;  // camera_'s node
   std::vector<std::vector<Vec3>> pendingNormals_;
   std::vector<std::vector<Vec2>> pendingUvs_;
   std::vector<std::vector<Vec4>> pendingColors_, pendingTangents_;
@@ -1281,6 +1284,8 @@ Scene parseGltf(std::span<const uint8_t> bytes, const std::string& name, const s
   scene.camera = reader.camera().value_or(defaultCameraFor(scene));
   if (reader.camera()) scene.camera.target = scene.camera.eye + normalize(scene.camera.target - scene.camera.eye) * viewDepth(scene);
   scene.cameraFramesBounds = !reader.camera().has_value();
+  if (scene.animation.cameraNode != kNoNode)  // an animated camera, where it is at time 0
+    scene.camera = cameraAtPose(scene.animation, evaluatePose(scene.animation, 0.0), scene.camera);
   return scene;
 }
 

@@ -195,5 +195,21 @@ TEST(GltfAnimation, SelectingAnAnimationNamesTheOnesThereAre) {
   }
 }
 
+
+TEST(GltfAnimation, AnAnimatedCameraMovesWithItsNode) {
+  // A triangle and a camera whose node slides from (0, 0, 3) to (1, 0, 3) over a second.
+  const std::string gltf = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 1]}], "nodes": [{"mesh": 0}, {"camera": 0, "translation": [0, 0, 3]}], "cameras": [{"type": "perspective", "perspective": {"yfov": 0.8, "znear": 0.1}}], "meshes": [{"primitives": [{"attributes": {"POSITION": 1}, "indices": 0}]}], "animations": [{"samplers": [{"input": 2, "output": 3, "interpolation": "LINEAR"}], "channels": [{"sampler": 0, "target": {"node": 1, "path": "translation"}}]}], "buffers": [{"uri": "data:application/octet-stream;base64,AAABAAIAAAAAAAAAAAAAAAAAAAAAAIA/AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAACAPwAAAAAAAAAAAABAQAAAgD8AAAAAAABAQA==", "byteLength": 76}], "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 6}, {"buffer": 0, "byteOffset": 8, "byteLength": 36}, {"buffer": 0, "byteOffset": 44, "byteLength": 8}, {"buffer": 0, "byteOffset": 52, "byteLength": 24}], "accessors": [{"bufferView": 0, "componentType": 5123, "count": 3, "type": "SCALAR"}, {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}, {"bufferView": 2, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0], "max": [1]}, {"bufferView": 3, "componentType": 5126, "count": 2, "type": "VEC3"}]})";
+  LoadWarnings warnings;
+  Scene scene = loadGltfFromMemory({reinterpret_cast<const uint8_t*>(gltf.data()), gltf.size()}, "camera.gltf", &warnings);
+  EXPECT_TRUE(warnings.messages.empty()) << warnings.messages.front();
+  EXPECT_EQ(scene.camera.eye.x, 0.0f);
+  const float depth = length(scene.camera.target - scene.camera.eye);
+  poseScene(scene, 0.5);
+  EXPECT_FLOAT_EQ(scene.camera.eye.x, 0.5f);
+  EXPECT_FLOAT_EQ(scene.camera.eye.z, 3.0f);
+  EXPECT_NEAR(scene.camera.target.x, 0.5f, 1e-6f);  // still down -z, as deep as at rest
+  EXPECT_NEAR(length(scene.camera.target - scene.camera.eye), depth, 1e-5f);
+}
+
 }  // namespace
 }  // namespace rtwave
