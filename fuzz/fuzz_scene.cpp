@@ -33,7 +33,10 @@ rtwave::Scene load(const uint8_t* data, size_t size) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
-    const rtwave::Scene scene = load(data, size);
+    rtwave::Scene scene = load(data, size);
+    // What moves is posed as `render --time` poses it: mid-animation and far past its end.
+    if (scene.animation.moves())
+      for (double t : {0.37, 1e6}) rtwave::poseScene(scene, t);
     const rtwave::SceneAccel accel = rtwave::buildSceneAccel(scene);
     (void)accel;
   } catch (const rtwave::Error&) {

@@ -467,11 +467,12 @@ class GltfReader {
     const bool morphed = nodesKnown && !motion.targets.empty();
     // Each deforming node copies its mesh: a file whose nodes share one could otherwise multiply it
     // a million times. Past the budget, nodes show the mesh at rest.
-    const size_t vertices = scene_.meshes[size_t(meshIndex)].positions.size();
+    // Counted with its targets' deltas: each is copied too.
+    const size_t vertices = scene_.meshes[size_t(meshIndex)].positions.size() * (1 + motion.targets.size());
     if ((skinned || morphed) && deformedVertices_ + vertices > kMaxDeformedVertices) {
       if (!warnedDeformBudget_)
         anim.unplayable.push_back("node " + std::to_string(index) + " and later deforming nodes stay at rest: their copies would pass " +
-                                  std::to_string(kMaxDeformedVertices) + " deformed vertices");
+                                  std::to_string(kMaxDeformedVertices) + " deformed vertices and morph deltas");
       warnedDeformBudget_ = true;
       scene_.instances.push_back({uint32_t(meshIndex), world, uint32_t(index), 0xFF});
       instanceNode_.push_back(uint32_t(index));
@@ -701,6 +702,11 @@ class GltfReader {
         std::vector<Vec3>* into = name == "POSITION" ? &target.positions : name == "NORMAL" ? &target.normals
                                   : name == "TANGENT" ? &target.tangents : nullptr;
         if (into == nullptr) continue;
+        // Targets may share one accessor: a small file could otherwise ask for any number of copies.
+        morphDeltas_ += vertexCount;
+        if (morphDeltas_ > kMaxMorphDeltas)
+          fail(what + ": the file's morph targets hold more than " + std::to_string(kMaxMorphDeltas) +
+               " vertex deltas (rtwave's limit, " + std::to_string(kMaxMorphDeltas * 12 >> 20) + " MiB)");
         *into = readVec<Vec3, 3>(acc, what + " " + name, quantized_ && name == "POSITION");
         if (into->size() != vertexCount) fail(what + ": " + name + " count differs from POSITION count");
       }
@@ -996,7 +1002,9 @@ class GltfReader {
   std::vector<MeshMotion> pendingMotion_;
   std::map<int, MeshMotion> meshMotion_;  // per mesh index: what deforms it
   std::vector<uint32_t> instanceNode_;    // per instance: SceneAnimation::instanceNode
-  static constexpr size_t kMaxDeformedVertices = size_t{1} << 24;
+  static constexpr size_t kMaxDeformedVertices = size_t{1} << 24;  // vertices and morph deltas of the copies
+  static constexpr size_t kMaxMorphDeltas = size_t{1} << 24;       // read from the file's targets
+  mutable size_t morphDeltas_ = 0;
   size_t deformedVertices_ = 0;
   bool warnedDeformBudget_ = false;
   std::vector<std::string> skippedPrimitives_;

@@ -285,5 +285,22 @@ TEST(HostileFiles, RegressionFilesLoadOrFailCleanly) {
   EXPECT_GE(files, 10u) << "the regression files are missing";
 }
 
+
+// Morph targets may all name one accessor: 300 targets of one 65535-vertex accessor would be 19.7M
+// deltas (236 MiB) from a 1 MiB file. Refused at rtwave's 2^24 deltas, naming the limit.
+TEST(HostileGltf, MorphTargetsSharingOneAccessorCannotMultiplyIt) {
+  constexpr size_t kVertices = 65535, kBytes = kVertices * 12;
+  std::string targets;
+  for (int t = 0; t < 300; ++t) targets += std::string(t ? "," : "") + R"({"POSITION": 0})";
+  const std::string gltf =
+      R"({"asset": {"version": "2.0"}, "buffers": [{"byteLength": )" + std::to_string(kBytes) +
+      R"(, "uri": "data:application/octet-stream;base64,)" + std::string(kBytes / 3 * 4, 'A') +
+      R"("}], "bufferViews": [{"buffer": 0, "byteLength": )" + std::to_string(kBytes) +
+      R"(}], "accessors": [{"bufferView": 0, "componentType": 5126, "count": )" + std::to_string(kVertices) +
+      R"(, "type": "VEC3"}], "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "targets": [)" + targets +
+      R"(]}]}], "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0})";
+  expectError(gltf, "morph targets hold more than 16777216 vertex deltas");
+}
+
 }  // namespace
 }  // namespace rtwave
