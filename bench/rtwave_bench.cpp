@@ -315,11 +315,12 @@ void motion(Session& s) {
   double rebuildUs = 1e30;
   for (int run = 0; run < 3; ++run) {
     const auto start = std::chrono::steady_clock::now();
+    size_t nodes = 0;  // kept, so that the builds are not optimised away
     for (const MeshDeformation& d : anim.deformations) {
-      const Blas blas = buildBlas(posed.meshes[d.mesh]);
+      nodes += buildBlas(posed.meshes[d.mesh]).nodes.size();
       if (run == 0) triangles += posed.meshes[d.mesh].triangleCount(), vertices += d.restPositions.size();
-      (void)blas;
     }
+    if (nodes == 0) std::cerr << "rtwave-bench: motion: the deforming meshes built no nodes\n";
     rebuildUs = std::min(rebuildUs, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() * 1e6);
   }
   const double refitRatio = refit.medianUs / std::max(1.0, rebuildUs);

@@ -28,12 +28,6 @@ struct RefitParams {  // blas_refit.wgsl
 };
 static_assert(sizeof(RefitParams) == 32);
 
-uint32_t floatBits(float f) {
-  uint32_t u;
-  std::memcpy(&u, &f, 4);
-  return u;
-}
-
 template <typename V>
 uint32_t appendFloats(std::vector<uint32_t>& words, const std::vector<V>& values) {
   if (values.empty()) return kNone;
@@ -54,15 +48,16 @@ void dispatch1D(gpu::ComputePass& pass, const gpu::Device& device, uint32_t thre
 
 GpuDeformer::GpuDeformer(const gpu::Device& device, const Scene& scene, const SceneAccel& accel, const GpuSceneInfo& info,
                          const gpu::Buffer& sceneData, const gpu::Buffer& blas, const gpu::Buffer& work, uint32_t meshBoundsWord)
-    : device_(&device), deformations_(scene.animation.deformations) {
+    : device_(&device) {
+  const std::vector<MeshDeformation>& deformations = scene.animation.deformations;
   using namespace gpu;
   std::vector<uint32_t> firstVertex(scene.meshes.size() + 1, 0);
   for (size_t m = 0; m < scene.meshes.size(); ++m) firstVertex[m + 1] = firstVertex[m] + uint32_t(scene.meshes[m].positions.size());
 
   // DEFORM's records and data; the pose's layout.
-  std::vector<uint32_t> data(deformations_.size() * kDeformRecordWords, 0u);
-  for (size_t d = 0; d < deformations_.size(); ++d) {
-    const MeshDeformation& def = deformations_[d];
+  std::vector<uint32_t> data(deformations.size() * kDeformRecordWords, 0u);
+  for (size_t d = 0; d < deformations.size(); ++d) {
+    const MeshDeformation& def = deformations[d];
     const Skin* skin = def.skin < scene.animation.skins.size() ? &scene.animation.skins[def.skin] : nullptr;
     const auto field = [&](uint32_t k, uint32_t value) { data[d * kDeformRecordWords + k] = value; };
     field(0, vertexThreads_);
@@ -91,6 +86,7 @@ GpuDeformer::GpuDeformer(const gpu::Device& device, const Scene& scene, const Sc
     field(13, matrices);
     poseWords_ += 12 * matrices;
     vertexThreads_ += uint32_t(def.restPositions.size());
+    poseLayout_.push_back({def.node, uint32_t(def.targets.size()), skinned});
   }
   const WGPUBufferUsage storage = WGPUBufferUsage_Storage | WGPUBufferUsage_CopyDst;
   if (uint64_t(data.size()) * 4 > device.limits().maxStorageBufferBindingSize)
@@ -101,23 +97,23 @@ GpuDeformer::GpuDeformer(const gpu::Device& device, const Scene& scene, const Sc
   uploadArray<uint32_t>(device, deformData_, data);
   pose_ = Buffer::create(device, std::max<uint64_t>(poseWords_, 1) * 4, storage, "deformation pose");
   openPose_ = Buffer::create(device, std::max<uint64_t>(poseWords_, 1) * 4, storage, "deformation pose at shutter open");
-  const DeformParams deformParams{uint32_t(deformations_.size()), vertexThreads_, info.positionWord, info.normalWord, info.tangentWord, {}};
+  const DeformParams deformParams{uint32_t(deformations.size()), vertexThreads_, info.positionWord, info.normalWord, info.tangentWord, {}};
   deformParams_ = Buffer::create(device, sizeof deformParams, WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst, "deform params");
   upload(device, deformParams_, std::as_bytes(std::span(&deformParams, 1)));
   // The open key: positions only, into the copy of the positions section.
   motionPositionWord_ = info.motionPositionWord;
-  const DeformParams openParams{uint32_t(deformations_.size()), vertexThreads_, info.motionPositionWord, kNone, kNone, {}};
+  const DeformParams openParams{uint32_t(deformations.size()), vertexThreads_, info.motionPositionWord, kNone, kNone, {}};
   openParams_ = Buffer::create(device, sizeof openParams, WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst, "deform params at shutter open");
   upload(device, openParams_, std::as_bytes(std::span(&openParams, 1)));
   deformedMesh_.assign(scene.meshes.size(), false);
-  for (const MeshDeformation& d : deformations_) deformedMesh_[d.mesh] = true;
+  for (const MeshDeformation& d : deformations) deformedMesh_[d.mesh] = true;
 
   // The refit's entries: every leaf of a deforming mesh's BLAS, then its nodes by level, deepest
   // first, each with the box slots of its children (found breadth first from the roots).
   std::vector<uint32_t> leaves;
   std::vector<std::vector<uint32_t>> byDepth;
   uint32_t slots = 0;
-  for (const MeshDeformation& def : deformations_) {
+  for (const MeshDeformation& def : deformations) {
     const uint32_t root = accel.meshRoot[def.mesh];
     if (root == kEmptyChild) continue;
     struct Pending { uint32_t record, slot, depth; };
@@ -197,13 +193,13 @@ GpuDeformer::GpuDeformer(const gpu::Device& device, const Scene& scene, const Sc
 
 std::vector<uint32_t> GpuDeformer::packPose(const ScenePose& pose) const {
   std::vector<float> words(std::max<uint32_t>(poseWords_, 1), 0.0f);
-  for (size_t d = 0; d < deformations_.size(); ++d) {
-    const MeshDeformation& def = deformations_[d];
-    if (def.node < pose.weights.size()) {
-      const std::vector<float>& w = pose.weights[def.node];
-      for (size_t k = 0; k < def.targets.size() && k < w.size(); ++k) words[poseWeightWord_[d] + k] = w[k];
+  for (size_t d = 0; d < poseLayout_.size(); ++d) {
+    const PoseLayout& layout = poseLayout_[d];
+    if (layout.node < pose.weights.size()) {
+      const std::vector<float>& w = pose.weights[layout.node];
+      for (size_t k = 0; k < layout.targets && k < w.size(); ++k) words[poseWeightWord_[d] + k] = w[k];
     }
-    if (d < pose.jointMatrices.size() && def.influences > 0)
+    if (d < pose.jointMatrices.size() && layout.skinned)
       for (size_t j = 0; j < pose.jointMatrices[d].size(); ++j)
         std::memcpy(&words[poseMatrixWord_[d] + 12 * j], pose.jointMatrices[d][j].m, 48);
   }

@@ -2,9 +2,10 @@
 // every deforming mesh into the scene data, and the BLAS refit (blas_refit.wgsl) fits each such
 // mesh's BLAS to it and hands the TLAS build the new mesh bounds. Static meshes are in neither list.
 //
-// Rebuild policy: refit only. The tree keeps the topology of the pose it was built for (the pose of
-// the first frame, --time), and its cost grows as the mesh moves away from it; tests/trace/
-// deform_gpu_test.cpp measures the SAH cost of refitted trees against fresh builds of the same poses.
+// Rebuild policy: refit only, never a rebuild. The tree keeps the topology of the pose it was built
+// for (the scene's pose at load, time 0), and its cost grows as the mesh moves away from it:
+// tests/trace/deform_gpu_test.cpp measures the nodes a ray visits in refitted trees against fresh
+// builds of the same poses (1.03-1.04x on a banner folding into a wave; BENCHMARKS.md).
 #pragma once
 
 #include <array>
@@ -36,7 +37,11 @@ class GpuDeformer {
 
  private:
   const gpu::Device* device_;
-  std::vector<MeshDeformation> deformations_;  // their targets and skins (setPose's layout)
+  struct PoseLayout {
+    uint32_t node, targets;
+    bool skinned;
+  };
+  std::vector<PoseLayout> poseLayout_;  // per deformation: what setPose uploads for it
   std::vector<bool> deformedMesh_;
   bool blur_ = false;
   std::vector<uint32_t> packPose(const ScenePose& pose) const;
