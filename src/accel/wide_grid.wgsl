@@ -85,23 +85,17 @@ fn fitWideGrid(los: array<vec3f, 4>, his: array<vec3f, 4>, present: u32) -> Wide
         continue;
       }
       // Outwards: the highest plane at or below lo, the lowest at or above hi (found from an
-      // estimate by the exact decode, so rounding in the estimate cannot change them).
+      // estimate by the exact decode, so rounding in the estimate cannot change them). The estimate
+      // is off by at most one step (the quotient's rounding is far below one step for q <= 255), so
+      // one correction each way is the CPU twin's loops (makeWideNode) without the loops.
       let lo = los[c][a];
       let hi = his[c][a];
       var ql = i32(clamp(floor((lo - grid.origin) / step), 0.0, 255.0));
-      while (ql > 0 && grid.origin + f32(ql) * step > lo) {
-        ql--;
-      }
-      while (ql < 255 && grid.origin + f32(ql + 1) * step <= lo) {
-        ql++;
-      }
+      ql -= select(0, 1, ql > 0 && grid.origin + f32(ql) * step > lo);
+      ql += select(0, 1, ql < 255 && grid.origin + f32(ql + 1) * step <= lo);
       var qh = i32(clamp(ceil((hi - grid.origin) / step), 0.0, 255.0));
-      while (qh < 255 && grid.origin + f32(qh) * step < hi) {
-        qh++;
-      }
-      while (qh > 0 && grid.origin + f32(qh - 1) * step >= hi) {
-        qh--;
-      }
+      qh += select(0, 1, qh < 255 && grid.origin + f32(qh) * step < hi);
+      qh -= select(0, 1, qh > 0 && grid.origin + f32(qh - 1) * step >= hi);
       qlo[a][c] = u32(ql);
       qhi[a][c] = u32(qh);
     }
