@@ -55,17 +55,7 @@ class AnimationReader {
     for (size_t i = 0; i < n; ++i) {
       const tinygltf::Node& in = model_.nodes[i];
       AnimationNode& node = out_.nodes[i];
-      NodeTransform& t = node.local;
-      if (in.matrix.size() == 16) {
-        float m[16];
-        for (int k = 0; k < 16; ++k) m[k] = float(in.matrix[size_t(k)]);
-        t.hasMatrix = true;
-        t.matrix = fromColumnMajor(m);
-      }
-      if (in.translation.size() == 3) t.translation = {float(in.translation[0]), float(in.translation[1]), float(in.translation[2])};
-      if (in.rotation.size() == 4)
-        t.rotation = {float(in.rotation[0]), float(in.rotation[1]), float(in.rotation[2]), float(in.rotation[3])};
-      if (in.scale.size() == 3) t.scale = {float(in.scale[0]), float(in.scale[1]), float(in.scale[2])};
+      node.local = gltfNodeTransform(in);
       const std::vector<double>* weights = &in.weights;
       if (weights->empty() && in.mesh >= 0 && size_t(in.mesh) < model_.meshes.size()) weights = &model_.meshes[size_t(in.mesh)].weights;
       for (double w : *weights) node.weights.push_back(std::isfinite(w) ? float(w) : 0.0f);
@@ -235,6 +225,20 @@ class AnimationReader {
 };
 
 }  // namespace
+
+NodeTransform gltfNodeTransform(const tinygltf::Node& in) {
+  NodeTransform t;
+  if (in.matrix.size() == 16) {
+    float m[16];
+    for (int k = 0; k < 16; ++k) m[k] = float(in.matrix[size_t(k)]);
+    t.hasMatrix = true;
+    t.matrix = fromColumnMajor(m);
+  }
+  if (in.translation.size() == 3) t.translation = {float(in.translation[0]), float(in.translation[1]), float(in.translation[2])};
+  if (in.rotation.size() == 4) t.rotation = {float(in.rotation[0]), float(in.rotation[1]), float(in.rotation[2]), float(in.rotation[3])};
+  if (in.scale.size() == 3) t.scale = {float(in.scale[0]), float(in.scale[1]), float(in.scale[2])};
+  return t;
+}
 
 SceneAnimation readGltfAnimation(const tinygltf::Model& model, const GltfFloatReader& readFloats, const GltfWarn& warn) {
   return AnimationReader(model, readFloats, warn).read();

@@ -11,6 +11,7 @@
 
 namespace tinygltf {
 class Model;
+class Node;
 }  // namespace tinygltf
 
 namespace rtwave {
@@ -19,6 +20,9 @@ namespace rtwave {
 // [-1, 1]); throws SceneError for a bad accessor.
 using GltfFloatReader = std::function<std::vector<float>(int accessor, const std::string& what, int components)>;
 using GltfWarn = std::function<void(const std::string&)>;
+
+// A node's local transform as the file gives it (its matrix, or its TRS), in floats; not checked.
+NodeTransform gltfNodeTransform(const tinygltf::Node& node);
 
 // Nodes, animations and skins; nodes stay empty when the file has neither animations, skins nor
 // morph targets. A channel or sampler that cannot be played is left out with a warning and a line in

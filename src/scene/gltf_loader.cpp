@@ -259,33 +259,14 @@ class GltfReader {
   // The node's local transform; nullopt when it is not finite (a zero quaternion, an infinite or NaN
   // value, or a product that overflows float).
   static std::optional<Mat3x4> nodeTransform(const tinygltf::Node& node) {
-    Mat3x4 local;
-    if (node.matrix.size() == 16) {
-      for (int r = 0; r < 3; ++r)  // glTF matrices are column-major 4x4
-        for (int c = 0; c < 4; ++c) local.m[r][c] = float(node.matrix[c * 4 + r]);
-    } else {
-      Mat3x4 t = Mat3x4::identity(), r = Mat3x4::identity(), s = Mat3x4::identity();
-      if (node.translation.size() == 3)
-        t = Mat3x4::translation({float(node.translation[0]), float(node.translation[1]), float(node.translation[2])});
-      if (node.rotation.size() == 4) {
-        const double x = node.rotation[0], y = node.rotation[1], z = node.rotation[2], w = node.rotation[3];
-        const double n = std::sqrt(x * x + y * y + z * z + w * w);
-        if (!(n > 0) || !std::isfinite(n)) return std::nullopt;
-        const double qx = x / n, qy = y / n, qz = z / n, qw = w / n;
-        r.m[0][0] = float(1 - 2 * (qy * qy + qz * qz));
-        r.m[0][1] = float(2 * (qx * qy - qz * qw));
-        r.m[0][2] = float(2 * (qx * qz + qy * qw));
-        r.m[1][0] = float(2 * (qx * qy + qz * qw));
-        r.m[1][1] = float(1 - 2 * (qx * qx + qz * qz));
-        r.m[1][2] = float(2 * (qy * qz - qx * qw));
-        r.m[2][0] = float(2 * (qx * qz - qy * qw));
-        r.m[2][1] = float(2 * (qy * qz + qx * qw));
-        r.m[2][2] = float(1 - 2 * (qx * qx + qy * qy));
-      }
-      if (node.scale.size() == 3) s = Mat3x4::scale({float(node.scale[0]), float(node.scale[1]), float(node.scale[2])});
-      if (!t.finite() || !s.finite()) return std::nullopt;
-      local = t * r * s;
+    // The matrix the animations pose too (NodeTransform::toMatrix), so a node at rest and at time 0 agree.
+    const NodeTransform t = gltfNodeTransform(node);
+    if (!t.hasMatrix) {
+      const Vec4 q = t.rotation;
+      const double n = std::sqrt(double(q.x) * q.x + double(q.y) * q.y + double(q.z) * q.z + double(q.w) * q.w);
+      if (!(n > 0) || !std::isfinite(n)) return std::nullopt;
     }
+    const Mat3x4 local = t.toMatrix();
     if (!local.finite()) return std::nullopt;
     return local;
   }
