@@ -89,6 +89,20 @@ fn tlasReset() {
   }
 }
 
+// One row of transformAabb (Arvo): the row's translation plus the smaller / larger of each column's
+// two products, as (low, high), in math.cpp's order.
+fn transformedSpan(row: vec4f, objLo: vec3f, objHi: vec3f) -> vec2f {
+  var l = row.w;
+  var h = row.w;
+  for (var c = 0u; c < 3u; c++) {
+    let p = row[c] * objLo[c];
+    let q = row[c] * objHi[c];
+    l += min(p, q);
+    h += max(p, q);
+  }
+  return vec2f(l, h);
+}
+
 @compute @workgroup_size(GROUP_SIZE)
 fn tlasBounds(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups) groups: vec3u) {
   let i = linearId(gid, groups);
@@ -107,30 +121,13 @@ fn tlasBounds(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups
     // its open key too: the transforms between the keys keep every point between its two ends.
     let moving = build.motionRow != SENTINEL && (accel[record + 6u].w & 512u) != 0u;
     for (var r = 0u; r < 3u; r++) {
-      let row = bitcast<vec4f>(accel[record + r]);
-      var l = row.w;
-      var h = row.w;
-      for (var c = 0u; c < 3u; c++) {
-        let p = row[c] * objLo[c];
-        let q = row[c] * objHi[c];
-        l += min(p, q);
-        h += max(p, q);
-      }
+      var span = transformedSpan(bitcast<vec4f>(accel[record + r]), objLo, objHi);
       if (moving) {
-        let open = bitcast<vec4f>(accel[build.motionRow + i * 3u + r]);
-        var lOpen = open.w;
-        var hOpen = open.w;
-        for (var c = 0u; c < 3u; c++) {
-          let p = open[c] * objLo[c];
-          let q = open[c] * objHi[c];
-          lOpen += min(p, q);
-          hOpen += max(p, q);
-        }
-        l = min(l, lOpen);
-        h = max(h, hOpen);
+        let open = transformedSpan(bitcast<vec4f>(accel[build.motionRow + i * 3u + r]), objLo, objHi);
+        span = vec2f(min(span.x, open.x), max(span.y, open.y));
       }
-      lo[r] = padLow(l);
-      hi[r] = padHigh(h);
+      lo[r] = padLow(span.x);
+      hi[r] = padHigh(span.y);
     }
     let centre = (lo + hi) * 0.5;
     if (anyNotFinite(lo) || anyNotFinite(hi) || anyNotFinite(centre)) {

@@ -501,13 +501,22 @@ std::vector<Instance> instancesAt(const Scene& scene, const ScenePose& pose) {
 
 }  // namespace
 
-void GpuScene::uploadInfo() { gpu::upload(*device_, infoBuffer_, std::as_bytes(std::span(&info_, 1))); }
+void GpuScene::setShutter(double openTime, double closeTime) {
+  if (info_.shutterOpen == float(openTime) && info_.shutterClose == float(closeTime)) return;
+  info_.shutterOpen = float(openTime);
+  info_.shutterClose = float(closeTime);
+  gpu::upload(*device_, infoBuffer_, std::as_bytes(std::span(&info_, 1)));
+}
 
 void GpuScene::setPose(const Scene& scene, const ScenePose& pose) {
-  if (!scene.animation.instanceNode.empty()) setInstances(instancesAt(scene, pose));
+  // Instances change where a node places them, or where the last pose blurred them (their motion
+  // bits go); the atrium's, placed by no node, are not uploaded again.
+  const std::vector<uint32_t>& nodes = scene.animation.instanceNode;
+  if (blurred_ || std::any_of(nodes.begin(), nodes.end(), [](uint32_t node) { return node != kNoNode; }))
+    setInstances(instancesAt(scene, pose));
+  blurred_ = false;
   if (deformer_) deformer_->setPose(pose, nullptr);
-  info_.shutterOpen = info_.shutterClose = float(pose.time);
-  uploadInfo();
+  setShutter(pose.time, pose.time);
 }
 
 void GpuScene::setMotion(const Scene& scene, const ScenePose& open, const ScenePose& close, double openTime, double closeTime) {
@@ -531,9 +540,8 @@ void GpuScene::setMotion(const Scene& scene, const ScenePose& open, const SceneP
   if (info_.motionInstanceRow != kNoMotion)
     gpu::uploadArray<float>(*device_, accel_, openRows, uint64_t(info_.motionInstanceRow) * 16);
   if (deformer_) deformer_->setPose(close, &open);
-  info_.shutterOpen = float(openTime);
-  info_.shutterClose = float(closeTime);
-  uploadInfo();
+  blurred_ = true;
+  setShutter(openTime, closeTime);
 }
 
 void GpuScene::recordDeformation(WGPUCommandEncoder encoder, const WGPUPassTimestampWrites* deformTimestamps,

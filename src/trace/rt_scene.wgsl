@@ -265,6 +265,7 @@ fn rtInverseAffine(m: mat3x4f) -> mat3x4f {
   return mat3x4f(vec4f(r0, -dot(r0, t)), vec4f(r1, -dot(r1, t)), vec4f(r2, -dot(r2, t)));
 }
 
+// Its inverse: the stored one for an instance that does not move.
 fn rtWorldToObjectAt(instance: u32, u: f32) -> mat3x4f {
   if ((rtInstanceInfo(instance).w & RT_INSTANCE_MOVING) == 0u) {
     return rtWorldToObject(instance);
@@ -422,12 +423,13 @@ fn rtTraceInstance(ray: RtRayDesc, instance: u32, anyHit: bool, best: ptr<functi
   }
   let alphaTested = (info.w & RT_INSTANCE_ALPHA_TESTED) != 0u;
   // Motion blur: a moving instance's transform and a deforming mesh's vertices at the ray's time.
-  let u = rtShutterFraction(ray.time);
   let deforming = (info.w & RT_INSTANCE_DEFORMING) != 0u;
   let meshRecord = rtScene.meshWord + info.y * RT_MESH_WORDS;
+  var u = 0.0;
   var w2o = rtWorldToObject(instance);
-  if ((info.w & RT_INSTANCE_MOVING) != 0u) {
-    w2o = rtInverseAffine(rtObjectToWorldAt(instance, u));
+  if ((info.w & (RT_INSTANCE_MOVING | RT_INSTANCE_DEFORMING)) != 0u) {
+    u = rtShutterFraction(ray.time);
+    w2o = rtWorldToObjectAt(instance, u);
   }
   let o = rtTransformPoint(w2o, ray.origin);
   let d = rtTransformVector(w2o, ray.direction);

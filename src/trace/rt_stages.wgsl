@@ -279,8 +279,11 @@ fn rtMakeHit(ray: RtRayState) -> RtHit {
     p1 = rtVertexAt(i.y, p1, u);
     p2 = rtVertexAt(i.z, p2, u);
   }
-  let w2o = rtWorldToObjectAt(ray.hitInstance, u);
   let o2w = rtObjectToWorldAt(ray.hitInstance, u);
+  var w2o = rtWorldToObject(ray.hitInstance);
+  if ((info.w & RT_INSTANCE_MOVING) != 0u) {
+    w2o = rtInverseAffine(o2w);
+  }
   let ng = rtNormalToWorld(w2o, cross(p1 - p0, p2 - p0));
   var n = ng;
   let pObject = w.x * p0 + w.y * p1 + w.z * p2;

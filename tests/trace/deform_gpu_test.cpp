@@ -331,8 +331,9 @@ fn miss(p: Payload, ray: RtRayDesc) { rtAccumulate(vec3f(0.0)); }
       ramp += want > 0 && want < 1;
       // Sharp at time 1: the square spans x in [0.5, 1.5].
       const float sharpWant = wx >= 0.5f && wx <= 1.5f ? 1.0f : 0.0f;
-      if (std::abs(wx - 0.5f) > 0.05f && std::abs(wx - 1.5f) > 0.05f)
+      if (std::abs(wx - 0.5f) > 0.05f && std::abs(wx - 1.5f) > 0.05f) {
         EXPECT_EQ(sharp[(y * kSize + x) * 4], sharpWant) << (deforming ? "deforming" : "rigid") << " pixel " << x;
+      }
     }
     EXPECT_GT(ramp, 20u);
     EXPECT_LT(worst, 0.1) << (deforming ? "deforming" : "rigid") << ": the coverage ramp is off (512 samples: sigma <= 0.022)";

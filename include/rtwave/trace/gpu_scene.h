@@ -151,7 +151,8 @@ class GpuScene {
   uint32_t paramStride_ = 256;
   std::vector<std::string> notes_;
   std::unique_ptr<GpuDeformer> deformer_;
-  void uploadInfo();
+  bool blurred_ = false;  // the instance records carry setMotion's motion bits
+  void setShutter(double openTime, double closeTime);  // uploads the info when it changes
 };
 
 }  // namespace rtwave
