@@ -387,17 +387,17 @@ FrameSetup prepareFrame(const FrameOptions& o, StatusLine& status, const std::st
 void FrameSetup::setTime(double seconds) {
   const SceneAnimation& a = scene.animation;
   if (!a.moves()) return;
+  const ScenePose open = evaluatePose(a, seconds + shutterOpen);
   if (cameraFollowsScene) {  // the file's camera, where its node is at the frame's time
-    Camera c = cameraAtPose(a, evaluatePose(a, seconds), scene.camera);
+    Camera c = cameraAtPose(a, shutterOpen == 0 ? open : evaluatePose(a, seconds), scene.camera);
     c.aperture = camera.aperture;
     c.focusDistance = camera.focusDistance;
     camera = c;
   }
   if (shutterClose > shutterOpen)
-    gpuScene->setMotion(scene, evaluatePose(a, seconds + shutterOpen), evaluatePose(a, seconds + shutterClose), seconds + shutterOpen,
-                        seconds + shutterClose);
+    gpuScene->setMotion(scene, open, evaluatePose(a, seconds + shutterClose), seconds + shutterOpen, seconds + shutterClose);
   else
-    gpuScene->setPose(scene, evaluatePose(a, seconds + shutterOpen));
+    gpuScene->setPose(scene, open);
 }
 
 void showStageProgress(Renderer& renderer, StatusLine& status, bool firstFrameOnly) {

@@ -75,8 +75,9 @@ struct Skin {
   std::vector<Mat3x4> inverseBindMatrices; // one per joint (identity when the file has none)
 };
 
-// A mesh whose vertices move: its rest attributes, morph targets and skin influences. Such a mesh has
-// exactly one instance (a glTF mesh used by several deforming nodes is copied per node).
+// A mesh whose vertices move: its rest attributes, morph targets and skin influences. The loader gives
+// such a mesh one instance (a glTF mesh used by several deforming nodes is copied per node); instances
+// sharing one (atrium:N's copies) all show it deformed alike.
 struct MeshDeformation {
   uint32_t mesh = 0;      // index into Scene::meshes, whose positions/normals/tangents hold the current pose
   uint32_t instance = 0;  // its one instance

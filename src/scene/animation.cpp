@@ -149,7 +149,7 @@ void SceneAnimation::select(const std::string& nameOrIndex) {
       selected = int(a);
       return;
     }
-  if (!nameOrIndex.empty() && std::all_of(nameOrIndex.begin(), nameOrIndex.end(), [](char c) { return c >= '0' && c <= '9'; }) &&
+  if (std::all_of(nameOrIndex.begin(), nameOrIndex.end(), [](char c) { return c >= '0' && c <= '9'; }) &&
       nameOrIndex.size() < 10 && std::stoul(nameOrIndex) < animations.size()) {
     selected = int(std::stoul(nameOrIndex));
     return;

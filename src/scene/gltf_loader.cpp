@@ -642,24 +642,22 @@ class GltfReader {
       m.influences = std::max(m.influences, p.influences);
     }
     m.targets.resize(targets);
-    for (size_t t = 0; t < targets; ++t) {
-      bool has[3] = {false, false, false};
-      for (const MeshMotion& p : pendingMotion_)
-        if (t < p.targets.size())
-          has[0] = has[0] || !p.targets[t].positions.empty(), has[1] = has[1] || !p.targets[t].normals.empty(),
-          has[2] = has[2] || !p.targets[t].tangents.empty();
-      std::vector<Vec3>* outs[3] = {&m.targets[t].positions, &m.targets[t].normals, &m.targets[t].tangents};
-      for (int a = 0; a < 3; ++a) {
-        if (!has[a]) continue;
+    using Deltas = std::vector<Vec3> MeshDeformation::Target::*;
+    for (size_t t = 0; t < targets; ++t)
+      for (Deltas attribute : {&MeshDeformation::Target::positions, &MeshDeformation::Target::normals,
+                               &MeshDeformation::Target::tangents}) {
+        const auto has = [&](const MeshMotion& p) { return t < p.targets.size() && !(p.targets[t].*attribute).empty(); };
+        if (std::none_of(pendingMotion_.begin(), pendingMotion_.end(), has)) continue;
+        std::vector<Vec3>& out = m.targets[t].*attribute;
         for (size_t p = 0; p < pendingMotion_.size(); ++p) {
-          const MeshMotion& pm = pendingMotion_[p];
-          const std::vector<Vec3>* in = nullptr;
-          if (t < pm.targets.size()) in = a == 0 ? &pm.targets[t].positions : a == 1 ? &pm.targets[t].normals : &pm.targets[t].tangents;
-          if (in != nullptr && !in->empty()) outs[a]->insert(outs[a]->end(), in->begin(), in->end());
-          else outs[a]->insert(outs[a]->end(), pendingCounts_[p], Vec3{});
+          if (has(pendingMotion_[p])) {
+            const std::vector<Vec3>& in = pendingMotion_[p].targets[t].*attribute;
+            out.insert(out.end(), in.begin(), in.end());
+          } else {
+            out.insert(out.end(), pendingCounts_[p], Vec3{});
+          }
         }
       }
-    }
     if (m.influences > 0)
       for (size_t p = 0; p < pendingMotion_.size(); ++p) {
         const MeshMotion& pm = pendingMotion_[p];
