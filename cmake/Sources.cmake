@@ -28,9 +28,12 @@ set(RTWAVE_CORE_PORTABLE_SOURCES
   src/scene/procedural.cpp
   src/scene/render_options.cpp
   src/scene/scene.cpp
+  src/trace/pixel_sums.cpp
 )
 set(RTWAVE_CORE_NATIVE_SOURCES
+  src/image/image_file_info.cpp
   src/image/image_io.cpp
+  src/image/png_chunks.cpp
   src/image/webp_decode.cpp
   src/scene/draco_decode.cpp
   src/scene/meshopt_decode.cpp

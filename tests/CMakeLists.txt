@@ -88,7 +88,8 @@ target_link_libraries(rtwave_render_tests PRIVATE rtwave rtwave_internal GTest::
 gtest_discover_tests(rtwave_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
 # The command-line tool, run as a process.
-add_executable(rtwave_cli_tests cli/cli_test.cpp cli/user_program_test.cpp cli/scene_files_test.cpp cli/options_test.cpp)
+add_executable(rtwave_cli_tests cli/cli_test.cpp cli/user_program_test.cpp cli/scene_files_test.cpp cli/options_test.cpp
+                                 cli/shard_test.cpp)
 target_compile_definitions(rtwave_cli_tests PRIVATE RTWAVE_CLI="$<TARGET_FILE:rtwave_cli>" RTWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(rtwave_cli_tests PRIVATE rtwave rtwave_internal GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json PkgConfig::STB
                       OpenEXR::OpenEXR rtwave_warnings)

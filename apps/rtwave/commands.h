@@ -19,5 +19,6 @@ Command addInfoCommand(CLI::App& app);
 Command addRenderCommand(CLI::App& app);
 Command addBenchCommand(CLI::App& app);
 Command addViewCommand(CLI::App& app);
+Command addMergeCommand(CLI::App& app);
 
 }  // namespace rtwave::cli

@@ -1,5 +1,7 @@
 #include "frame_setup.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cerrno>
@@ -161,12 +163,28 @@ ImageKind imageKind(const std::string& path) {
 }
 
 void writeImage(const std::string& path, uint32_t width, uint32_t height, const std::vector<float>& rgba, int floatChannels,
-                const std::function<std::vector<uint8_t>(const std::vector<float>&)>& display) {
-  switch (imageKind(path)) {
-    case ImageKind::Pfm: writePfm(path, width, height, rgba, floatChannels); break;
-    case ImageKind::Exr: writeExr(path, width, height, rgba, floatChannels); break;
-    case ImageKind::Png: writePng(path, width, height, display(rgba)); break;
-    case ImageKind::Jpeg: writeJpeg(path, width, height, display(rgba)); break;
+                const std::function<std::vector<uint8_t>(const std::vector<float>&)>& display, const ImageTags& tags) {
+  writeAtomically(path, [&](const std::string& file) {
+    switch (imageKind(path)) {
+      case ImageKind::Pfm: writePfm(file, width, height, rgba, floatChannels); break;
+      case ImageKind::Exr: writeExr(file, width, height, rgba, floatChannels, tags); break;
+      case ImageKind::Png: writePng(file, width, height, display(rgba), tags); break;
+      case ImageKind::Jpeg: writeJpeg(file, width, height, display(rgba)); break;
+    }
+  });
+}
+
+void writeAtomically(const std::string& path, const std::function<void(const std::string& temporary)>& write) {
+  const std::filesystem::path target(path);
+  const std::filesystem::path temporary =
+      target.parent_path() / ("." + target.stem().string() + ".rtwave-" + std::to_string(::getpid()) + target.extension().string());
+  try {
+    write(temporary.string());
+    std::filesystem::rename(temporary, target);
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(temporary, ec);
+    throw;
   }
 }
 
@@ -369,6 +387,7 @@ FrameSetup prepareFrame(const FrameOptions& o, StatusLine& status, const std::st
   ProgramDesc desc{source, file, maxDepth, true, mode};
   desc.allowUserBindings = sourceOverride != nullptr;  // the tool fills @group(3) for its AOV program alone
   s.program = std::make_unique<WavefrontProgram>(s.device, desc);
+  s.programSource = source;
   if (s.program->maxDepth() < s.program->minDepth()) {
     StatusLine::clear();
     std::cerr << "rtwave: warning: " << s.program->file() << ": --max-depth " << s.program->maxDepth() << " is below the "

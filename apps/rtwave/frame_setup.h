@@ -66,6 +66,7 @@ struct FrameSetup {
   uint64_t maxRayStateBytes = kDefaultRayStateBytes;
   double shutterOpen = 0, shutterClose = 0;  // --shutter, from each frame's time
   bool cameraFollowsScene = true;             // no --camera: an animated file camera moves with setTime
+  std::string programSource;                 // the WGSL compiled (a job's identity, shard.h)
 
   // Poses the scene at `seconds` for the frames rendered next (a scene that does not move stays),
   // blurred over --shutter.
@@ -107,9 +108,14 @@ enum class ImageKind { Png, Jpeg, Pfm, Exr };
 ImageKind imageKind(const std::string& path);  // throws CLI::ValidationError for anything else
 
 // Writes an image where `path` says: .pfm/.exr get the first `floatChannels` (1 or 3) of each RGBA float
-// pixel; .png/.jpg get what `display` makes of them.
+// pixel; .png/.jpg get what `display` makes of them. PNG and OpenEXR files carry `tags`. Written
+// atomically (writeAtomically).
 void writeImage(const std::string& path, uint32_t width, uint32_t height, const std::vector<float>& rgba, int floatChannels,
-                const std::function<std::vector<uint8_t>(const std::vector<float>&)>& display);
+                const std::function<std::vector<uint8_t>(const std::vector<float>&)>& display, const ImageTags& tags = {});
+
+// Writes through `write` to a temporary file beside `path` (with its extension), then renames it over
+// `path`, so that a task killed mid-write never leaves a partial file where a finished one is expected.
+void writeAtomically(const std::string& path, const std::function<void(const std::string& temporary)>& write);
 
 // A CLI11 check from a parser that throws CLI::ValidationError: its message, or "" when `text` parses
 // (--size with parseSize, -o and --screenshot with imageKind, ...).

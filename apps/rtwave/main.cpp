@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
       rtwave::cli::addBenchCommand(app),
       rtwave::cli::addViewCommand(app),
       rtwave::cli::addInfoCommand(app),
+      rtwave::cli::addMergeCommand(app),
   };
   try {
     app.parse(argc, argv);

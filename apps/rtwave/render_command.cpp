@@ -3,11 +3,14 @@
 #include <iomanip>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "commands.h"
 #include "frame_setup.h"
+#include "shard.h"
 #include "programs/builtin_programs.h"
 
 namespace rtwave::cli {
@@ -22,6 +25,7 @@ struct RenderOptions {
   std::string aov;
   std::string frames;  // --frames A:B[:STEP]: a sequence at times frame / fps
   double fps = 24;
+  std::string shard;  // --shard K/N or N (SPEC §12)
   std::vector<std::string> given;  // the options on the command line, to warn about those that do not apply
 };
 
@@ -58,28 +62,78 @@ std::vector<uint8_t> aovToPng(Aov kind, const std::vector<float>& rgba) {
   return toRgba8(shown);
 }
 
-// The frames to render: (time, output file) each; one without --frames.
-std::vector<std::pair<double, std::string>> framesToRender(const RenderOptions& o) {
-  if (o.frames.empty()) return {{o.frame.time, o.output}};
+// The frames this task renders: (frame time, output file) each; one without --frames. A shard of a
+// sequence takes its turn of the frames; a shard of a still, an output named by its part's index
+// where -o has a number in it (part_%02d.exr).
+std::vector<std::pair<double, std::string>> framesToRender(const RenderOptions& o, const Shard& shard) {
+  if (o.frames.empty()) {
+    const bool numbered = shard.active() && o.output.find('%') != std::string::npos;
+    return {{o.frame.time, numbered ? frameFileName(o.output, shard.index) : o.output}};
+  }
   warnIgnored(o.given, {"--time"}, "--frames renders at the frames' times (frame / --fps)");
+  std::vector<int64_t> frames = parseFrames(o.frames).frames();
+  if (shard.active()) frames = framesOfShard(frames, shard);
   std::vector<std::pair<double, std::string>> out;
-  for (int64_t f : parseFrames(o.frames).frames()) out.push_back({double(f) / o.fps, frameFileName(o.output, f)});
+  for (int64_t f : frames) out.push_back({double(f) / o.fps, frameFileName(o.output, f)});
   return out;
+}
+
+// What a still's part cannot be: it holds exact sums, which only OpenEXR keeps, and merge adds
+// sums, which a program's own resolve stage (run on the whole image) would not survive.
+void checkStillPart(const RenderOptions& o, const std::string& output) {
+  if (!o.aov.empty())
+    throw Error("--aov " + o.aov + " has one sample per pixel, which a still's parts cannot split: render it whole, or shard a "
+                "sequence (--frames)");
+  if (imageKind(output) != ImageKind::Exr)
+    throw Error("-o " + output + ": a part of a still holds exact partial sums, which only OpenEXR keeps: name a .exr file "
+                "(rtwave merge makes the PNG)");
 }
 
 int runRender(const RenderOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   StatusLine status;
   if (o.frames.empty()) warnIgnored(o.given, {"--fps"}, "it gives the times of --frames");
-  const std::vector<std::pair<double, std::string>> frames = framesToRender(o);
+  const Shard shard = resolveShard(o.shard, [](const char* name) { return std::getenv(name); });
+  if (shard.active())
+    std::cout << "part " << shard.index << "/" << shard.count << " (" << shard.source
+              << (shard.source == "--shard" ? ")" : "; --shard 0/1 renders everything)") << std::endl;
+  const bool stillPart = shard.active() && o.frames.empty();
+  const std::vector<std::pair<double, std::string>> frames = framesToRender(o, shard);
+  if (stillPart) checkStillPart(o, frames[0].second);
+  if (frames.empty()) {
+    std::cout << "nothing to do: part " << shard.index << " of " << shard.count << " has no frames of --frames " << o.frames
+              << std::endl;
+    return kExitNothingToDo;
+  }
   const auto frameLabel = [&](size_t i) {
     return frames.size() == 1 ? std::string() : "frame " + std::to_string(i + 1) + "/" + std::to_string(frames.size()) + ": ";
   };
-  const auto report = [&](const std::string& path, std::chrono::steady_clock::time_point since) {
+  const auto report = [&](const std::string& path, const std::string& what, std::chrono::steady_clock::time_point since) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
     StatusLine::clear();
-    std::cout << "wrote " << path << " (" << o.frame.size << ", " << (o.aov.empty() ? std::to_string(o.spp) + " spp" : "aov " + o.aov)
-              << ", " << std::fixed << std::setprecision(seconds < 10 ? 2 : 1) << seconds << " s)" << std::endl;
+    std::cout << "wrote " << path << " (" << o.frame.size << ", " << what << ", " << std::fixed
+              << std::setprecision(seconds < 10 ? 2 : 1) << seconds << " s)" << std::endl;
+  };
+  // A shard's re-run leaves what an earlier run finished; a render without one always writes.
+  size_t skipped = 0;
+  const auto finished = [&](const std::string& path, const FrameSetup& s, const ImageTags& tags,
+                            std::optional<SampleRange> range = std::nullopt) {
+    if (!shard.active() || !outputIsFinished(path, s.width, s.height, tags)) return false;
+    if (range) {  // a still's part: the same samples too
+      const ImageTags written = readImageFileInfo(path).value_or(ImageFileInfo{}).tags;
+      if (tagValue(written, "rtwave.firstSample") != std::to_string(range->first) ||
+          tagValue(written, "rtwave.samples") != std::to_string(range->count))
+        return false;
+    }
+    StatusLine::clear();
+    std::cout << "skipped " << path << ": finished by an earlier run of the same job" << std::endl;
+    ++skipped;
+    return true;
+  };
+  const auto done = [&] {
+    if (skipped < frames.size()) return 0;
+    std::cout << "nothing to do: every output of this part is finished" << std::endl;
+    return kExitNothingToDo;
   };
   if (!o.aov.empty()) {
     warnIgnored(o.given, {"--spp", "--program", "--tonemap", "--exposure"}, "--aov writes a first-hit quantity");
@@ -101,6 +155,8 @@ int runRender(const RenderOptions& o) {
     showStageProgress(renderer, status);
     for (size_t f = 0; f < frames.size(); ++f) {
       const auto start = f == 0 ? t0 : std::chrono::steady_clock::now();
+      const ImageTags tags = jobTags(o.frame, s, "aov " + o.aov, o.display, frames[f].first);
+      if (finished(frames[f].second, s, tags)) continue;
       s.setTime(frames[f].first);
       gpu::fillWords(s.device, out, 0x7FC00000u);  // NaN: a pixel no stage wrote stays visible
       status.set(frameLabel(f) + "rendering the " + o.aov + " AOV");
@@ -109,35 +165,55 @@ int runRender(const RenderOptions& o) {
       renderer.waitFrame();
       const std::vector<float> values = gpu::readArray<float>(s.device, out, size_t(s.width) * s.height * 4);
       writeImage(frames[f].second, s.width, s.height, values, kind == Aov::Normal ? 3 : 1,
-                 [kind](const std::vector<float>& v) { return aovToPng(kind, v); });
-      report(frames[f].second, start);
+                 [kind](const std::vector<float>& v) { return aovToPng(kind, v); }, tags);
+      report(frames[f].second, "aov " + o.aov, start);
     }
-  } else {
-    FrameSetup s = prepareFrame(o.frame, status);
-    if (s.program->hasResolve())
-      warnIgnored(o.given, {"--tonemap", "--exposure"}, s.program->file() + " declares its own resolve, which makes the display values");
-    else if (imageKind(o.output) == ImageKind::Pfm || imageKind(o.output) == ImageKind::Exr)
-      warnIgnored(o.given, {"--tonemap", "--exposure"}, o.output + " holds linear radiance");
-    Renderer renderer(s.device, *s.program, *s.gpuScene, s.target());
-    showStageProgress(renderer, status);
-    for (size_t f = 0; f < frames.size(); ++f) {
-      const auto start = std::chrono::steady_clock::now();
-      s.setTime(frames[f].first);
-      renderer.resetAccumulation();
-      for (uint32_t i = 0; i < o.spp; ++i) {
-        status.set(frameLabel(f) + sampleBar(i, o.spp, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()));
-        renderer.renderFrame(s.camera);
-        renderer.waitFrame();
-      }
-      status.set(frameLabel(f) + sampleBar(o.spp, o.spp, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()));
-      const std::vector<float> image = renderer.readImage();
-      warnAboutLostRays(renderer.readStats(), *s.program);
-      writeImage(frames[f].second, s.width, s.height, image, 3,
-                 [&](const std::vector<float>& v) { return displayPixels(*s.program, v, o.display); });
-      report(frames[f].second, f == 0 ? t0 : start);
-    }
+    return done();
   }
-  return 0;
+  FrameSetup s = prepareFrame(o.frame, status);
+  if (s.program->hasResolve()) {
+    if (stillPart)
+      throw Error(s.program->file() + " declares its own resolve stage, which runs on the whole image; the parts of a still hold "
+                  "sums, and merge outputs their mean radiance: render it whole, or shard a sequence (--frames)");
+    warnIgnored(o.given, {"--tonemap", "--exposure"}, s.program->file() + " declares its own resolve, which makes the display values");
+  } else if (!stillPart && (imageKind(o.output) == ImageKind::Pfm || imageKind(o.output) == ImageKind::Exr)) {
+    warnIgnored(o.given, {"--tonemap", "--exposure"}, o.output + " holds linear radiance");
+  }
+  const SampleRange samples = stillPart ? sampleRange(o.spp, shard) : SampleRange{0, o.spp};
+  Renderer renderer(s.device, *s.program, *s.gpuScene, s.target());
+  showStageProgress(renderer, status);
+  for (size_t f = 0; f < frames.size(); ++f) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::string& path = frames[f].second;
+    const ImageTags tags = jobTags(o.frame, s, std::to_string(o.spp), o.display, frames[f].first);
+    if (finished(path, s, tags, stillPart ? std::optional(samples) : std::nullopt)) continue;
+    s.setTime(frames[f].first);
+    renderer.resetAccumulation(samples.first);
+    for (uint32_t i = 0; i < samples.count; ++i) {
+      status.set(frameLabel(f) + sampleBar(i, samples.count, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()));
+      renderer.renderFrame(s.camera);
+      renderer.waitFrame();
+    }
+    status.set(frameLabel(f) + sampleBar(samples.count, samples.count,
+                                         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()));
+    if (samples.count > 0) warnAboutLostRays(renderer.readStats(), *s.program);
+    if (stillPart) {
+      PixelSums sums = samples.count > 0 ? renderer.readSums() : PixelSums{s.width, s.height, samples.first, 0, {}};
+      if (samples.count == 0) sums.words.assign(size_t(s.width) * s.height * kSumWordsPerPixel, 0u);
+      writeAtomically(path, [&](const std::string& temporary) { writeSumsExr(temporary, sums, tags); });
+      report(path, "samples " + std::to_string(samples.first) + ".." + std::to_string(int64_t(samples.first) + samples.count - 1) +
+                       " of " + std::to_string(o.spp),
+             f == 0 ? t0 : start);
+      continue;
+    }
+    // Without its own resolve a program's image is the mean of the exact sums, computed here: the
+    // same bits a merge of parts computes (SPEC §12).
+    const std::vector<float> image = s.program->hasResolve() ? renderer.readImage() : meanRadiance(renderer.readSums());
+    writeImage(path, s.width, s.height, image, 3, [&](const std::vector<float>& v) { return displayPixels(*s.program, v, o.display); },
+               tags);
+    report(path, std::to_string(o.spp) + " spp", f == 0 ? t0 : start);
+  }
+  return done();
 }
 
 }  // namespace
@@ -169,9 +245,20 @@ Command addRenderCommand(CLI::App& app) {
       ->option_text("F")
       ->capture_default_str()
       ->check(numberIn("--fps"));
-  // Checked while parsing, so that a sequence without a frame number in -o exits 2 as options do.
+  cmd->add_option("--shard", o->shard,
+                  "render part K of N (from 0) of the job: every N-th frame of --frames from the K-th, or of a still, samples "
+                  "K*spp/N onwards into an .exr of exact sums for rtwave merge. N alone takes K from $SLURM_ARRAY_TASK_ID or "
+                  "$JOB_COMPLETION_INDEX; without --shard a Slurm job array's task takes its part itself. A part skips "
+                  "outputs an earlier run of the same job finished, and exits 3 when nothing is left to do")
+      ->option_text("K/N|N")
+      ->check(checkWith(parseShard));
+  // Checked while parsing, so that a sequence without a frame number in -o, or a still's part that
+  // is not an .exr, exits 2 as options do.
   cmd->callback([o] {
     if (!o->frames.empty()) frameFileName(o->output, 0);
+    if (!o->shard.empty() && o->frames.empty() && imageKind(o->output) != ImageKind::Exr)
+      throw CLI::ValidationError("--shard", "a part of a still holds exact partial sums, which only OpenEXR keeps: -o must name a "
+                                            ".exr file (rtwave merge makes the PNG)");
   });
   return {cmd, [o, cmd] {
             o->given = givenOptions(*cmd);

@@ -13,6 +13,16 @@ std::optional<Tonemap> parseTonemap(std::string_view name) {
   return std::nullopt;
 }
 
+std::string_view tonemapName(Tonemap tonemap) {
+  switch (tonemap) {
+    case Tonemap::None: return "none";
+    case Tonemap::Reinhard: return "reinhard";
+    case Tonemap::Aces: return "aces";
+    case Tonemap::Agx: return "agx";
+  }
+  return "none";
+}
+
 namespace {
 
 float clamp01(float v) { return std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f); }

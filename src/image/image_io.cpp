@@ -56,12 +56,32 @@ EnvironmentMap loadEnvironmentMap(const std::filesystem::path& file) {
 
 #include <stb_image_write.h>
 
+#include "image/png_chunks.h"
+
 namespace rtwave {
 
-void writePng(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<uint8_t>& rgba) {
+void writePng(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<uint8_t>& rgba,
+              const ImageTags& tags) {
   if (rgba.size() != size_t(width) * height * 4) throw Error(file.string() + ": image data does not match its size");
-  if (stbi_write_png(file.string().c_str(), int(width), int(height), 4, rgba.data(), int(width * 4)) == 0)
-    throw Error(file.string() + ": cannot write the PNG file");
+  std::vector<uint8_t> bytes;
+  const auto append = [](void* context, void* data, int size) {
+    auto* out = static_cast<std::vector<uint8_t>*>(context);
+    out->insert(out->end(), static_cast<uint8_t*>(data), static_cast<uint8_t*>(data) + size);
+  };
+  if (stbi_write_png_to_func(append, &bytes, int(width), int(height), 4, rgba.data(), int(width * 4)) == 0 || bytes.size() < 12)
+    throw Error(file.string() + ": cannot encode the PNG file");
+  // The tags go just before IEND, the last 12 bytes stb writes.
+  std::vector<uint8_t> text;
+  for (const auto& [key, value] : tags) {
+    if (key.empty() || key.size() > 79) throw Error(file.string() + ": a PNG text key has 1 to 79 characters: \"" + key + "\"");
+    const std::vector<uint8_t> chunk = png::textChunk(key, value);
+    text.insert(text.end(), chunk.begin(), chunk.end());
+  }
+  bytes.insert(bytes.end() - 12, text.begin(), text.end());
+  std::ofstream out(file, std::ios::binary);
+  if (!out) throw Error(file.string() + ": cannot write the PNG file");
+  out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  if (!out) throw Error(file.string() + ": writing the PNG file failed");
 }
 
 void writeJpeg(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<uint8_t>& rgba,
@@ -102,16 +122,18 @@ void writePfm(const std::filesystem::path& file, uint32_t width, uint32_t height
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfOutputFile.h>
+#include <ImfStringAttribute.h>
 
 namespace rtwave {
 
 void writeExr(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<float>& rgba,
-              int channels) {
+              int channels, const ImageTags& tags) {
   if (rgba.size() != size_t(width) * height * 4) throw Error(file.string() + ": image data does not match its size");
   if (channels != 1 && channels != 3) throw Error(file.string() + ": rtwave writes OpenEXR files of 1 or 3 channels");
   try {
     Imf::Header header(static_cast<int>(width), static_cast<int>(height));
     header.compression() = Imf::ZIP_COMPRESSION;
+    for (const auto& [key, value] : tags) header.insert(key, Imf::StringAttribute(value));
     const char* rgb[3] = {"R", "G", "B"};
     const char* gray[1] = {"Y"};
     const char** names = channels == 1 ? gray : rgb;

@@ -273,7 +273,7 @@ void Renderer::renderFrame(const Camera& camera) {
   base.launchSize[1] = target_.height;
   base.rayCapacity = capacity_;
   base.maxDepth = program_.maxDepth();
-  base.sampleIndex = samples_ - 1;
+  base.sampleIndex = firstSample_ + samples_ - 1;
   base.samples = samples_;
   std::memcpy(base.cameraEye, &camera.eye, 12);
   std::memcpy(base.cameraForward, &basis.forward, 12);
@@ -450,6 +450,20 @@ std::vector<float> Renderer::readImage() const {
       std::memcpy(&image[(size_t(tile.first) + i) * 4], &words[size_t(i) * kFrameWordsPerPixel + kFrameOutputWord], 16);
   }
   return image;
+}
+
+PixelSums Renderer::readSums() const {
+  waitFrame();
+  PixelSums sums{target_.width, target_.height, firstSample_, samples_, {}};
+  sums.words.resize(size_t(target_.width) * target_.height * kSumWordsPerPixel);
+  for (const Tile& tile : tiles_) {
+    const std::vector<uint32_t> words =
+        gpu::readArray<uint32_t>(device_, tile.frame, size_t(tile.pixels) * kFrameWordsPerPixel);
+    for (uint32_t i = 0; i < tile.pixels; ++i)
+      std::memcpy(&sums.words[(size_t(tile.first) + i) * kSumWordsPerPixel], &words[size_t(i) * kFrameWordsPerPixel],
+                  kSumWordsPerPixel * 4);
+  }
+  return sums;
 }
 
 std::vector<Ray> Renderer::readRays(uint32_t buffer, uint32_t count, RayKind kind) const {

@@ -17,6 +17,8 @@ enum class Tonemap : uint32_t {
   Aces = 2,      // Narkowicz's fit of the ACES filmic curve
   Agx = 3,       // AgX (Troy Sobotka), in Wrensch's polynomial fit
 };
+// The name parseTonemap reads ("agx").
+[[nodiscard]] std::string_view tonemapName(Tonemap tonemap);
 [[nodiscard]] std::optional<Tonemap> parseTonemap(std::string_view name);
 
 struct DisplayTransform {

@@ -24,6 +24,7 @@
 #include "rtwave/gpu/timestamps.h"
 #include "rtwave/camera.h"
 #include "rtwave/trace/gpu_scene.h"
+#include "rtwave/trace/pixel_sums.h"
 
 namespace rtwave {
 
@@ -166,12 +167,19 @@ class Renderer {
   // the stage still running when the device's GPU timeout passed (the whole frame after the first).
   // readImage, readStats and readRays call it first.
   void waitFrame() const;
-  // The next frame starts a new accumulation.
-  void resetAccumulation() noexcept { samples_ = 0; }
+  // The next frame starts a new accumulation, its first sample the sample index `firstSample`
+  // (rtSampleIndex()): a part of a still rendered elsewhere draws its samples' own random numbers.
+  void resetAccumulation(uint32_t firstSample = 0) noexcept {
+    samples_ = 0;
+    firstSample_ = firstSample;
+  }
   [[nodiscard]] uint32_t samples() const noexcept { return samples_; }
+  [[nodiscard]] uint32_t firstSample() const noexcept { return firstSample_; }
 
   // Blocks: the resolved image, RGBA float per pixel, row-major from the top-left pixel.
   std::vector<float> readImage() const;
+  // Blocks: the exact sums rtAccumulate holds, with the sample range they cover.
+  PixelSums readSums() const;
   // Blocks: counters of the last frame.
   FrameStats readStats() const;
   // Blocks: `count` rays of ray buffer `buffer` (0 = A, 1 = B) as the last frame left them (benchmarks
@@ -221,7 +229,7 @@ class Renderer {
   GpuScene& scene_;
   RenderTargetDesc target_;
   uint32_t tilePixels_ = 0, capacity_ = 0, paramStride_ = 256;
-  uint32_t samples_ = 0;
+  uint32_t samples_ = 0, firstSample_ = 0;
   uint64_t frameIndex_ = 0;
   gpu::Buffer params_, rays_, payloads_, counters_, indirect_;
   gpu::BindGroupHandle argsGroup_, emptyGroup_;
