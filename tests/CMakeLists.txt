@@ -79,12 +79,12 @@ gtest_discover_tests(rtwave_trace_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONM
 
 # Rendering: the pathtracer program against closed-form answers (lavapipe).
 add_executable(rtwave_render_tests render/pathtracer_test.cpp render/materials_test.cpp render/albedo_tables_test.cpp
-                                   render/microfacet_gpu_test.cpp)
+                                   render/microfacet_gpu_test.cpp render/pixel_sums_test.cpp)
 rtwave_embed_wgsl(rtwave_render_tests NAMESPACE rtwave::test_wgsl FILES
   render/kernels/microfacet_eval.wgsl
 )
 target_include_directories(rtwave_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rtwave_render_tests PRIVATE rtwave rtwave_internal GTest::gtest GTest::gtest_main rtwave_warnings)
+target_link_libraries(rtwave_render_tests PRIVATE rtwave rtwave_internal GTest::gtest GTest::gtest_main PkgConfig::STB rtwave_warnings)
 gtest_discover_tests(rtwave_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")
 
 # The command-line tool, run as a process.
@@ -179,3 +179,10 @@ foreach(browser chromium firefox)
            COMMAND node ${PROJECT_SOURCE_DIR}/web/test/run.mjs --site ${RTWAVE_WEB_SITE} --native $<TARGET_FILE:rtwave_cli> --browser ${browser})
   set_tests_properties(browser.${browser} PROPERTIES LABELS browser TIMEOUT 900)
 endforeach()
+
+# A one-node Slurm from Debian's packages runs a job array of renders and a merge (SPEC §12); skipped
+# (exit 77, with the reason) where it cannot run.
+add_test(NAME cluster.slurm_job_arrays_render_and_merge_bit_for_bit
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_test.sh $<TARGET_FILE:rtwave_cli>)
+set_tests_properties(cluster.slurm_job_arrays_render_and_merge_bit_for_bit PROPERTIES
+                     LABELS cluster SKIP_RETURN_CODE 77 TIMEOUT 600 ENVIRONMENT "XDG_RUNTIME_DIR=/tmp")

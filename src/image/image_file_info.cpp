@@ -33,6 +33,20 @@ ImageTags exrTags(const Imf::Header& header) {
   return tags;
 }
 
+// Scanlines per chunk of each OpenEXR compression (the OpenEXR file layout document).
+int linesPerChunk(Imf::Compression c) {
+  switch (c) {
+    case Imf::ZIP_COMPRESSION:
+    case Imf::PXR24_COMPRESSION: return 16;
+    case Imf::PIZ_COMPRESSION:
+    case Imf::B44_COMPRESSION:
+    case Imf::B44A_COMPRESSION:
+    case Imf::DWAA_COMPRESSION: return 32;
+    case Imf::DWAB_COMPRESSION: return 256;
+    default: return 1;
+  }
+}
+
 std::optional<std::vector<uint8_t>> fileBytes(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) return std::nullopt;
@@ -113,7 +127,14 @@ std::optional<ImageFileInfo> readImageFileInfo(const std::filesystem::path& file
       info.width = uint32_t(window.max.x - window.min.x + 1);
       info.height = uint32_t(window.max.y - window.min.y + 1);
       info.tags = exrTags(in.header());
+      // isComplete() reads only the offset table: every chunk is read raw too, which fails on a file
+      // cut short in its last chunk.
       info.complete = in.isComplete();
+      for (int y = window.min.y; info.complete && y <= window.max.y; y += linesPerChunk(in.header().compression())) {
+        const char* data = nullptr;
+        int size = 0;
+        in.rawPixelData(y, data, size);
+      }
     } catch (const std::exception&) {
       info.complete = false;
     }
