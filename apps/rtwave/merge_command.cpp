@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "commands.h"
 #include "frame_setup.h"
@@ -24,11 +25,34 @@ struct MergeOptions {
 constexpr const char* kJobFields[] = {"rtwave.scene", "rtwave.camera", "rtwave.size", "rtwave.program",
                                       "rtwave.options", "rtwave.spp", "rtwave.display"};
 
+// A part as its header describes it; its sums are read when they are added, one part at a time, so
+// that merging 16 parts of a 4K image holds two images of sums, not 17.
 struct Part {
   std::string path;
-  PixelSums sums;
   ImageTags tags;
+  uint32_t width = 0, height = 0, firstSample = 0, samples = 0;
 };
+
+// A header attribute holding a count: digits, at most 2^32 - 1.
+uint32_t countAttribute(const Part& p, const char* key) {
+  const std::string v = tagValue(p.tags, key);
+  if (v.empty() || v.size() > 10 || v.find_first_not_of("0123456789") != std::string::npos || std::stoull(v) > UINT32_MAX)
+    throw Error(p.path + ": not a part of an image rendered in parts: its " + key + " attribute is \"" + v + "\"");
+  return uint32_t(std::stoull(v));
+}
+
+Part readPartHeader(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": no such file");
+  const std::optional<ImageFileInfo> info = readImageFileInfo(path);
+  if (!info || imageKind(path) != ImageKind::Exr || !info->complete)
+    throw Error(path + ": not a part of an image rendered in parts: " +
+                (!info || imageKind(path) != ImageKind::Exr ? "not an OpenEXR file" : "the file is truncated"));
+  Part p{path, info->tags, info->width, info->height, 0, 0};
+  p.firstSample = countAttribute(p, "rtwave.firstSample");
+  p.samples = countAttribute(p, "rtwave.samples");
+  return p;
+}
 
 std::string sampleSpan(uint64_t first, uint64_t end) {
   return end == first + 1 ? "sample " + std::to_string(first) : "samples " + std::to_string(first) + ".." + std::to_string(end - 1);
@@ -48,13 +72,7 @@ DisplayTransform parseDisplay(const std::string& text, const std::string& part) 
 int runMerge(const MergeOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<Part> parts;
-  for (const std::string& path : o.parts) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": no such file");
-    Part p{path, {}, {}};
-    p.sums = readSumsExr(path, &p.tags);
-    parts.push_back(std::move(p));
-  }
+  for (const std::string& path : o.parts) parts.push_back(readPartHeader(path));
   const Part& first = parts.front();
   for (const char* field : kJobFields)
     if (tagValue(first.tags, field).empty())
@@ -64,28 +82,36 @@ int runMerge(const MergeOptions& o) {
       if (tagValue(p.tags, field) != tagValue(first.tags, field))
         throw Error(p.path + ": another job than " + first.path + "'s: its " + std::string(field).substr(7) + " is \"" +
                     tagValue(p.tags, field) + "\", not \"" + tagValue(first.tags, field) + "\"");
-  const uint64_t spp = std::stoull(tagValue(first.tags, "rtwave.spp"));
+  const uint64_t spp = countAttribute(first, "rtwave.spp");
 
   // The parts' sample ranges must tile 0..spp-1: no sample missing, none twice.
   std::vector<const Part*> bySample;
   for (const Part& p : parts) bySample.push_back(&p);
-  std::stable_sort(bySample.begin(), bySample.end(), [](const Part* a, const Part* b) { return a->sums.firstSample < b->sums.firstSample; });
+  std::stable_sort(bySample.begin(), bySample.end(), [](const Part* a, const Part* b) { return a->firstSample < b->firstSample; });
   uint64_t next = 0;
   const Part* previous = nullptr;
   for (const Part* p : bySample) {
-    const uint64_t begin = p->sums.firstSample, end = begin + p->sums.samples;
+    const uint64_t begin = p->firstSample, end = begin + p->samples;
     if (begin > next) throw Error(sampleSpan(next, begin) + " of the job's " + std::to_string(spp) + " are in no part given");
-    if (begin < next && p->sums.samples > 0)
+    if (begin < next && p->samples > 0)
       throw Error(p->path + " and " + previous->path + " both hold " + sampleSpan(begin, std::min(next, end)) +
                   ": give each part once");
     if (end > spp) throw Error(p->path + " holds " + sampleSpan(begin, end) + ", past the job's " + std::to_string(spp));
-    if (p->sums.samples > 0) previous = p;
+    if (p->samples > 0) previous = p;
     next = std::max(next, end);
   }
   if (next < spp) throw Error(sampleSpan(next, spp) + " of the job's " + std::to_string(spp) + " are in no part given");
 
-  PixelSums total{first.sums.width, first.sums.height, 0, uint32_t(spp), first.sums.words};
-  for (size_t i = 1; i < parts.size(); ++i) addSums(total.words, parts[i].sums.words);
+  PixelSums total{first.width, first.height, 0, uint32_t(spp), {}};
+  for (const Part& p : parts) {
+    PixelSums sums = readSumsExr(p.path, nullptr);
+    if (sums.firstSample != p.firstSample || sums.samples != p.samples || sums.width != total.width || sums.height != total.height)
+      throw Error(p.path + ": changed while it was merged");
+    if (total.words.empty())
+      total.words = std::move(sums.words);
+    else
+      addSums(total.words, sums.words);
+  }
   ImageTags tags;
   for (const char* field : kJobFields) tags.emplace_back(field, tagValue(first.tags, field));
   tags.emplace_back("rtwave.job", tagValue(first.tags, "rtwave.job"));
