@@ -72,6 +72,7 @@ set(RTWAVE_WGSL_FILES
   src/trace/rt_materials.wgsl
   src/trace/rt_microfacet.wgsl
   src/trace/rt_stages.wgsl
+  src/trace/rt_sampling.wgsl
   src/trace/rt_lights.wgsl
   src/trace/wavefront.wgsl
   src/trace/megakernel.wgsl

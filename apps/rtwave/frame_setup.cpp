@@ -281,6 +281,11 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
                                     "megakernel (one kernel per pixel, for A/B comparisons)")
       ->capture_default_str()
       ->check(CLI::IsMember({"wavefront", "megakernel"}));
+  cmd->add_option("--sampler", o.sampler,
+                  "what the programs' sample values (rtSample1D/2D) are: sobol (Owen-scrambled Sobol points, stratified) or "
+                  "independent (a hash of pixel, sample and dimension: white noise)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"sobol", "independent"}));
   cmd->add_option("--tlas", o.tlas, "how the GPU builds the TLAS every frame: ploc (clustering, the better tree) or lbvh "
                                     "(Morton sweep tree, for A/B comparisons)")
       ->capture_default_str()
@@ -388,6 +393,7 @@ FrameSetup prepareFrame(const FrameOptions& o, StatusLine& status, const std::st
   desc.allowUserBindings = sourceOverride != nullptr;  // the tool fills @group(3) for its AOV program alone
   s.program = std::make_unique<WavefrontProgram>(s.device, desc);
   s.programSource = source;
+  s.sampler = *parseSampler(o.sampler);
   if (s.program->maxDepth() < s.program->minDepth()) {
     StatusLine::clear();
     std::cerr << "rtwave: warning: " << s.program->file() << ": --max-depth " << s.program->maxDepth() << " is below the "

@@ -29,6 +29,7 @@ struct FrameOptions {
   float focusDistance = 0;  // 0: the distance from the eye to the camera's target
   std::string adapter;
   std::string mode = "wavefront";  // or "megakernel" (ExecutionMode)
+  std::string sampler = "sobol";   // or "independent" (Sampler): what rtSample1D/2D draw
   std::string tlas = "ploc";       // or "lbvh" (TlasBuilder)
   uint32_t rayStateMb = uint32_t(kDefaultRayStateBytes / 1000000);  // RenderTargetDesc::maxRayStateBytes in MB; 0: unbounded
   // Lighting (SPEC §7). Empty: the scene's own.
@@ -64,6 +65,7 @@ struct FrameSetup {
   Camera camera;
   uint32_t width = 0, height = 0;
   uint64_t maxRayStateBytes = kDefaultRayStateBytes;
+  Sampler sampler = Sampler::Sobol;
   double shutterOpen = 0, shutterClose = 0;  // --shutter, from each frame's time
   bool cameraFollowsScene = true;             // no --camera: an animated file camera moves with setTime
   std::string programSource;                 // the WGSL compiled (a job's identity, shard.h)
@@ -74,7 +76,7 @@ struct FrameSetup {
 
   // The frame's render target: its size and ray-state bound, `raysPerPixel` slots per pixel.
   [[nodiscard]] RenderTargetDesc target(uint32_t raysPerPixel = 2) const {
-    return {width, height, raysPerPixel, 0, maxRayStateBytes};
+    return {width, height, raysPerPixel, 0, maxRayStateBytes, sampler};
   }
 };
 

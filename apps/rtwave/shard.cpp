@@ -165,7 +165,7 @@ ImageTags jobTags(const FrameOptions& o, const FrameSetup& s, const std::string&
                   double time) {
   Hasher program;
   program.text(s.programSource);
-  std::string options = "time " + formatFloat(float(time));
+  std::string options = "time " + formatFloat(float(time)) + ", sampler " + o.sampler;
   if (!o.shutter.empty()) options += ", shutter " + o.shutter;
   if (!o.animation.empty()) options += ", animation " + o.animation;
   if (!o.variant.empty()) options += ", variant " + o.variant;

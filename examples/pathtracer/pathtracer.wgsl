@@ -28,24 +28,17 @@ const KIND_SHADOW: u32 = 1u;
 const PI: f32 = 3.14159265358979;
 const ROULETTE_FROM: u32 = 3u;  // bounce index from which paths may be ended by Russian roulette
 
-// ---- random numbers: a hash (rtHash) of (pixel, sample, bounce, dimension): reproducible frames ----
+// ---- sample values: rtSample1D/2D (Sobol by default, `--sampler`), dimensions allocated per round ----
+// Raygen takes dimensions 0-3 (the pixel position, the lens); the vertex SHADE meets in round b takes
+// the ten from 4 + 10 b: the light's position (a stratified pair), its pick and a third coordinate, the
+// direction (a pair), the lobe pick and a third coordinate, Russian roulette and the wavelength.
 
-fn pathSeed() -> u32 {
-  let id = rtLaunchId();
-  return rtHash(rtHash(rtHash(id.x + id.y * rtLaunchSize().x) ^ rtSampleIndex()) ^ (rtBounce() * 0x9E3779B9u));
-}
-
-fn random(seed: u32, dimension: u32) -> f32 {
-  return f32(rtHash(seed ^ rtHash(dimension + 0x68E31DA4u)) >> 8u) / 16777216.0;
-}
-
-fn random2(seed: u32, dimension: u32) -> vec2f {
-  return vec2f(random(seed, dimension), random(seed, dimension + 1u));
+fn vertexDimension(k: u32) -> u32 {
+  return 4u + 10u * rtBounce() + k;
 }
 
 fn raygen() {
-  let seed = pathSeed();
-  rtEmitPrimaryRay(rtCameraRayLens(random2(seed, 0u), random2(seed, 10u)), Payload(vec3f(1.0), KIND_PATH, 0.0, 0u, 0u, 0.0));
+  rtEmitPrimaryRay(rtCameraRayLens(rtSample2D(0u), rtSample2D(2u)), Payload(vec3f(1.0), KIND_PATH, 0.0, 0u, 0u, 0.0));
 }
 
 // ---- the BSDF: glTF's, layered as its Appendix B and the KHR_materials_* extensions say ----
@@ -566,11 +559,10 @@ fn closesthit(payload: Payload, hit: RtHit) {
   if (!rtCanEmit()) {
     return;
   }
-  let seed = pathSeed();
   var path = payload;
   if (material.dispersion > 0.0 && material.transmission > 0.0 && path.wavelength == 0.0) {
     // Dispersion: from here on the path carries one wavelength, drawn uniformly.
-    path.wavelength = 380.0 + 400.0 * random(seed, 13u);
+    path.wavelength = 380.0 + 400.0 * rtSample1D(vertexDimension(9u));
     throughput *= spectralWeight(path.wavelength);
   }
   let surface = surfaceAt(hit, material, path, n, v);
@@ -580,9 +572,11 @@ fn closesthit(payload: Payload, hit: RtHit) {
   let origin = hit.smoothPosition;
 
   // Next-event estimation's light, and the direction the path goes on in.
-  let choice = sampleLight(origin, vec4f(random2(seed, 2u), random2(seed, 4u)));
+  let lightU = vec4f(rtSample1D(vertexDimension(2u)), rtSample2D(vertexDimension(0u)), rtSample1D(vertexDimension(3u)));
+  let choice = sampleLight(origin, lightU);
   let light = choice.sample;
-  let sampled = sampleDirection(surface, o, n, v, vec4f(random(seed, 7u), random2(seed, 8u), random(seed, 12u)));
+  let directionU = vec4f(rtSample1D(vertexDimension(6u)), rtSample2D(vertexDimension(4u)), rtSample1D(vertexDimension(7u)));
+  let sampled = sampleDirection(surface, o, n, v, directionU);
   // One loop evaluates the BSDF in both directions: its code is inlined once, and lavapipe compiles
   // the shader in a fraction of the time two copies take.
   var values: array<BsdfValue, 2>;
@@ -609,7 +603,7 @@ fn closesthit(payload: Payload, hit: RtHit) {
   // The path goes on, unless Russian roulette ends it.
   if (rtBounce() >= ROULETTE_FROM) {
     let q = min(max(throughput.x, max(throughput.y, throughput.z)), 0.95);
-    if (random(seed, 6u) >= q) {
+    if (rtSample1D(vertexDimension(8u)) >= q) {
       return;
     }
     throughput /= q;

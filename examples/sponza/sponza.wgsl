@@ -7,27 +7,9 @@ struct Payload {
   kind: u32,          // 0 camera ray, 1 shadow ray, 2 bounce ray
 }
 
-fn hash(x: u32) -> u32 {
-  var h = x * 0x9E3779B1u;
-  h ^= h >> 15u;
-  h *= 0x85EBCA77u;
-  h ^= h >> 13u;
-  return h;
-}
-
-fn random2(seed: u32) -> vec2f {
-  let a = hash(seed);
-  let b = hash(a ^ 0x68E31DA4u);
-  return vec2f(f32(a >> 8u), f32(b >> 8u)) / 16777216.0;
-}
-
-fn pixelSeed() -> u32 {
-  let id = rtLaunchId();
-  return hash(id.x + id.y * 65521u) ^ hash(rtSampleIndex() * 7919u + rtBounce());
-}
-
+// Sample values from rtSample2D (rtwave's sampler): dimensions 0-1 the pixel position, 2-3 the bounce.
 fn raygen() {
-  let jitter = select(vec2f(0.5), random2(pixelSeed()), rtSampleIndex() > 0u);
+  let jitter = select(vec2f(0.5), rtSample2D(0u), rtSampleIndex() > 0u);
   rtEmitPrimaryRay(rtCameraRay(jitter), Payload(vec3f(1.0), 0u));
 }
 
@@ -62,7 +44,7 @@ fn closesthit(payload: Payload, hit: RtHit) {
     rtEmitRay(shadow, Payload(payload.throughput * albedo * lambert * rtSunColor(), 1u));
   }
   if (payload.kind == 0u && rtCanEmit()) {
-    let d = cosineSample(n, random2(pixelSeed() ^ hit.primitive));
+    let d = cosineSample(n, rtSample2D(2u));
     rtEmitRay(rtRay(hit.position + n * 1e-3, d), Payload(payload.throughput * albedo * 0.5, 2u));
   }
 }

@@ -38,7 +38,7 @@ struct RtParams {
   maxDepth: u32,
   sampleIndex: u32,
   samples: u32,        // samples accumulated so far, this one included (RESOLVE divides by it)
-  _pad0: u32,
+  sampler: u32,        // RT_SAMPLER_SOBOL or RT_SAMPLER_INDEPENDENT (rt_sampling.wgsl)
   _pad1: u32,
   cameraEye: vec3f,
   cameraTanHalfFov: f32,

@@ -35,6 +35,12 @@ std::array<uint32_t, 2> grid(uint32_t threads, uint32_t maxPerDimension) {
 
 }  // namespace
 
+std::optional<Sampler> parseSampler(std::string_view name) {
+  if (name == "sobol") return Sampler::Sobol;
+  if (name == "independent") return Sampler::Independent;
+  return std::nullopt;
+}
+
 WavefrontProgram::WavefrontProgram(const gpu::Device& device, const ProgramDesc& desc)
     : file_(desc.file), mode_(desc.mode), maxDepth_(desc.maxDepth) {
   using namespace gpu;
@@ -58,6 +64,7 @@ WavefrontProgram::WavefrontProgram(const gpu::Device& device, const ProgramDesc&
                                    {"rtwave/rt_materials.wgsl", wgsl::rt_materials},
                                    {"rtwave/rt_microfacet.wgsl", wgsl::rt_microfacet},
                                    {"rtwave/rt_stages.wgsl", wgsl::rt_stages},
+                                   {"rtwave/rt_sampling.wgsl", wgsl::rt_sampling},
                                    {"rtwave/rt_lights.wgsl", wgsl::rt_lights}};
   if (mode_ == ExecutionMode::Wavefront) parts.push_back({"rtwave/wavefront.wgsl", wgsl::wavefront});
   else parts.push_back({"rtwave/megakernel.wgsl", wgsl::megakernel});
@@ -275,6 +282,7 @@ void Renderer::renderFrame(const Camera& camera) {
   base.maxDepth = program_.maxDepth();
   base.sampleIndex = firstSample_ + samples_ - 1;
   base.samples = samples_;
+  base.sampler = uint32_t(target_.sampler);
   std::memcpy(base.cameraEye, &camera.eye, 12);
   std::memcpy(base.cameraForward, &basis.forward, 12);
   std::memcpy(base.cameraRight, &basis.right, 12);

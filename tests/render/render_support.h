@@ -57,7 +57,8 @@ struct Rendered {
 };
 
 // `maxDepth` 0: the program's own (8 rounds).
-inline Rendered renderPathTraced(const Scene& scene, uint32_t width, uint32_t height, uint32_t spp, uint32_t maxDepth = 0) {
+inline Rendered renderPathTraced(const Scene& scene, uint32_t width, uint32_t height, uint32_t spp, uint32_t maxDepth = 0,
+                                 Sampler sampler = Sampler::Sobol) {
   gpu::Device device = test::makeTestDevice();
   const SceneAccel accel = buildSceneAccel(scene);
   GpuScene gpuScene(device, scene, accel);
@@ -65,7 +66,9 @@ inline Rendered renderPathTraced(const Scene& scene, uint32_t width, uint32_t he
   ProgramDesc desc{std::string(pt.source), "pathtracer.wgsl"};
   desc.maxDepth = maxDepth;
   const WavefrontProgram program(device, desc);
-  Renderer renderer(device, program, gpuScene, {width, height});
+  RenderTargetDesc target{width, height};
+  target.sampler = sampler;
+  Renderer renderer(device, program, gpuScene, target);
   for (uint32_t s = 0; s < spp; ++s) renderer.renderFrame(scene.camera);
   Rendered out{width, height, renderer.readImage()};
   device.throwIfError();

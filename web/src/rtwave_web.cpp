@@ -44,6 +44,7 @@ struct Session {
   uint32_t maxDepthOption = 0;      // --max-depth (0: each program's own), kept across programs
   LightingOptions lighting;         // --env, --env-intensity, --sun, --sun-angle
   double time = 0;                  // --time: the pose of the scene's animations (SPEC §9)
+  Sampler sampler = Sampler::Sobol; // --sampler
   double shutterOpen = 0, shutterClose = 0;  // --shutter, seconds from --time
   std::optional<EnvironmentMap> envMap;  // rtw_set_env_map's, when lighting.env names it
   Sun sceneSun;                     // the scene's own lights, which the options replace or scale
@@ -124,7 +125,7 @@ Renderer& renderer() {
   Session& s = session();
   if (!s.gpuScene) throw Error("no scene is loaded (rtw_load_builtin or rtw_load_gltf)");
   if (!s.program) throw Error("no program is set (rtw_set_program)");
-  if (!s.renderer) s.renderer = std::make_unique<Renderer>(device(), *s.program, *s.gpuScene, RenderTargetDesc{s.width, s.height});
+  if (!s.renderer) s.renderer = std::make_unique<Renderer>(device(), *s.program, *s.gpuScene, RenderTargetDesc{s.width, s.height, 2, 0, kDefaultRayStateBytes, s.sampler});
   return *s.renderer;
 }
 
@@ -267,7 +268,7 @@ RTWAVE_EXPORT(rtw_set_display) void rtwSetDisplay(uint32_t tonemap, float exposu
 // --sun off|x,y,z[,r,g,b], --sun-angle (these re-light the scene), --exposure, --tonemap, --max-depth
 // (the program's rounds), --variant (a KHR_materials_variants name), --aperture, --focus-distance,
 // --time (seconds: the pose of the scene's animations), --animation (the one to play), --shutter
-// OPEN:CLOSE (motion blur, seconds from --time). An empty value
+// OPEN:CLOSE (motion blur, seconds from --time), --sampler sobol|independent. An empty value
 // restores the default.
 RTWAVE_EXPORT(rtw_set_option) void rtwSetOption(const char* nameText, const char* valueText) {
   Session& s = session();
@@ -325,13 +326,18 @@ RTWAVE_EXPORT(rtw_set_option) void rtwSetOption(const char* nameText, const char
   } else if (name == "--animation") {
     s.scene.animation.select(value);
     poseScene();
+  } else if (name == "--sampler") {
+    const std::optional<Sampler> sampler = value.empty() ? std::optional(Sampler::Sobol) : parseSampler(value);
+    if (!sampler) throw Error("--sampler " + value + ": sobol or independent");
+    s.sampler = *sampler;
+    dropRenderer();
   } else if (name == "--aperture") {
     s.camera.aperture = number(0);
   } else if (name == "--focus-distance") {
     s.camera.focusDistance = number(0);
   } else {
     throw Error(name + ": not an option rtw_set_option takes (--env, --env-intensity, --sun, --sun-angle, --exposure, --tonemap, "
-                "--max-depth, --variant, --aperture, --focus-distance, --time, --animation, --shutter)");
+                "--max-depth, --variant, --aperture, --focus-distance, --time, --animation, --shutter, --sampler)");
   }
   if (s.renderer) s.renderer->resetAccumulation();
 }

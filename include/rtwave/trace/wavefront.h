@@ -32,7 +32,7 @@ namespace rtwave {
 struct WavefrontParams {
   uint32_t launchSize[2], tileFirst, tilePixels;
   uint32_t bounce, current, rayCapacity, maxDepth;
-  uint32_t sampleIndex, samples, pad0, pad1;
+  uint32_t sampleIndex, samples, sampler, pad1;
   float cameraEye[3], cameraTanHalfFov;
   float cameraForward[3], cameraAspect;
   float cameraRight[3], cameraLensRadius;
@@ -61,6 +61,11 @@ inline constexpr uint32_t kMaxPayloadBytes = 512;
 // stages into one kernel (raygen, then a loop of inline traversal and shading per thread), the design
 // it replaced, for A/B measurements.
 enum class ExecutionMode { Wavefront, Megakernel };
+// What rtSample1D/rtSample2D draw (rt_sampling.wgsl, SPEC §10): Owen-scrambled Sobol points, or a
+// hash of (pixel, sample index, dimension). Values never depend on tiling or sharding.
+enum class Sampler : uint32_t { Sobol = 0, Independent = 1 };
+// "sobol" or "independent" (`--sampler`); nullopt for anything else.
+std::optional<Sampler> parseSampler(std::string_view name);
 
 // Rounds a program may run: its own `// rtwave: max-depth N` line, else kDefaultMaxDepth (enough for
 // a path tracer's bounces and shadow rays); --max-depth and ProgramDesc::maxDepth go up to kMaxProgramDepth.
@@ -140,6 +145,8 @@ struct RenderTargetDesc {
   // Most bytes of ray state (Renderer::rayStateBytes) to keep; 0: no bound but the bindings'. Tiles
   // shrink to stay within it: a lower bound means more passes per frame.
   uint64_t maxRayStateBytes = kDefaultRayStateBytes;
+  // What rtSample1D/rtSample2D draw.
+  Sampler sampler = Sampler::Sobol;
 };
 
 class Renderer {
