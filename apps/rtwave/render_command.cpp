@@ -1,4 +1,5 @@
 // rtwave render SCENE: renders to PNG, JPEG, PFM or OpenEXR, or writes a first-hit AOV.
+#include <algorithm>
 #include <chrono>
 #include <iomanip>
 #include <cmath>
@@ -38,7 +39,8 @@ std::string sampleBar(uint32_t done, uint32_t total, double elapsedSeconds) {
          std::to_string(total) + " samples" + left;
 }
 
-// AOV floats to a viewable PNG or JPEG: depth as grey (nearest white), normals as 0.5 n + 0.5, ids as colours.
+// AOV floats to a viewable PNG or JPEG: depth as grey (nearest white), normals as 0.5 n + 0.5, albedo
+// sRGB-encoded, ids as colours.
 std::vector<uint8_t> aovToPng(Aov kind, const std::vector<float>& rgba) {
   const size_t pixels = rgba.size() / 4;
   std::vector<float> shown(rgba.size(), 0.0f);
@@ -54,6 +56,8 @@ std::vector<uint8_t> aovToPng(Aov kind, const std::vector<float>& rgba) {
       q[0] = q[1] = q[2] = v;
     } else if (kind == Aov::Normal) {
       for (int c = 0; c < 3; ++c) q[c] = p[3] > 0 ? p[c] * 0.5f + 0.5f : 0.0f;
+    } else if (kind == Aov::Albedo) {
+      for (int c = 0; c < 3; ++c) q[c] = srgbEncode(std::clamp(p[c], 0.0f, 1.0f));
     } else if (p[0] >= 0) {
       const uint32_t h = uint32_t(p[0]) * 2654435761u;
       for (int c = 0; c < 3; ++c) q[c] = float((h >> (8 * c)) & 0xFF) / 255.0f;
@@ -164,7 +168,7 @@ int runRender(const RenderOptions& o) {
       renderer.renderFrame(s.camera);
       renderer.waitFrame();
       const std::vector<float> values = gpu::readArray<float>(s.device, out, size_t(s.width) * s.height * 4);
-      writeImage(frames[f].second, s.width, s.height, values, kind == Aov::Normal ? 3 : 1,
+      writeImage(frames[f].second, s.width, s.height, values, kind == Aov::Normal || kind == Aov::Albedo ? 3 : 1,
                  [kind](const std::vector<float>& v) { return aovToPng(kind, v); }, tags);
       report(frames[f].second, "aov " + o.aov, start);
     }
@@ -233,9 +237,11 @@ Command addRenderCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(checkWith(imageKind));
   cmd->add_option("--aov", o->aov,
-                  "write a first-hit quantity instead: depth (hit distance along the normalized ray; +inf for a miss), "
-                  "normal (world shading normal; 0 for a miss), instance or primitive (index; -1 for a miss)")
-      ->check(CLI::IsMember({"depth", "normal", "instance", "primitive"}));
+                  "write a per-pixel quantity instead: depth (first-hit distance along the normalized ray; +inf for a "
+                  "miss), instance or primitive (the first hit's index; -1 for a miss), or at the first non-specular hit "
+                  "(through mirrors and clear glass), normal (world shading normal, a unit vector; 0 for a miss) or "
+                  "albedo (linear base colour in [0, 1]; 0 for a miss), as denoisers such as OIDN take them")
+      ->check(CLI::IsMember({"depth", "normal", "instance", "primitive", "albedo"}));
   cmd->add_option("--frames", o->frames,
                   "render a sequence: frames FIRST..LAST (inclusive, every STEP-th) at times frame / --fps, one pipeline and "
                   "scene upload for all, into -o with a frame number (out_%04d.png)")

@@ -30,6 +30,7 @@ std::optional<Aov> parseAov(std::string_view name) {
   if (name == "normal") return Aov::Normal;
   if (name == "instance") return Aov::Instance;
   if (name == "primitive") return Aov::Primitive;
+  if (name == "albedo") return Aov::Albedo;
   return std::nullopt;
 }
 
