@@ -49,6 +49,7 @@ set(RTWAVE_GPU_PORTABLE_SOURCES
   src/gpu/shader_message.cpp
   src/gpu/strings.cpp
   src/gpu/timestamps.cpp
+  src/trace/denoiser.cpp
   src/trace/gpu_deform.cpp
   src/trace/gpu_scene.cpp
   src/trace/module_source.cpp
@@ -68,6 +69,7 @@ set(RTWAVE_WGSL_FILES
   src/accel/tlas_build.wgsl
   src/accel/blas_refit.wgsl
   src/trace/deform.wgsl
+  src/trace/denoise.wgsl
   src/trace/rt_scene.wgsl
   src/trace/rt_materials.wgsl
   src/trace/rt_microfacet.wgsl

@@ -27,6 +27,7 @@ struct RenderOptions {
   std::string frames;  // --frames A:B[:STEP]: a sequence at times frame / fps
   double fps = 24;
   std::string shard;  // --shard K/N or N (SPEC §12)
+  bool denoise = false;  // --denoise (SPEC §10)
   std::vector<std::string> given;  // the options on the command line, to warn about those that do not apply
 };
 
@@ -65,6 +66,41 @@ std::vector<uint8_t> aovToPng(Aov kind, const std::vector<float>& rgba) {
   }
   return toRgba8(shown);
 }
+
+// The AOV program (src/programs/aov.wgsl) run on a frame setup's scene: one renderer and one output
+// buffer for every kind asked for. The output is bound per tile: a tile's 16 bytes per pixel fit a
+// binding, since its rays (128) do.
+class AovRenderer {
+ public:
+  AovRenderer(FrameSetup& s, const WavefrontProgram& program, StatusLine& status)
+      : s_(s), renderer_(s.device, program, *s.gpuScene, s.target(1)) {
+    const uint64_t bytes = uint64_t(s.width) * s.height * 16;
+    if (bytes > s.device.limits().maxBufferSize)
+      throw Error("an AOV at " + std::to_string(s.width) + "x" + std::to_string(s.height) + " needs a buffer of " +
+                  std::to_string(bytes) + " bytes, over the device's maxBufferSize " + std::to_string(s.device.limits().maxBufferSize));
+    params_ = gpu::Buffer::create(s.device, 16, WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst, "aov kind");
+    out_ = gpu::Buffer::create(s.device, bytes, WGPUBufferUsage_Storage | WGPUBufferUsage_CopySrc | WGPUBufferUsage_CopyDst, "aov");
+    renderer_.setUserBuffer(0, params_.get());
+    renderer_.setUserBufferPerPixel(1, out_.get(), 16);
+    showStageProgress(renderer_, status);
+  }
+
+  // RGBA floats per pixel of `kind` at the scene's current pose.
+  std::vector<float> render(Aov kind) {
+    const uint32_t k[4] = {uint32_t(kind), 0, 0, 0};
+    gpu::uploadArray<uint32_t>(s_.device, params_, k);
+    gpu::fillWords(s_.device, out_, 0x7FC00000u);  // NaN: a pixel no stage wrote stays visible
+    renderer_.resetAccumulation();
+    renderer_.renderFrame(s_.camera);
+    renderer_.waitFrame();
+    return gpu::readArray<float>(s_.device, out_, size_t(s_.width) * s_.height * 4);
+  }
+
+ private:
+  FrameSetup& s_;
+  Renderer renderer_;
+  gpu::Buffer params_, out_;
+};
 
 // The frames this task renders: (frame time, output file) each; one without --frames. A shard of a
 // sequence takes its turn of the frames; a shard of a still, an output named by its part's index
@@ -144,30 +180,14 @@ int runRender(const RenderOptions& o) {
     const Aov kind = *parseAov(o.aov);
     const std::string source(aovProgramSource());
     FrameSetup s = prepareFrame(o.frame, status, &source);
-    gpu::Buffer params = gpu::Buffer::create(s.device, 16, WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst, "aov kind");
-    const uint64_t bytes = uint64_t(s.width) * s.height * 16;
-    if (bytes > s.device.limits().maxBufferSize)
-      throw Error("--aov at " + o.frame.size + " needs a buffer of " + std::to_string(bytes) + " bytes, over the device's maxBufferSize " +
-                  std::to_string(s.device.limits().maxBufferSize));
-    // Bound per tile: a tile's 16 bytes per pixel fit a binding, since its rays (128) do.
-    Renderer renderer(s.device, *s.program, *s.gpuScene, s.target(1));
-    gpu::Buffer out = gpu::Buffer::create(s.device, bytes, WGPUBufferUsage_Storage | WGPUBufferUsage_CopySrc | WGPUBufferUsage_CopyDst, "aov");
-    const uint32_t k[4] = {uint32_t(kind), 0, 0, 0};
-    gpu::uploadArray<uint32_t>(s.device, params, k);
-    renderer.setUserBuffer(0, params.get());
-    renderer.setUserBufferPerPixel(1, out.get(), 16);
-    showStageProgress(renderer, status);
+    AovRenderer aovs(s, *s.program, status);
     for (size_t f = 0; f < frames.size(); ++f) {
       const auto start = f == 0 ? t0 : std::chrono::steady_clock::now();
       const ImageTags tags = jobTags(o.frame, s, "aov " + o.aov, o.display, frames[f].first);
       if (finished(frames[f].second, s, tags)) continue;
       s.setTime(frames[f].first);
-      gpu::fillWords(s.device, out, 0x7FC00000u);  // NaN: a pixel no stage wrote stays visible
       status.set(frameLabel(f) + "rendering the " + o.aov + " AOV");
-      renderer.resetAccumulation();
-      renderer.renderFrame(s.camera);
-      renderer.waitFrame();
-      const std::vector<float> values = gpu::readArray<float>(s.device, out, size_t(s.width) * s.height * 4);
+      const std::vector<float> values = aovs.render(kind);
       writeImage(frames[f].second, s.width, s.height, values, kind == Aov::Normal || kind == Aov::Albedo ? 3 : 1,
                  [kind](const std::vector<float>& v) { return aovToPng(kind, v); }, tags);
       report(frames[f].second, "aov " + o.aov, start);
@@ -183,13 +203,29 @@ int runRender(const RenderOptions& o) {
   } else if (!stillPart && (imageKind(o.output) == ImageKind::Pfm || imageKind(o.output) == ImageKind::Exr)) {
     warnIgnored(o.given, {"--tonemap", "--exposure"}, o.output + " holds linear radiance");
   }
+  if (o.denoise && s.program->hasResolve())
+    throw Error("--denoise filters linear radiance, and " + s.program->file() + " declares its own resolve stage, which outputs display "
+                "values: drop --denoise or the program's resolve");
+  if (o.denoise && stillPart)
+    throw Error("--denoise runs on the whole image, and a still's parts hold sums: render it whole, or shard a sequence (--frames)");
+  // --denoise: the albedo and normal AOVs guide the denoiser, from the AOV program compiled beside the image's.
+  std::unique_ptr<WavefrontProgram> aovProgram;
+  std::unique_ptr<AovRenderer> aovs;
+  std::unique_ptr<Denoiser> denoiser;
+  if (o.denoise) {
+    status.set("compiling shaders for the denoiser's AOVs");
+    ProgramDesc desc{std::string(aovProgramSource()), "aov.wgsl"};
+    aovProgram = std::make_unique<WavefrontProgram>(s.device, desc);
+    aovs = std::make_unique<AovRenderer>(s, *aovProgram, status);
+    denoiser = std::make_unique<Denoiser>(s.device, s.width, s.height);
+  }
   const SampleRange samples = stillPart ? sampleRange(o.spp, shard) : SampleRange{0, o.spp};
   Renderer renderer(s.device, *s.program, *s.gpuScene, s.target());
   showStageProgress(renderer, status);
   for (size_t f = 0; f < frames.size(); ++f) {
     const auto start = std::chrono::steady_clock::now();
     const std::string& path = frames[f].second;
-    const ImageTags tags = jobTags(o.frame, s, std::to_string(o.spp), o.display, frames[f].first);
+    const ImageTags tags = jobTags(o.frame, s, std::to_string(o.spp) + (o.denoise ? ", denoised" : ""), o.display, frames[f].first);
     if (finished(path, s, tags, stillPart ? std::optional(samples) : std::nullopt)) continue;
     s.setTime(frames[f].first);
     renderer.resetAccumulation(samples.first);
@@ -212,7 +248,11 @@ int runRender(const RenderOptions& o) {
     }
     // Without its own resolve a program's image is the mean of the exact sums, computed here: the
     // same bits a merge of parts computes (SPEC §12).
-    const std::vector<float> image = s.program->hasResolve() ? renderer.readImage() : meanRadiance(renderer.readSums());
+    std::vector<float> image = s.program->hasResolve() ? renderer.readImage() : meanRadiance(renderer.readSums());
+    if (denoiser) {
+      status.set(frameLabel(f) + "denoising");
+      image = denoiser->denoise(image, aovs->render(Aov::Albedo), aovs->render(Aov::Normal));
+    }
     writeImage(path, s.width, s.height, image, 3, [&](const std::vector<float>& v) { return displayPixels(*s.program, v, o.display); },
                tags);
     report(path, std::to_string(o.spp) + " spp", f == 0 ? t0 : start);
@@ -251,6 +291,9 @@ Command addRenderCommand(CLI::App& app) {
       ->option_text("F")
       ->capture_default_str()
       ->check(numberIn("--fps"));
+  cmd->add_flag("--denoise", o->denoise,
+               "denoise the linear image before the display transform (and in .pfm/.exr): edge-avoiding a-trous filtering "
+               "guided by the albedo and normal AOVs and the distance to their hit, lighting demodulated by albedo");
   cmd->add_option("--shard", o->shard,
                   "render part K of N (from 0) of the job: every N-th frame of --frames from the K-th, or of a still, samples "
                   "K*spp/N onwards into an .exr of exact sums for rtwave merge. N alone takes K from $SLURM_ARRAY_TASK_ID or "

@@ -25,6 +25,7 @@
 #include "rtwave/loaders.h"            // IWYU pragma: export
 #include "rtwave/programs.h"           // IWYU pragma: export
 #include "rtwave/scene.h"              // IWYU pragma: export
+#include "rtwave/trace/denoiser.h"     // IWYU pragma: export
 #include "rtwave/trace/gpu_scene.h"    // IWYU pragma: export
 #include "rtwave/trace/ray_query.h"    // IWYU pragma: export
 #include "rtwave/trace/wavefront.h"    // IWYU pragma: export

@@ -4,7 +4,8 @@
 //   instance   instance index; miss: -1
 //   primitive  triangle index in its mesh; miss: -1
 //   normal     world-space shading normal (x, y, z; normal-mapped, a raw unit vector) at the first
-//              non-specular hit; miss: (0, 0, 0)
+//              non-specular hit, and in the fourth channel the distance along the path to it (what
+//              the denoiser's depth weights use); miss: (0, 0, 0, 0)
 //   albedo     linear RGB in [0, 1] at the first non-specular hit: the base colour (factor x texture
 //              x vertex colour; a metal's specular colour), times the tint of the mirrors and clear
 //              glass on the way there; miss: (0, 0, 0)
@@ -13,7 +14,8 @@
 // denoiser can use, as Open Image Denoise asks for its auxiliary images.
 // rtwave: max-depth 8
 struct Payload {
-  tint: vec3f,  // the specular chain's colour so far
+  tint: vec3f,     // the specular chain's colour so far
+  distance: f32,   // and its length
 }
 
 struct AovParams {
@@ -35,7 +37,7 @@ fn aovPixel() -> u32 {
 }
 
 fn raygen() {
-  rtEmitPrimaryRay(rtCameraRay(vec2f(0.5)), Payload(vec3f(1.0)));
+  rtEmitPrimaryRay(rtCameraRay(vec2f(0.5)), Payload(vec3f(1.0), 0.0));
 }
 
 // Where a perfect specular surface sends the ray on (zero: the surface is not one).
@@ -76,10 +78,10 @@ fn closesthit(payload: Payload, hit: RtHit) {
       let next = specularContinuation(hit, baseColor);
       if (any(next != vec3f(0.0)) && rtCanEmit()) {
         let ng = select(hit.geometricNormal, -hit.geometricNormal, dot(next, hit.geometricNormal) < 0.0);
-        rtEmitRay(rtRay(rtOffsetRayOrigin(hit.position, ng), next), Payload(payload.tint * baseColor));
+        rtEmitRay(rtRay(rtOffsetRayOrigin(hit.position, ng), next), Payload(payload.tint * baseColor, payload.distance + hit.t));
         return;
       }
-      v = select(vec4f(rtShadingNormal(hit), 1.0), vec4f(payload.tint * baseColor, 1.0), aovParams.kind == AOV_ALBEDO);
+      v = select(vec4f(rtShadingNormal(hit), payload.distance + hit.t), vec4f(payload.tint * baseColor, 1.0), aovParams.kind == AOV_ALBEDO);
     }
   }
   aovOut[aovPixel()] = bitcast<vec4u>(v);
