@@ -183,9 +183,9 @@ int runRender(const RenderOptions& o) {
     AovRenderer aovs(s, *s.program, status);
     for (size_t f = 0; f < frames.size(); ++f) {
       const auto start = f == 0 ? t0 : std::chrono::steady_clock::now();
+      s.setTime(frames[f].first);  // first: the job's camera is the one at the frame's time
       const ImageTags tags = jobTags(o.frame, s, "aov " + o.aov, o.display, frames[f].first);
       if (finished(frames[f].second, s, tags)) continue;
-      s.setTime(frames[f].first);
       status.set(frameLabel(f) + "rendering the " + o.aov + " AOV");
       const std::vector<float> values = aovs.render(kind);
       writeImage(frames[f].second, s.width, s.height, values, kind == Aov::Normal || kind == Aov::Albedo ? 3 : 1,
@@ -225,9 +225,9 @@ int runRender(const RenderOptions& o) {
   for (size_t f = 0; f < frames.size(); ++f) {
     const auto start = std::chrono::steady_clock::now();
     const std::string& path = frames[f].second;
+    s.setTime(frames[f].first);  // first: the job's camera is the one at the frame's time
     const ImageTags tags = jobTags(o.frame, s, std::to_string(o.spp) + (o.denoise ? ", denoised" : ""), o.display, frames[f].first);
     if (finished(path, s, tags, stillPart ? std::optional(samples) : std::nullopt)) continue;
-    s.setTime(frames[f].first);
     renderer.resetAccumulation(samples.first);
     for (uint32_t i = 0; i < samples.count; ++i) {
       status.set(frameLabel(f) + sampleBar(i, samples.count, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()));
