@@ -151,6 +151,56 @@ Camera parseCamera(const std::string& text, const Camera& fallback) {
   return c;
 }
 
+Camera CameraPath::at(double seconds) const {
+  if (seconds <= keys.front().first) return keys.front().second;
+  if (seconds >= keys.back().first) return keys.back().second;
+  const auto next = std::upper_bound(keys.begin(), keys.end(), seconds, [](double t, const auto& key) { return t < key.first; });
+  const auto& [t1, b] = *next;
+  const auto& [t0, a] = *(next - 1);
+  const float u = float((seconds - t0) / (t1 - t0));
+  const auto mix = [u](Vec3 p, Vec3 q) { return p + (q - p) * u; };
+  Camera c = a;
+  c.eye = mix(a.eye, b.eye);
+  c.target = mix(a.target, b.target);
+  c.up = mix(a.up, b.up);
+  c.fovYDegrees = a.fovYDegrees + (b.fovYDegrees - a.fovYDegrees) * u;
+  // Keys that each make a camera can meet halfway in one that does not (an up along the view).
+  if (length(c.target - c.eye) == 0 || length(cross(c.target - c.eye, c.up)) == 0) c = u < 0.5f ? a : b;
+  return c;
+}
+
+CameraPath loadCameraPath(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw Error("--camera-path " + file + ": no such file");
+  CameraPath path;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    const std::string text = line.substr(0, line.find('#'));
+    const size_t start = text.find_first_not_of(" \t\r");
+    if (start == std::string::npos) continue;
+    const size_t split = text.find_first_of(" \t", start);
+    const std::string where = file + ":" + std::to_string(number) + ": ";
+    if (split == std::string::npos) throw Error(where + "a key is a time and a camera (\"2.5 0,1,5,0,1,0,45\")");
+    double t = 0;
+    try {
+      size_t used = 0;
+      t = std::stod(text.substr(start, split - start), &used);
+      if (used != split - start || !std::isfinite(t)) throw std::invalid_argument("time");
+    } catch (const std::exception&) {
+      throw Error(where + "\"" + text.substr(start, split - start) + "\" is not a time in seconds");
+    }
+    if (!path.keys.empty() && t <= path.keys.back().first)
+      throw Error(where + "the times must increase (" + formatFloat(float(t)) + " follows " + formatFloat(float(path.keys.back().first)) + ")");
+    try {
+      path.keys.push_back({t, parseCamera(text.substr(split + 1), Camera{})});
+    } catch (const CLI::ValidationError& e) {
+      throw Error(where + "the camera " + e.what());
+    }
+  }
+  if (path.keys.empty()) throw Error("--camera-path " + file + ": no keys (lines of a time and a camera)");
+  return path;
+}
+
 ImageKind imageKind(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
@@ -249,6 +299,11 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
                   "(commas or spaces, one argument; default: the scene's camera)")
       ->option_text("CAMERA")
       ->check(checkWith([](const std::string& text) { return parseCamera(text, Camera{}); }));
+  cmd->add_option("--camera-path", o.cameraPath,
+                  "keyframed cameras: a file of lines \"SECONDS CAMERA\" (CAMERA as --camera takes it), interpolated "
+                  "linearly at each frame's time (--time, --frames) and held before the first key and after the last")
+      ->option_text("FILE")
+      ->excludes("--camera");
   cmd->add_option("--variant", o.variant,
                   "the glTF file's material variant (KHR_materials_variants) to render; `rtwave info SCENE` lists them")
       ->option_text("NAME");
@@ -403,13 +458,20 @@ FrameSetup prepareFrame(const FrameOptions& o, StatusLine& status, const std::st
   s.camera = parseCamera(o.camera, s.scene.camera);
   s.camera.aperture = o.aperture;
   s.camera.focusDistance = o.focusDistance;
-  s.cameraFollowsScene = o.camera.empty();
+  if (!o.cameraPath.empty()) s.cameraPath = loadCameraPath(o.cameraPath);
+  s.cameraFollowsScene = o.camera.empty() && !s.cameraPath;
   if (!o.shutter.empty()) std::tie(s.shutterOpen, s.shutterClose) = rtwave::parseShutter(o.shutter);
   s.setTime(o.time);
   return s;
 }
 
 void FrameSetup::setTime(double seconds) {
+  if (cameraPath) {
+    Camera c = cameraPath->at(seconds);
+    c.aperture = camera.aperture;
+    c.focusDistance = camera.focusDistance;
+    camera = c;
+  }
   const SceneAnimation& a = scene.animation;
   if (!a.moves()) return;
   const ScenePose open = evaluatePose(a, seconds + shutterOpen);

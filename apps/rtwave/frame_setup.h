@@ -20,6 +20,7 @@ struct FrameOptions {
   std::string program;   // built-in name or .wgsl file; empty: the scene's default
   std::string size = "640x360";
   std::string camera;    // "ex,ey,ez,tx,ty,tz,fov" or "ex,ey,ez,tx,ty,tz,ux,uy,uz,fov"; empty: the scene's
+  std::string cameraPath; // a file of keyframed cameras (CameraPath); empty: none
   std::string variant;   // KHR_materials_variants name; empty: the file's default materials
   double time = 0;       // seconds (SPEC §9): the pose of the scene's animations
   std::string animation; // the one animation to play (name or index); empty: all
@@ -55,6 +56,17 @@ void addDisplayOptions(CLI::App* cmd, DisplayTransform& display);
 // The scene's lights as --env, --env-intensity and --sun change them. Throws rtwave::Error.
 void applyLighting(const FrameOptions& options, Scene& scene);
 
+// Keyframed cameras (`--camera-path FILE`): one key a line, its time in seconds and a camera as
+// --camera takes it ("2.5 0,1,5,0,1,0,45"); blank lines and lines from '#' are skipped. Times
+// increase. Between keys the eye, target, up and field of view go linearly; before the first and
+// after the last the camera holds.
+struct CameraPath {
+  std::vector<std::pair<double, Camera>> keys;
+  [[nodiscard]] Camera at(double seconds) const;
+};
+// Throws rtwave::Error naming the file and line of what is wrong.
+CameraPath loadCameraPath(const std::string& file);
+
 struct FrameSetup {
   gpu::Device device;
   Scene scene;
@@ -68,6 +80,7 @@ struct FrameSetup {
   Sampler sampler = Sampler::Sobol;
   double shutterOpen = 0, shutterClose = 0;  // --shutter, from each frame's time
   bool cameraFollowsScene = true;             // no --camera: an animated file camera moves with setTime
+  std::optional<CameraPath> cameraPath;       // --camera-path: the camera at each frame's time
   std::string programSource;                 // the WGSL compiled (a job's identity, shard.h)
 
   // Poses the scene at `seconds` for the frames rendered next (a scene that does not move stays),

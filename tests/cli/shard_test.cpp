@@ -1,6 +1,7 @@
 // SPEC §12 through the tool: parts of a still merged bit for bit, parts of a sequence, the index from
 // a batch system's environment, re-runs that resume, and merges that refuse what does not belong.
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "cli/cli_support.h"
@@ -139,6 +140,31 @@ TEST_F(Cli, PartsOfASequenceTakeTurnsAndReRunsResume) {
   EXPECT_EQ(r.exitCode, 3) << r.output;
   r = run(kStill + "--shard 0/3 -o " + path("p.exr"));
   EXPECT_EQ(r.exitCode, 0) << r.output;
+}
+
+// A turntable as a camera path: a frame between two keys is the camera halfway, a frame past the
+// last key holds it, and a broken file is refused at its line.
+TEST_F(Cli, CameraPathsInterpolateTheirKeysAndErrorsNameTheLine) {
+  std::ofstream(path("turn.txt")) << "# a quarter turn, then a hold\n0 0,3,12,0,2,0,45\n\n1 12,3,0,0,2,0,45  # side\n";
+  const std::string base = "render atrium --size 32x18 --aov depth ";
+  Result r = run(base + "--camera-path " + path("turn.txt") + " --frames 2:6:2 --fps 4 --shard 0/1 -o " + path("p_%d.pfm"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  r = run(base + "--time 0.5 --camera 6,3,6,0,2,0,45 -o " + path("halfway.pfm"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  r = run(base + "--time 1.5 --camera 12,3,0,0,2,0,45 -o " + path("held.pfm"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(readAll(path("p_2.pfm")), readAll(path("halfway.pfm")));
+  EXPECT_EQ(readAll(path("p_6.pfm")), readAll(path("held.pfm")));
+  EXPECT_NE(readAll(path("p_2.pfm")), readAll(path("p_4.pfm")));
+  std::ofstream(path("bad.txt")) << "0 0,3,12,0,2,0,45\n0.5 0,3,12,0,3,12,45\n";
+  r = run(base + "--camera-path " + path("bad.txt") + " -o " + path("x.pfm"));
+  EXPECT_EQ(r.exitCode, 1) << r.output;
+  EXPECT_NE(r.output.find("bad.txt:2: the camera eye and target coincide"), std::string::npos) << r.output;
+  std::ofstream(path("late.txt")) << "1 0,3,12,0,2,0,45\n0.5 0,3,11,0,2,0,45\n";
+  r = run(base + "--camera-path " + path("late.txt") + " -o " + path("x.pfm"));
+  EXPECT_NE(r.output.find("late.txt:2: the times must increase"), std::string::npos) << r.output;
+  r = run(base + "--camera-path " + path("turn.txt") + " --camera 0,1,2,0,0,0,40 -o " + path("x.pfm"));
+  EXPECT_EQ(r.exitCode, 2) << r.output;
 }
 
 }  // namespace
