@@ -7,8 +7,8 @@
 #
 #   tests/cluster/slurm_test.sh RTWAVE_BINARY
 #
-# Exit 77 (CTest: skipped, with the reason printed) where it cannot run: not root, since slurmd must
-# start jobs as their users.
+# Exit 77 (CTest: skipped, with the reason printed) where it cannot run: not root (slurmd must start
+# jobs as their users), or no cgroup filesystem.
 set -uo pipefail
 rtwave=$(realpath "${1:?the rtwave binary}")
 root="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -16,6 +16,10 @@ skip() { echo "SKIPPED: $*"; exit 77; }
 fail() { echo "FAILED: $*"; [[ -n "${work:-}" ]] && tail -n 30 "$work"/*.log 2>/dev/null; exit 1; }
 
 [[ $(id -u) == 0 ]] || skip "slurmd runs jobs as their users, which needs root (run the cluster test as root, as CI does)"
+# Debian's slurmd (22.05) initialises its cgroup plugin whatever slurm.conf asks, and stops without a
+# cgroup filesystem (a chroot without /sys, say).
+grep -qs " /sys/fs/cgroup" /proc/mounts ||
+  skip "slurmd needs a cgroup filesystem at /sys/fs/cgroup, and none is mounted here (a chroot without /sys?)"
 for tool in munged slurmctld slurmd sbatch squeue scontrol sinfo; do
   command -v "$tool" >/dev/null || fail "$tool is missing: ./setup.sh installs Debian's munge, slurmctld, slurmd and slurm-client"
 done
