@@ -70,6 +70,7 @@ set(RTWAVE_WGSL_FILES
   src/accel/blas_refit.wgsl
   src/trace/deform.wgsl
   src/trace/denoise.wgsl
+  src/trace/denoise_tiles.wgsl
   src/trace/rt_scene.wgsl
   src/trace/rt_materials.wgsl
   src/trace/rt_microfacet.wgsl

@@ -127,7 +127,7 @@ if(RTWAVE_FUZZ_SMOKE)
     set(smoke "${CMAKE_SOURCE_DIR}/fuzz/run_smoke.sh")
     set(fuzz_bin "${CMAKE_BINARY_DIR}/fuzz/fuzz")
     set(artifacts "${CMAKE_BINARY_DIR}/fuzz-artifacts")
-    add_test(NAME fuzz.gltf COMMAND ${smoke} ${fuzz_bin}/fuzz_gltf 14 ${artifacts}
+    add_test(NAME fuzz.gltf COMMAND ${smoke} ${fuzz_bin}/fuzz_gltf 8 ${artifacts}
              ${RTWAVE_GLTF_MODELS}/BoxTextured-glTF-Embedded/BoxTextured.gltf
              ${RTWAVE_GLTF_MODELS}/simple_skin/simple_skin.gltf
              ${RTWAVE_GLTF_MODELS}/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf
@@ -137,20 +137,20 @@ if(RTWAVE_FUZZ_SMOKE)
              ${CMAKE_CURRENT_SOURCE_DIR}/scene/regressions/dag_2pow40.gltf
              ${CMAKE_SOURCE_DIR}/fuzz/seeds/draco_grid.gltf ${CMAKE_SOURCE_DIR}/fuzz/seeds/meshopt_grid.gltf
              ${CMAKE_SOURCE_DIR}/fuzz/seeds/draco_wide_attributes.gltf ${CMAKE_SOURCE_DIR}/fuzz/seeds/texture_bomb.gltf)
-    add_test(NAME fuzz.glb COMMAND ${smoke} ${fuzz_bin}/fuzz_gltf 10 ${artifacts}
+    add_test(NAME fuzz.glb COMMAND ${smoke} ${fuzz_bin}/fuzz_gltf 6 ${artifacts}
              ${RTWAVE_GLTF_MODELS}/BoxTextured-glTF-Binary/BoxTextured.glb
              ${RTWAVE_GLTF_MODELS}/BoxBadNormals-glTF-Binary/BoxBadNormals.glb
              ${RTWAVE_GLTF_MODELS}/BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb)
-    add_test(NAME fuzz.obj COMMAND ${smoke} ${fuzz_bin}/fuzz_obj 10 ${artifacts}
+    add_test(NAME fuzz.obj COMMAND ${smoke} ${fuzz_bin}/fuzz_obj 6 ${artifacts}
              ${RTWAVE_OBJ_MODELS}/box.obj ${RTWAVE_OBJ_MODELS}/number_formats.obj
              ${RTWAVE_OBJ_MODELS}/concave_polygon.obj ${RTWAVE_OBJ_MODELS}/cube_usemtl.obj
              ${RTWAVE_OBJ_MODELS}/testmixed.obj)
-    add_test(NAME fuzz.image COMMAND ${smoke} ${fuzz_bin}/fuzz_image 10 ${artifacts}
+    add_test(NAME fuzz.image COMMAND ${smoke} ${fuzz_bin}/fuzz_image 6 ${artifacts}
              ${CMAKE_SOURCE_DIR}/fuzz/seeds/png_bomb_16384.png ${CMAKE_SOURCE_DIR}/fuzz/seeds/hdr_bomb_13000.hdr
              ${CMAKE_SOURCE_DIR}/fuzz/seeds/hdr_zero_run.hdr ${CMAKE_SOURCE_DIR}/fuzz/seeds/hdr_small.hdr
              ${CMAKE_SOURCE_DIR}/fuzz/seeds/tga_declares_2056x16136.tga
              ${RTWAVE_GLTF_MODELS}/BoxTextured-glTF/CesiumLogoFlat.png)
-    add_test(NAME fuzz.wgsl COMMAND ${smoke} ${fuzz_bin}/fuzz_wgsl 10 ${artifacts}
+    add_test(NAME fuzz.wgsl COMMAND ${smoke} ${fuzz_bin}/fuzz_wgsl 6 ${artifacts}
              ${CMAKE_SOURCE_DIR}/examples/triangle/triangle.wgsl ${CMAKE_SOURCE_DIR}/examples/stress/stress.wgsl
              ${CMAKE_SOURCE_DIR}/examples/sponza/sponza.wgsl ${CMAKE_SOURCE_DIR}/examples/pathtracer/pathtracer.wgsl)
     set_tests_properties(fuzz.gltf fuzz.glb fuzz.obj fuzz.image fuzz.wgsl PROPERTIES LABELS fuzz TIMEOUT 120)

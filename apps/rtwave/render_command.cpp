@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "commands.h"
+#include "aov_renderer.h"
 #include "frame_setup.h"
 #include "shard.h"
 #include "programs/builtin_programs.h"
@@ -66,41 +67,6 @@ std::vector<uint8_t> aovToPng(Aov kind, const std::vector<float>& rgba) {
   }
   return toRgba8(shown);
 }
-
-// The AOV program (src/programs/aov.wgsl) run on a frame setup's scene: one renderer and one output
-// buffer for every kind asked for. The output is bound per tile: a tile's 16 bytes per pixel fit a
-// binding, since its rays (128) do.
-class AovRenderer {
- public:
-  AovRenderer(FrameSetup& s, const WavefrontProgram& program, StatusLine& status)
-      : s_(s), renderer_(s.device, program, *s.gpuScene, s.target(1)) {
-    const uint64_t bytes = uint64_t(s.width) * s.height * 16;
-    if (bytes > s.device.limits().maxBufferSize)
-      throw Error("an AOV at " + std::to_string(s.width) + "x" + std::to_string(s.height) + " needs a buffer of " +
-                  std::to_string(bytes) + " bytes, over the device's maxBufferSize " + std::to_string(s.device.limits().maxBufferSize));
-    params_ = gpu::Buffer::create(s.device, 16, WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst, "aov kind");
-    out_ = gpu::Buffer::create(s.device, bytes, WGPUBufferUsage_Storage | WGPUBufferUsage_CopySrc | WGPUBufferUsage_CopyDst, "aov");
-    renderer_.setUserBuffer(0, params_.get());
-    renderer_.setUserBufferPerPixel(1, out_.get(), 16);
-    showStageProgress(renderer_, status);
-  }
-
-  // RGBA floats per pixel of `kind` at the scene's current pose.
-  std::vector<float> render(Aov kind) {
-    const uint32_t k[4] = {uint32_t(kind), 0, 0, 0};
-    gpu::uploadArray<uint32_t>(s_.device, params_, k);
-    gpu::fillWords(s_.device, out_, 0x7FC00000u);  // NaN: a pixel no stage wrote stays visible
-    renderer_.resetAccumulation();
-    renderer_.renderFrame(s_.camera);
-    renderer_.waitFrame();
-    return gpu::readArray<float>(s_.device, out_, size_t(s_.width) * s_.height * 4);
-  }
-
- private:
-  FrameSetup& s_;
-  Renderer renderer_;
-  gpu::Buffer params_, out_;
-};
 
 // The frames this task renders: (frame time, output file) each; one without --frames. A shard of a
 // sequence takes its turn of the frames; a shard of a still, an output named by its part's index
@@ -180,7 +146,7 @@ int runRender(const RenderOptions& o) {
     const Aov kind = *parseAov(o.aov);
     const std::string source(aovProgramSource());
     FrameSetup s = prepareFrame(o.frame, status, &source);
-    AovRenderer aovs(s, *s.program, status);
+    AovRenderer aovs(s, *s.program, &status);
     for (size_t f = 0; f < frames.size(); ++f) {
       const auto start = f == 0 ? t0 : std::chrono::steady_clock::now();
       s.setTime(frames[f].first);  // first: the job's camera is the one at the frame's time
@@ -214,9 +180,8 @@ int runRender(const RenderOptions& o) {
   std::unique_ptr<Denoiser> denoiser;
   if (o.denoise) {
     status.set("compiling shaders for the denoiser's AOVs");
-    ProgramDesc desc{std::string(aovProgramSource()), "aov.wgsl"};
-    aovProgram = std::make_unique<WavefrontProgram>(s.device, desc);
-    aovs = std::make_unique<AovRenderer>(s, *aovProgram, status);
+    aovProgram = compileAovProgram(s);
+    aovs = std::make_unique<AovRenderer>(s, *aovProgram, &status);
     denoiser = std::make_unique<Denoiser>(s.device, s.width, s.height);
   }
   const SampleRange samples = stillPart ? sampleRange(o.spp, shard) : SampleRange{0, o.spp};

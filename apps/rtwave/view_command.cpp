@@ -12,8 +12,10 @@
 #include <optional>
 #include <sstream>
 
+#include "aov_renderer.h"
 #include "commands.h"
 #include "frame_setup.h"
+#include "gpu/commands.h"
 #include "trace/frame_timing.h"
 #include "window_surface.h"
 
@@ -27,6 +29,7 @@ struct ViewOptions {
   uint32_t frames = 0;  // 0: until the window closes
   std::string screenshot;
   bool animate = false;
+  bool denoise = false;  // --denoise (SPEC §10)
   std::vector<std::string> given;  // the options on the command line
 };
 
@@ -70,7 +73,35 @@ int runView(const ViewOptions& o) {
   if (s.program->hasResolve())
     warnIgnored(o.given, {"--tonemap", "--exposure"}, s.program->file() + " declares its own resolve, which makes the display values");
   Renderer renderer(s.device, *s.program, *s.gpuScene, s.target());
+  // --denoise: the AOV program renders the guides when the view changes; every frame is denoised on
+  // the GPU before it is shown.
+  std::unique_ptr<WavefrontProgram> aovProgram;
+  std::unique_ptr<AovRenderer> aovs;
+  std::unique_ptr<Denoiser> denoiser;
+  if (o.denoise) {
+    if (s.program->hasResolve())
+      throw Error("--denoise filters linear radiance, and " + s.program->file() + " declares its own resolve stage, which outputs "
+                  "display values: drop --denoise or the program's resolve");
+    status->set("compiling shaders for the denoiser's AOVs");
+    aovProgram = compileAovProgram(s);
+    aovs = std::make_unique<AovRenderer>(s, *aovProgram, &*status);
+    denoiser = std::make_unique<Denoiser>(s.device, s.width, s.height);
+  }
+  bool guidesStale = true;
+  const auto denoiseFrame = [&](const Camera& camera) {
+    if (!denoiser) return;
+    if (guidesStale) {
+      s.camera = camera;
+      aovs->renderInto(Aov::Albedo, denoiser->albedo());
+      aovs->renderInto(Aov::Normal, denoiser->normalDistance());
+      guidesStale = false;
+    }
+    gpu::CommandEncoder encoder(s.device, "denoise");
+    denoiser->record(encoder.get(), renderer.frameTiles());
+    s.device.submit(encoder.finish());
+  };
   renderFirstFrame(renderer, s.camera, *status, "first frame");
+  denoiseFrame(s.camera);
   status.reset();  // from here the HUD reports, once a second
   WindowSurface window(s.device, s.width, s.height, "rtwave " + o.frame.scene);
   FlyCamera fly(s.camera);
@@ -128,10 +159,14 @@ int runView(const ViewOptions& o) {
       s.gpuScene->setInstances(animated(s.scene, std::chrono::duration<float>(now - start).count()));
       moved = true;
     }
-    if (moved) renderer.resetAccumulation();  // a still view converges; a moving one starts over
+    if (moved) {
+      renderer.resetAccumulation();  // a still view converges; a moving one starts over
+      guidesStale = true;
+    }
     renderer.renderFrame(fly.camera());
     // The GPU watchdog: a frame that never finishes is reported here, before presenting could block on it.
     renderer.waitFrame();
+    denoiseFrame(fly.camera());
     window.present(renderer, s.program->hasResolve() ? std::nullopt : std::optional<DisplayTransform>(o.display));
     if (auto t = renderer.timer().poll(); t && std::chrono::duration<double>(now - lastHud).count() >= 1.0) {
       lastHud = now;
@@ -165,6 +200,9 @@ Command addViewCommand(CLI::App& app) {
                   "save the last frame: .png or .jpg (as shown), .pfm or .exr (linear radiance)")
       ->option_text("FILE")
       ->check(checkWith(imageKind));
+  cmd->add_flag("--denoise", o->denoise,
+                "show every frame denoised (render --denoise's filter, on the GPU; the guides are rendered again when the "
+                "view moves)");
   cmd->add_flag("--animate", o->animate, "turn every instance each frame (the TLAS is rebuilt on the GPU every frame anyway)");
   return {cmd, [o, cmd] {
             o->given = givenOptions(*cmd);

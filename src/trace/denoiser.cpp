@@ -23,6 +23,10 @@ static_assert(sizeof(DenoiseParams) == 32);
 
 constexpr uint32_t kTile = 8;  // @workgroup_size(8, 8)
 
+struct TileParams {  // denoise_tiles.wgsl
+  uint32_t first, pixels, groupsX, pad;
+};
+
 }  // namespace
 
 Denoiser::Denoiser(const gpu::Device& device, uint32_t width, uint32_t height, DenoiseSettings settings)
@@ -63,6 +67,80 @@ Denoiser::Denoiser(const gpu::Device& device, uint32_t width, uint32_t height, D
   atrous_ = createComputePipeline(device, module_.get(), "denoiseAtrous", layouts, "DENOISE a-trous");
   remodulate_ = createComputePipeline(device, module_.get(), "denoiseRemodulate", layouts, "DENOISE remodulate");
   stride_ = stride;
+  // Two bind groups: one reads pong and writes ping, the other the reverse.
+  const auto group = [&](const Buffer& from, const Buffer& to) {
+    const BufferBinding bindings[] = {{0, params_.get(), 0, sizeof(DenoiseParams)}, {1, color_.get()}, {2, albedo_.get()},
+                                      {3, normal_.get()}, {4, from.get()}, {5, to.get()}};
+    return createBindGroup(device, layout_.get(), bindings, "denoiser");
+  };
+  toPing_ = group(pong_, ping_);
+  toPong_ = group(ping_, pong_);
+  const BufferSlot tileSlots[] = {{0, WGPUBufferBindingType_Uniform, true, sizeof(TileParams)},
+                                  {1, WGPUBufferBindingType_Storage},
+                                  {2, WGPUBufferBindingType_Storage}};
+  tileLayout_ = createBindGroupLayout(device, tileSlots, "denoiser tiles");
+  tileModule_ = createShaderModule(device, wgsl::denoise_tiles, "denoise_tiles.wgsl");
+  const WGPUBindGroupLayout tileLayouts[] = {tileLayout_.get()};
+  gather_ = createComputePipeline(device, tileModule_.get(), "denoiseGather", tileLayouts, "DENOISE gather");
+  scatter_ = createComputePipeline(device, tileModule_.get(), "denoiseScatter", tileLayouts, "DENOISE scatter");
+}
+
+const gpu::Buffer& Denoiser::recordPasses(WGPUCommandEncoder encoder) {
+  using namespace gpu;
+  ComputePass pass(encoder, "DENOISE");
+  const uint32_t gx = groupsFor(width_, kTile), gy = groupsFor(height_, kTile);
+  pass.pipeline(demodulate_.get()).bindGroup(0, toPing_.get(), {0u}).dispatch(gx, gy);
+  bool inPing = true;
+  for (uint32_t i = 0; i < settings_.iterations; ++i, inPing = !inPing)
+    pass.pipeline(atrous_.get()).bindGroup(0, inPing ? toPong_.get() : toPing_.get(), {(i + 1) * stride_}).dispatch(gx, gy);
+  pass.pipeline(remodulate_.get())
+      .bindGroup(0, inPing ? toPong_.get() : toPing_.get(), {(settings_.iterations + 1) * stride_})
+      .dispatch(gx, gy);
+  return inPing ? pong_ : ping_;
+}
+
+void Denoiser::record(WGPUCommandEncoder encoder, const std::vector<Renderer::FrameTile>& tiles) {
+  using namespace gpu;
+  std::vector<WGPUBuffer> frames;
+  for (const Renderer::FrameTile& t : tiles) frames.push_back(t.frame);
+  if (frames != tileFrames_) {
+    // The result lands in ping or pong (the pass count decides which): scatter reads that one.
+    const Buffer& result = settings_.iterations % 2 == 0 ? pong_ : ping_;
+    tileFrames_ = frames;
+    gatherGroups_.clear();
+    scatterGroups_.clear();
+    tileGroups_.clear();
+    const uint32_t stride = std::max<uint32_t>(sizeof(TileParams), device_->limits().minUniformBufferOffsetAlignment);
+    std::vector<uint8_t> ring(size_t(stride) * tiles.size(), 0);
+    for (size_t t = 0; t < tiles.size(); ++t) {
+      const uint32_t groups = std::max(1u, groupsFor(tiles[t].pixels, 64));
+      const uint32_t x = std::min(groups, device_->limits().maxComputeWorkgroupsPerDimension);
+      const TileParams p{tiles[t].first, tiles[t].pixels, x, 0};
+      std::memcpy(&ring[t * stride], &p, sizeof p);
+      tileGroups_.push_back({x, groupsFor(groups, x)});
+    }
+    tileParams_ = Buffer::create(*device_, std::max<size_t>(ring.size(), 16), WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst,
+                                 "denoiser tile params");
+    upload(*device_, tileParams_, std::as_bytes(std::span(ring)));
+    tileStride_ = stride;
+    for (const Renderer::FrameTile& t : tiles) {
+      const BufferBinding in[] = {{0, tileParams_.get(), 0, sizeof(TileParams)}, {1, t.frame}, {2, color_.get()}};
+      gatherGroups_.push_back(createBindGroup(*device_, tileLayout_.get(), in, "denoiser gather"));
+      const BufferBinding out[] = {{0, tileParams_.get(), 0, sizeof(TileParams)}, {1, t.frame}, {2, result.get()}};
+      scatterGroups_.push_back(createBindGroup(*device_, tileLayout_.get(), out, "denoiser scatter"));
+    }
+  }
+  {
+    ComputePass pass(encoder, "DENOISE gather");
+    pass.pipeline(gather_.get());
+    for (size_t t = 0; t < tiles.size(); ++t)
+      pass.bindGroup(0, gatherGroups_[t].get(), {uint32_t(t) * tileStride_}).dispatch(tileGroups_[t][0], tileGroups_[t][1]);
+  }
+  recordPasses(encoder);
+  ComputePass pass(encoder, "DENOISE scatter");
+  pass.pipeline(scatter_.get());
+  for (size_t t = 0; t < tiles.size(); ++t)
+    pass.bindGroup(0, scatterGroups_[t].get(), {uint32_t(t) * tileStride_}).dispatch(tileGroups_[t][0], tileGroups_[t][1]);
 }
 
 std::vector<float> Denoiser::denoise(const std::vector<float>& color, const std::vector<float>& albedo,
@@ -74,28 +152,10 @@ std::vector<float> Denoiser::denoise(const std::vector<float>& color, const std:
   uploadArray<float>(*device_, color_, color);
   uploadArray<float>(*device_, albedo_, albedo);
   uploadArray<float>(*device_, normal_, normalDistance);
-  // Two bind groups: one reads pong and writes ping, the other the reverse.
-  const auto group = [&](const Buffer& from, const Buffer& to) {
-    const BufferBinding bindings[] = {{0, params_.get(), 0, sizeof(DenoiseParams)}, {1, color_.get()}, {2, albedo_.get()},
-                                      {3, normal_.get()}, {4, from.get()}, {5, to.get()}};
-    return createBindGroup(*device_, layout_.get(), bindings, "denoiser");
-  };
-  const BindGroupHandle toPing = group(pong_, ping_), toPong = group(ping_, pong_);
   CommandEncoder encoder(*device_, "denoise");
-  {
-    ComputePass pass(encoder.get(), "DENOISE");
-    const uint32_t gx = groupsFor(width_, kTile), gy = groupsFor(height_, kTile);
-    pass.pipeline(demodulate_.get()).bindGroup(0, toPing.get(), {0u}).dispatch(gx, gy);
-    bool inPing = true;
-    for (uint32_t i = 0; i < settings_.iterations; ++i, inPing = !inPing)
-      pass.pipeline(atrous_.get()).bindGroup(0, inPing ? toPong.get() : toPing.get(), {(i + 1) * stride_}).dispatch(gx, gy);
-    pass.pipeline(remodulate_.get())
-        .bindGroup(0, inPing ? toPong.get() : toPing.get(), {(settings_.iterations + 1) * stride_})
-        .dispatch(gx, gy);
-    resultInPing_ = !inPing;
-  }
+  const Buffer& result = recordPasses(encoder.get());
   device_->submit(encoder.finish());
-  return readArray<float>(*device_, resultInPing_ ? ping_ : pong_, floats);
+  return readArray<float>(*device_, result, floats);
 }
 
 }  // namespace rtwave

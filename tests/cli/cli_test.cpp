@@ -145,6 +145,38 @@ TEST_F(Cli, ViewUnderXvfbSavesANonBlankScreenshot) {
   EXPECT_GT(differing, size_t(w * h / 20)) << "the screenshot is (nearly) one colour";
 }
 
+// view --denoise shows what render --denoise writes for the same samples (4: the first frame and
+// three more of a still view), within the few ulps the fly camera's rays differ by, and smoother
+// than the view without it.
+TEST_F(Cli, ViewDenoisesWhatItShowsAsRenderDoes) {
+  if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run (Debian package xvfb) is not installed";
+  const std::string scene = " materials --size 64x36 ";
+  for (const char* denoise : {"", " --denoise"}) {
+    const std::string name = std::string(denoise).empty() ? "raw.pfm" : "view.pfm";
+    const std::string command = "xvfb-run -a " + std::string(RTWAVE_CLI) + " view" + scene + "--frames 3" + denoise + " --screenshot " +
+                                path(name) + " > " + path("view.log") + " 2>&1";
+    ASSERT_EQ(std::system(command.c_str()), 0) << readAll(path("view.log"));
+  }
+  Result r = run("render" + scene + "--spp 4 --denoise -o " + path("render.pfm"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  int w = 0, h = 0;
+  const std::vector<float> view = readPfm(path("view.pfm"), w, h), raw = readPfm(path("raw.pfm"), w, h),
+                           render = readPfm(path("render.pfm"), w, h);
+  ASSERT_EQ(view.size(), size_t(64 * 36 * 3));
+  double difference = 0, total = 0, roughView = 0, roughRaw = 0;
+  for (size_t i = 0; i < view.size(); ++i) {
+    ASSERT_TRUE(std::isfinite(view[i])) << i;
+    difference += std::abs(view[i] - render[i]);
+    total += std::abs(render[i]);
+    if (i >= 3 && i % (64 * 3) >= 3) {  // against the pixel to the left
+      roughView += std::abs(view[i] - view[i - 3]);
+      roughRaw += std::abs(raw[i] - raw[i - 3]);
+    }
+  }
+  EXPECT_LT(difference, 0.01 * total) << "view --denoise and render --denoise of the same samples";
+  EXPECT_LT(roughView * 1.5, roughRaw) << "denoised, neighbouring pixels differ less";
+}
+
 // A closesthit that loops for ever on the triangle's hits (never on a miss) when `condition` holds.
 std::string endlessProgram(const std::string& condition) {
   return R"(struct Payload { unused: u32 }

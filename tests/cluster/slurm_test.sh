@@ -118,8 +118,9 @@ wait_job() {
 
 cd "$work/out"
 export RTWAVE="$rtwave"
-scene=(atrium --size 32x20)
-seq_options=(--frames 0:5 --fps 3)
+# Khronos' AnimatedTriangle, path-traced: it moves, and it loads in no time.
+scene=("$root/tests/data/khronos/AnimatedTriangle.gltf" --size 32x20 --program pathtracer --env 0.6,0.7,0.8)
+seq_options=(--frames 0:5 --fps 6)
 still_options=(--spp 6 --tonemap agx --time 0.4)
 
 # A sequence of 6 frames over 4 tasks, and a still in 4 parts with its merge.

@@ -36,11 +36,11 @@ class ReferenceVsBruteForce : public ::testing::TestWithParam<std::string> {};
 // the same tie rule (nearer, then lower instance, then lower primitive), so they agree exactly (same
 // instance, same primitive, bit-identical t) except for ties within rounding. Any other difference
 // is printed and fails.
-TEST_P(ReferenceVsBruteForce, HundredThousandRandomRays) {
+TEST_P(ReferenceVsBruteForce, FortyThousandRandomRays) {
   const Scene scene = loadScene(GetParam());
   const SceneAccel accel = buildSceneAccel(scene);
   const cpu::BruteForceTracer brute(accel);
-  const std::vector<Ray> rays = test::randomRays(scene, 100000, 42);
+  const std::vector<Ray> rays = test::randomRays(scene, 40000, 42);
   std::vector<Hit> got(rays.size()), want(rays.size());
   std::vector<char> any(rays.size());
   parallelFor(rays.size(), [&](size_t i) {

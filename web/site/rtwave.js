@@ -103,7 +103,12 @@ export class Rtwave {
   }
 
   // Runs an entry point with arguments that may be strings or byte arrays (copied into wasm memory).
-  async invoke(name, ...args) {
+  async invoke(name, ...args) { return this.invokeThen((result) => result, name, ...args); }
+  // A C string result, read before the next queued call runs (they share one buffer: give() in rtwave_web.cpp).
+  async invokeString(name, ...args) { return this.invokeThen((p) => this.string(p), name, ...args); }
+
+  // Calls run one at a time, in order; `read` takes the result before the next call can overwrite it.
+  async invokeThen(read, name, ...args) {
     const run = async () => {
       const stack = this.exports.__stack_pointer.value;
       const temporaries = [];
@@ -119,7 +124,7 @@ export class Rtwave {
       });
       try {
         const result = await this.call[name](...raw);
-        return typeof result === 'number' ? result >>> 0 : result;  // pointers and counts, all unsigned
+        return read(typeof result === 'number' ? result >>> 0 : result);  // pointers and counts, all unsigned
       } catch (error) {
         // A C++ throw unwound the wasm frames without restoring the stack pointer.
         this.exports.__stack_pointer.value = stack;
@@ -135,13 +140,13 @@ export class Rtwave {
     return result;
   }
   string(p) { return this.gpu.cString(p); }
-  async json(name, ...args) { return JSON.parse(this.string(await this.invoke(name, ...args))); }
+  async json(name, ...args) { return JSON.parse(await this.invokeString(name, ...args)); }
 
-  async open() { return this.string(await this.invoke('rtw_open')); }
+  async open() { return await this.invokeString('rtw_open'); }
   async adapter() { return this.json('rtw_adapter_json'); }
   async loadBuiltin(name) { await this.invoke('rtw_load_builtin', name); }
   async loadGltf(bytes, name) { await this.invoke('rtw_load_gltf', bytes, bytes.byteLength, name); }
-  async defaultProgram(scene) { return this.string(await this.invoke('rtw_default_program', scene)); }
+  async defaultProgram(scene) { return await this.invokeString('rtw_default_program', scene); }
   async setProgram(name) { await this.invoke('rtw_set_program', name, 0, 0, 0); }
   async setProgramSource(source, file, maxDepth = 0) { await this.invoke('rtw_set_program', 0, source, file, maxDepth); }
   async setSize(width, height) { await this.invoke('rtw_set_size', width, height); this.width = width; this.height = height; }
@@ -166,17 +171,15 @@ export class Rtwave {
   async reset() { await this.invoke('rtw_reset'); }
   async stats() { return this.json('rtw_stats_json'); }
   async bench(warmup, frames) { return this.json('rtw_bench_json', warmup, frames); }
-  async hudLine() { return this.string(await this.invoke('rtw_hud_line')); }
-  async warnings() { return this.string(await this.invoke('rtw_take_warnings')).split('\n').filter((l) => l); }
+  async hudLine() { return await this.invokeString('rtw_hud_line'); }
+  async warnings() { return (await this.invokeString('rtw_take_warnings')).split('\n').filter((l) => l); }
   // The accumulated image, RGBA8, as the CLI's PNG would hold it.
   async pixels(width, height) {
-    const p = await this.invoke('rtw_pixels');
-    return new Uint8ClampedArray(this.exports.memory.buffer.slice(p, p + width * height * 4));
+    return this.invokeThen((p) => new Uint8ClampedArray(this.exports.memory.buffer.slice(p, p + width * height * 4)), 'rtw_pixels');
   }
   // The accumulated image, linear RGBA floats (the mean over samples), as the CLI's .pfm holds it.
   async image(width, height) {
-    const p = await this.invoke('rtw_image');
-    return new Float32Array(this.exports.memory.buffer.slice(p, p + width * height * 16));
+    return this.invokeThen((p) => new Float32Array(this.exports.memory.buffer.slice(p, p + width * height * 16)), 'rtw_image');
   }
   // Copies the last frame into a canvas's current texture (a GPUCanvasContext configured with
   // usage COPY_DST on this device).

@@ -4,12 +4,14 @@
 // demodulated by the albedo first, so textures stay sharp; where nothing was hit the image is kept.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
 #include "rtwave/gpu/buffer.h"
 #include "rtwave/gpu/device.h"
 #include "rtwave/gpu/handle.h"
+#include "rtwave/trace/wavefront.h"
 
 namespace rtwave {
 
@@ -32,16 +34,36 @@ class Denoiser {
   std::vector<float> denoise(const std::vector<float>& color, const std::vector<float>& albedo,
                              const std::vector<float>& normalDistance);
 
+  // The same without leaving the GPU (view): records the denoising of a renderer's resolved frame
+  // in place, its tiles' output words read and rewritten, guided by what albedo() and
+  // normalDistance() hold (copy the AOVs there first). The renderer's program must output linear
+  // radiance (no resolve stage of its own).
+  void record(WGPUCommandEncoder encoder, const std::vector<Renderer::FrameTile>& tiles);
+  [[nodiscard]] const gpu::Buffer& albedo() const noexcept { return albedo_; }
+  [[nodiscard]] const gpu::Buffer& normalDistance() const noexcept { return normal_; }
+
  private:
   const gpu::Device* device_;
   uint32_t width_, height_;
   DenoiseSettings settings_;
-  uint32_t stride_ = 256;  // of the params' ring, one entry per pass
-  bool resultInPing_ = false;
+  uint32_t stride_ = 256;      // of the params' ring, one entry per pass
+  uint32_t tileStride_ = 256;  // of the tile params' ring, one entry per tile
   gpu::Buffer params_, color_, albedo_, normal_, ping_, pong_;
   gpu::BindGroupLayoutHandle layout_;
   gpu::ShaderModuleHandle module_;
   gpu::ComputePipelineHandle demodulate_, atrous_, remodulate_;
+  // record's: gathering the tiles into color_ and scattering the result back, a bind group each way
+  // per tile, rebuilt when the tiles change.
+  gpu::BindGroupLayoutHandle tileLayout_;
+  gpu::ShaderModuleHandle tileModule_;
+  gpu::ComputePipelineHandle gather_, scatter_;
+  gpu::Buffer tileParams_;
+  std::vector<WGPUBuffer> tileFrames_;
+  std::vector<gpu::BindGroupHandle> gatherGroups_, scatterGroups_;
+  std::vector<std::array<uint32_t, 2>> tileGroups_;  // per tile: its dispatch
+  // Records the passes from color_, albedo_ and normal_ to the denoised image; returns its buffer.
+  const gpu::Buffer& recordPasses(WGPUCommandEncoder encoder);
+  gpu::BindGroupHandle toPing_, toPong_;
 };
 
 }  // namespace rtwave
