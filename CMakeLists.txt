@@ -104,7 +104,7 @@ find_package(glfw3 REQUIRED)
 add_executable(rtwave_cli apps/rtwave/main.cpp apps/rtwave/info_command.cpp apps/rtwave/render_command.cpp
                           apps/rtwave/bench_command.cpp apps/rtwave/view_command.cpp apps/rtwave/frame_setup.cpp
                           apps/rtwave/window_surface.cpp apps/rtwave/status_line.cpp
-                          apps/rtwave/shard.cpp apps/rtwave/merge_command.cpp apps/rtwave/aov_renderer.cpp)
+                          apps/rtwave/shard.cpp apps/rtwave/merge_command.cpp)
 set_target_properties(rtwave_cli PROPERTIES OUTPUT_NAME rtwave RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
 target_link_libraries(rtwave_cli PRIVATE rtwave rtwave_internal CLI11::CLI11 nlohmann_json::nlohmann_json glfw rtwave_warnings)
 target_compile_definitions(rtwave_cli PRIVATE RTWAVE_VERSION="${PROJECT_VERSION}")

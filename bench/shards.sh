@@ -21,7 +21,7 @@ run() { "$rtwave" "$@" > /dev/null 2>&1 || { s=$?; [[ $s == 3 ]] || { echo "fail
 parts=4
 still=(render atrium --size 320x180 --spp 32 --tonemap agx)
 sequence=(render atrium --size 160x90 --frames 0:15 --fps 8 --spp 4)
-run "${still[@]}" --spp 1 -o "$work/warm.png"  # the shader cache
+run render atrium --size 32x18 -o "$work/warm.png"  # the shader cache
 
 t0=$(now); run "${still[@]}" -o "$work/still.png"; t1=$(now)
 for ((k = 0; k < parts; ++k)); do run "${still[@]}" --shard "$k/$parts" -o "$work/part_$k.exr"; done

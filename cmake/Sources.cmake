@@ -59,6 +59,7 @@ set(RTWAVE_GPU_PORTABLE_SOURCES
   src/trace/wavefront.cpp
   src/trace/frame_timing.cpp
   src/trace/frame_present.cpp
+  src/programs/aov_renderer.cpp
   src/programs/builtin_programs.cpp
 )
 set(RTWAVE_GPU_NATIVE_SOURCES

@@ -10,9 +10,9 @@
 #include <optional>
 
 #include "commands.h"
-#include "aov_renderer.h"
 #include "frame_setup.h"
 #include "shard.h"
+#include "programs/aov_renderer.h"
 #include "programs/builtin_programs.h"
 
 namespace rtwave::cli {
@@ -146,14 +146,15 @@ int runRender(const RenderOptions& o) {
     const Aov kind = *parseAov(o.aov);
     const std::string source(aovProgramSource());
     FrameSetup s = prepareFrame(o.frame, status, &source);
-    AovRenderer aovs(s, *s.program, &status);
+    AovRenderer aovs(s.device, *s.program, *s.gpuScene, s.width, s.height, s.maxRayStateBytes);
+    showStageProgress(aovs.renderer(), status);
     for (size_t f = 0; f < frames.size(); ++f) {
       const auto start = f == 0 ? t0 : std::chrono::steady_clock::now();
       s.setTime(frames[f].first);  // first: the job's camera is the one at the frame's time
       const ImageTags tags = jobTags(o.frame, s, "aov " + o.aov, o.display, frames[f].first);
       if (finished(frames[f].second, s, tags)) continue;
       status.set(frameLabel(f) + "rendering the " + o.aov + " AOV");
-      const std::vector<float> values = aovs.render(kind);
+      const std::vector<float> values = aovs.render(kind, s.camera);
       writeImage(frames[f].second, s.width, s.height, values, kind == Aov::Normal || kind == Aov::Albedo ? 3 : 1,
                  [kind](const std::vector<float>& v) { return aovToPng(kind, v); }, tags);
       report(frames[f].second, "aov " + o.aov, start);
@@ -180,8 +181,9 @@ int runRender(const RenderOptions& o) {
   std::unique_ptr<Denoiser> denoiser;
   if (o.denoise) {
     status.set("compiling shaders for the denoiser's AOVs");
-    aovProgram = compileAovProgram(s);
-    aovs = std::make_unique<AovRenderer>(s, *aovProgram, &status);
+    aovProgram = compileAovProgram(s.device);
+    aovs = std::make_unique<AovRenderer>(s.device, *aovProgram, *s.gpuScene, s.width, s.height, s.maxRayStateBytes);
+    showStageProgress(aovs->renderer(), status);
     denoiser = std::make_unique<Denoiser>(s.device, s.width, s.height);
   }
   const SampleRange samples = stillPart ? sampleRange(o.spp, shard) : SampleRange{0, o.spp};
@@ -216,7 +218,7 @@ int runRender(const RenderOptions& o) {
     std::vector<float> image = s.program->hasResolve() ? renderer.readImage() : meanRadiance(renderer.readSums());
     if (denoiser) {
       status.set(frameLabel(f) + "denoising");
-      image = denoiser->denoise(image, aovs->render(Aov::Albedo), aovs->render(Aov::Normal));
+      image = denoiser->denoise(image, aovs->render(Aov::Albedo, s.camera), aovs->render(Aov::Normal, s.camera));
     }
     writeImage(path, s.width, s.height, image, 3, [&](const std::vector<float>& v) { return displayPixels(*s.program, v, o.display); },
                tags);

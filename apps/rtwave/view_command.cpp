@@ -12,10 +12,10 @@
 #include <optional>
 #include <sstream>
 
-#include "aov_renderer.h"
 #include "commands.h"
 #include "frame_setup.h"
 #include "gpu/commands.h"
+#include "programs/aov_renderer.h"
 #include "trace/frame_timing.h"
 #include "window_surface.h"
 
@@ -83,17 +83,17 @@ int runView(const ViewOptions& o) {
       throw Error("--denoise filters linear radiance, and " + s.program->file() + " declares its own resolve stage, which outputs "
                   "display values: drop --denoise or the program's resolve");
     status->set("compiling shaders for the denoiser's AOVs");
-    aovProgram = compileAovProgram(s);
-    aovs = std::make_unique<AovRenderer>(s, *aovProgram, &*status);
+    aovProgram = compileAovProgram(s.device);
+    aovs = std::make_unique<AovRenderer>(s.device, *aovProgram, *s.gpuScene, s.width, s.height, s.maxRayStateBytes);
+    showStageProgress(aovs->renderer(), *status);
     denoiser = std::make_unique<Denoiser>(s.device, s.width, s.height);
   }
   bool guidesStale = true;
   const auto denoiseFrame = [&](const Camera& camera) {
     if (!denoiser) return;
     if (guidesStale) {
-      s.camera = camera;
-      aovs->renderInto(Aov::Albedo, denoiser->albedo());
-      aovs->renderInto(Aov::Normal, denoiser->normalDistance());
+      aovs->renderInto(Aov::Albedo, camera, denoiser->albedo());
+      aovs->renderInto(Aov::Normal, camera, denoiser->normalDistance());
       guidesStale = false;
     }
     gpu::CommandEncoder encoder(s.device, "denoise");

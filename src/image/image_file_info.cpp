@@ -11,6 +11,7 @@
 #include <iterator>
 #include <sstream>
 
+#include "image/exr_threads.h"
 #include "image/png_chunks.h"
 #include "rtwave/error.h"
 #include "rtwave/image/image_io.h"
@@ -121,6 +122,7 @@ std::optional<ImageFileInfo> readImageFileInfo(const std::filesystem::path& file
   if (b[0] == 0xFF && b[1] == 0xD8) return jpegInfo(b);
   if (b[0] == 0x76 && b[1] == 0x2F && b[2] == 0x31 && b[3] == 0x01) {  // OpenEXR's magic number
     ImageFileInfo info;
+    useExrThreads();
     try {
       Imf::InputFile in(file.string().c_str());
       const Imath::Box2i window = in.header().dataWindow();
@@ -147,6 +149,7 @@ void writeSumsExr(const std::filesystem::path& file, const PixelSums& sums, cons
   const size_t pixels = size_t(sums.width) * sums.height;
   if (sums.words.size() != pixels * kSumWordsPerPixel) throw Error(file.string() + ": the sums do not match their size");
   const std::vector<float> mean = meanRadiance(sums);
+  useExrThreads();
   try {
     Imf::Header header(int(sums.width), int(sums.height));
     header.compression() = Imf::ZIP_COMPRESSION;
@@ -176,6 +179,7 @@ void writeSumsExr(const std::filesystem::path& file, const PixelSums& sums, cons
 
 PixelSums readSumsExr(const std::filesystem::path& file, ImageTags* tags) {
   PixelSums sums;
+  useExrThreads();
   try {
     Imf::InputFile in(file.string().c_str());
     const Imf::Header& header = in.header();

@@ -124,12 +124,15 @@ void writePfm(const std::filesystem::path& file, uint32_t width, uint32_t height
 #include <ImfOutputFile.h>
 #include <ImfStringAttribute.h>
 
+#include "image/exr_threads.h"
+
 namespace rtwave {
 
 void writeExr(const std::filesystem::path& file, uint32_t width, uint32_t height, const std::vector<float>& rgba,
               int channels, const ImageTags& tags) {
   if (rgba.size() != size_t(width) * height * 4) throw Error(file.string() + ": image data does not match its size");
   if (channels != 1 && channels != 3) throw Error(file.string() + ": rtwave writes OpenEXR files of 1 or 3 channels");
+  useExrThreads();
   try {
     Imf::Header header(static_cast<int>(width), static_cast<int>(height));
     header.compression() = Imf::ZIP_COMPRESSION;

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "gpu/commands.h"
+#include "programs/aov_renderer.h"
 #include "render/render_support.h"
 
 namespace rtwave {
@@ -15,19 +15,9 @@ std::vector<float> renderAov(const Scene& scene, Aov kind, uint32_t width, uint3
   gpu::Device device = test::makeTestDevice();
   const SceneAccel accel = buildSceneAccel(scene);
   GpuScene gpuScene(device, scene, accel);
-  const WavefrontProgram program(device, {std::string(aovProgramSource()), "aov.wgsl"});
-  Renderer renderer(device, program, gpuScene, {width, height, 1});
-  gpu::Buffer params = gpu::Buffer::create(device, 16, WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst, "aov kind");
-  const uint32_t k[4] = {uint32_t(kind), 0, 0, 0};
-  gpu::uploadArray<uint32_t>(device, params, k);
-  gpu::Buffer out = gpu::Buffer::create(device, uint64_t(width) * height * 16,
-                                        WGPUBufferUsage_Storage | WGPUBufferUsage_CopySrc | WGPUBufferUsage_CopyDst, "aov");
-  gpu::fillWords(device, out, 0x7FC00000u);
-  renderer.setUserBuffer(0, params.get());
-  renderer.setUserBufferPerPixel(1, out.get(), 16);
-  renderer.renderFrame(scene.camera);
-  renderer.waitFrame();
-  std::vector<float> v = gpu::readArray<float>(device, out, size_t(width) * height * 4);
+  const std::unique_ptr<WavefrontProgram> program = compileAovProgram(device);
+  AovRenderer aovs(device, *program, gpuScene, width, height);
+  std::vector<float> v = aovs.render(kind, scene.camera);
   device.throwIfError();
   return v;
 }

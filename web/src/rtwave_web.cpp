@@ -17,8 +17,10 @@
 #include "programs/builtin_programs.h"
 #include "rtwave/rtwave.h"
 #include "rtwave/trace/frame_present.h"
+#include "gpu/commands.h"
 #include "image/image_decode.h"
 #include "scene/render_options.h"
+#include "programs/aov_renderer.h"
 #include "trace/frame_timing.h"
 
 #define RTWAVE_EXPORT(name) extern "C" __attribute__((export_name(#name)))
@@ -45,6 +47,10 @@ struct Session {
   LightingOptions lighting;         // --env, --env-intensity, --sun, --sun-angle
   double time = 0;                  // --time: the pose of the scene's animations (SPEC §9)
   Sampler sampler = Sampler::Sobol; // --sampler
+  bool denoise = false;             // --denoise: frames denoised before they are presented or read
+  std::unique_ptr<WavefrontProgram> aovProgram;  // the denoiser's guides: compiled once a device
+  std::unique_ptr<AovRenderer> aovs;
+  std::unique_ptr<Denoiser> denoiser;
   double shutterOpen = 0, shutterClose = 0;  // --shutter, seconds from --time
   std::optional<EnvironmentMap> envMap;  // rtw_set_env_map's, when lighting.env names it
   Sun sceneSun;                     // the scene's own lights, which the options replace or scale
@@ -73,6 +79,8 @@ gpu::Device& device() {
 void dropRenderer() {
   session().renderer.reset();
   session().presenter.reset();
+  session().aovs.reset();
+  session().denoiser.reset();
 }
 
 // Uploads the scene with the lighting options applied to its own lights (as the CLI does).
@@ -127,6 +135,26 @@ Renderer& renderer() {
   if (!s.program) throw Error("no program is set (rtw_set_program)");
   if (!s.renderer) s.renderer = std::make_unique<Renderer>(device(), *s.program, *s.gpuScene, RenderTargetDesc{s.width, s.height, 2, 0, kDefaultRayStateBytes, s.sampler});
   return *s.renderer;
+}
+
+// --denoise: the frame `r` just recorded, denoised in place on the GPU, the guides rendered again at
+// each new accumulation (the view or the scene changed). Programs with their own resolve output
+// display values, which the denoiser leaves alone.
+void denoiseFrame(Renderer& r) {
+  Session& s = session();
+  if (!s.denoise || s.program->hasResolve()) return;
+  if (!s.aovProgram) s.aovProgram = compileAovProgram(device());
+  if (!s.aovs) {
+    s.aovs = std::make_unique<AovRenderer>(device(), *s.aovProgram, *s.gpuScene, s.width, s.height);
+    s.denoiser = std::make_unique<Denoiser>(device(), s.width, s.height);
+  }
+  if (r.samples() == 1) {
+    s.aovs->renderInto(Aov::Albedo, s.camera, s.denoiser->albedo());
+    s.aovs->renderInto(Aov::Normal, s.camera, s.denoiser->normalDistance());
+  }
+  gpu::CommandEncoder encoder(device(), "denoise");
+  s.denoiser->record(encoder.get(), r.frameTiles());
+  device().submit(encoder.finish());
 }
 
 nlohmann::json vec(Vec3 v) { return {v.x, v.y, v.z}; }
@@ -268,7 +296,7 @@ RTWAVE_EXPORT(rtw_set_display) void rtwSetDisplay(uint32_t tonemap, float exposu
 // --sun off|x,y,z[,r,g,b], --sun-angle (these re-light the scene), --exposure, --tonemap, --max-depth
 // (the program's rounds), --variant (a KHR_materials_variants name), --aperture, --focus-distance,
 // --time (seconds: the pose of the scene's animations), --animation (the one to play), --shutter
-// OPEN:CLOSE (motion blur, seconds from --time), --sampler sobol|independent. An empty value
+// OPEN:CLOSE (motion blur, seconds from --time), --sampler sobol|independent, --denoise 1|0. An empty value
 // restores the default.
 RTWAVE_EXPORT(rtw_set_option) void rtwSetOption(const char* nameText, const char* valueText) {
   Session& s = session();
@@ -331,13 +359,19 @@ RTWAVE_EXPORT(rtw_set_option) void rtwSetOption(const char* nameText, const char
     if (!sampler) throw Error("--sampler " + value + ": sobol or independent");
     s.sampler = *sampler;
     dropRenderer();
+  } else if (name == "--denoise") {
+    // A flag: "1" (or "on", "true") turns it on, "" (or "0", "off", "false") off.
+    if (value == "1" || value == "on" || value == "true") s.denoise = true;
+    else if (value.empty() || value == "0" || value == "off" || value == "false") s.denoise = false;
+    else throw Error("--denoise " + value + ": 1 (on) or 0 (off)");
+    dropRenderer();
   } else if (name == "--aperture") {
     s.camera.aperture = number(0);
   } else if (name == "--focus-distance") {
     s.camera.focusDistance = number(0);
   } else {
     throw Error(name + ": not an option rtw_set_option takes (--env, --env-intensity, --sun, --sun-angle, --exposure, --tonemap, "
-                "--max-depth, --variant, --aperture, --focus-distance, --time, --animation, --shutter, --sampler)");
+                "--max-depth, --variant, --aperture, --focus-distance, --time, --animation, --shutter, --sampler, --denoise)");
   }
   if (s.renderer) s.renderer->resetAccumulation();
 }
@@ -359,6 +393,7 @@ RTWAVE_EXPORT(rtw_render) uint32_t rtwRender(uint32_t frames) {
   for (uint32_t i = 0; i < frames; ++i) {
     r.renderFrame(session().camera);
     r.waitFrame();
+    denoiseFrame(r);
   }
   return r.samples();
 }
@@ -367,6 +402,7 @@ RTWAVE_EXPORT(rtw_render) uint32_t rtwRender(uint32_t frames) {
 RTWAVE_EXPORT(rtw_render_async) uint32_t rtwRenderAsync() {
   Renderer& r = renderer();
   r.renderFrame(session().camera);
+  denoiseFrame(r);
   return r.samples();
 }
 

@@ -275,6 +275,35 @@ for (const name of browsers) {
     report(!timed.error && timed.moved && timed.same && timed.blurred && /is not OPEN:CLOSE/.test(timed.refused ?? '') &&
            timed.duration === 1 && timed.animations === 1,
            `${name}: setTime poses the glTF animation (a time gives the same image again) and --shutter blurs it`, JSON.stringify(timed));
+    // SPEC §10 in the browser: --denoise smooths the path-traced image as natively (AOV guides, in place).
+    const denoised = await page.evaluate(async () => {
+      const rt = window.rtwave;
+      try {
+        await rt.loadBuiltin('materials');
+        await rt.setProgram('pathtracer');
+        await rt.setSize(48, 27);
+        const roughness = async () => {
+          await rt.reset();
+          await rt.render(2);
+          const v = await rt.image(48, 27);
+          let rough = 0, finite = true;
+          for (let i = 0; i < v.length; ++i) {
+            finite &&= Number.isFinite(v[i]);
+            if (i % 4 !== 3 && (i / 4) % 48 >= 1) rough += Math.abs(v[i] - v[i - 4]);
+          }
+          return { rough, finite };
+        };
+        const raw = await roughness();
+        await rt.setOption('--denoise', '1');
+        const smooth = await roughness();
+        let refused = 'accepted';
+        try { await rt.setOption('--denoise', 'maybe'); } catch (e) { refused = e.message; }
+        await rt.setOption('--denoise', '');
+        return { raw: raw.rough, denoised: smooth.rough, finite: raw.finite && smooth.finite, refused };
+      } catch (e) { return { error: e.message }; }
+    });
+    report(!denoised.error && denoised.finite && denoised.denoised * 1.5 < denoised.raw && /--denoise maybe/.test(denoised.refused ?? ''),
+           `${name}: --denoise smooths the path-traced image`, JSON.stringify(denoised));
     const options = await page.evaluate(async ({ scene, size, spp, options }) => {
       const rt = window.rtwave;
       try {

@@ -1,0 +1,42 @@
+// The AOV program (aov.wgsl) run on a scene, for `render --aov` and the denoiser's guides (render,
+// view and the browser's --denoise).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "programs/builtin_programs.h"
+#include "rtwave/camera.h"
+#include "rtwave/gpu/buffer.h"
+#include "rtwave/trace/wavefront.h"
+
+namespace rtwave {
+
+// One renderer and one output buffer for every kind asked for. The output is bound per tile: a
+// tile's 16 bytes per pixel fit a binding, since its rays (128) do.
+class AovRenderer {
+ public:
+  // `program`: the AOV program (compileAovProgram), outliving this. Throws rtwave::Error when the
+  // image's AOV buffer is over the device's maxBufferSize.
+  AovRenderer(const gpu::Device& device, const WavefrontProgram& program, GpuScene& scene, uint32_t width, uint32_t height,
+              uint64_t maxRayStateBytes = kDefaultRayStateBytes);
+
+  // RGBA floats per pixel of `kind` at the scene's current pose, seen by `camera`.
+  std::vector<float> render(Aov kind, const Camera& camera);
+  // The same into `target` (16 bytes a pixel), without leaving the GPU.
+  void renderInto(Aov kind, const Camera& camera, const gpu::Buffer& target);
+  // For progress reports (the first frame compiles the pipelines).
+  [[nodiscard]] Renderer& renderer() noexcept { return renderer_; }
+
+ private:
+  void renderFrame(Aov kind, const Camera& camera);
+  const gpu::Device& device_;
+  uint32_t width_, height_;
+  Renderer renderer_;
+  gpu::Buffer params_, out_;
+};
+
+// The AOV program, compiled for `device`.
+[[nodiscard]] std::unique_ptr<WavefrontProgram> compileAovProgram(const gpu::Device& device);
+
+}  // namespace rtwave
