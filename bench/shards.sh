@@ -19,8 +19,10 @@ ratio() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.3f", b / a }'; }
 run() { "$rtwave" "$@" > /dev/null 2>&1 || { s=$?; [[ $s == 3 ]] || { echo "failed ($s): rtwave $*" >&2; exit 1; }; }; }
 
 parts=4
-still=(render atrium --size 320x180 --spp 32 --tonemap agx)
-sequence=(render atrium --size 160x90 --frames 0:15 --fps 8 --spp 4)
+# Jobs of about a minute on one machine: a part's fixed start (device, scene, BVHs, pipelines) is
+# what sharding adds, so shorter jobs show larger ratios.
+still=(render atrium --size 640x360 --spp 32 --tonemap agx)
+sequence=(render atrium --size 320x180 --frames 0:15 --fps 8 --spp 4)
 run render atrium --size 32x18 -o "$work/warm.png"  # the shader cache
 
 t0=$(now); run "${still[@]}" -o "$work/still.png"; t1=$(now)
