@@ -146,12 +146,13 @@ int runRender(const RenderOptions& o) {
     const Aov kind = *parseAov(o.aov);
     const std::string source(aovProgramSource());
     FrameSetup s = prepareFrame(o.frame, status, &source);
+    const std::string scene = sceneIdentity(o.frame.scene, s.scene);
     AovRenderer aovs(s.device, *s.program, *s.gpuScene, s.width, s.height, s.maxRayStateBytes);
     showStageProgress(aovs.renderer(), status);
     for (size_t f = 0; f < frames.size(); ++f) {
       const auto start = f == 0 ? t0 : std::chrono::steady_clock::now();
       s.setTime(frames[f].first);  // first: the job's camera is the one at the frame's time
-      const ImageTags tags = jobTags(o.frame, s, "aov " + o.aov, o.display, frames[f].first);
+      const ImageTags tags = jobTags(o.frame, s, scene, "aov " + o.aov, o.display, frames[f].first);
       if (finished(frames[f].second, s, tags)) continue;
       status.set(frameLabel(f) + "rendering the " + o.aov + " AOV");
       const std::vector<float> values = aovs.render(kind, s.camera);
@@ -187,13 +188,15 @@ int runRender(const RenderOptions& o) {
     denoiser = std::make_unique<Denoiser>(s.device, s.width, s.height);
   }
   const SampleRange samples = stillPart ? sampleRange(o.spp, shard) : SampleRange{0, o.spp};
+  const std::string scene = sceneIdentity(o.frame.scene, s.scene);
   Renderer renderer(s.device, *s.program, *s.gpuScene, s.target());
   showStageProgress(renderer, status);
   for (size_t f = 0; f < frames.size(); ++f) {
     const auto start = std::chrono::steady_clock::now();
     const std::string& path = frames[f].second;
     s.setTime(frames[f].first);  // first: the job's camera is the one at the frame's time
-    const ImageTags tags = jobTags(o.frame, s, std::to_string(o.spp) + (o.denoise ? ", denoised" : ""), o.display, frames[f].first);
+    const ImageTags tags =
+        jobTags(o.frame, s, scene, std::to_string(o.spp) + (o.denoise ? ", denoised" : ""), o.display, frames[f].first);
     if (finished(path, s, tags, stillPart ? std::optional(samples) : std::nullopt)) continue;
     renderer.resetAccumulation(samples.first);
     for (uint32_t i = 0; i < samples.count; ++i) {

@@ -45,9 +45,9 @@ struct Hasher {
   }
 };
 
-// The scene's file (what the loader read first) and what was loaded from it and the files it names:
-// geometry, textures, instances, lights, the environment.
-std::string sceneField(const std::string& name, const Scene& scene) {
+}  // namespace
+
+std::string sceneIdentity(const std::string& name, const Scene& scene) {
   Hasher h;
   h.text(name);
   std::error_code ec;
@@ -85,8 +85,6 @@ std::string sceneField(const std::string& name, const Scene& scene) {
   h.bytes(&materials, sizeof materials);
   return std::filesystem::path(name).filename().string() + " " + h.hex();
 }
-
-}  // namespace
 
 ShardOption parseShard(const std::string& text) {
   const size_t slash = text.find('/');
@@ -161,8 +159,8 @@ std::vector<int64_t> framesOfShard(const std::vector<int64_t>& frames, const Sha
   return out;
 }
 
-ImageTags jobTags(const FrameOptions& o, const FrameSetup& s, const std::string& output, const DisplayTransform& display,
-                  double time) {
+ImageTags jobTags(const FrameOptions& o, const FrameSetup& s, const std::string& scene, const std::string& output,
+                  const DisplayTransform& display, double time) {
   Hasher program;
   program.text(s.programSource);
   std::string options = "time " + formatFloat(float(time)) + ", sampler " + o.sampler;
@@ -174,7 +172,7 @@ ImageTags jobTags(const FrameOptions& o, const FrameSetup& s, const std::string&
   if (!o.sun.empty()) options += ", sun " + o.sun;
   if (o.sunAngle >= 0) options += ", sun-angle " + formatFloat(o.sunAngle);
   ImageTags tags = {
-      {"rtwave.scene", sceneField(o.scene, s.scene)},
+      {"rtwave.scene", scene},
       {"rtwave.camera", cameraOption(s.camera) + ", aperture " + formatFloat(s.camera.aperture) + ", focus " +
                             formatFloat(s.camera.focusDistance)},
       {"rtwave.size", std::to_string(s.width) + "x" + std::to_string(s.height)},

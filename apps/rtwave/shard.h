@@ -52,9 +52,13 @@ std::vector<int64_t> framesOfShard(const std::vector<int64_t>& frames, const Sha
 // WGSL), "rtwave.options" (time, shutter, animation, variant, lighting), "rtwave.spp" (or the AOV) and
 // "rtwave.display" (tone curve and exposure), and "rtwave.job", a hash of them all. Outputs carry
 // them; merge compares them field by field.
-// `output` says what each pixel holds: "64" (samples per pixel) or "aov depth".
-ImageTags jobTags(const FrameOptions& options, const FrameSetup& setup, const std::string& output, const DisplayTransform& display,
-                  double time);
+// `scene` is sceneIdentity's (computed once: the CPU scene stays as loaded while frames are posed on
+// the GPU); `output` says what each pixel holds: "64" (samples per pixel) or "aov depth".
+ImageTags jobTags(const FrameOptions& options, const FrameSetup& setup, const std::string& scene, const std::string& output,
+                  const DisplayTransform& display, double time);
+// The scene's name and a hash of its file (what the loader read first) and of what was loaded from
+// it and the files it names: geometry, textures, instances, lights, the environment.
+std::string sceneIdentity(const std::string& name, const Scene& scene);
 // The field `key` of `tags`; empty when absent.
 std::string tagValue(const ImageTags& tags, const std::string& key);
 
