@@ -142,7 +142,7 @@ int runRender(const RenderOptions& o) {
     return kExitNothingToDo;
   };
   if (!o.aov.empty()) {
-    warnIgnored(o.given, {"--spp", "--program", "--tonemap", "--exposure"}, "--aov writes a first-hit quantity");
+    warnIgnored(o.given, {"--spp", "--program", "--tonemap", "--exposure", "--denoise"}, "--aov writes a first-hit quantity");
     const Aov kind = *parseAov(o.aov);
     const std::string source(aovProgramSource());
     FrameSetup s = prepareFrame(o.frame, status, &source);
