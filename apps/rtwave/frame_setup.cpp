@@ -341,6 +341,12 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
                   "independent (a hash of pixel, sample and dimension: white noise)")
       ->capture_default_str()
       ->check(CLI::IsMember({"sobol", "independent"}));
+  cmd->add_option("--firefly-clamp", o.fireflyClamp,
+                  "scale every contribution a program accumulates so that its largest channel is at most K: less noise from "
+                  "rare bright paths, for the energy they lose (biased; 0: off)")
+      ->option_text("K")
+      ->capture_default_str()
+      ->check(numberIn("--firefly-clamp"));
   cmd->add_option("--tlas", o.tlas, "how the GPU builds the TLAS every frame: ploc (clustering, the better tree) or lbvh "
                                     "(Morton sweep tree, for A/B comparisons)")
       ->capture_default_str()
@@ -449,6 +455,7 @@ FrameSetup prepareFrame(const FrameOptions& o, StatusLine& status, const std::st
   s.program = std::make_unique<WavefrontProgram>(s.device, desc);
   s.programSource = source;
   s.sampler = *parseSampler(o.sampler);
+  s.fireflyClamp = o.fireflyClamp;
   if (s.program->maxDepth() < s.program->minDepth()) {
     StatusLine::clear();
     std::cerr << "rtwave: warning: " << s.program->file() << ": --max-depth " << s.program->maxDepth() << " is below the "

@@ -31,6 +31,7 @@ struct FrameOptions {
   std::string adapter;
   std::string mode = "wavefront";  // or "megakernel" (ExecutionMode)
   std::string sampler = "sobol";   // or "independent" (Sampler): what rtSample1D/2D draw
+  float fireflyClamp = 0;          // RenderTargetDesc::fireflyClamp; 0: off
   std::string tlas = "ploc";       // or "lbvh" (TlasBuilder)
   uint32_t rayStateMb = uint32_t(kDefaultRayStateBytes / 1000000);  // RenderTargetDesc::maxRayStateBytes in MB; 0: unbounded
   // Lighting (SPEC §7). Empty: the scene's own.
@@ -78,6 +79,7 @@ struct FrameSetup {
   uint32_t width = 0, height = 0;
   uint64_t maxRayStateBytes = kDefaultRayStateBytes;
   Sampler sampler = Sampler::Sobol;
+  float fireflyClamp = 0;
   double shutterOpen = 0, shutterClose = 0;  // --shutter, from each frame's time
   bool cameraFollowsScene = true;             // no --camera: an animated file camera moves with setTime
   std::optional<CameraPath> cameraPath;       // --camera-path: the camera at each frame's time
@@ -89,7 +91,7 @@ struct FrameSetup {
 
   // The frame's render target: its size and ray-state bound, `raysPerPixel` slots per pixel.
   [[nodiscard]] RenderTargetDesc target(uint32_t raysPerPixel = 2) const {
-    return {width, height, raysPerPixel, 0, maxRayStateBytes, sampler};
+    return {width, height, raysPerPixel, 0, maxRayStateBytes, sampler, fireflyClamp};
   }
 };
 

@@ -170,6 +170,7 @@ ImageTags jobTags(const FrameOptions& o, const FrameSetup& s, const std::string&
   if (!o.env.empty()) options += ", env " + o.env;
   if (o.envIntensity != 1.0f) options += ", env-intensity " + formatFloat(o.envIntensity);
   if (!o.sun.empty()) options += ", sun " + o.sun;
+  if (o.fireflyClamp > 0) options += ", firefly-clamp " + formatFloat(o.fireflyClamp);
   if (o.sunAngle >= 0) options += ", sun-angle " + formatFloat(o.sunAngle);
   ImageTags tags = {
       {"rtwave.scene", scene},

@@ -23,7 +23,7 @@ inline constexpr NumberOption kNumberOptions[] = {
     {"--exposure", -64, 64, false},      {"--env-intensity", 0, 1e30, false}, {"--sun-angle", 0, 90, false},
     {"--aperture", 0, 1e6, false},       {"--focus-distance", 0, 1e9, false}, {"--max-depth", 1, 64, true},
     {"--spp", 1, 65536, true},           {"--gpu-timeout", 0, 1e6, false},    {"--ray-state-mb", 0, 1000000, true},
-    {"--time", -1e6, 1e6, false},        {"--fps", 1e-3, 1e4, false},
+    {"--time", -1e6, 1e6, false},        {"--fps", 1e-3, 1e4, false},        {"--firefly-clamp", 0, 1e30, false},
 };
 // The entry of kNumberOptions named `name` (one of them: a programming error otherwise).
 [[nodiscard]] const NumberOption& numberOption(std::string_view name);

@@ -39,7 +39,7 @@ struct RtParams {
   sampleIndex: u32,
   samples: u32,        // samples accumulated so far, this one included (RESOLVE divides by it)
   sampler: u32,        // RT_SAMPLER_SOBOL or RT_SAMPLER_INDEPENDENT (rt_sampling.wgsl)
-  _pad1: u32,
+  fireflyClamp: f32,   // > 0: rtAccumulate's largest channel at most this (RenderTargetDesc::fireflyClamp)
   cameraEye: vec3f,
   cameraTanHalfFov: f32,
   cameraForward: vec3f,
@@ -215,8 +215,11 @@ fn rtFixedToF32(w: vec3u) -> f32 {
 // a pixel's rays arrive, so frames are bit-identical run to run.
 fn rtAccumulate(radiance: vec3f) {
   let base = (rtPixel - rtParams.tileFirst) * RT_FRAME_WORDS;
+  // The firefly clamp (an option): the contribution scaled down, hue kept, so that no channel passes it.
+  let largest = max(radiance.x, max(radiance.y, radiance.z));
+  let scale = select(1.0, rtParams.fireflyClamp / largest, rtParams.fireflyClamp > 0.0 && largest > rtParams.fireflyClamp);
   for (var c = 0u; c < 3u; c++) {
-    let v = radiance[c];
+    let v = radiance[c] * scale;
     let finite = clamp(select(0.0, v, v == v), -RT_MAX_ACCUMULATE, RT_MAX_ACCUMULATE);
     if (finite != 0.0) {
       rtAtomicAdd96(base + 3u * c, rtToFixed(finite));

@@ -283,6 +283,7 @@ void Renderer::renderFrame(const Camera& camera) {
   base.sampleIndex = firstSample_ + samples_ - 1;
   base.samples = samples_;
   base.sampler = uint32_t(target_.sampler);
+  base.fireflyClamp = target_.fireflyClamp;
   std::memcpy(base.cameraEye, &camera.eye, 12);
   std::memcpy(base.cameraForward, &basis.forward, 12);
   std::memcpy(base.cameraRight, &basis.right, 12);

@@ -49,6 +49,24 @@ TEST(PathTracer, DiffuseWhiteFurnaceRendersAlbedoTimesEnvironment) {
 // A dark diffuse floor under an emissive square facing down: the radiance of the floor point under
 // the square's centre is albedo / pi x irradiance, E = 4 L A / sqrt(1 + A^2) atan(A / sqrt(1 + A^2))
 // for a square of half-side a at height h, A = a / h.
+// The firefly clamp is an option: off, the background is the environment's radiance; on, every
+// contribution is scaled to the clamp with its hue kept, and the sphere's many small ones pass as they are.
+TEST(PathTracer, FireflyClampScalesContributionsAboveItAndOnlyThose) {
+  Material m;
+  m.baseColorFactor = {0.5f, 0.5f, 0.5f, 1};
+  Environment env;
+  env.color = {5.0f, 2.5f, 1.0f};
+  const Scene scene = sphereScene(m, env, 32);
+  const SphereMeans off = sphereMeans(renderPathTraced(scene, 32, 32, 4), scene.camera);
+  const SphereMeans on = sphereMeans(renderPathTraced(scene, 32, 32, 4, 0, Sampler::Sobol, 2.0f), scene.camera);
+  expectNear(off.outside, env.color, 1e-6f, "background unclamped");
+  expectNear(on.outside, Vec3{2.0f, 1.0f, 0.4f}, 1e-6f, "background clamped to 2, hue kept");
+  // A convex sphere's path makes two contributions: its light sample and its bounce into the sky.
+  EXPECT_LE(on.maxInside, 2 * 2.0f + 1e-5f);
+  EXPECT_LT(on.maxInside, off.maxInside);
+  EXPECT_LT(on.inside.x, off.inside.x);
+}
+
 TEST(PathTracer, FloorUnderAnEmissiveSquareMatchesItsIrradiance) {
   const float a = 0.5f, h = 1.0f, albedo = 0.5f;
   const Vec3 emission{5.0f, 4.0f, 3.0f};

@@ -58,7 +58,7 @@ struct Rendered {
 
 // `maxDepth` 0: the program's own (8 rounds).
 inline Rendered renderPathTraced(const Scene& scene, uint32_t width, uint32_t height, uint32_t spp, uint32_t maxDepth = 0,
-                                 Sampler sampler = Sampler::Sobol) {
+                                 Sampler sampler = Sampler::Sobol, float fireflyClamp = 0) {
   gpu::Device device = test::makeTestDevice();
   const SceneAccel accel = buildSceneAccel(scene);
   GpuScene gpuScene(device, scene, accel);
@@ -68,6 +68,7 @@ inline Rendered renderPathTraced(const Scene& scene, uint32_t width, uint32_t he
   const WavefrontProgram program(device, desc);
   RenderTargetDesc target{width, height};
   target.sampler = sampler;
+  target.fireflyClamp = fireflyClamp;
   Renderer renderer(device, program, gpuScene, target);
   for (uint32_t s = 0; s < spp; ++s) renderer.renderFrame(scene.camera);
   Rendered out{width, height, renderer.readImage()};

@@ -47,6 +47,7 @@ struct Session {
   LightingOptions lighting;         // --env, --env-intensity, --sun, --sun-angle
   double time = 0;                  // --time: the pose of the scene's animations (SPEC §9)
   Sampler sampler = Sampler::Sobol; // --sampler
+  float fireflyClamp = 0;           // --firefly-clamp (0: off)
   bool denoise = false;             // --denoise: frames denoised before they are presented or read
   std::unique_ptr<WavefrontProgram> aovProgram;  // the denoiser's guides: compiled once a device
   std::unique_ptr<AovRenderer> aovs;
@@ -133,7 +134,7 @@ Renderer& renderer() {
   Session& s = session();
   if (!s.gpuScene) throw Error("no scene is loaded (rtw_load_builtin or rtw_load_gltf)");
   if (!s.program) throw Error("no program is set (rtw_set_program)");
-  if (!s.renderer) s.renderer = std::make_unique<Renderer>(device(), *s.program, *s.gpuScene, RenderTargetDesc{s.width, s.height, 2, 0, kDefaultRayStateBytes, s.sampler});
+  if (!s.renderer) s.renderer = std::make_unique<Renderer>(device(), *s.program, *s.gpuScene, RenderTargetDesc{s.width, s.height, 2, 0, kDefaultRayStateBytes, s.sampler, s.fireflyClamp});
   return *s.renderer;
 }
 
@@ -296,7 +297,7 @@ RTWAVE_EXPORT(rtw_set_display) void rtwSetDisplay(uint32_t tonemap, float exposu
 // --sun off|x,y,z[,r,g,b], --sun-angle (these re-light the scene), --exposure, --tonemap, --max-depth
 // (the program's rounds), --variant (a KHR_materials_variants name), --aperture, --focus-distance,
 // --time (seconds: the pose of the scene's animations), --animation (the one to play), --shutter
-// OPEN:CLOSE (motion blur, seconds from --time), --sampler sobol|independent, --denoise 1|0. An empty value
+// OPEN:CLOSE (motion blur, seconds from --time), --sampler sobol|independent, --denoise 1|0, --firefly-clamp K. An empty value
 // restores the default.
 RTWAVE_EXPORT(rtw_set_option) void rtwSetOption(const char* nameText, const char* valueText) {
   Session& s = session();
@@ -359,6 +360,9 @@ RTWAVE_EXPORT(rtw_set_option) void rtwSetOption(const char* nameText, const char
     if (!sampler) throw Error("--sampler " + value + ": sobol or independent");
     s.sampler = *sampler;
     dropRenderer();
+  } else if (name == "--firefly-clamp") {
+    s.fireflyClamp = number(0);
+    dropRenderer();
   } else if (name == "--denoise") {
     // A flag: "1" (or "on", "true") turns it on, "" (or "0", "off", "false") off.
     if (value == "1" || value == "on" || value == "true") s.denoise = true;
@@ -371,7 +375,8 @@ RTWAVE_EXPORT(rtw_set_option) void rtwSetOption(const char* nameText, const char
     s.camera.focusDistance = number(0);
   } else {
     throw Error(name + ": not an option rtw_set_option takes (--env, --env-intensity, --sun, --sun-angle, --exposure, --tonemap, "
-                "--max-depth, --variant, --aperture, --focus-distance, --time, --animation, --shutter, --sampler, --denoise)");
+                "--max-depth, --variant, --aperture, --focus-distance, --time, --animation, --shutter, --sampler, --denoise, "
+                "--firefly-clamp)");
   }
   if (s.renderer) s.renderer->resetAccumulation();
 }

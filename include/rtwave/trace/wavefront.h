@@ -32,7 +32,8 @@ namespace rtwave {
 struct WavefrontParams {
   uint32_t launchSize[2], tileFirst, tilePixels;
   uint32_t bounce, current, rayCapacity, maxDepth;
-  uint32_t sampleIndex, samples, sampler, pad1;
+  uint32_t sampleIndex, samples, sampler;
+  float fireflyClamp;
   float cameraEye[3], cameraTanHalfFov;
   float cameraForward[3], cameraAspect;
   float cameraRight[3], cameraLensRadius;
@@ -147,6 +148,9 @@ struct RenderTargetDesc {
   uint64_t maxRayStateBytes = kDefaultRayStateBytes;
   // What rtSample1D/rtSample2D draw.
   Sampler sampler = Sampler::Sobol;
+  // > 0: every rtAccumulate is scaled so that its largest channel is at most this (the firefly
+  // clamp: less noise from rare bright paths, for energy lost). 0: off, the unbiased default.
+  float fireflyClamp = 0;
 };
 
 class Renderer {
