@@ -124,13 +124,9 @@ int runRender(const RenderOptions& o) {
   size_t skipped = 0;
   const auto finished = [&](const std::string& path, const FrameSetup& s, const ImageTags& tags,
                             std::optional<SampleRange> range = std::nullopt) {
-    if (!shard.active() || !outputIsFinished(path, s.width, s.height, tags)) return false;
-    if (range) {  // a still's part: the same samples too
-      const ImageTags written = readImageFileInfo(path).value_or(ImageFileInfo{}).tags;
-      if (tagValue(written, "rtwave.firstSample") != std::to_string(range->first) ||
-          tagValue(written, "rtwave.samples") != std::to_string(range->count))
-        return false;
-    }
+    ImageTags required;  // a still's part: the same samples too
+    if (range) required = {{"rtwave.firstSample", std::to_string(range->first)}, {"rtwave.samples", std::to_string(range->count)}};
+    if (!shard.active() || !outputIsFinished(path, s.width, s.height, tags, required)) return false;
     StatusLine::clear();
     std::cout << "skipped " << path << ": finished by an earlier run of the same job" << std::endl;
     ++skipped;

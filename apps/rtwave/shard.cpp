@@ -194,11 +194,16 @@ std::string tagValue(const ImageTags& tags, const std::string& key) {
   return {};
 }
 
-bool outputIsFinished(const std::string& path, uint32_t width, uint32_t height, const ImageTags& tags) {
+bool outputIsFinished(const std::string& path, uint32_t width, uint32_t height, const ImageTags& tags,
+                      const ImageTags& required) {
   const std::optional<ImageFileInfo> info = readImageFileInfo(path);
   if (!info || !info->complete || info->width != width || info->height != height) return false;
   const ImageKind kind = imageKind(path);
-  return (kind != ImageKind::Png && kind != ImageKind::Exr) || tagValue(info->tags, "rtwave.job") == tagValue(tags, "rtwave.job");
+  if (kind != ImageKind::Png && kind != ImageKind::Exr) return true;
+  if (tagValue(info->tags, "rtwave.job") != tagValue(tags, "rtwave.job")) return false;
+  for (const auto& [key, value] : required)
+    if (tagValue(info->tags, key) != value) return false;
+  return true;
 }
 
 }  // namespace rtwave::cli

@@ -63,7 +63,9 @@ std::string sceneIdentity(const std::string& name, const Scene& scene);
 std::string tagValue(const ImageTags& tags, const std::string& key);
 
 // Whether `path` is a finished output of the job `tags` describes: whole, `width` x `height`, and
-// (PNG and OpenEXR, which carry tags) the same "rtwave.job".
-bool outputIsFinished(const std::string& path, uint32_t width, uint32_t height, const ImageTags& tags);
+// (PNG and OpenEXR, which carry tags) the same "rtwave.job" and every field of `required` (a still
+// part's sample range).
+bool outputIsFinished(const std::string& path, uint32_t width, uint32_t height, const ImageTags& tags,
+                      const ImageTags& required = {});
 
 }  // namespace rtwave::cli

@@ -115,13 +115,13 @@ std::optional<ImageFileInfo> jpegInfo(const std::vector<uint8_t>& bytes) {
 std::optional<ImageFileInfo> readImageFileInfo(const std::filesystem::path& file) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) return std::nullopt;
-  const std::optional<std::vector<uint8_t>> bytes = fileBytes(file);
-  if (!bytes || bytes->size() < 4) return std::nullopt;
-  const std::vector<uint8_t>& b = *bytes;
-  if (b[0] == 0x89 && b[1] == 'P' && b[2] == 'N' && b[3] == 'G') return pngInfo(b);
-  if (b[0] == 'P' && (b[1] == 'F' || b[1] == 'f') && b[2] == '\n') return pfmInfo(b);
-  if (b[0] == 0xFF && b[1] == 0xD8) return jpegInfo(b);
-  if (b[0] == 0x76 && b[1] == 0x2F && b[2] == 0x31 && b[3] == 0x01) {  // OpenEXR's magic number
+  // The magic number first: OpenEXR reads its own file (a part is tens of MB), the others are parsed whole.
+  uint8_t magic[4] = {};
+  {
+    std::ifstream in(file, std::ios::binary);
+    if (!in.read(reinterpret_cast<char*>(magic), 4)) return std::nullopt;
+  }
+  if (magic[0] == 0x76 && magic[1] == 0x2F && magic[2] == 0x31 && magic[3] == 0x01) {  // OpenEXR's magic number
     ImageFileInfo info;
     useExrThreads();
     try {
@@ -143,6 +143,12 @@ std::optional<ImageFileInfo> readImageFileInfo(const std::filesystem::path& file
     }
     return info;
   }
+  const std::optional<std::vector<uint8_t>> bytes = fileBytes(file);
+  if (!bytes || bytes->size() < 4) return std::nullopt;
+  const std::vector<uint8_t>& b = *bytes;
+  if (b[0] == 0x89 && b[1] == 'P' && b[2] == 'N' && b[3] == 'G') return pngInfo(b);
+  if (b[0] == 'P' && (b[1] == 'F' || b[1] == 'f') && b[2] == '\n') return pfmInfo(b);
+  if (b[0] == 0xFF && b[1] == 0xD8) return jpegInfo(b);
   return std::nullopt;
 }
 
