@@ -173,15 +173,11 @@ int runRender(const RenderOptions& o) {
   if (o.denoise && stillPart)
     throw Error("--denoise runs on the whole image, and a still's parts hold sums: render it whole, or shard a sequence (--frames)");
   // --denoise: the albedo and normal AOVs guide the denoiser, from the AOV program compiled beside the image's.
-  std::unique_ptr<WavefrontProgram> aovProgram;
-  std::unique_ptr<AovRenderer> aovs;
-  std::unique_ptr<Denoiser> denoiser;
+  std::unique_ptr<GuidedDenoiser> denoiser;
   if (o.denoise) {
     status.set("compiling shaders for the denoiser's AOVs");
-    aovProgram = compileAovProgram(s.device);
-    aovs = std::make_unique<AovRenderer>(s.device, *aovProgram, *s.gpuScene, s.width, s.height, s.maxRayStateBytes);
-    showStageProgress(aovs->renderer(), status);
-    denoiser = std::make_unique<Denoiser>(s.device, s.width, s.height);
+    denoiser = std::make_unique<GuidedDenoiser>(s.device, *s.gpuScene, s.width, s.height, s.maxRayStateBytes);
+    showStageProgress(denoiser->guideRenderer(), status);
   }
   const SampleRange samples = stillPart ? sampleRange(o.spp, shard) : SampleRange{0, o.spp};
   const std::string scene = sceneIdentity(o.frame.scene, s.scene);
@@ -217,7 +213,7 @@ int runRender(const RenderOptions& o) {
     std::vector<float> image = s.program->hasResolve() ? renderer.readImage() : meanRadiance(renderer.readSums());
     if (denoiser) {
       status.set(frameLabel(f) + "denoising");
-      image = denoiser->denoise(image, aovs->render(Aov::Albedo, s.camera), aovs->render(Aov::Normal, s.camera));
+      image = denoiser->denoise(image, s.camera);
     }
     writeImage(path, s.width, s.height, image, 3, [&](const std::vector<float>& v) { return displayPixels(*s.program, v, o.display); },
                tags);

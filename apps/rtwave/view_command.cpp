@@ -14,7 +14,6 @@
 
 #include "commands.h"
 #include "frame_setup.h"
-#include "gpu/commands.h"
 #include "programs/aov_renderer.h"
 #include "trace/frame_timing.h"
 #include "window_surface.h"
@@ -75,33 +74,17 @@ int runView(const ViewOptions& o) {
   Renderer renderer(s.device, *s.program, *s.gpuScene, s.target());
   // --denoise: the AOV program renders the guides when the view changes; every frame is denoised on
   // the GPU before it is shown.
-  std::unique_ptr<WavefrontProgram> aovProgram;
-  std::unique_ptr<AovRenderer> aovs;
-  std::unique_ptr<Denoiser> denoiser;
+  std::unique_ptr<GuidedDenoiser> denoiser;
   if (o.denoise) {
     if (s.program->hasResolve())
       throw Error("--denoise filters linear radiance, and " + s.program->file() + " declares its own resolve stage, which outputs "
                   "display values: drop --denoise or the program's resolve");
     status->set("compiling shaders for the denoiser's AOVs");
-    aovProgram = compileAovProgram(s.device);
-    aovs = std::make_unique<AovRenderer>(s.device, *aovProgram, *s.gpuScene, s.width, s.height, s.maxRayStateBytes);
-    showStageProgress(aovs->renderer(), *status);
-    denoiser = std::make_unique<Denoiser>(s.device, s.width, s.height);
+    denoiser = std::make_unique<GuidedDenoiser>(s.device, *s.gpuScene, s.width, s.height, s.maxRayStateBytes);
+    showStageProgress(denoiser->guideRenderer(), *status);
   }
-  bool guidesStale = true;
-  const auto denoiseFrame = [&](const Camera& camera) {
-    if (!denoiser) return;
-    if (guidesStale) {
-      aovs->renderInto(Aov::Albedo, camera, denoiser->albedo());
-      aovs->renderInto(Aov::Normal, camera, denoiser->normalDistance());
-      guidesStale = false;
-    }
-    gpu::CommandEncoder encoder(s.device, "denoise");
-    denoiser->record(encoder.get(), renderer.frameTiles());
-    s.device.submit(encoder.finish());
-  };
   renderFirstFrame(renderer, s.camera, *status, "first frame");
-  denoiseFrame(s.camera);
+  if (denoiser) denoiser->denoiseInPlace(renderer, s.camera, true);
   status.reset();  // from here the HUD reports, once a second
   WindowSurface window(s.device, s.width, s.height, "rtwave " + o.frame.scene);
   FlyCamera fly(s.camera);
@@ -159,14 +142,11 @@ int runView(const ViewOptions& o) {
       s.gpuScene->setInstances(animated(s.scene, std::chrono::duration<float>(now - start).count()));
       moved = true;
     }
-    if (moved) {
-      renderer.resetAccumulation();  // a still view converges; a moving one starts over
-      guidesStale = true;
-    }
+    if (moved) renderer.resetAccumulation();  // a still view converges; a moving one starts over
     renderer.renderFrame(fly.camera());
     // The GPU watchdog: a frame that never finishes is reported here, before presenting could block on it.
     renderer.waitFrame();
-    denoiseFrame(fly.camera());
+    if (denoiser) denoiser->denoiseInPlace(renderer, fly.camera(), moved);
     window.present(renderer, s.program->hasResolve() ? std::nullopt : std::optional<DisplayTransform>(o.display));
     if (auto t = renderer.timer().poll(); t && std::chrono::duration<double>(now - lastHud).count() >= 1.0) {
       lastHud = now;

@@ -45,4 +45,26 @@ std::unique_ptr<WavefrontProgram> compileAovProgram(const gpu::Device& device) {
   return std::make_unique<WavefrontProgram>(device, ProgramDesc{std::string(aovProgramSource()), "aov.wgsl"});
 }
 
+GuidedDenoiser::GuidedDenoiser(const gpu::Device& device, GpuScene& scene, uint32_t width, uint32_t height,
+                               uint64_t maxRayStateBytes)
+    : device_(device),
+      program_(compileAovProgram(device)),
+      aovs_(device, *program_, scene, width, height, maxRayStateBytes),
+      denoiser_(device, width, height) {}
+
+std::vector<float> GuidedDenoiser::denoise(const std::vector<float>& rgba, const Camera& camera) {
+  return denoiser_.denoise(rgba, aovs_.render(Aov::Albedo, camera), aovs_.render(Aov::Normal, camera));
+}
+
+void GuidedDenoiser::denoiseInPlace(const Renderer& renderer, const Camera& camera, bool viewChanged) {
+  if (viewChanged || !guided_) {
+    aovs_.renderInto(Aov::Albedo, camera, denoiser_.albedo());
+    aovs_.renderInto(Aov::Normal, camera, denoiser_.normalDistance());
+    guided_ = true;
+  }
+  gpu::CommandEncoder encoder(device_, "denoise");
+  denoiser_.record(encoder.get(), renderer.frameTiles());
+  device_.submit(encoder.finish());
+}
+
 }  // namespace rtwave

@@ -8,6 +8,7 @@
 #include "programs/builtin_programs.h"
 #include "rtwave/camera.h"
 #include "rtwave/gpu/buffer.h"
+#include "rtwave/trace/denoiser.h"
 #include "rtwave/trace/wavefront.h"
 
 namespace rtwave {
@@ -38,5 +39,28 @@ class AovRenderer {
 
 // The AOV program, compiled for `device`.
 [[nodiscard]] std::unique_ptr<WavefrontProgram> compileAovProgram(const gpu::Device& device);
+
+// The denoiser with its guides (render, view and the browser's --denoise): the AOV program's albedo
+// and normal, rendered for the view being denoised.
+class GuidedDenoiser {
+ public:
+  GuidedDenoiser(const gpu::Device& device, GpuScene& scene, uint32_t width, uint32_t height,
+                 uint64_t maxRayStateBytes = kDefaultRayStateBytes);
+
+  // The linear image `rgba` seen by `camera`, denoised (on the host's side of the GPU).
+  std::vector<float> denoise(const std::vector<float>& rgba, const Camera& camera);
+  // The frame `renderer` last resolved, denoised in place on the GPU. The guides are rendered again
+  // when `viewChanged` (and the first time).
+  void denoiseInPlace(const Renderer& renderer, const Camera& camera, bool viewChanged);
+  // The guides' renderer, for progress reports (its first frame compiles the pipelines).
+  [[nodiscard]] Renderer& guideRenderer() noexcept { return aovs_.renderer(); }
+
+ private:
+  const gpu::Device& device_;
+  std::unique_ptr<WavefrontProgram> program_;
+  AovRenderer aovs_;
+  Denoiser denoiser_;
+  bool guided_ = false;
+};
 
 }  // namespace rtwave

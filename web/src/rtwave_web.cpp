@@ -49,9 +49,7 @@ struct Session {
   Sampler sampler = Sampler::Sobol; // --sampler
   float fireflyClamp = 0;           // --firefly-clamp (0: off)
   bool denoise = false;             // --denoise: frames denoised before they are presented or read
-  std::unique_ptr<WavefrontProgram> aovProgram;  // the denoiser's guides: compiled once a device
-  std::unique_ptr<AovRenderer> aovs;
-  std::unique_ptr<Denoiser> denoiser;
+  std::unique_ptr<GuidedDenoiser> denoiser;
   double shutterOpen = 0, shutterClose = 0;  // --shutter, seconds from --time
   std::optional<EnvironmentMap> envMap;  // rtw_set_env_map's, when lighting.env names it
   Sun sceneSun;                     // the scene's own lights, which the options replace or scale
@@ -80,7 +78,6 @@ gpu::Device& device() {
 void dropRenderer() {
   session().renderer.reset();
   session().presenter.reset();
-  session().aovs.reset();
   session().denoiser.reset();
 }
 
@@ -144,18 +141,8 @@ Renderer& renderer() {
 void denoiseFrame(Renderer& r) {
   Session& s = session();
   if (!s.denoise || s.program->hasResolve()) return;
-  if (!s.aovProgram) s.aovProgram = compileAovProgram(device());
-  if (!s.aovs) {
-    s.aovs = std::make_unique<AovRenderer>(device(), *s.aovProgram, *s.gpuScene, s.width, s.height);
-    s.denoiser = std::make_unique<Denoiser>(device(), s.width, s.height);
-  }
-  if (r.samples() == 1) {
-    s.aovs->renderInto(Aov::Albedo, s.camera, s.denoiser->albedo());
-    s.aovs->renderInto(Aov::Normal, s.camera, s.denoiser->normalDistance());
-  }
-  gpu::CommandEncoder encoder(device(), "denoise");
-  s.denoiser->record(encoder.get(), r.frameTiles());
-  device().submit(encoder.finish());
+  if (!s.denoiser) s.denoiser = std::make_unique<GuidedDenoiser>(device(), *s.gpuScene, s.width, s.height);
+  s.denoiser->denoiseInPlace(r, s.camera, r.samples() == 1);
 }
 
 nlohmann::json vec(Vec3 v) { return {v.x, v.y, v.z}; }
