@@ -9,6 +9,7 @@ set(RTWAVE_CORE_PORTABLE_SOURCES
   src/accel/blas_records.cpp
   src/accel/scene_accel.cpp
   src/accel/tlas.cpp
+  src/accel/light_tree.cpp
   src/accel/wide_node.cpp
   src/cpu/reference_tracer.cpp
   src/image/display.cpp

@@ -52,6 +52,7 @@ add_executable(rtwave_scene_tests
   scene/image_decode_test.cpp
   scene/draco_test.cpp
   accel/bvh_test.cpp
+  accel/light_tree_test.cpp
   cpu/reference_test.cpp
 )
 target_include_directories(rtwave_scene_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -81,10 +82,11 @@ gtest_discover_tests(rtwave_trace_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONM
 add_executable(rtwave_render_tests render/pathtracer_test.cpp render/materials_test.cpp render/albedo_tables_test.cpp
                                    render/microfacet_gpu_test.cpp render/pixel_sums_test.cpp
                                    render/sampler_test.cpp render/aov_test.cpp
-                                   render/denoiser_test.cpp)
+                                   render/denoiser_test.cpp render/light_selection_test.cpp)
 rtwave_embed_wgsl(rtwave_render_tests NAMESPACE rtwave::test_wgsl FILES
   render/kernels/microfacet_eval.wgsl
   render/kernels/sample_values.wgsl
+  render/kernels/light_choices.wgsl
 )
 target_include_directories(rtwave_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rtwave_render_tests PRIVATE rtwave rtwave_internal GTest::gtest GTest::gtest_main PkgConfig::STB rtwave_warnings)

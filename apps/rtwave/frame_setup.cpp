@@ -280,7 +280,7 @@ void applyLighting(const FrameOptions& o, Scene& scene) {
 }
 
 void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
-  cmd->add_option("scene", o.scene, "triangle, cubes:N (1..64), atrium, atrium:N (N copies, 1..64), materials, or a .gltf/.glb/.obj file")
+  cmd->add_option("scene", o.scene, "triangle, cubes:N (1..64), atrium, atrium:N (N copies, 1..64), materials, lamps:N (N lamps), or a .gltf/.glb/.obj file")
       ->required();
   std::string programs;
   for (const BuiltinProgram& p : builtinPrograms()) programs += (programs.empty() ? "" : ", ") + p.name;
@@ -341,6 +341,11 @@ void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
                   "independent (a hash of pixel, sample and dimension: white noise)")
       ->capture_default_str()
       ->check(CLI::IsMember({"sobol", "independent"}));
+  cmd->add_option("--light-sampler", o.lightSampler,
+                  "how light samples choose among emissive triangles: tree (a light BVH, by what each part of it can send to the "
+                  "shading point) or power (by power alone)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"tree", "power"}));
   cmd->add_option("--firefly-clamp", o.fireflyClamp,
                   "scale every contribution a program accumulates so that its largest channel is at most K: less noise from "
                   "rare bright paths, for the energy they lose (biased; 0: off)")
@@ -455,6 +460,7 @@ FrameSetup prepareFrame(const FrameOptions& o, StatusLine& status, const std::st
   s.program = std::make_unique<WavefrontProgram>(s.device, desc);
   s.programSource = source;
   s.sampler = *parseSampler(o.sampler);
+  s.lightSampler = *parseLightSampler(o.lightSampler);
   s.fireflyClamp = o.fireflyClamp;
   if (s.program->maxDepth() < s.program->minDepth()) {
     StatusLine::clear();

@@ -31,6 +31,7 @@ struct FrameOptions {
   std::string adapter;
   std::string mode = "wavefront";  // or "megakernel" (ExecutionMode)
   std::string sampler = "sobol";   // or "independent" (Sampler): what rtSample1D/2D draw
+  std::string lightSampler = "tree";  // or "power" (LightSampler): how light samples choose emissive triangles
   float fireflyClamp = 0;          // RenderTargetDesc::fireflyClamp; 0: off
   std::string tlas = "ploc";       // or "lbvh" (TlasBuilder)
   uint32_t rayStateMb = uint32_t(kDefaultRayStateBytes / 1000000);  // RenderTargetDesc::maxRayStateBytes in MB; 0: unbounded
@@ -79,6 +80,7 @@ struct FrameSetup {
   uint32_t width = 0, height = 0;
   uint64_t maxRayStateBytes = kDefaultRayStateBytes;
   Sampler sampler = Sampler::Sobol;
+  LightSampler lightSampler = LightSampler::Tree;
   float fireflyClamp = 0;
   double shutterOpen = 0, shutterClose = 0;  // --shutter, from each frame's time
   bool cameraFollowsScene = true;             // no --camera: an animated file camera moves with setTime
@@ -91,7 +93,7 @@ struct FrameSetup {
 
   // The frame's render target: its size and ray-state bound, `raysPerPixel` slots per pixel.
   [[nodiscard]] RenderTargetDesc target(uint32_t raysPerPixel = 2) const {
-    return {width, height, raysPerPixel, 0, maxRayStateBytes, sampler, fireflyClamp};
+    return {width, height, raysPerPixel, 0, maxRayStateBytes, sampler, fireflyClamp, lightSampler};
   }
 };
 

@@ -164,6 +164,7 @@ ImageTags jobTags(const FrameOptions& o, const FrameSetup& s, const std::string&
   Hasher program;
   program.text(s.programSource);
   std::string options = "time " + formatFloat(float(time)) + ", sampler " + o.sampler;
+  if (o.lightSampler != "tree") options += ", light-sampler " + o.lightSampler;
   if (!o.shutter.empty()) options += ", shutter " + o.shutter;
   if (!o.animation.empty()) options += ", animation " + o.animation;
   if (!o.variant.empty()) options += ", variant " + o.variant;

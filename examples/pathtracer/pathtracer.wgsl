@@ -6,8 +6,8 @@
 // point, spot and directional lights, and emissive triangles.
 // Output is linear radiance (no resolve): `.png` gets the display transform, `.pfm`/`.exr` do not.
 //
-// Each vertex of a path emits at most one shadow ray (one light, chosen uniformly among the kinds the
-// scene has) and one continuation: two ray slots per pixel. Sixteen rounds: a rough glass sphere
+// Each vertex of a path emits at most one shadow ray (one light, rtSampleLight's: the kind by power, an
+// emissive triangle by the light tree) and one continuation: two ray slots per pixel. Sixteen rounds: a rough glass sphere
 // traps light for many (at 8 it keeps 95% of a white furnace, at 16 99.6%); Russian roulette ends
 // most paths long before.
 // rtwave: max-depth 16
@@ -21,6 +21,7 @@ struct Payload {
   medium: u32,        // 1 + the material whose volume the ray travels through; 0: none
   outerMedium: u32,   // the volume around that one (volumes nest two deep)
   wavelength: f32,    // nm, once a dispersive surface chose one for the path; 0: all (RGB)
+  normal: u32,        // the shading normal where the ray left (rtPackDirection): the light tree's view of it
 }
 
 const KIND_PATH: u32 = 0u;
@@ -30,7 +31,7 @@ const ROULETTE_FROM: u32 = 3u;  // bounce index from which paths may be ended by
 
 // ---- sample values: rtSample1D/2D (Sobol by default, `--sampler`), dimensions allocated per round ----
 // Raygen takes dimensions 0-3 (the pixel position, the lens); the vertex SHADE meets in round b takes
-// the ten from 4 + 10 b: the light's position (a stratified pair), its pick and a third coordinate, the
+// the ten from 4 + 10 b: the light's position (a stratified pair), its pick and one unused, the
 // direction (a pair), the lobe pick and a third coordinate, Russian roulette and the wavelength.
 
 fn vertexDimension(k: u32) -> u32 {
@@ -38,7 +39,7 @@ fn vertexDimension(k: u32) -> u32 {
 }
 
 fn raygen() {
-  rtEmitPrimaryRay(rtCameraRayLens(rtSample2D(0u), rtSample2D(2u)), Payload(vec3f(1.0), KIND_PATH, 0.0, 0u, 0u, 0.0));
+  rtEmitPrimaryRay(rtCameraRayLens(rtSample2D(0u), rtSample2D(2u)), Payload(vec3f(1.0), KIND_PATH, 0.0, 0u, 0u, 0.0, 0u));
 }
 
 // ---- the BSDF: glTF's, layered as its Appendix B and the KHR_materials_* extensions say ----
@@ -378,49 +379,6 @@ fn lobe(x: f32, mu: f32, below: f32, above: f32) -> f32 {
 
 // ---- lights ----
 
-fn lightKinds() -> u32 {
-  return u32(rtHasSun()) + u32(rtHasEnvironment()) + u32(rtHasEmissiveTriangles()) + u32(rtHasPunctualLights());
-}
-
-struct LightChoice {
-  sample: RtLightSample,
-  mis: bool,  // BSDF samples can reach this light too (not the sun, not punctual lights): power heuristic
-}
-
-// One light sample: a kind of light chosen uniformly among those present, then a sample of it. The
-// pdf includes the choice.
-fn sampleLight(p: vec3f, u: vec4f) -> LightChoice {
-  let kinds = lightKinds();
-  if (kinds == 0u) {
-    return LightChoice(rtNoLightSample(), false);
-  }
-  var pick = min(u32(u.x * f32(kinds)), kinds - 1u);
-  var choice = LightChoice(rtNoLightSample(), true);
-  if (rtHasSun()) {
-    if (pick == 0u) {
-      choice = LightChoice(rtSampleSun(u.yz), false);
-    }
-    pick -= 1u;
-  }
-  if (rtHasEnvironment()) {
-    if (pick == 0u) {
-      choice.sample = rtSampleEnvironment(u.yz);
-    }
-    pick -= 1u;
-  }
-  if (rtHasPunctualLights()) {
-    if (pick == 0u) {
-      choice = LightChoice(rtSamplePunctual(p, u.y), false);
-    }
-    pick -= 1u;
-  }
-  if (rtHasEmissiveTriangles() && pick == 0u) {
-    choice.sample = rtSampleEmissive(p, u.yzw);
-  }
-  choice.sample.pdf /= f32(kinds);
-  return choice;
-}
-
 fn powerHeuristic(a: f32, b: f32) -> f32 {
   let a2 = a * a;
   let b2 = b * b;
@@ -552,7 +510,7 @@ fn closesthit(payload: Payload, hit: RtHit) {
     let emitted = rtEmission(hit.material, hit.uv);
     var w = 1.0;
     if (payload.pdf > 0.0) {
-      w = powerHeuristic(payload.pdf, rtEmissivePdf(hit) / f32(lightKinds()));
+      w = powerHeuristic(payload.pdf, rtLightPdfEmissive(hit, rtUnpackDirection(payload.normal)));
     }
     rtAccumulate(throughput * emitted * w);
   }
@@ -572,9 +530,7 @@ fn closesthit(payload: Payload, hit: RtHit) {
   let origin = hit.smoothPosition;
 
   // Next-event estimation's light, and the direction the path goes on in.
-  let lightU = vec4f(rtSample1D(vertexDimension(2u)), rtSample2D(vertexDimension(0u)), rtSample1D(vertexDimension(3u)));
-  let choice = sampleLight(origin, lightU);
-  let light = choice.sample;
+  let light = rtSampleLight(origin, n, vec3f(rtSample1D(vertexDimension(2u)), rtSample2D(vertexDimension(0u))));
   let directionU = vec4f(rtSample1D(vertexDimension(6u)), rtSample2D(vertexDimension(4u)), rtSample1D(vertexDimension(7u)));
   let sampled = sampleDirection(surface, o, n, v, directionU);
   // One loop evaluates the BSDF in both directions: its code is inlined once, and lavapipe compiles
@@ -589,14 +545,14 @@ fn closesthit(payload: Payload, hit: RtHit) {
   let lightThrough = dot(n, light.direction) < 0.0;
   if (light.pdf > 0.0) {
     let value = values[0];
-    let w = select(1.0, powerHeuristic(light.pdf, value.pdf), choice.mis);
+    let w = select(1.0, powerHeuristic(light.pdf, value.pdf), rtLightReachable(light));
     let contribution = throughput * value.f * abs(dot(n, light.direction)) * light.radiance * (w / light.pdf);
     if (any(contribution > vec3f(0.0))) {
       var shadow = rtRay(rtOffsetRayOrigin(select(origin, hit.position, lightThrough), select(ng, -ng, lightThrough)),
                          light.direction);
       shadow.tMax = select(light.distance * 0.9999, RT_FAR, light.distance >= RT_FAR);
       shadow.flags = RT_FLAG_TERMINATE_ON_FIRST_HIT | RT_FLAG_SKIP_CLOSEST_HIT;
-      rtEmitRay(shadow, Payload(contribution, KIND_SHADOW, 0.0, 0u, 0u, 0.0));
+      rtEmitRay(shadow, Payload(contribution, KIND_SHADOW, 0.0, 0u, 0u, 0.0, 0u));
     }
   }
 
@@ -622,7 +578,7 @@ fn closesthit(payload: Payload, hit: RtHit) {
   }
   if (any(throughput > vec3f(0.0))) {
     rtEmitRay(rtRay(rtOffsetRayOrigin(select(origin, hit.position, through), select(ng, -ng, through)), sampled.l),
-              Payload(throughput, KIND_PATH, pdf, path.medium, path.outerMedium, path.wavelength));
+              Payload(throughput, KIND_PATH, pdf, path.medium, path.outerMedium, path.wavelength, rtPackDirection(n)));
   }
 }
 
@@ -638,8 +594,8 @@ fn miss(payload: Payload, ray: RtRayDesc) {
   }
   let d = normalize(ray.direction);
   var w = 1.0;
-  if (payload.pdf > 0.0 && rtHasEnvironment()) {
-    w = powerHeuristic(payload.pdf, rtEnvironmentPdf(d) / f32(lightKinds()));
+  if (payload.pdf > 0.0) {
+    w = powerHeuristic(payload.pdf, rtLightPdfEnvironment(d));
   }
   rtAccumulate(throughput * rtEnvironmentRadiance(d) * w);
 }

@@ -1,4 +1,4 @@
-// The built-in scenes: "triangle", "cubes:N", "atrium" and "materials". Deterministic: no clock, no global RNG.
+// The built-in scenes: "triangle", "cubes:N", "atrium", "materials" and "lamps:N". Deterministic: no clock, no global RNG.
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -669,6 +669,81 @@ Scene atriumCopies(int copies) {
   return scene;
 }
 
+// ---- lamps:N ----
+// A long closed hall (24 m x 96 m, 8 m high) lit only by N small emissive quads (two triangles each)
+// on its ceiling and walls, of many colours and sizes and powers spread over three orders of
+// magnitude, with rows of pillars that shadow them: the many-light scene that light selection is
+// measured on (rtwave-bench --only convergence). Most lamps are far from any one point, as in a
+// street or a station: what a light tree is for.
+Scene lampsScene(int count) {
+  Scene scene;
+  scene.name = "lamps:" + std::to_string(count);
+  constexpr float w = 12, d = 48, h = 8;  // half-width, half-depth, height
+  Material wall;
+  wall.name = "plaster";
+  wall.baseColorFactor = {0.62f, 0.6f, 0.56f, 1};
+  wall.roughness = 0.9f;
+  Material floor;
+  floor.name = "polished floor";
+  floor.baseColorFactor = {0.35f, 0.33f, 0.3f, 1};
+  floor.roughness = 0.3f;
+  scene.materials = {wall, floor};
+  constexpr uint32_t kPalette = 32;
+  for (uint32_t k = 0; k < kPalette; ++k) {
+    Material lamp;
+    lamp.name = "lamp " + std::to_string(k);
+    lamp.baseColorFactor = {0.8f, 0.8f, 0.8f, 1};
+    const float hue = float(hash2(int(k), 3, 11) % 1000) / 1000.0f * 2 * kPi;
+    const Vec3 tint{0.6f + 0.4f * std::cos(hue), 0.6f + 0.4f * std::cos(hue - 2.1f), 0.6f + 0.4f * std::cos(hue + 2.1f)};
+    const float strength = 0.15f * std::pow(10.0f, 3.0f * float(k % 8) / 7.0f);  // 0.15 .. 150
+    lamp.emissive = tint * strength;
+    scene.materials.push_back(lamp);
+  }
+  MeshBuilder room("hall");
+  room.quad({-w, 0, d}, {w, 0, d}, {w, 0, -d}, {-w, 0, -d}, 1, {2 * w, 2 * d});        // floor, facing up
+  room.quad({-w, h, -d}, {w, h, -d}, {w, h, d}, {-w, h, d}, 0, {2 * w, 2 * d});        // ceiling
+  room.quad({-w, 0, -d}, {w, 0, -d}, {w, h, -d}, {-w, h, -d}, 0, {2 * w, h});          // back, facing +z
+  room.quad({w, 0, d}, {-w, 0, d}, {-w, h, d}, {w, h, d}, 0, {2 * w, h});              // front, facing -z
+  room.quad({-w, 0, d}, {-w, 0, -d}, {-w, h, -d}, {-w, h, d}, 0, {2 * d, h});          // left, facing +x
+  room.quad({w, 0, -d}, {w, 0, d}, {w, h, d}, {w, h, -d}, 0, {2 * d, h});              // right, facing -x
+  for (int px = -1; px <= 1; ++px)
+    for (int pz = -7; pz <= 7; ++pz)
+      room.box({{float(px) * 6 - 0.5f, 0, float(pz) * 6 - 0.5f}, {float(px) * 6 + 0.5f, h, float(pz) * 6 + 0.5f}}, 0);
+  room.box({{-3.5f, 0, 37.5f}, {-1.5f, 1.2f, 39.5f}}, 0);
+  room.box({{2, 0, 32}, {4.5f, 2.5f, 33.5f}}, 0);
+  scene.meshes.push_back(room.take());
+  scene.instances.push_back({0, Mat3x4::identity(), 0, 0xFF});
+
+  // Each lamp a square of half-size s centred at c, facing n = cross(t, b), just off its surface.
+  MeshBuilder lamps("lamps");
+  const auto unit = [](int i, int salt) { return float(hash2(i, salt, 5) & 0xFFFF) / 65536.0f; };
+  for (int i = 0; i < count; ++i) {
+    const float s = 0.05f + 0.2f * unit(i, 1);
+    const float a = unit(i, 2), b = unit(i, 3);
+    const uint32_t side = hash2(i, 4, 5) % 8;  // half on the ceiling, the rest on the four walls
+    Vec3 c, t, bt;
+    if (side < 4) {
+      c = {(2 * a - 1) * (w - 0.5f), h - 0.01f, (2 * b - 1) * (d - 0.5f)}, t = {1, 0, 0}, bt = {0, 0, 1};
+    } else if (side == 4) {
+      c = {-w + 0.01f, 1 + a * (h - 2), (2 * b - 1) * (d - 0.5f)}, t = {0, 1, 0}, bt = {0, 0, 1};
+    } else if (side == 5) {
+      c = {w - 0.01f, 1 + a * (h - 2), (2 * b - 1) * (d - 0.5f)}, t = {0, 0, 1}, bt = {0, 1, 0};
+    } else if (side == 6) {
+      c = {(2 * b - 1) * (w - 0.5f), 1 + a * (h - 2), -d + 0.01f}, t = {1, 0, 0}, bt = {0, 1, 0};
+    } else {
+      c = {(2 * b - 1) * (w - 0.5f), 1 + a * (h - 2), d - 0.01f}, t = {0, 1, 0}, bt = {1, 0, 0};
+    }
+    const uint32_t material = 2 + hash2(i, 6, 5) % kPalette;
+    lamps.quad(c - t * s - bt * s, c + t * s - bt * s, c + t * s + bt * s, c - t * s + bt * s, material);
+  }
+  scene.meshes.push_back(lamps.take());
+  scene.instances.push_back({1, Mat3x4::identity(), 1, 0xFF});
+  scene.sun.enabled = false;
+  scene.environment.intensity = 0;
+  scene.camera = {{0, 3.5f, d - 0.5f}, {0, 2.5f, 0}, {0, 1, 0}, 70.0f};
+  return scene;
+}
+
 int parseCount(std::string_view name, std::string_view prefix, int max) {
   const std::string_view digits = name.substr(prefix.size());
   int n = 0;
@@ -683,7 +758,7 @@ int parseCount(std::string_view name, std::string_view prefix, int max) {
 
 bool isProceduralScene(std::string_view name) {
   return name == "triangle" || name == "atrium" || name == "materials" || name.rfind("cubes:", 0) == 0 ||
-         name.rfind("atrium:", 0) == 0;
+         name.rfind("atrium:", 0) == 0 || name.rfind("lamps:", 0) == 0;
 }
 
 Scene makeProceduralScene(std::string_view name) {
@@ -692,8 +767,10 @@ Scene makeProceduralScene(std::string_view name) {
   if (name == "materials") return materialsScene();
   if (name.rfind("cubes:", 0) == 0) return cubesScene(parseCount(name, "cubes:", 64));
   if (name.rfind("atrium:", 0) == 0) return atriumCopies(parseCount(name, "atrium:", 64));
+  if (name.rfind("lamps:", 0) == 0) return lampsScene(parseCount(name, "lamps:", 1 << 20));
   throw SceneError("unknown scene \"" + std::string(name) +
-                   "\": built-in scenes are triangle, cubes:N (1 <= N <= 64), atrium, atrium:N (N copies) and materials; or give a .gltf, .glb "
+                   "\": built-in scenes are triangle, cubes:N (1 <= N <= 64), atrium, atrium:N (N copies), materials and lamps:N (N lamps, "
+                   "1 <= N <= 1048576); or give a .gltf, .glb "
                    "or .obj file");
 }
 

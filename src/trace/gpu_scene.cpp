@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <array>
 #include <cassert>
+#include <cfloat>
 #include <cmath>
 #include <cstring>
 #include <numeric>
 
+#include "accel/light_tree.h"
 #include "gpu/commands.h"
 #include "materials/albedo_tables.h"
 #include "rtwave/gpu/pipeline.h"
@@ -67,6 +69,8 @@ void checkBinding(const gpu::Device& device, uint64_t bytes, const std::string& 
                 device.adapterInfo().name() + ")");
 }
 
+constexpr double kPi = 3.14159265358979;
+
 float luminance(Vec3 c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
 
 // A running sum of `weights`, normalized to end at 1, as count + 1 float words (0 first); uniform
@@ -84,12 +88,17 @@ double appendCdf(std::vector<uint32_t>& words, const std::vector<double>& weight
   return total;
 }
 
-// Every triangle with an emissive material, in every instance, as (instance, primitive), and a CDF by
-// power (luminance of the emission x world area x pi, twice for two-sided): lights sampled by power.
-// The powers use the instances as loaded; GpuScene::setInstances does not update them.
-void packEmissiveTriangles(const Scene& scene, GpuSceneInfo& info, std::vector<uint32_t>& words) {
+// Every triangle with an emissive material, in every instance, as (instance, primitive) in that
+// order, with a CDF by power (luminance of the emission x world area x pi, twice for two-sided) and
+// the light tree over them (src/accel/light_tree.h): 12 words a node, then each triangle's trail.
+// Powers and bounds use the instances as loaded; setInstances and setPose do not update them (the
+// tree's importance has a floor, so emitters that moved are still chosen, less well). The tree is
+// left out, with a note, where it would take more than `budget` bytes. Returns the total power.
+double packEmissiveTriangles(const Scene& scene, GpuSceneInfo& info, std::vector<uint32_t>& words, uint64_t budget,
+                             std::vector<std::string>& notes) {
   std::vector<uint32_t> pairs;
   std::vector<double> power;
+  std::vector<LightBounds> bounds;
   for (size_t i = 0; i < scene.instances.size(); ++i) {
     const Instance& inst = scene.instances[i];
     const Mesh& mesh = scene.meshes[inst.mesh];
@@ -101,17 +110,101 @@ void packEmissiveTriangles(const Scene& scene, GpuSceneInfo& info, std::vector<u
       const Vec3 p1 = inst.objectToWorld.transformPoint(mesh.positions[mesh.indices[3 * t + 1]]);
       const Vec3 p2 = inst.objectToWorld.transformPoint(mesh.positions[mesh.indices[3 * t + 2]]);
       const double area = 0.5 * double(length(cross(p1 - p0, p2 - p0)));
-      const double p = double(luminance(mat.emissive)) * area * 3.14159265358979 * (mat.twoSided ? 2 : 1);
-      if (!(p > 0) || !std::isfinite(p)) continue;
+      const double p = double(luminance(mat.emissive)) * area * kPi * (mat.twoSided ? 2 : 1);
+      if (!(p > 0) || !(p < double(FLT_MAX)) || !isFinite(p0) || !isFinite(p1) || !isFinite(p2)) continue;
       pairs.insert(pairs.end(), {uint32_t(i), uint32_t(t)});
       power.push_back(p);
+      bounds.push_back(triangleLightBounds(p0, p1, p2, float(p), mat.twoSided));
     }
   }
   info.lightCount = uint32_t(power.size());
   info.lightWord = uint32_t(words.size());
   words.insert(words.end(), pairs.begin(), pairs.end());
   info.lightCdfWord = uint32_t(words.size());
-  info.lightTotalPower = float(appendCdf(words, power));
+  const double total = appendCdf(words, power);
+  info.lightTotalPower = float(total);
+  info.lightTreeWord = kNoLightTree;
+  info.lightTrailWord = kNoLightTree;
+  const uint64_t treeBytes = (uint64_t(2 * power.size()) * kLightTreeNodeWords + power.size()) * 4;
+  if (power.empty()) return total;
+  if (treeBytes > budget) {
+    notes.push_back("light tree: left out (" + std::to_string(power.size()) + " emissive triangles would take " +
+                    std::to_string(treeBytes) + " bytes); they are chosen by power alone");
+    return total;
+  }
+  const LightTree tree = buildLightTree(bounds);
+  info.lightTreeWord = uint32_t(words.size());
+  for (const LightTree::Node& node : tree.nodes) {
+    const LightBounds& b = node.bounds;
+    const float phi = std::min(b.phi, FLT_MAX);
+    words.insert(words.end(), {floatBits(b.bounds.lo.x), floatBits(b.bounds.lo.y), floatBits(b.bounds.lo.z), floatBits(phi),
+                               floatBits(b.bounds.hi.x), floatBits(b.bounds.hi.y), floatBits(b.bounds.hi.z), floatBits(b.cosTheta),
+                               floatBits(b.w.x), floatBits(b.w.y), floatBits(b.w.z),
+                               node.link | (node.leaf ? kLightTreeLeaf : 0u) | (b.twoSided ? kLightTreeTwoSided : 0u)});
+  }
+  static_assert(kLightTreeNodeWords == 12);
+  info.lightTrailWord = uint32_t(words.size());
+  words.insert(words.end(), tree.trails.begin(), tree.trails.end());
+  return total;
+}
+
+// How much each kind of light sends into the scene, in watts (pbrt-v4's Light::Phi), for choosing
+// among them by power: the sun and directional lights over the disc of the scene's bounding sphere,
+// the environment over that sphere from every direction, point and spot lights over their cones.
+struct LightPowers {
+  double sun = 0, environment = 0, punctual = 0, emissive = 0;
+  std::vector<double> eachPunctual;
+};
+
+LightPowers lightPowers(const Scene& scene, double emissive) {
+  LightPowers p;
+  const Aabb world = scene.worldBounds();
+  double radius = world.finite() ? 0.5 * double(length(world.extent())) : 1.0;
+  if (!(radius > 0) || !std::isfinite(radius * radius)) radius = 1.0;
+  const double disc = kPi * radius * radius;
+  const Sun& sun = scene.sun;
+  if (sun.enabled && isFinite(normalize(sun.direction))) p.sun = disc * std::max(0.0, double(luminance(sun.color)));
+  const Environment& env = scene.environment;
+  if (env.intensity > 0) p.environment = 4 * kPi * disc * std::max(0.0, double(luminance(env.mean())));
+  for (const PunctualLight& l : scene.lights) {
+    const double intensity = std::max(0.0, double(luminance(l.intensity)));
+    double phi = 0;
+    switch (l.type) {
+      case PunctualLight::Type::Point: phi = 4 * kPi * intensity; break;
+      case PunctualLight::Type::Spot:
+        phi = 2 * kPi * intensity * (1 - 0.5 * (std::cos(double(l.innerConeAngle)) + std::cos(double(l.outerConeAngle))));
+        break;
+      case PunctualLight::Type::Directional: phi = disc * intensity; break;
+    }
+    p.eachPunctual.push_back(std::isfinite(phi) ? phi : 0.0);
+    p.punctual += p.eachPunctual.back();
+  }
+  p.emissive = emissive;
+  for (double* kind : {&p.sun, &p.environment, &p.punctual, &p.emissive})
+    if (!std::isfinite(*kind)) *kind = double(FLT_MAX);
+  return p;
+}
+
+// The kinds of light (sun, environment, punctual, emissive) as a CDF (all 0: no light), then the
+// punctual lights' own CDF by power (read by rtSampleLight in rt_lights.wgsl). A kind's share is half
+// its share of the power and half an equal share among the kinds present: by power alone, an
+// environment estimated over the whole scene's sphere would starve a lamp that lights a closed room.
+void packLightSelection(const LightPowers& p, GpuSceneInfo& info, std::vector<uint32_t>& words) {
+  info.lightSelectWord = uint32_t(words.size());
+  const double kinds[4] = {p.sun, p.environment, p.punctual, p.emissive};
+  const double total = kinds[0] + kinds[1] + kinds[2] + kinds[3];
+  const int present = int(std::count_if(kinds, kinds + 4, [](double x) { return x > 0; }));
+  words.push_back(floatBits(0.0f));
+  double run = 0;
+  int lastPresent = -1;
+  for (int k = 0; k < 4; ++k)
+    if (kinds[k] > 0) lastPresent = k;
+  for (int k = 0; k < 4; ++k) {
+    if (kinds[k] > 0) run += 0.5 * kinds[k] / total + 0.5 / present;
+    // From the last kind present on, exactly 1.
+    words.push_back(floatBits(lastPresent < 0 ? 0.0f : k >= lastPresent ? 1.0f : std::min(float(run), 1.0f)));
+  }
+  appendCdf(words, p.eachPunctual);
 }
 
 // The environment map's texels (RGB floats) and the CDFs that importance-sample it by luminance x
@@ -267,7 +360,9 @@ std::vector<uint32_t> packSceneData(const Scene& scene, GpuSceneInfo& info, uint
                                floatBits(std::cos(l.innerConeAngle)), floatBits(std::cos(l.outerConeAngle)), 0u, 0u, 0u});
   }
   static_assert(kPunctualLightWords == 16);
-  packEmissiveTriangles(scene, info, words);
+  // The light tree may take up to an eighth of the binding.
+  const double emissive = packEmissiveTriangles(scene, info, words, limit / 8, notes);
+  packLightSelection(lightPowers(scene, emissive), info, words);
   // At most half of a binding for the environment: geometry and textures need the rest.
   packEnvironment(scene.environment, info, words, limit / 2, notes);
 

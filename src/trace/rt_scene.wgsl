@@ -61,6 +61,9 @@ struct RtSceneInfo {
   shutterClose: f32,
   motionInstanceRow: u32,   // moving instances' open-key objectToWorld, 3 rows each
   motionPositionWord: u32,  // deforming vertices' open-key positions (as positionWord)
+  lightTreeWord: u32,       // the emissive triangles' light tree (RT_NO_LIGHT_TREE: none)
+  lightTrailWord: u32,      // each emissive triangle's path from its root
+  lightSelectWord: u32,     // the CDF over the kinds of light, then the punctual lights' (rt_lights.wgsl)
 }
 
 const RT_INSTANCE_MOVING: u32 = 512u;      // kInstanceMoving

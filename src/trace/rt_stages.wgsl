@@ -48,6 +48,7 @@ struct RtParams {
   cameraLensRadius: f32,    // 0: a pinhole
   cameraUp: vec3f,
   cameraFocusDistance: f32, // of the plane in focus, along forward
+  lightSampler: u32,   // RT_LIGHT_SAMPLER_TREE or RT_LIGHT_SAMPLER_POWER (rt_lights.wgsl)
 }
 
 // A ray in flight and, after TRACE, what it hit (64 bytes).

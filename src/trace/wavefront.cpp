@@ -41,6 +41,12 @@ std::optional<Sampler> parseSampler(std::string_view name) {
   return std::nullopt;
 }
 
+std::optional<LightSampler> parseLightSampler(std::string_view name) {
+  if (name == "tree") return LightSampler::Tree;
+  if (name == "power") return LightSampler::Power;
+  return std::nullopt;
+}
+
 WavefrontProgram::WavefrontProgram(const gpu::Device& device, const ProgramDesc& desc)
     : file_(desc.file), mode_(desc.mode), maxDepth_(desc.maxDepth) {
   using namespace gpu;
@@ -284,6 +290,7 @@ void Renderer::renderFrame(const Camera& camera) {
   base.samples = samples_;
   base.sampler = uint32_t(target_.sampler);
   base.fireflyClamp = target_.fireflyClamp;
+  base.lightSampler = uint32_t(target_.lightSampler);
   std::memcpy(base.cameraEye, &camera.eye, 12);
   std::memcpy(base.cameraForward, &basis.forward, 12);
   std::memcpy(base.cameraRight, &basis.right, 12);

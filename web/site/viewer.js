@@ -3,7 +3,8 @@
 // camera moves like the CLI's (apps/rtwave/view_command.cpp): drag looks, WASD/QE move.
 // URL parameters: ?scene=atrium&program=pathtracer&size=320x180&spp=256&tonemap=agx (the tests set
 // them), and `rtwave render`'s lighting and display options by their CLI names: env, env-intensity,
-// sun, sun-angle, exposure, max-depth, variant, aperture, focus-distance, time, sampler, denoise (1: on)
+// sun, sun-angle, exposure, max-depth, variant, aperture, focus-distance, time, sampler, light-sampler,
+// denoise (1: on)
 // (?sun=off&env=0.5,0.5,0.5&exposure=1); a scene's animations play from ?time= (?play=0: paused), space
 // pauses and resumes them.
 import { Rtwave, missingWebGpu } from './rtwave.js';
@@ -14,7 +15,7 @@ const params = new URLSearchParams(location.search);
 const TONE_NAMES = ['none', 'reinhard', 'aces', 'agx'];  // ?tonemap=3 as well as ?tonemap=agx
 if (/^[0-3]$/.test(params.get('tonemap') ?? '')) params.set('tonemap', TONE_NAMES[Number(params.get('tonemap'))]);
 const OPTIONS = ['env', 'env-intensity', 'sun', 'sun-angle', 'exposure', 'max-depth', 'variant', 'aperture', 'focus-distance', 'time',
-                 'sampler', 'denoise'];
+                 'sampler', 'light-sampler', 'denoise'];
 for (const id of ['scene', 'program', 'size', 'spp', 'tonemap'])
   if (params.has(id)) {
     const el = $(id);

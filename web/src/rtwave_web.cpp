@@ -47,6 +47,7 @@ struct Session {
   LightingOptions lighting;         // --env, --env-intensity, --sun, --sun-angle
   double time = 0;                  // --time: the pose of the scene's animations (SPEC §9)
   Sampler sampler = Sampler::Sobol; // --sampler
+  LightSampler lightSampler = LightSampler::Tree;  // --light-sampler
   float fireflyClamp = 0;           // --firefly-clamp (0: off)
   bool denoise = false;             // --denoise: frames denoised before they are presented or read
   std::unique_ptr<GuidedDenoiser> denoiser;
@@ -131,7 +132,7 @@ Renderer& renderer() {
   Session& s = session();
   if (!s.gpuScene) throw Error("no scene is loaded (rtw_load_builtin or rtw_load_gltf)");
   if (!s.program) throw Error("no program is set (rtw_set_program)");
-  if (!s.renderer) s.renderer = std::make_unique<Renderer>(device(), *s.program, *s.gpuScene, RenderTargetDesc{s.width, s.height, 2, 0, kDefaultRayStateBytes, s.sampler, s.fireflyClamp});
+  if (!s.renderer) s.renderer = std::make_unique<Renderer>(device(), *s.program, *s.gpuScene, RenderTargetDesc{s.width, s.height, 2, 0, kDefaultRayStateBytes, s.sampler, s.fireflyClamp, s.lightSampler});
   return *s.renderer;
 }
 
@@ -284,8 +285,8 @@ RTWAVE_EXPORT(rtw_set_display) void rtwSetDisplay(uint32_t tonemap, float exposu
 // --sun off|x,y,z[,r,g,b], --sun-angle (these re-light the scene), --exposure, --tonemap, --max-depth
 // (the program's rounds), --variant (a KHR_materials_variants name), --aperture, --focus-distance,
 // --time (seconds: the pose of the scene's animations), --animation (the one to play), --shutter
-// OPEN:CLOSE (motion blur, seconds from --time), --sampler sobol|independent, --denoise 1|0, --firefly-clamp K. An empty value
-// restores the default.
+// OPEN:CLOSE (motion blur, seconds from --time), --sampler sobol|independent, --light-sampler tree|power, --denoise 1|0,
+// --firefly-clamp K. An empty value restores the default.
 RTWAVE_EXPORT(rtw_set_option) void rtwSetOption(const char* nameText, const char* valueText) {
   Session& s = session();
   const std::string name = nameText, value = valueText;
@@ -347,6 +348,11 @@ RTWAVE_EXPORT(rtw_set_option) void rtwSetOption(const char* nameText, const char
     if (!sampler) throw Error("--sampler " + value + ": sobol or independent");
     s.sampler = *sampler;
     dropRenderer();
+  } else if (name == "--light-sampler") {
+    const std::optional<LightSampler> sampler = value.empty() ? std::optional(LightSampler::Tree) : parseLightSampler(value);
+    if (!sampler) throw Error("--light-sampler " + value + ": tree or power");
+    s.lightSampler = *sampler;
+    dropRenderer();
   } else if (name == "--firefly-clamp") {
     s.fireflyClamp = number(0);
     dropRenderer();
@@ -362,8 +368,8 @@ RTWAVE_EXPORT(rtw_set_option) void rtwSetOption(const char* nameText, const char
     s.camera.focusDistance = number(0);
   } else {
     throw Error(name + ": not an option rtw_set_option takes (--env, --env-intensity, --sun, --sun-angle, --exposure, --tonemap, "
-                "--max-depth, --variant, --aperture, --focus-distance, --time, --animation, --shutter, --sampler, --denoise, "
-                "--firefly-clamp)");
+                "--max-depth, --variant, --aperture, --focus-distance, --time, --animation, --shutter, --sampler, --light-sampler, "
+                "--denoise, --firefly-clamp)");
   }
   if (s.renderer) s.renderer->resetAccumulation();
 }

@@ -8,7 +8,8 @@
 //   blas:      SceneAccel::blasRecords, 3 rows each (BlasNode or BvhTriangle)
 //   sceneData: u32 words: mesh records | indices | positions | normals | uvs | colours | tangents |
 //              triangle materials |
-//              materials | punctual lights (16 words each) | emissive triangles (instance, primitive) and their power CDF | environment texels
+//              materials | punctual lights (16 words each) | emissive triangles (instance, primitive), their power CDF,
+//              light tree and trails | the CDFs choosing lights | environment texels
 //              (RGB floats) and CDFs | texture records | texels (RGBA8)
 #pragma once
 
@@ -53,14 +54,25 @@ struct GpuSceneInfo {
   // vertices (a copy of the positions section); kNoMotion where the scene has nothing that moves.
   float shutterOpen, shutterClose;
   uint32_t motionInstanceRow, motionPositionWord;
-  uint32_t pad[2];
+  // Choosing lights (rt_lights.wgsl): the light tree's nodes and each emissive triangle's trail
+  // through it (kNoLightTree: none), and the CDF over the kinds of light then over punctual lights.
+  uint32_t lightTreeWord, lightTrailWord;
+  uint32_t lightSelectWord;
+  uint32_t pad[3];
 };
-static_assert(sizeof(GpuSceneInfo) == 208);
+static_assert(sizeof(GpuSceneInfo) == 224);
 static_assert(offsetof(GpuSceneInfo, sunDirection) % 16 == 0 && offsetof(GpuSceneInfo, sunColor) % 16 == 0 &&
                   offsetof(GpuSceneInfo, ambient) % 16 == 0 && offsetof(GpuSceneInfo, envColor) % 16 == 0,
               "WGSL aligns a vec3f to 16 bytes");
 
 inline constexpr uint32_t kNoMotion = 0xFFFFFFFFu;
+inline constexpr uint32_t kNoLightTree = 0xFFFFFFFFu;
+// A light-tree node in sceneData (src/accel/light_tree.h): bounds lo, power, bounds hi, the normals'
+// cone (cosine), its axis, and a link word: a leaf's light or an interior node's second child, with
+// these flags.
+inline constexpr uint32_t kLightTreeNodeWords = 12;
+inline constexpr uint32_t kLightTreeLeaf = 1u << 31;
+inline constexpr uint32_t kLightTreeTwoSided = 1u << 30;
 // Instance mask-word bits (beside Instance::mask and kInstanceAlphaTested): its transform moves over
 // the shutter (its open key in the accel motion rows), its mesh deforms (open vertices in sceneData).
 inline constexpr uint32_t kInstanceMoving = 1u << 9;

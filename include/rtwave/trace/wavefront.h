@@ -38,8 +38,9 @@ struct WavefrontParams {
   float cameraForward[3], cameraAspect;
   float cameraRight[3], cameraLensRadius;
   float cameraUp[3], cameraFocusDistance;
+  uint32_t lightSampler, pad[3];
 };
-static_assert(sizeof(WavefrontParams) == 112);
+static_assert(sizeof(WavefrontParams) == 128);
 
 // struct RtRayState: a ray and, after TRACE, its hit, in one 64-byte line. (A 48-byte ray with the hit
 // kept apart, 112 instead of 128 bytes per slot, traced 6% slower on lavapipe, the ray and its hit in
@@ -67,6 +68,11 @@ enum class ExecutionMode { Wavefront, Megakernel };
 enum class Sampler : uint32_t { Sobol = 0, Independent = 1 };
 // "sobol" or "independent" (`--sampler`); nullopt for anything else.
 std::optional<Sampler> parseSampler(std::string_view name);
+// How rtSampleEmissive chooses among emissive triangles (rt_lights.wgsl): down the light tree by what
+// each part can send to the shading point, or by power alone (the A/B baseline).
+enum class LightSampler : uint32_t { Tree = 0, Power = 1 };
+// "tree" or "power" (`--light-sampler`); nullopt for anything else.
+std::optional<LightSampler> parseLightSampler(std::string_view name);
 
 // Rounds a program may run: its own `// rtwave: max-depth N` line, else kDefaultMaxDepth (enough for
 // a path tracer's bounces and shadow rays); --max-depth and ProgramDesc::maxDepth go up to kMaxProgramDepth.
@@ -151,6 +157,8 @@ struct RenderTargetDesc {
   // > 0: every rtAccumulate is scaled so that its largest channel is at most this (the firefly
   // clamp: less noise from rare bright paths, for energy lost). 0: off, the unbiased default.
   float fireflyClamp = 0;
+  // How light samples choose among emissive triangles.
+  LightSampler lightSampler = LightSampler::Tree;
 };
 
 class Renderer {
