@@ -9,7 +9,9 @@
 //   3c. ray state at 1920x1080 with the default bound and without, and the frame time of each;
 //   4. per-ray work (BVH nodes and triangles visited, from the CPU twin of the same traversal);
 //   5. motion: the atrium's deformation, refit and TLAS build as a share of a path-traced frame, and
-//      the refit against a CPU rebuild of the same meshes.
+//      the refit against a CPU rebuild of the same meshes;
+//   6. convergence (convergence.cpp): image error at equal samples for the samplers, the light tree
+//      and the denoiser, against references rendered in the same run.
 // Figures are medians over frames after a warm-up, with min..max; every comparison is a ratio of two
 // figures measured in this run. Writes OUT/results.md, OUT/results.json and, where gnuplot is
 // installed, OUT/*.png.
@@ -29,6 +31,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "convergence.h"
 #include "cpu/reference_tracer.h"
 #include "cpu_timing.h"
 #include "embree_tracer.h"
@@ -49,7 +52,7 @@ struct Options {
   uint32_t warmup = 2;
   bool quick = false;
   std::string adapter;
-  std::string only;  // one section: embree, megakernel, pathtracing, scaling, tlas, raystate, work or motion
+  std::string only;  // one section: embree, megakernel, pathtracing, scaling, tlas, raystate, work, motion or convergence
 };
 
 using bench::measureCpu;
@@ -627,7 +630,8 @@ int main(int argc, char** argv) {
     using Section = void (*)(Session&);
     const std::pair<const char*, Section> sections[] = {
         {"embree", embreeComparison}, {"megakernel", megakernelComparison}, {"pathtracing", pathTracing},
-        {"scaling", scaling}, {"tlas", tlasBuilders}, {"raystate", rayState}, {"work", workCounters}, {"motion", motion}};
+        {"scaling", scaling}, {"tlas", tlasBuilders}, {"raystate", rayState}, {"work", workCounters}, {"motion", motion},
+        {"convergence", [](Session& s) { bench::convergence(s.device, s.options.quick, s.md, s.results); }}};
     for (auto [title, section] : sections) {
       if (!o.only.empty() && o.only != title) continue;
       std::cerr << "rtwave-bench: " << title << "...\n";

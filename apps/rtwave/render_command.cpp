@@ -213,7 +213,7 @@ int runRender(const RenderOptions& o) {
     std::vector<float> image = s.program->hasResolve() ? renderer.readImage() : meanRadiance(renderer.readSums());
     if (denoiser) {
       status.set(frameLabel(f) + "denoising");
-      image = denoiser->denoise(image, s.camera);
+      image = denoiser->denoise(image, s.camera, renderer.readLuminanceVariance());
     }
     writeImage(path, s.width, s.height, image, 3, [&](const std::vector<float>& v) { return displayPixels(*s.program, v, o.display); },
                tags);

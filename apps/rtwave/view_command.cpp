@@ -80,7 +80,8 @@ int runView(const ViewOptions& o) {
       throw Error("--denoise filters linear radiance, and " + s.program->file() + " declares its own resolve stage, which outputs "
                   "display values: drop --denoise or the program's resolve");
     status->set("compiling shaders for the denoiser's AOVs");
-    denoiser = std::make_unique<GuidedDenoiser>(s.device, *s.gpuScene, s.width, s.height, s.maxRayStateBytes);
+    denoiser = std::make_unique<GuidedDenoiser>(s.device, *s.gpuScene, s.width, s.height, s.maxRayStateBytes,
+                                                GuidedDenoiser::kInteractiveAlbedoSamples);
     showStageProgress(denoiser->guideRenderer(), *status);
   }
   renderFirstFrame(renderer, s.camera, *status, "first frame");

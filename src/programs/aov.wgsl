@@ -1,5 +1,6 @@
 // The AOVs of `rtwave render --aov`: exact floats written per pixel (one ray through its centre), not
-// accumulated.
+// accumulated; for the denoiser's guide, the albedo can be averaged over the image's own pixel
+// positions instead (AovParams.samples).
 //   depth      hit distance t along the normalized camera ray; miss: +infinity
 //   instance   instance index; miss: -1
 //   primitive  triangle index in its mesh; miss: -1
@@ -19,7 +20,10 @@ struct Payload {
 }
 
 struct AovParams {
-  kind: u32,  // 0 depth, 1 normal, 2 instance, 3 primitive, 4 albedo
+  kind: u32,     // 0 depth, 1 normal, 2 instance, 3 primitive, 4 albedo
+  samples: u32,  // albedo, > 1: the mean of that many frames' rays, at rtSample2D(0) in the pixel as an
+                 // image's samples are, each frame adding its share (the buffer starts at 0); misses
+                 // count as white
 }
 
 const AOV_DEPTH: u32 = 0u;
@@ -36,8 +40,12 @@ fn aovPixel() -> u32 {
   return rtTilePixelIndex();
 }
 
+fn averaged() -> bool {
+  return aovParams.kind == AOV_ALBEDO && aovParams.samples > 1u;
+}
+
 fn raygen() {
-  rtEmitPrimaryRay(rtCameraRay(vec2f(0.5)), Payload(vec3f(1.0), 0.0));
+  rtEmitPrimaryRay(rtCameraRay(select(vec2f(0.5), rtSample2D(0u), averaged())), Payload(vec3f(1.0), 0.0));
 }
 
 // Where a perfect specular surface sends the ray on (zero: the surface is not one).
@@ -84,10 +92,20 @@ fn closesthit(payload: Payload, hit: RtHit) {
       v = select(vec4f(rtShadingNormal(hit), payload.distance + hit.t), vec4f(payload.tint * baseColor, 1.0), aovParams.kind == AOV_ALBEDO);
     }
   }
+  if (averaged()) {
+    v = bitcast<vec4f>(aovOut[aovPixel()]) + v / f32(aovParams.samples);
+  }
   aovOut[aovPixel()] = bitcast<vec4u>(v);
 }
 
 fn miss(payload: Payload, ray: RtRayDesc) {
+  if (averaged()) {
+    // What the ray sees counts as white: a pixel partly on the sky then demodulates to a bounded
+    // value, not the sky's radiance over the sliver of surface beside it.
+    let p = aovPixel();
+    aovOut[p] = bitcast<vec4u>(bitcast<vec4f>(aovOut[p]) + vec4f(1.0) / f32(aovParams.samples));
+    return;
+  }
   let infinity = 0x7F800000u;
   var bits = bitcast<vec4u>(vec4f(-1.0, -1.0, -1.0, 0.0));
   if (aovParams.kind == AOV_DEPTH) {

@@ -1,5 +1,6 @@
 #include "programs/aov_renderer.h"
 
+#include <algorithm>
 #include <string>
 
 #include "gpu/commands.h"
@@ -20,22 +21,24 @@ AovRenderer::AovRenderer(const gpu::Device& device, const WavefrontProgram& prog
   renderer_.setUserBufferPerPixel(1, out_.get(), 16);
 }
 
-void AovRenderer::renderFrame(Aov kind, const Camera& camera) {
-  const uint32_t k[4] = {uint32_t(kind), 0, 0, 0};
+void AovRenderer::renderFrames(Aov kind, const Camera& camera, uint32_t samples) {
+  if (samples > 1 && kind != Aov::Albedo) throw Error("AovRenderer: only the albedo AOV is averaged over samples");
+  const uint32_t k[4] = {uint32_t(kind), samples, 0, 0};
   gpu::uploadArray<uint32_t>(device_, params_, k);
-  gpu::fillWords(device_, out_, 0x7FC00000u);  // NaN: a pixel no stage wrote stays visible
+  // NaN: a pixel no stage wrote stays visible; an average's shares add up from 0.
+  gpu::fillWords(device_, out_, samples > 1 ? 0u : 0x7FC00000u);
   renderer_.resetAccumulation();
-  renderer_.renderFrame(camera);
+  for (uint32_t s = 0; s < std::max(samples, 1u); ++s) renderer_.renderFrame(camera);
   renderer_.waitFrame();
 }
 
-std::vector<float> AovRenderer::render(Aov kind, const Camera& camera) {
-  renderFrame(kind, camera);
+std::vector<float> AovRenderer::render(Aov kind, const Camera& camera, uint32_t samples) {
+  renderFrames(kind, camera, samples);
   return gpu::readArray<float>(device_, out_, size_t(width_) * height_ * 4);
 }
 
-void AovRenderer::renderInto(Aov kind, const Camera& camera, const gpu::Buffer& target) {
-  renderFrame(kind, camera);
+void AovRenderer::renderInto(Aov kind, const Camera& camera, const gpu::Buffer& target, uint32_t samples) {
+  renderFrames(kind, camera, samples);
   gpu::CommandEncoder encoder(device_, "aov copy");
   wgpuCommandEncoderCopyBufferToBuffer(encoder.get(), out_.get(), 0, target.get(), 0, uint64_t(width_) * height_ * 16);
   device_.submit(encoder.finish());
@@ -46,19 +49,21 @@ std::unique_ptr<WavefrontProgram> compileAovProgram(const gpu::Device& device) {
 }
 
 GuidedDenoiser::GuidedDenoiser(const gpu::Device& device, GpuScene& scene, uint32_t width, uint32_t height,
-                               uint64_t maxRayStateBytes)
+                               uint64_t maxRayStateBytes, uint32_t albedoSamples)
     : device_(device),
       program_(compileAovProgram(device)),
       aovs_(device, *program_, scene, width, height, maxRayStateBytes),
-      denoiser_(device, width, height) {}
+      denoiser_(device, width, height),
+      albedoSamples_(albedoSamples) {}
 
-std::vector<float> GuidedDenoiser::denoise(const std::vector<float>& rgba, const Camera& camera) {
-  return denoiser_.denoise(rgba, aovs_.render(Aov::Albedo, camera), aovs_.render(Aov::Normal, camera));
+std::vector<float> GuidedDenoiser::denoise(const std::vector<float>& rgba, const Camera& camera,
+                                           const std::vector<float>& variance) {
+  return denoiser_.denoise(rgba, aovs_.render(Aov::Albedo, camera, albedoSamples_), aovs_.render(Aov::Normal, camera), variance);
 }
 
 void GuidedDenoiser::denoiseInPlace(const Renderer& renderer, const Camera& camera, bool viewChanged) {
   if (viewChanged || !guided_) {
-    aovs_.renderInto(Aov::Albedo, camera, denoiser_.albedo());
+    aovs_.renderInto(Aov::Albedo, camera, denoiser_.albedo(), albedoSamples_);
     aovs_.renderInto(Aov::Normal, camera, denoiser_.normalDistance());
     guided_ = true;
   }

@@ -22,15 +22,18 @@ class AovRenderer {
   AovRenderer(const gpu::Device& device, const WavefrontProgram& program, GpuScene& scene, uint32_t width, uint32_t height,
               uint64_t maxRayStateBytes = kDefaultRayStateBytes);
 
-  // RGBA floats per pixel of `kind` at the scene's current pose, seen by `camera`.
-  std::vector<float> render(Aov kind, const Camera& camera);
+  // RGBA floats per pixel of `kind` at the scene's current pose, seen by `camera`. `samples` > 1
+  // (albedo only): the mean over that many rays through each pixel, where an image's first samples
+  // pass (rtSample2D(0)), instead of one through its centre, with misses as white (the denoiser's
+  // guide).
+  std::vector<float> render(Aov kind, const Camera& camera, uint32_t samples = 1);
   // The same into `target` (16 bytes a pixel), without leaving the GPU.
-  void renderInto(Aov kind, const Camera& camera, const gpu::Buffer& target);
+  void renderInto(Aov kind, const Camera& camera, const gpu::Buffer& target, uint32_t samples = 1);
   // For progress reports (the first frame compiles the pipelines).
   [[nodiscard]] Renderer& renderer() noexcept { return renderer_; }
 
  private:
-  void renderFrame(Aov kind, const Camera& camera);
+  void renderFrames(Aov kind, const Camera& camera, uint32_t samples);
   const gpu::Device& device_;
   uint32_t width_, height_;
   Renderer renderer_;
@@ -41,14 +44,21 @@ class AovRenderer {
 [[nodiscard]] std::unique_ptr<WavefrontProgram> compileAovProgram(const gpu::Device& device);
 
 // The denoiser with its guides (render, view and the browser's --denoise): the AOV program's albedo
-// and normal, rendered for the view being denoised.
+// and normal, rendered for the view being denoised. The albedo is averaged over `albedoSamples` of
+// the image's pixel positions: lighting is demodulated by it, and an albedo seen at the pixel's centre
+// alone, where a texture or an edge changes within the pixel, would turn the antialiased radiance
+// there into outliers that the filter spreads (measured: +20% on the atrium's tiled floor).
 class GuidedDenoiser {
  public:
+  static constexpr uint32_t kAlbedoSamples = 16;
+  // For views that move: the guides are rendered again at every move.
+  static constexpr uint32_t kInteractiveAlbedoSamples = 4;
   GuidedDenoiser(const gpu::Device& device, GpuScene& scene, uint32_t width, uint32_t height,
-                 uint64_t maxRayStateBytes = kDefaultRayStateBytes);
+                 uint64_t maxRayStateBytes = kDefaultRayStateBytes, uint32_t albedoSamples = kAlbedoSamples);
 
-  // The linear image `rgba` seen by `camera`, denoised (on the host's side of the GPU).
-  std::vector<float> denoise(const std::vector<float>& rgba, const Camera& camera);
+  // The linear image `rgba` seen by `camera`, denoised (on the host's side of the GPU); `variance`:
+  // its luminance's per pixel (Renderer::readLuminanceVariance), or none.
+  std::vector<float> denoise(const std::vector<float>& rgba, const Camera& camera, const std::vector<float>& variance = {});
   // The frame `renderer` last resolved, denoised in place on the GPU. The guides are rendered again
   // when `viewChanged` (and the first time).
   void denoiseInPlace(const Renderer& renderer, const Camera& camera, bool viewChanged);
@@ -60,6 +70,7 @@ class GuidedDenoiser {
   std::unique_ptr<WavefrontProgram> program_;
   AovRenderer aovs_;
   Denoiser denoiser_;
+  uint32_t albedoSamples_;
   bool guided_ = false;
 };
 

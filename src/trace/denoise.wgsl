@@ -3,7 +3,9 @@
 // Schied et al., "Spatiotemporal Variance-Guided Filtering" (HPG 2017), spatially: the image is one
 // frame's mean over its samples.
 //   DEMODULATE  irradiance = radiance / albedo (textures stay out of the blur), non-finite values
-//               made 0, and the luminance variance estimated from an edge-aware 7x7 neighbourhood
+//               made 0, and its luminance variance: the renderer's per-pixel estimate from the spread
+//               of the samples where it has one (color's alpha >= 0), averaged over an edge-aware
+//               7x7 neighbourhood, else the spatial variance of that neighbourhood
 //   ATROUS      one 5x5 B3-spline pass at a step of 2^i pixels; weights: the normals' agreement, the
 //               depth difference against the local depth gradient, and the luminance difference
 //               against the filtered variance's deviation; the variance is filtered with the
@@ -16,14 +18,14 @@ struct DenoiseParams {
   height: u32,
   step: u32,           // ATROUS: the pass's pixel step
   pad: u32,
-  sigmaLuminance: f32,
-  sigmaNormal: f32,    // the exponent of the normals' cosine
+  sigmaLuminance: f32,          // with a spatial variance estimate
+  sigmaNormal: f32,             // the exponent of the normals' cosine
   sigmaDepth: f32,
-  pad2: f32,
+  sigmaLuminanceMeasured: f32,  // with the renderer's per-pixel variance
 }
 
 @group(0) @binding(0) var<uniform> params: DenoiseParams;
-@group(0) @binding(1) var<storage, read> color: array<vec4f>;         // radiance (DEMODULATE, REMODULATE)
+@group(0) @binding(1) var<storage, read> color: array<vec4f>;         // radiance, and the variance of its luminance (< 0: unknown)
 @group(0) @binding(2) var<storage, read> albedo: array<vec4f>;
 @group(0) @binding(3) var<storage, read> normalDistance: array<vec4f>; // xyz normal, w distance (0: nothing hit)
 @group(0) @binding(4) var<storage, read> filterIn: array<vec4f>;        // irradiance rgb, variance a
@@ -51,9 +53,22 @@ fn finite3(c: vec3f) -> vec3f {
   return select(vec3f(0.0), c, abs(c) <= vec3f(3.0e38));
 }
 
+// What radiance is divided by, and the filtered irradiance multiplied by: the albedo, kept off 0 so
+// that dark texels do not blow up. Continuous: a jump (such as dark albedos left undivided) would put
+// pixels either side of it in different units, and the filter would mix them (red on cyan metal).
+fn demodulator(a: vec3f) -> vec3f {
+  return max(a, vec3f(0.05));
+}
+
 fn demodulated(i: i32) -> vec3f {
-  let a = albedo[i].rgb;
-  return finite3(color[i].rgb) / select(vec3f(1.0), a, a > vec3f(0.01));
+  return finite3(color[i].rgb) / demodulator(albedo[i].rgb);
+}
+
+// The variance of demodulated(i)'s luminance, from the renderer's (< 0: unknown).
+fn demodulatedVariance(i: i32) -> f32 {
+  let l = dot(demodulator(albedo[i].rgb), LUMINANCE);
+  let v = color[i].a;
+  return select(-1.0, v / (l * l), v >= 0.0 && v <= 3.0e38);
 }
 
 fn hitAt(i: i32) -> bool {
@@ -106,6 +121,8 @@ fn denoiseDemodulate(@builtin(global_invocation_id) gid: vec3u) {
   var sum = 0.0;
   var sum2 = 0.0;
   var weight = 0.0;
+  var known = 0.0;
+  var knownWeight = 0.0;
   for (var dy = -3; dy <= 3; dy++) {
     for (var dx = -3; dx <= 3; dx++) {
       let j = indexAt(x + dx, y + dy);
@@ -117,10 +134,16 @@ fn denoiseDemodulate(@builtin(global_invocation_id) gid: vec3u) {
       sum += w * l;
       sum2 += w * l * l;
       weight += w;
+      let v = demodulatedVariance(j);
+      if (v >= 0.0) {
+        known += w * v;
+        knownWeight += w;
+      }
     }
   }
   let mean = sum / max(weight, EPSILON);
-  filterOut[i] = vec4f(c, max(0.0, sum2 / max(weight, EPSILON) - mean * mean));
+  let spatial = max(0.0, sum2 / max(weight, EPSILON) - mean * mean);
+  filterOut[i] = vec4f(c, select(spatial, known / max(knownWeight, EPSILON), demodulatedVariance(i) >= 0.0 && knownWeight > 0.0));
 }
 
 @compute @workgroup_size(8, 8)
@@ -153,6 +176,7 @@ fn denoiseAtrous(@builtin(global_invocation_id) gid: vec3u) {
   }
   let deviation = sqrt(max(blurred / max(blurWeight, EPSILON), 0.0));
   let l = dot(centre.rgb, LUMINANCE);
+  let sigma = select(params.sigmaLuminance, params.sigmaLuminanceMeasured, demodulatedVariance(i) >= 0.0);
   let kernel = array<f32, 3>(0.375, 0.25, 0.0625);
   var sum = vec3f(0.0);
   var variance = 0.0;
@@ -165,7 +189,7 @@ fn denoiseAtrous(@builtin(global_invocation_id) gid: vec3u) {
       }
       let q = filterIn[j];
       let h = kernel[abs(dx)] * kernel[abs(dy)];
-      let wl = exp(-abs(l - dot(q.rgb, LUMINANCE)) / (params.sigmaLuminance * deviation + EPSILON));
+      let wl = exp(-abs(l - dot(q.rgb, LUMINANCE)) / (sigma * deviation + EPSILON));
       let w = h * geometryWeight(i, j, vec2i(dx * step, dy * step), gradient) * wl;
       sum += w * q.rgb;
       variance += w * w * q.a;
@@ -186,6 +210,5 @@ fn denoiseRemodulate(@builtin(global_invocation_id) gid: vec3u) {
     filterOut[i] = vec4f(finite3(color[i].rgb), 1.0);
     return;
   }
-  let a = albedo[i].rgb;
-  filterOut[i] = vec4f(filterIn[i].rgb * select(vec3f(1.0), a, a > vec3f(0.01)), 1.0);
+  filterOut[i] = vec4f(filterIn[i].rgb * demodulator(albedo[i].rgb), 1.0);
 }

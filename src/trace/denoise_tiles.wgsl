@@ -1,6 +1,7 @@
 // Between the renderer's frame tiles and the denoiser's whole-image buffers (Denoiser::record): GATHER
 // copies a tile's resolved output (RT_FRAME_OUTPUT_WORD of each pixel's RT_FRAME_WORDS) into the
-// image, SCATTER writes the denoised image back in its place, for presenting and reading as usual.
+// image, with the luminance variance as its alpha, SCATTER writes the denoised image back in its
+// place, for presenting and reading as usual.
 
 struct TileParams {
   first: u32,   // the tile's first pixel in the image
@@ -9,8 +10,9 @@ struct TileParams {
   pad: u32,
 }
 
-const FRAME_WORDS: u32 = 13u;   // RT_FRAME_WORDS
+const FRAME_WORDS: u32 = 16u;   // RT_FRAME_WORDS
 const OUTPUT_WORD: u32 = 9u;    // RT_FRAME_OUTPUT_WORD
+const VARIANCE_WORD: u32 = 15u; // RT_FRAME_MOMENT_WORD + 2
 
 @group(0) @binding(0) var<uniform> tile: TileParams;
 @group(0) @binding(1) var<storage, read_write> frame: array<u32>;
@@ -27,7 +29,7 @@ fn denoiseGather(@builtin(global_invocation_id) gid: vec3u) {
     return;
   }
   let w = i * FRAME_WORDS + OUTPUT_WORD;
-  image[tile.first + i] = bitcast<vec4f>(vec4u(frame[w], frame[w + 1u], frame[w + 2u], frame[w + 3u]));
+  image[tile.first + i] = bitcast<vec4f>(vec4u(frame[w], frame[w + 1u], frame[w + 2u], frame[i * FRAME_WORDS + VARIANCE_WORD]));
 }
 
 @compute @workgroup_size(64)

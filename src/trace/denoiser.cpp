@@ -17,7 +17,7 @@ namespace {
 
 struct DenoiseParams {  // denoise.wgsl
   uint32_t width, height, step, pad;
-  float sigmaLuminance, sigmaNormal, sigmaDepth, pad2;
+  float sigmaLuminance, sigmaNormal, sigmaDepth, sigmaLuminanceMeasured;
 };
 static_assert(sizeof(DenoiseParams) == 32);
 
@@ -49,7 +49,8 @@ Denoiser::Denoiser(const gpu::Device& device, uint32_t width, uint32_t height, D
   for (uint32_t p = 0; p < passes; ++p) {
     // Pass p: demodulate (0), the à-trous steps 1, 2, 4, ... (1..iterations), remodulate.
     const uint32_t step = p >= 1 && p <= settings.iterations ? 1u << (p - 1) : 1u;
-    const DenoiseParams params{width, height, step, 0, settings.sigmaLuminance, settings.sigmaNormal, settings.sigmaDepth, 0};
+    const DenoiseParams params{width, height, step, 0, settings.sigmaLuminance, settings.sigmaNormal, settings.sigmaDepth,
+                                 settings.sigmaLuminanceMeasured};
     std::memcpy(&ring[size_t(p) * stride], &params, sizeof params);
   }
   params_ = Buffer::create(device, ring.size(), WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst, "denoiser params");
@@ -144,12 +145,15 @@ void Denoiser::record(WGPUCommandEncoder encoder, const std::vector<Renderer::Fr
 }
 
 std::vector<float> Denoiser::denoise(const std::vector<float>& color, const std::vector<float>& albedo,
-                                     const std::vector<float>& normalDistance) {
+                                     const std::vector<float>& normalDistance, const std::vector<float>& variance) {
   using namespace gpu;
-  const size_t floats = size_t(width_) * height_ * 4;
-  if (color.size() != floats || albedo.size() != floats || normalDistance.size() != floats)
+  const size_t pixels = size_t(width_) * height_, floats = pixels * 4;
+  if (color.size() != floats || albedo.size() != floats || normalDistance.size() != floats ||
+      (!variance.empty() && variance.size() != pixels))
     throw Error("Denoiser::denoise: the images do not match the denoiser's size");
-  uploadArray<float>(*device_, color_, color);
+  std::vector<float> withVariance = color;
+  for (size_t i = 0; i < pixels; ++i) withVariance[i * 4 + 3] = variance.empty() ? -1.0f : variance[i];
+  uploadArray<float>(*device_, color_, withVariance);
   uploadArray<float>(*device_, albedo_, albedo);
   uploadArray<float>(*device_, normal_, normalDistance);
   CommandEncoder encoder(*device_, "denoise");

@@ -8,8 +8,11 @@ const RT_GROUP_SIZE: u32 = 64u;
 // steps of 2^-24, sums up to 2^71 in magnitude. One rtAccumulate adds at most RT_MAX_ACCUMULATE
 // (2^40 - 2^16, the largest f32 below 2^40) per channel, so its magnitude fits the low 64 bits.
 const RT_FIXED_SCALE: f32 = 16777216.0;        // 2^24
-const RT_FRAME_WORDS: u32 = 13u;               // per pixel: R, G, B as 3 words each, then RGBA output
+const RT_FRAME_WORDS: u32 = 16u;               // per pixel: R, G, B as 3 words each, RGBA output, moments
 const RT_FRAME_OUTPUT_WORD: u32 = 9u;
+// f32s: the sums' luminance at the last resolve, the squares of each sample's luminance summed, and
+// the variance of the mean's luminance (-1 under two samples): the denoiser's noise estimate.
+const RT_FRAME_MOMENT_WORD: u32 = 13u;
 const RT_MAX_ACCUMULATE: f32 = 1099511562240.0;
 
 // Counter words (rtCounters). The first six are per tile (cleared before each): for ray buffers A and
@@ -442,7 +445,18 @@ fn rtResolve(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups)
     let w = base + 3u * c;
     sum[c] = rtFixedToF32(vec3u(atomicLoad(&rtFrame[w]), atomicLoad(&rtFrame[w + 1u]), atomicLoad(&rtFrame[w + 2u])));
   }
-  let out = resolve(sum / f32(max(rtParams.samples, 1u)), rtLaunchId());
+  // A frame adds one sample to each pixel: what the luminance of its sums gained since the last
+  // resolve is that sample's.
+  let m = base + RT_FRAME_MOMENT_WORD;
+  let luminance = dot(sum, vec3f(0.2126, 0.7152, 0.0722));
+  let gained = luminance - bitcast<f32>(atomicLoad(&rtFrame[m]));
+  let squares = bitcast<f32>(atomicLoad(&rtFrame[m + 1u])) + gained * gained;
+  let n = f32(max(rtParams.samples, 1u));
+  let variance = select(-1.0, max(squares - luminance * luminance / n, 0.0) / (n * (n - 1.0)), rtParams.samples >= 2u);
+  atomicStore(&rtFrame[m], bitcast<u32>(luminance));
+  atomicStore(&rtFrame[m + 1u], bitcast<u32>(squares));
+  atomicStore(&rtFrame[m + 2u], bitcast<u32>(variance));
+  let out = resolve(sum / n, rtLaunchId());
   for (var c = 0u; c < 4u; c++) {
     atomicStore(&rtFrame[base + RT_FRAME_OUTPUT_WORD + c], bitcast<u32>(out[c]));
   }

@@ -468,6 +468,18 @@ std::vector<float> Renderer::readImage() const {
   return image;
 }
 
+std::vector<float> Renderer::readLuminanceVariance() const {
+  waitFrame();
+  std::vector<float> variance(size_t(target_.width) * target_.height);
+  for (const Tile& tile : tiles_) {
+    const std::vector<uint32_t> words =
+        gpu::readArray<uint32_t>(device_, tile.frame, size_t(tile.pixels) * kFrameWordsPerPixel);
+    for (uint32_t i = 0; i < tile.pixels; ++i)
+      std::memcpy(&variance[size_t(tile.first) + i], &words[size_t(i) * kFrameWordsPerPixel + kFrameVarianceWord], 4);
+  }
+  return variance;
+}
+
 PixelSums Renderer::readSums() const {
   waitFrame();
   PixelSums sums{target_.width, target_.height, firstSample_, samples_, {}};

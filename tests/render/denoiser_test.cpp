@@ -1,14 +1,15 @@
 // The built-in denoiser (SPEC §10, src/trace/denoise.wgsl) on images whose answer is known: a
 // constant stays constant, noise goes, geometric and texture edges stay sharp, what no ray hit is
-// kept, and non-finite input never comes out.
+// kept, non-finite input never comes out, and a rendered image keeps its brightness.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
 
-#include "gpu/test_device.h"
-#include "rtwave/rtwave.h"
+#include "programs/aov_renderer.h"
+#include "render/render_support.h"
 
 namespace rtwave {
 namespace {
@@ -103,6 +104,91 @@ TEST(Denoiser, WhatNoRayHitIsKeptAndNonFiniteInputIsZero) {
     }
   EXPECT_LT(at(out, 10, H - 4), 0.5f) << "the bad pixel counts as black, blended with its neighbours";
   EXPECT_GT(at(out, 10, H - 4), 0.2f);
+}
+
+// A floor of tiles about a pixel wide (albedo 0.9 and 0.1, vertex colours) under a uniform sky,
+// path-traced at 16 spp: most pixels mix both albedos. Demodulating by an albedo seen at the pixel's
+// centre alone made such pixels outliers that the filter spread (+20% on the atrium's floor); the
+// guide averaged where the image's samples pass keeps the mean.
+TEST(Denoiser, KeepsTheBrightnessOfAnAntialiasedCheckerOfPixelSizedTiles) {
+  Scene scene;
+  scene.name = "checker";
+  MeshBuilder b("checker");
+  constexpr int kTiles = 48;
+  for (int i = 0; i < kTiles; ++i)
+    for (int j = 0; j < kTiles; ++j) {
+      const float x0 = -3 + 6.0f * float(i) / kTiles, x1 = -3 + 6.0f * float(i + 1) / kTiles;
+      const float z0 = -3 + 6.0f * float(j) / kTiles, z1 = -3 + 6.0f * float(j + 1) / kTiles;
+      b.quad({x0, 0, z1}, {x1, 0, z1}, {x1, 0, z0}, {x0, 0, z0}, 0);
+    }
+  Mesh mesh = b.take();
+  for (size_t v = 0; v < mesh.positions.size(); ++v) {
+    const float c = ((v / 4 + v / 4 / kTiles) % 2) != 0 ? 0.9f : 0.1f;  // four vertices a tile
+    mesh.colors.push_back({c, c, c, 1});
+  }
+  scene.meshes.push_back(std::move(mesh));
+  Material grey;
+  grey.metallic = 0;
+  scene.materials.push_back(grey);
+  scene.instances.push_back({0, Mat3x4::identity(), 0, 0xFF});
+  scene.sun.enabled = false;
+  scene.environment.color = {1, 1, 1};
+  scene.camera = {{0, 2.5f, 3.5f}, {0, 0, 0}, {0, 1, 0}, 45.0f};
+
+  gpu::Device device = test::makeTestDevice();
+  const SceneAccel accel = buildSceneAccel(scene);
+  GpuScene gpuScene(device, scene, accel);
+  const BuiltinProgram pt = *findBuiltinProgram("pathtracer");
+  const WavefrontProgram program(device, {std::string(pt.source), "pathtracer.wgsl", 2});
+  constexpr uint32_t w = 64, h = 40;
+  Renderer renderer(device, program, gpuScene, {w, h});
+  for (int s = 0; s < 16; ++s) renderer.renderFrame(scene.camera);
+  const std::vector<float> raw = renderer.readImage();
+  GuidedDenoiser denoiser(device, gpuScene, w, h);
+  const std::vector<float> out = denoiser.denoise(raw, scene.camera);
+  device.throwIfError();
+  double before = 0, after = 0;
+  for (size_t i = 0; i < size_t(w) * h; ++i) before += raw[i * 4 + 1], after += out[i * 4 + 1];
+  EXPECT_NEAR(after / before, 1.0, 0.03);
+}
+
+// The renderer's per-pixel variance of the mean's luminance (the denoiser's noise estimate): none
+// after one sample, none where every sample sees the same sky, and shrinking as 1/N on a diffuse
+// sphere lit by it.
+TEST(Denoiser, RendererVarianceOfTheMeanFallsAsOneOverTheSamples) {
+  Material diffuse;
+  diffuse.metallic = 0;
+  diffuse.baseColorFactor = {0.8f, 0.8f, 0.8f, 1};
+  Environment sky;
+  sky.color = {0.5f, 0.6f, 0.7f};
+  const Scene scene = test::sphereScene(diffuse, sky, 32);
+  gpu::Device device = test::makeTestDevice();
+  const SceneAccel accel = buildSceneAccel(scene);
+  GpuScene gpuScene(device, scene, accel);
+  const BuiltinProgram pt = *findBuiltinProgram("pathtracer");
+  const WavefrontProgram program(device, {std::string(pt.source), "pathtracer.wgsl", 3});
+  constexpr uint32_t w = 32, h = 32;
+  RenderTargetDesc target{w, h};
+  target.sampler = Sampler::Independent;  // the spread of independent samples over N is the mean's variance
+  Renderer renderer(device, program, gpuScene, target);
+  std::vector<std::vector<float>> variances;
+  for (uint32_t spp = 1; spp <= 64; ++spp) {
+    renderer.renderFrame(scene.camera);
+    if (spp == 1 || spp == 4 || spp == 64) variances.push_back(renderer.readLuminanceVariance());
+  }
+  device.throwIfError();
+  for (float v : variances[0]) ASSERT_EQ(v, -1.0f) << "one sample has no spread";
+  // The corner sees the sky alone; the centre the sphere.
+  EXPECT_LT(std::abs(variances[1][0]), 1e-9f);
+  std::vector<float> ratios;
+  for (uint32_t y = 12; y < 20; ++y)
+    for (uint32_t x = 12; x < 20; ++x) {
+      const size_t i = y * w + x;
+      ASSERT_GT(variances[1][i], 0.0f);
+      ratios.push_back(variances[1][i] / variances[2][i]);
+    }
+  std::sort(ratios.begin(), ratios.end());
+  EXPECT_NEAR(ratios[ratios.size() / 2], 16.0f, 6.0f) << "from 4 to 64 samples, the median pixel's variance over 16";
 }
 
 }  // namespace

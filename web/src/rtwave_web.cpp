@@ -142,7 +142,9 @@ Renderer& renderer() {
 void denoiseFrame(Renderer& r) {
   Session& s = session();
   if (!s.denoise || s.program->hasResolve()) return;
-  if (!s.denoiser) s.denoiser = std::make_unique<GuidedDenoiser>(device(), *s.gpuScene, s.width, s.height);
+  if (!s.denoiser)
+    s.denoiser = std::make_unique<GuidedDenoiser>(device(), *s.gpuScene, s.width, s.height, kDefaultRayStateBytes,
+                                                  GuidedDenoiser::kInteractiveAlbedoSamples);
   s.denoiser->denoiseInPlace(r, s.camera, r.samples() == 1);
 }
 

@@ -17,7 +17,11 @@ namespace rtwave {
 
 struct DenoiseSettings {
   uint32_t iterations = 5;      // à-trous passes, at steps of 1, 2, 4, ... pixels
-  float sigmaLuminance = 4.0f;  // luminance differences allowed, in deviations of the noise
+  float sigmaLuminance = 4.0f;  // luminance differences allowed, in deviations of the noise estimated spatially
+  // The same with the renderer's per-pixel variance (from the spread of each pixel's samples): the
+  // mean of stratified samples beats that spread's 1/N, so fewer deviations (best at 16 spp on the
+  // atrium, 2CylinderEngine and the fern: rtwave-bench --only convergence).
+  float sigmaLuminanceMeasured = 1.5f;
   float sigmaNormal = 128.0f;   // the exponent of the normals' cosine
   float sigmaDepth = 1.0f;      // depth differences allowed, in local depth gradients
 };
@@ -29,13 +33,15 @@ class Denoiser {
   Denoiser(const gpu::Device& device, uint32_t width, uint32_t height, DenoiseSettings settings = {});
 
   // RGBA floats per pixel, row-major from the top-left: the linear image, the albedo AOV, and the
-  // normal AOV with the distance to its hit in the fourth channel (0 where nothing was hit). Returns
-  // the denoised image (alpha 1). Non-finite input values count as 0.
+  // normal AOV with the distance to its hit in the fourth channel (0 where nothing was hit); and one
+  // float per pixel, the variance of the image's luminance (Renderer::readLuminanceVariance; < 0 or
+  // none: estimated from the image itself). Returns the denoised image (alpha 1). Non-finite input
+  // values count as 0.
   std::vector<float> denoise(const std::vector<float>& color, const std::vector<float>& albedo,
-                             const std::vector<float>& normalDistance);
+                             const std::vector<float>& normalDistance, const std::vector<float>& variance = {});
 
   // The same without leaving the GPU (view): records the denoising of a renderer's resolved frame
-  // in place, its tiles' output words read and rewritten, guided by what albedo() and
+  // in place, its tiles' output words (and luminance variance) read and rewritten, guided by what albedo() and
   // normalDistance() hold (copy the AOVs there first). The renderer's program must output linear
   // radiance (no resolve stage of its own).
   void record(WGPUCommandEncoder encoder, const std::vector<Renderer::FrameTile>& tiles);

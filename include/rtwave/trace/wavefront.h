@@ -49,8 +49,9 @@ inline constexpr uint32_t kRayStateBytes = 64;
 // Ray state a renderer keeps by default (rays, their sort orders and payloads): a frame whose rays
 // would need more is traced in tiles. 128 MB holds 320k pixels of the path tracer's rays (400 bytes each).
 inline constexpr uint64_t kDefaultRayStateBytes = 128'000'000;
-inline constexpr uint32_t kFrameWordsPerPixel = 13; // RT_FRAME_WORDS
+inline constexpr uint32_t kFrameWordsPerPixel = 16; // RT_FRAME_WORDS
 inline constexpr uint32_t kFrameOutputWord = 9;     // RT_FRAME_OUTPUT_WORD: the RGBA output floats
+inline constexpr uint32_t kFrameVarianceWord = 15;  // RT_FRAME_MOMENT_WORD + 2: the variance of the mean's luminance
 inline constexpr uint32_t kCounterWords = 12;     // rtCounters (rt_stages.wgsl)
 inline constexpr uint32_t kTileCounterWords = 6;  // RT_TILE_COUNTERS: cleared before each tile
 inline constexpr uint32_t kSortBins = 64;  // RT_BINS: the ray sorts' counts and cursors follow the counter words
@@ -197,6 +198,9 @@ class Renderer {
 
   // Blocks: the resolved image, RGBA float per pixel, row-major from the top-left pixel.
   std::vector<float> readImage() const;
+  // Blocks: per pixel, the variance of the image's luminance there (of the mean over its samples,
+  // from their spread; -1 under two samples).
+  std::vector<float> readLuminanceVariance() const;
   // Blocks: the exact sums rtAccumulate holds, with the sample range they cover.
   PixelSums readSums() const;
   // Blocks: counters of the last frame.
