@@ -247,8 +247,53 @@ void convergence(const gpu::Device& device, bool quick, std::ostream& md, nlohma
      << fmt("%.1f", 1e3 * frame) << " ms: **" << fmt("%.1f", 100 * filter / frame) << "%** (goal <= 15%; medians of 5, wall clock). "
      << "Its guides (the albedo and normal AOVs, rendered again only when the view changes) took " << fmt("%.1f", 1e3 * guides)
      << " ms with the filter.\n\n"
-     << "Not measured yet: ReSTIR DI against no reuse, and temporal stability under a moving camera (neither is built).\n\n";
+     << "Not measured yet: ReSTIR DI against no reuse (not built).\n\n";
   out["denoise_cost"] = {{"filter_ms", 1e3 * filter}, {"frame_ms", 1e3 * frame}, {"share", filter / frame}, {"guides_ms", 1e3 * guides}};
+
+  // A moving view, as `view` shows it: the camera turns every frame and each frame has one new
+  // sample, shown raw, temporally accumulated, or accumulated and then filtered.
+  std::cerr << "rtwave-bench: convergence: temporal stability\n";
+  constexpr int kFrames = 16;
+  const Camera start = atrium.scene.camera;
+  const auto cameraAt = [&](int k) {
+    Camera c = start;
+    const Vec3 d = c.target - c.eye;
+    const float a = 0.004f * float(k);  // radians a frame about the vertical
+    c.target = c.eye + Vec3{d.x * std::cos(a) - d.z * std::sin(a), d.y, d.x * std::sin(a) + d.z * std::cos(a)};
+    return c;
+  };
+  atrium.scene.camera = cameraAt(kFrames - 1);
+  const Reference last = reference(device, full, atrium, referenceSpp, LightSampler::Tree);
+  atrium.scene.camera = start;
+  md << "### A moving view (atrium, the camera turning 0.23° a frame, one sample a frame, " << kFrames << " frames)\n\n"
+     << "Flicker: the mean change of a pixel's luminance from one frame to the next, over the mean luminance (the turn itself "
+     << "moves the image by under a pixel a frame). relMSE: of the last frame, against its reference.\n\n"
+     << "| shown | flicker | last frame relMSE |\n|---|---|---|\n";
+  for (auto [label, filters] : {std::pair{"raw", FrameFilters{false, false}}, std::pair{"temporal", FrameFilters{false, true}},
+                                std::pair{"temporal + denoised", FrameFilters{true, true}}}) {
+    Renderer view(device, full, *atrium.gpu, RenderTargetDesc{kWidth, kHeight});
+    GuidedDenoiser filter(device, *atrium.gpu, kWidth, kHeight, kDefaultRayStateBytes, GuidedDenoiser::kInteractiveAlbedoSamples,
+                          filters);
+    Image previous, shown;
+    double change = 0, level = 0;
+    for (int k = 0; k < kFrames; ++k) {
+      view.resetAccumulation(view.firstSample() + view.samples());
+      view.renderFrame(cameraAt(k));
+      view.waitFrame();
+      if (filters.spatial || filters.temporal) filter.denoiseInPlace(view, cameraAt(k), true);
+      shown = view.readImage();
+      for (size_t i = 0; k > 0 && i < shown.size(); i += 4) {
+        const auto y = [](const Image& im, size_t j) { return 0.2126 * im[j] + 0.7152 * im[j + 1] + 0.0722 * im[j + 2]; };
+        change += std::abs(y(shown, i) - y(previous, i));
+        level += y(shown, i);
+      }
+      previous = shown;
+    }
+    const double flicker = change / std::max(level, 1e-9), error = relMse(shown, last);
+    md << "| " << label << " | " << fmt("%.3f", flicker) << " | " << fmt("%.5f", error) << " |\n";
+    out["moving_view"][label] = {{"flicker", flicker}, {"last_relmse", error}};
+  }
+  md << "\n";
 }
 
 }  // namespace rtwave::bench

@@ -51,6 +51,7 @@ set(RTWAVE_GPU_PORTABLE_SOURCES
   src/gpu/strings.cpp
   src/gpu/timestamps.cpp
   src/trace/denoiser.cpp
+  src/trace/temporal.cpp
   src/trace/gpu_deform.cpp
   src/trace/gpu_scene.cpp
   src/trace/module_source.cpp
@@ -73,6 +74,7 @@ set(RTWAVE_WGSL_FILES
   src/trace/deform.wgsl
   src/trace/denoise.wgsl
   src/trace/denoise_tiles.wgsl
+  src/trace/temporal.wgsl
   src/trace/rt_scene.wgsl
   src/trace/rt_materials.wgsl
   src/trace/rt_microfacet.wgsl

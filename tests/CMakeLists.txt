@@ -82,7 +82,7 @@ gtest_discover_tests(rtwave_trace_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONM
 add_executable(rtwave_render_tests render/pathtracer_test.cpp render/materials_test.cpp render/albedo_tables_test.cpp
                                    render/microfacet_gpu_test.cpp render/pixel_sums_test.cpp
                                    render/sampler_test.cpp render/aov_test.cpp
-                                   render/denoiser_test.cpp render/light_selection_test.cpp)
+                                   render/denoiser_test.cpp render/light_selection_test.cpp render/temporal_test.cpp)
 rtwave_embed_wgsl(rtwave_render_tests NAMESPACE rtwave::test_wgsl FILES
   render/kernels/microfacet_eval.wgsl
   render/kernels/sample_values.wgsl

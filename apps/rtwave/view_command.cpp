@@ -29,6 +29,7 @@ struct ViewOptions {
   std::string screenshot;
   bool animate = false;
   bool denoise = false;  // --denoise (SPEC §10)
+  bool noTemporal = false;  // --no-temporal: a moving view shows its raw samples
   std::vector<std::string> given;  // the options on the command line
 };
 
@@ -72,16 +73,18 @@ int runView(const ViewOptions& o) {
   if (s.program->hasResolve())
     warnIgnored(o.given, {"--tonemap", "--exposure"}, s.program->file() + " declares its own resolve, which makes the display values");
   Renderer renderer(s.device, *s.program, *s.gpuScene, s.target());
-  // --denoise: the AOV program renders the guides when the view changes; every frame is denoised on
+  // --denoise, and temporal accumulation (unless --no-temporal) for programs that output linear
+  // radiance: the AOV program renders the guides when the view changes; every frame is filtered on
   // the GPU before it is shown.
+  if (o.denoise && s.program->hasResolve())
+    throw Error("--denoise filters linear radiance, and " + s.program->file() + " declares its own resolve stage, which outputs "
+                "display values: drop --denoise or the program's resolve");
+  const FrameFilters filters{o.denoise, !o.noTemporal && !s.program->hasResolve()};
   std::unique_ptr<GuidedDenoiser> denoiser;
-  if (o.denoise) {
-    if (s.program->hasResolve())
-      throw Error("--denoise filters linear radiance, and " + s.program->file() + " declares its own resolve stage, which outputs "
-                  "display values: drop --denoise or the program's resolve");
+  if (filters.spatial || filters.temporal) {
     status->set("compiling shaders for the denoiser's AOVs");
     denoiser = std::make_unique<GuidedDenoiser>(s.device, *s.gpuScene, s.width, s.height, s.maxRayStateBytes,
-                                                GuidedDenoiser::kInteractiveAlbedoSamples);
+                                                GuidedDenoiser::kInteractiveAlbedoSamples, filters);
     showStageProgress(denoiser->guideRenderer(), *status);
   }
   renderFirstFrame(renderer, s.camera, *status, "first frame");
@@ -143,11 +146,13 @@ int runView(const ViewOptions& o) {
       s.gpuScene->setInstances(animated(s.scene, std::chrono::duration<float>(now - start).count()));
       moved = true;
     }
-    if (moved) renderer.resetAccumulation();  // a still view converges; a moving one starts over
+    // A still view converges; a moving one starts over, at sample indices it has not used, so that the
+    // frames temporal accumulation blends have samples of their own.
+    if (moved) renderer.resetAccumulation(renderer.firstSample() + renderer.samples());
     renderer.renderFrame(fly.camera());
     // The GPU watchdog: a frame that never finishes is reported here, before presenting could block on it.
     renderer.waitFrame();
-    if (denoiser) denoiser->denoiseInPlace(renderer, fly.camera(), moved);
+    if (denoiser) denoiser->denoiseInPlace(renderer, fly.camera(), moved, playing || o.animate);
     window.present(renderer, s.program->hasResolve() ? std::nullopt : std::optional<DisplayTransform>(o.display));
     if (auto t = renderer.timer().poll(); t && std::chrono::duration<double>(now - lastHud).count() >= 1.0) {
       lastHud = now;
@@ -184,6 +189,9 @@ Command addViewCommand(CLI::App& app) {
   cmd->add_flag("--denoise", o->denoise,
                 "show every frame denoised (render --denoise's filter, on the GPU; the guides are rendered again when the "
                 "view moves)");
+  cmd->add_flag("--no-temporal", o->noTemporal,
+                "show a moving view's raw samples: no temporal accumulation (by default each frame is blended with the "
+                "last ones, reprojected through the first hits, where they saw the same surface)");
   cmd->add_flag("--animate", o->animate, "turn every instance each frame (the TLAS is rebuilt on the GPU every frame anyway)");
   return {cmd, [o, cmd] {
             o->given = givenOptions(*cmd);

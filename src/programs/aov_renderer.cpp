@@ -49,26 +49,32 @@ std::unique_ptr<WavefrontProgram> compileAovProgram(const gpu::Device& device) {
 }
 
 GuidedDenoiser::GuidedDenoiser(const gpu::Device& device, GpuScene& scene, uint32_t width, uint32_t height,
-                               uint64_t maxRayStateBytes, uint32_t albedoSamples)
+                               uint64_t maxRayStateBytes, uint32_t albedoSamples, FrameFilters filters)
     : device_(device),
       program_(compileAovProgram(device)),
       aovs_(device, *program_, scene, width, height, maxRayStateBytes),
       denoiser_(device, width, height),
-      albedoSamples_(albedoSamples) {}
+      albedoSamples_(albedoSamples),
+      filters_(filters),
+      temporal_(filters.temporal ? std::make_unique<TemporalAccumulator>(device, width, height) : nullptr) {}
 
 std::vector<float> GuidedDenoiser::denoise(const std::vector<float>& rgba, const Camera& camera,
                                            const std::vector<float>& variance) {
   return denoiser_.denoise(rgba, aovs_.render(Aov::Albedo, camera, albedoSamples_), aovs_.render(Aov::Normal, camera), variance);
 }
 
-void GuidedDenoiser::denoiseInPlace(const Renderer& renderer, const Camera& camera, bool viewChanged) {
-  if (viewChanged || !guided_) {
-    aovs_.renderInto(Aov::Albedo, camera, denoiser_.albedo(), albedoSamples_);
+void GuidedDenoiser::denoiseInPlace(const Renderer& renderer, const Camera& camera, bool viewChanged, bool sceneMoves) {
+  const bool fresh = viewChanged || !guided_;
+  if (fresh) {
+    if (filters_.spatial) aovs_.renderInto(Aov::Albedo, camera, denoiser_.albedo(), albedoSamples_);
     aovs_.renderInto(Aov::Normal, camera, denoiser_.normalDistance());
     guided_ = true;
   }
   gpu::CommandEncoder encoder(device_, "denoise");
-  denoiser_.record(encoder.get(), renderer.frameTiles());
+  if (temporal_)
+    temporal_->record(encoder.get(), renderer, camera, fresh, denoiser_.normalDistance(),
+                      sceneMoves ? kMovingSceneHistory : kStillSceneHistory);
+  if (filters_.spatial) denoiser_.record(encoder.get(), renderer.frameTiles());
   device_.submit(encoder.finish());
 }
 

@@ -9,6 +9,7 @@
 #include "rtwave/camera.h"
 #include "rtwave/gpu/buffer.h"
 #include "rtwave/trace/denoiser.h"
+#include "rtwave/trace/temporal.h"
 #include "rtwave/trace/wavefront.h"
 
 namespace rtwave {
@@ -43,8 +44,15 @@ class AovRenderer {
 // The AOV program, compiled for `device`.
 [[nodiscard]] std::unique_ptr<WavefrontProgram> compileAovProgram(const gpu::Device& device);
 
-// The denoiser with its guides (render, view and the browser's --denoise): the AOV program's albedo
-// and normal, rendered for the view being denoised. The albedo is averaged over `albedoSamples` of
+// What GuidedDenoiser::denoiseInPlace does to each frame: the spatial filter (--denoise), temporal
+// accumulation with reprojection (views), or both (temporal first, as SVGF).
+struct FrameFilters {
+  bool spatial = true;
+  bool temporal = false;
+};
+
+// The denoiser with its guides (render, view and the browser's --denoise), and in views temporal
+// accumulation too: the AOV program's albedo and normal, rendered for the view being denoised. The albedo is averaged over `albedoSamples` of
 // the image's pixel positions: lighting is demodulated by it, and an albedo seen at the pixel's centre
 // alone, where a texture or an edge changes within the pixel, would turn the antialiased radiance
 // there into outliers that the filter spreads (measured: +20% on the atrium's tiled floor).
@@ -54,14 +62,19 @@ class GuidedDenoiser {
   // For views that move: the guides are rendered again at every move.
   static constexpr uint32_t kInteractiveAlbedoSamples = 4;
   GuidedDenoiser(const gpu::Device& device, GpuScene& scene, uint32_t width, uint32_t height,
-                 uint64_t maxRayStateBytes = kDefaultRayStateBytes, uint32_t albedoSamples = kAlbedoSamples);
+                 uint64_t maxRayStateBytes = kDefaultRayStateBytes, uint32_t albedoSamples = kAlbedoSamples,
+                 FrameFilters filters = {});
 
   // The linear image `rgba` seen by `camera`, denoised (on the host's side of the GPU); `variance`:
   // its luminance's per pixel (Renderer::readLuminanceVariance), or none.
   std::vector<float> denoise(const std::vector<float>& rgba, const Camera& camera, const std::vector<float>& variance = {});
-  // The frame `renderer` last resolved, denoised in place on the GPU. The guides are rendered again
-  // when `viewChanged` (and the first time).
-  void denoiseInPlace(const Renderer& renderer, const Camera& camera, bool viewChanged);
+  // The frame `renderer` last resolved, filtered in place on the GPU as `filters` say. The guides are
+  // rendered again when `viewChanged` (the camera moved or the scene changed: the renderer was reset),
+  // and the first time. `sceneMoves`: the scene itself changes (animations): temporal accumulation,
+  // which follows the camera only, then keeps a short history so that moving objects do not smear.
+  void denoiseInPlace(const Renderer& renderer, const Camera& camera, bool viewChanged, bool sceneMoves = false);
+  // The history temporal accumulation keeps, in samples' weight: with a still scene, and a moving one.
+  static constexpr float kStillSceneHistory = 32, kMovingSceneHistory = 4;
   // The guides' renderer, for progress reports (its first frame compiles the pipelines).
   [[nodiscard]] Renderer& guideRenderer() noexcept { return aovs_.renderer(); }
 
@@ -71,6 +84,8 @@ class GuidedDenoiser {
   AovRenderer aovs_;
   Denoiser denoiser_;
   uint32_t albedoSamples_;
+  FrameFilters filters_;
+  std::unique_ptr<TemporalAccumulator> temporal_;
   bool guided_ = false;
 };
 

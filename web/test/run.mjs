@@ -56,7 +56,10 @@ function nativeRender({ scene, size, spp }) {
 function nativeError(renderArgs) {
   const r = spawnSync(native, ['render', ...renderArgs, '--size', '32x18', '--adapter', 'cpu', '-o', path.join(work, 'unused.png')], { encoding: 'utf8' });
   if (r.status === 0) throw new Error(`native render ${renderArgs.join(' ')} succeeded; it should fail`);
-  return r.stderr.split('\n').filter((l) => l.trim() && !l.startsWith('\r')).map((l) => l.replace(/^.*\r/, '').replace(/^rtwave: (error: )?/, '')).join('\n');
+  // What is left of each line after its last carriage return, less the progress lines ("[2 s] ..."):
+  // an error can follow a progress line that a slow compile left on the same line.
+  return r.stderr.split('\n').map((l) => l.replace(/^.*\r/, '')).filter((l) => l.trim() && !/^\[\d+ s\]/.test(l))
+    .map((l) => l.replace(/^rtwave: (error: )?/, '')).join('\n');
 }
 
 function compare(browser, ref, { tolerance, maxBadPixels }) {
