@@ -135,18 +135,14 @@ TEST(Denoiser, KeepsTheBrightnessOfAnAntialiasedCheckerOfPixelSizedTiles) {
   scene.environment.color = {1, 1, 1};
   scene.camera = {{0, 2.5f, 3.5f}, {0, 0, 0}, {0, 1, 0}, 45.0f};
 
-  gpu::Device device = test::makeTestDevice();
-  const SceneAccel accel = buildSceneAccel(scene);
-  GpuScene gpuScene(device, scene, accel);
-  const BuiltinProgram pt = *findBuiltinProgram("pathtracer");
-  const WavefrontProgram program(device, {std::string(pt.source), "pathtracer.wgsl", 2});
+  test::PathTracerRig rig(scene, 2);
   constexpr uint32_t w = 64, h = 40;
-  Renderer renderer(device, program, gpuScene, {w, h});
+  Renderer renderer(rig.device, rig.program, rig.gpuScene, {w, h});
   for (int s = 0; s < 16; ++s) renderer.renderFrame(scene.camera);
   const std::vector<float> raw = renderer.readImage();
-  GuidedDenoiser denoiser(device, gpuScene, w, h);
+  GuidedDenoiser denoiser(rig.device, rig.gpuScene, w, h);
   const std::vector<float> out = denoiser.denoise(raw, scene.camera);
-  device.throwIfError();
+  rig.device.throwIfError();
   double before = 0, after = 0;
   for (size_t i = 0; i < size_t(w) * h; ++i) before += raw[i * 4 + 1], after += out[i * 4 + 1];
   EXPECT_NEAR(after / before, 1.0, 0.03);
@@ -162,21 +158,17 @@ TEST(Denoiser, RendererVarianceOfTheMeanFallsAsOneOverTheSamples) {
   Environment sky;
   sky.color = {0.5f, 0.6f, 0.7f};
   const Scene scene = test::sphereScene(diffuse, sky, 32);
-  gpu::Device device = test::makeTestDevice();
-  const SceneAccel accel = buildSceneAccel(scene);
-  GpuScene gpuScene(device, scene, accel);
-  const BuiltinProgram pt = *findBuiltinProgram("pathtracer");
-  const WavefrontProgram program(device, {std::string(pt.source), "pathtracer.wgsl", 3});
+  test::PathTracerRig rig(scene, 3);
   constexpr uint32_t w = 32, h = 32;
   RenderTargetDesc target{w, h};
   target.sampler = Sampler::Independent;  // the spread of independent samples over N is the mean's variance
-  Renderer renderer(device, program, gpuScene, target);
+  Renderer renderer(rig.device, rig.program, rig.gpuScene, target);
   std::vector<std::vector<float>> variances;
   for (uint32_t spp = 1; spp <= 64; ++spp) {
     renderer.renderFrame(scene.camera);
     if (spp == 1 || spp == 4 || spp == 64) variances.push_back(renderer.readLuminanceVariance());
   }
-  device.throwIfError();
+  rig.device.throwIfError();
   for (float v : variances[0]) ASSERT_EQ(v, -1.0f) << "one sample has no spread";
   // The corner sees the sky alone; the centre the sphere.
   EXPECT_LT(std::abs(variances[1][0]), 1e-9f);

@@ -56,23 +56,33 @@ struct Rendered {
   }
 };
 
-// `maxDepth` 0: the program's own (8 rounds).
+// A scene on the test device and the pathtracer compiled at `maxDepth` (0: the program's own): what
+// the tests that drive a Renderer themselves share. Not movable (the GPU scene points at the device).
+struct PathTracerRig {
+  gpu::Device device;
+  SceneAccel accel;
+  GpuScene gpuScene;
+  WavefrontProgram program;
+  explicit PathTracerRig(const Scene& scene, uint32_t maxDepth = 0)
+      : device(makeTestDevice()),
+        accel(buildSceneAccel(scene)),
+        gpuScene(device, scene, accel),
+        program(device, ProgramDesc{std::string(findBuiltinProgram("pathtracer")->source), "pathtracer.wgsl", maxDepth}) {}
+  PathTracerRig(const PathTracerRig&) = delete;
+  PathTracerRig& operator=(const PathTracerRig&) = delete;
+};
+
+// `maxDepth` 0: the program's own.
 inline Rendered renderPathTraced(const Scene& scene, uint32_t width, uint32_t height, uint32_t spp, uint32_t maxDepth = 0,
                                  Sampler sampler = Sampler::Sobol, float fireflyClamp = 0) {
-  gpu::Device device = test::makeTestDevice();
-  const SceneAccel accel = buildSceneAccel(scene);
-  GpuScene gpuScene(device, scene, accel);
-  const BuiltinProgram pt = *findBuiltinProgram("pathtracer");
-  ProgramDesc desc{std::string(pt.source), "pathtracer.wgsl"};
-  desc.maxDepth = maxDepth;
-  const WavefrontProgram program(device, desc);
+  PathTracerRig rig(scene, maxDepth);
   RenderTargetDesc target{width, height};
   target.sampler = sampler;
   target.fireflyClamp = fireflyClamp;
-  Renderer renderer(device, program, gpuScene, target);
+  Renderer renderer(rig.device, rig.program, rig.gpuScene, target);
   for (uint32_t s = 0; s < spp; ++s) renderer.renderFrame(scene.camera);
   Rendered out{width, height, renderer.readImage()};
-  device.throwIfError();
+  rig.device.throwIfError();
   return out;
 }
 

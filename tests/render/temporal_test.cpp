@@ -21,13 +21,9 @@ Camera orbit(int k, float degrees, float radius = 4) {
 // The last of `frames` frames of a view orbiting as `orbit` does, one sample each, temporally
 // accumulated.
 std::vector<float> movingView(const Scene& scene, uint32_t w, uint32_t h, int frames, float degrees, uint32_t maxDepth = 0) {
-  gpu::Device device = test::makeTestDevice();
-  const SceneAccel accel = buildSceneAccel(scene);
-  GpuScene gpuScene(device, scene, accel);
-  const BuiltinProgram pt = *findBuiltinProgram("pathtracer");
-  const WavefrontProgram program(device, {std::string(pt.source), "pathtracer.wgsl", maxDepth});
-  Renderer renderer(device, program, gpuScene, {w, h});
-  GuidedDenoiser filters(device, gpuScene, w, h, kDefaultRayStateBytes, GuidedDenoiser::kInteractiveAlbedoSamples,
+  test::PathTracerRig rig(scene, maxDepth);
+  Renderer renderer(rig.device, rig.program, rig.gpuScene, {w, h});
+  GuidedDenoiser filters(rig.device, rig.gpuScene, w, h, kDefaultRayStateBytes, GuidedDenoiser::kInteractiveAlbedoSamples,
                          FrameFilters{false, true});
   for (int k = 0; k < frames; ++k) {
     renderer.resetAccumulation(renderer.firstSample() + renderer.samples());
@@ -36,24 +32,20 @@ std::vector<float> movingView(const Scene& scene, uint32_t w, uint32_t h, int fr
     filters.denoiseInPlace(renderer, orbit(k, degrees), true);
   }
   std::vector<float> out = renderer.readImage();
-  device.throwIfError();
+  rig.device.throwIfError();
   return out;
 }
 
 std::vector<float> still(const Scene& scene, const Camera& camera, uint32_t w, uint32_t h, uint32_t spp, uint32_t first,
                          uint32_t maxDepth = 0) {
-  gpu::Device device = test::makeTestDevice();
-  const SceneAccel accel = buildSceneAccel(scene);
-  GpuScene gpuScene(device, scene, accel);
-  const BuiltinProgram pt = *findBuiltinProgram("pathtracer");
-  const WavefrontProgram program(device, {std::string(pt.source), "pathtracer.wgsl", maxDepth});
+  test::PathTracerRig rig(scene, maxDepth);
   RenderTargetDesc target{w, h};
   target.sampler = Sampler::Independent;
-  Renderer renderer(device, program, gpuScene, target);
+  Renderer renderer(rig.device, rig.program, rig.gpuScene, target);
   renderer.resetAccumulation(first);
   for (uint32_t s = 0; s < spp; ++s) renderer.renderFrame(camera);
   std::vector<float> out = renderer.readImage();
-  device.throwIfError();
+  rig.device.throwIfError();
   return out;
 }
 
