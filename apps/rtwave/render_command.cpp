@@ -23,6 +23,7 @@ struct RenderOptions {
   FrameOptions frame;
   DisplayTransform display;
   uint32_t spp = 1;
+  double timeLimit = 0;  // --time-limit: seconds of sampling per image (0: none); --spp then caps the samples
   std::string output = "render.png";
   std::string aov;
   std::string frames;  // --frames A:B[:STEP]: a sequence at times frame / fps
@@ -86,7 +87,21 @@ std::vector<std::pair<double, std::string>> framesToRender(const RenderOptions& 
 
 // What a still's part cannot be: it holds exact sums, which only OpenEXR keeps, and merge adds
 // sums, which a program's own resolve stage (run on the whole image) would not survive.
+// With --time-limit and no --spp: samples until the time is spent, up to this many.
+constexpr uint32_t kTimeLimitedSpp = 1u << 20;
+
+// "[=====     ] 12 samples, 3.1 s of 10 s".
+std::string timeBar(uint32_t done, double elapsedSeconds, double limitSeconds) {
+  const int width = 30, filled = std::min(width, int(width * elapsedSeconds / limitSeconds));
+  char text[96];
+  std::snprintf(text, sizeof text, "] %u samples, %.1f s of %.4g s", done, elapsedSeconds, limitSeconds);
+  return "[" + std::string(size_t(filled), '=') + std::string(size_t(width - filled), ' ') + text;
+}
+
 void checkStillPart(const RenderOptions& o, const std::string& output) {
+  if (o.timeLimit > 0)
+    throw Error("--time-limit makes the number of samples depend on the machine, and a still's parts need fixed sample ranges: "
+                "give --spp alone, or shard a sequence (--frames)");
   if (!o.aov.empty())
     throw Error("--aov " + o.aov + " has one sample per pixel, which a still's parts cannot split: render it whole, or shard a "
                 "sequence (--frames)");
@@ -179,7 +194,8 @@ int runRender(const RenderOptions& o) {
     denoiser = std::make_unique<GuidedDenoiser>(s.device, *s.gpuScene, s.width, s.height, s.maxRayStateBytes);
     showStageProgress(denoiser->guideRenderer(), status);
   }
-  const SampleRange samples = stillPart ? sampleRange(o.spp, shard) : SampleRange{0, o.spp};
+  const uint32_t spp = o.timeLimit > 0 && std::find(o.given.begin(), o.given.end(), "--spp") == o.given.end() ? kTimeLimitedSpp : o.spp;
+  const SampleRange samples = stillPart ? sampleRange(o.spp, shard) : SampleRange{0, spp};
   const std::string scene = sceneIdentity(o.frame.scene, s.scene);
   Renderer renderer(s.device, *s.program, *s.gpuScene, s.target());
   showStageProgress(renderer, status);
@@ -187,17 +203,25 @@ int runRender(const RenderOptions& o) {
     const auto start = std::chrono::steady_clock::now();
     const std::string& path = frames[f].second;
     s.setTime(frames[f].first);  // first: the job's camera is the one at the frame's time
-    const ImageTags tags =
-        jobTags(o.frame, s, scene, std::to_string(o.spp) + (o.denoise ? ", denoised" : ""), o.display, frames[f].first);
+    const std::string budget = std::to_string(spp) + (o.timeLimit > 0 ? " in at most " + formatFloat(float(o.timeLimit)) + " s" : "");
+    const ImageTags tags = jobTags(o.frame, s, scene, budget + (o.denoise ? ", denoised" : ""), o.display, frames[f].first);
     if (finished(path, s, tags, stillPart ? std::optional(samples) : std::nullopt)) continue;
     renderer.resetAccumulation(samples.first);
-    for (uint32_t i = 0; i < samples.count; ++i) {
-      status.set(frameLabel(f) + sampleBar(i, samples.count, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()));
+    // --time-limit: one sample, then more until the limit has passed since it (the first sample of a
+    // run compiles the shaders, which no budget should count).
+    auto sampling = std::chrono::steady_clock::now();
+    const auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - sampling).count(); };
+    const auto bar = [&](uint32_t done) {
+      return frameLabel(f) + (o.timeLimit > 0 ? timeBar(done, seconds(), o.timeLimit) : sampleBar(done, samples.count, seconds()));
+    };
+    uint32_t rendered = 0;
+    for (; rendered < samples.count && !(o.timeLimit > 0 && rendered > 0 && seconds() >= o.timeLimit); ++rendered) {
+      status.set(bar(rendered));
       renderer.renderFrame(s.camera);
       renderer.waitFrame();
+      if (rendered == 0 && o.timeLimit > 0) sampling = std::chrono::steady_clock::now();
     }
-    status.set(frameLabel(f) + sampleBar(samples.count, samples.count,
-                                         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()));
+    status.set(bar(rendered));
     if (samples.count > 0) warnAboutLostRays(renderer.readStats(), *s.program);
     if (stillPart) {
       PixelSums sums = samples.count > 0 ? renderer.readSums() : PixelSums{s.width, s.height, samples.first, 0, {}};
@@ -217,7 +241,7 @@ int runRender(const RenderOptions& o) {
     }
     writeImage(path, s.width, s.height, image, 3, [&](const std::vector<float>& v) { return displayPixels(*s.program, v, o.display); },
                tags);
-    report(path, std::to_string(o.spp) + " spp", f == 0 ? t0 : start);
+    report(path, std::to_string(rendered) + " spp", f == 0 ? t0 : start);
   }
   return done();
 }
@@ -229,6 +253,11 @@ Command addRenderCommand(CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
   addFrameOptions(cmd, o->frame);
   addDisplayOptions(cmd, o->display);
+  cmd->add_option("--time-limit", o->timeLimit,
+                  "sample each image for this many seconds after its first sample (which compiles the shaders); --spp, if "
+                  "given, caps the samples")
+      ->option_text("SECONDS")
+      ->check(numberIn(0.001, 1e7));
   cmd->add_option("--spp", o->spp, "samples per pixel, accumulated")
       ->option_text("N")->capture_default_str()->check(numberIn("--spp"));
   cmd->add_option("-o,--output", o->output,

@@ -55,6 +55,27 @@ TEST_F(Cli, OptionsThatDoNotApplySayWhy) {
   EXPECT_EQ(r.output.find("warning"), std::string::npos) << r.output;
 }
 
+// --time-limit: samples until the time after the first sample is spent, --spp capping them; a still's
+// parts, whose sample ranges must not depend on the machine, refuse it.
+TEST_F(Cli, TimeLimitSamplesForAsLongAsItSaysAndSppCapsIt) {
+  const auto spp = [](const std::string& output) {
+    const size_t at = output.find(" spp, ");
+    const size_t from = output.rfind(", ", at) + 2;
+    return at == std::string::npos ? -1 : std::stoi(output.substr(from, at - from));
+  };
+  Result r = run("render triangle --size 16x16 --time-limit 1 -o " + path("t.pfm"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_GT(spp(r.output), 3) << r.output;
+  EXPECT_LT(spp(r.output), 1 << 20) << r.output;
+  r = run("render triangle --size 16x16 --time-limit 1000 --spp 3 -o " + path("t3.pfm"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(spp(r.output), 3) << r.output;
+  r = run("render triangle --size 16x16 --time-limit 1 --shard 0/2 -o " + path("part.exr"));
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.output.find("--time-limit makes the number of samples depend on the machine"), std::string::npos) << r.output;
+  EXPECT_EQ(run("render triangle --time-limit 0 -o " + path("never.png")).exitCode, 2);
+}
+
 TEST_F(Cli, ProgressToALogIsPlainLines) {
   // Over a second of work (a cold start compiles shaders; a 256x256 path tracer frame on lavapipe
   // is slow enough either way), with stderr a pipe: no carriage returns.
