@@ -4,7 +4,7 @@
 // URL parameters: ?scene=atrium&program=pathtracer&size=320x180&spp=256&tonemap=agx (the tests set
 // them), and `rtwave render`'s lighting and display options by their CLI names: env, env-intensity,
 // sun, sun-angle, exposure, max-depth, variant, aperture, focus-distance, time, sampler, light-sampler,
-// denoise (1: on)
+// denoise (1: on), temporal (0: off; on by default, as in `rtwave view`)
 // (?sun=off&env=0.5,0.5,0.5&exposure=1); a scene's animations play from ?time= (?play=0: paused), space
 // pauses and resumes them.
 import { Rtwave, missingWebGpu } from './rtwave.js';
@@ -127,6 +127,8 @@ async function main() {
   await configure();
   await rt.setOption('--tonemap', $('tonemap').value);
   for (const name of OPTIONS) if (params.has(name)) await rt.setOption(`--${name}`, params.get(name));
+  // As `rtwave view`: a moving view's frames are blended (?temporal=0: raw samples).
+  await rt.setOption('--temporal', params.get('temporal') ?? '1');
   await loadBuiltin();
   window.viewer.ready = true;
 

@@ -50,6 +50,8 @@ struct Session {
   LightSampler lightSampler = LightSampler::Tree;  // --light-sampler
   float fireflyClamp = 0;           // --firefly-clamp (0: off)
   bool denoise = false;             // --denoise: frames denoised before they are presented or read
+  bool temporal = false;            // --temporal: a moving view's frames blended (as `rtwave view` does)
+  bool sceneMoved = false;          // --time changed since the last frame (temporal accumulation keeps less)
   std::unique_ptr<GuidedDenoiser> denoiser;
   double shutterOpen = 0, shutterClose = 0;  // --shutter, seconds from --time
   std::optional<EnvironmentMap> envMap;  // rtw_set_env_map's, when lighting.env names it
@@ -136,16 +138,25 @@ Renderer& renderer() {
   return *s.renderer;
 }
 
-// --denoise: the frame `r` just recorded, denoised in place on the GPU, the guides rendered again at
-// each new accumulation (the view or the scene changed). Programs with their own resolve output
-// display values, which the denoiser leaves alone.
+// --denoise and --temporal: the frame `r` just recorded, filtered in place on the GPU, the guides
+// rendered again at each new accumulation (the view or the scene changed). Programs with their own
+// resolve output display values, which the filters leave alone.
 void denoiseFrame(Renderer& r) {
   Session& s = session();
-  if (!s.denoise || s.program->hasResolve()) return;
+  if (!(s.denoise || s.temporal) || s.program->hasResolve()) return;
   if (!s.denoiser)
     s.denoiser = std::make_unique<GuidedDenoiser>(device(), *s.gpuScene, s.width, s.height, kDefaultRayStateBytes,
-                                                  GuidedDenoiser::kInteractiveAlbedoSamples);
-  s.denoiser->denoiseInPlace(r, s.camera, r.samples() == 1);
+                                                  GuidedDenoiser::kInteractiveAlbedoSamples, FrameFilters{s.denoise, s.temporal});
+  s.denoiser->denoiseInPlace(r, s.camera, r.samples() == 1, s.sceneMoved);
+  s.sceneMoved = false;
+}
+
+// A new accumulation: with --temporal at sample indices not used yet, so that each frame blended has
+// samples of its own; else from 0 (a still image is the same whatever came before).
+void restartAccumulation() {
+  Session& s = session();
+  if (!s.renderer) return;
+  s.renderer->resetAccumulation(s.temporal ? s.renderer->firstSample() + s.renderer->samples() : 0);
 }
 
 nlohmann::json vec(Vec3 v) { return {v.x, v.y, v.z}; }
@@ -243,7 +254,7 @@ RTWAVE_EXPORT(rtw_set_camera) void rtwSetCamera(const float* v) {
   s.camera.target = {v[3], v[4], v[5]};
   s.camera.up = {v[6], v[7], v[8]};
   s.camera.fovYDegrees = v[9];
-  if (s.renderer) s.renderer->resetAccumulation();
+  restartAccumulation();
 }
 
 nlohmann::json animationsJson(const SceneAnimation& a) {
@@ -288,7 +299,8 @@ RTWAVE_EXPORT(rtw_set_display) void rtwSetDisplay(uint32_t tonemap, float exposu
 // (the program's rounds), --variant (a KHR_materials_variants name), --aperture, --focus-distance,
 // --time (seconds: the pose of the scene's animations), --animation (the one to play), --shutter
 // OPEN:CLOSE (motion blur, seconds from --time), --sampler sobol|independent, --light-sampler tree|power, --denoise 1|0,
-// --firefly-clamp K. An empty value restores the default.
+// --temporal 1|0 (temporal accumulation of a moving view, as `rtwave view` does), --firefly-clamp K. An empty value
+// restores the default.
 RTWAVE_EXPORT(rtw_set_option) void rtwSetOption(const char* nameText, const char* valueText) {
   Session& s = session();
   const std::string name = nameText, value = valueText;
@@ -337,6 +349,7 @@ RTWAVE_EXPORT(rtw_set_option) void rtwSetOption(const char* nameText, const char
     uploadScene();
   } else if (name == "--time") {
     s.time = number(0);
+    s.sceneMoved = true;
     poseScene();
   } else if (name == "--shutter") {
     if (value.empty()) s.shutterOpen = s.shutterClose = 0;
@@ -358,11 +371,12 @@ RTWAVE_EXPORT(rtw_set_option) void rtwSetOption(const char* nameText, const char
   } else if (name == "--firefly-clamp") {
     s.fireflyClamp = number(0);
     dropRenderer();
-  } else if (name == "--denoise") {
+  } else if (name == "--denoise" || name == "--temporal") {
     // A flag: "1" (or "on", "true") turns it on, "" (or "0", "off", "false") off.
-    if (value == "1" || value == "on" || value == "true") s.denoise = true;
-    else if (value.empty() || value == "0" || value == "off" || value == "false") s.denoise = false;
-    else throw Error("--denoise " + value + ": 1 (on) or 0 (off)");
+    bool& flag = name == "--denoise" ? s.denoise : s.temporal;
+    if (value == "1" || value == "on" || value == "true") flag = true;
+    else if (value.empty() || value == "0" || value == "off" || value == "false") flag = false;
+    else throw Error(name + " " + value + ": 1 (on) or 0 (off)");
     dropRenderer();
   } else if (name == "--aperture") {
     s.camera.aperture = number(0);
@@ -371,9 +385,9 @@ RTWAVE_EXPORT(rtw_set_option) void rtwSetOption(const char* nameText, const char
   } else {
     throw Error(name + ": not an option rtw_set_option takes (--env, --env-intensity, --sun, --sun-angle, --exposure, --tonemap, "
                 "--max-depth, --variant, --aperture, --focus-distance, --time, --animation, --shutter, --sampler, --light-sampler, "
-                "--denoise, --firefly-clamp)");
+                "--denoise, --temporal, --firefly-clamp)");
   }
-  if (s.renderer) s.renderer->resetAccumulation();
+  restartAccumulation();
 }
 
 // An equirectangular Radiance .hdr environment from its bytes (decoded and checked as natively), used
@@ -384,7 +398,7 @@ RTWAVE_EXPORT(rtw_set_env_map) void rtwSetEnvMap(const uint8_t* bytes, size_t si
   s.envMap = std::move(map);
   s.lighting.env = name;
   if (s.gpuScene) uploadScene();
-  if (s.renderer) s.renderer->resetAccumulation();
+  restartAccumulation();
 }
 
 // Renders `frames` more samples (accumulated) and waits for them. Returns the samples so far.
@@ -407,7 +421,7 @@ RTWAVE_EXPORT(rtw_render_async) uint32_t rtwRenderAsync() {
 }
 
 RTWAVE_EXPORT(rtw_reset) void rtwReset() {
-  if (session().renderer) session().renderer->resetAccumulation();
+  restartAccumulation();
 }
 
 // The accumulated image as RGBA8 (width x height x 4 bytes), as the CLI writes its PNG.

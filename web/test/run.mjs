@@ -307,6 +307,36 @@ for (const name of browsers) {
     });
     report(!denoised.error && denoised.finite && denoised.denoised * 1.5 < denoised.raw && /--denoise maybe/.test(denoised.refused ?? ''),
            `${name}: --denoise smooths the path-traced image`, JSON.stringify(denoised));
+    // As `rtwave view`: --temporal blends a moving camera's frames, so a frame after a few small moves
+    // is smoother than one without it.
+    const temporal = await page.evaluate(async () => {
+      const rt = window.rtwave;
+      try {
+        await rt.loadBuiltin('materials');
+        await rt.setProgram('pathtracer');
+        await rt.setSize(48, 27);
+        const roughness = async () => {
+          for (let k = 0; k < 8; ++k) {
+            await rt.setCamera([0.02 * k, 2.6, 8.0], [0, 0.9, 0], [0, 1, 0], 42);
+            await rt.render(1);
+          }
+          const v = await rt.image(48, 27);
+          let rough = 0, finite = true;
+          for (let i = 0; i < v.length; ++i) {
+            finite &&= Number.isFinite(v[i]);
+            if (i % 4 !== 3 && (i / 4) % 48 >= 1) rough += Math.abs(v[i] - v[i - 4]);
+          }
+          return { rough, finite };
+        };
+        const raw = await roughness();
+        await rt.setOption('--temporal', '1');
+        const blended = await roughness();
+        await rt.setOption('--temporal', '');
+        return { raw: raw.rough, temporal: blended.rough, finite: raw.finite && blended.finite };
+      } catch (e) { return { error: e.message }; }
+    });
+    report(!temporal.error && temporal.finite && temporal.temporal * 1.5 < temporal.raw,
+           `${name}: --temporal blends a moving camera's frames`, JSON.stringify(temporal));
     const options = await page.evaluate(async ({ scene, size, spp, options }) => {
       const rt = window.rtwave;
       try {
