@@ -62,6 +62,17 @@ function nativeError(renderArgs) {
     .map((l) => l.replace(/^rtwave: (error: )?/, '')).join('\n');
 }
 
+// How much an RGBA image `width` wide changes from each pixel to the next along its rows (noise makes
+// it large), and whether every value is finite.
+function roughness(v, width) {
+  let rough = 0, finite = true;
+  for (let i = 0; i < v.length; ++i) {
+    finite &&= Number.isFinite(v[i]);
+    if (i % 4 !== 3 && (i / 4) % width >= 1) rough += Math.abs(v[i] - v[i - 4]);
+  }
+  return { rough, finite };
+}
+
 function compare(browser, ref, { tolerance, maxBadPixels }) {
   let sum = 0, bad = 0, nonFinite = 0;
   const pixels = ref.width * ref.height;
@@ -285,28 +296,20 @@ for (const name of browsers) {
         await rt.loadBuiltin('materials');
         await rt.setProgram('pathtracer');
         await rt.setSize(48, 27);
-        const roughness = async () => {
-          await rt.reset();
-          await rt.render(2);
-          const v = await rt.image(48, 27);
-          let rough = 0, finite = true;
-          for (let i = 0; i < v.length; ++i) {
-            finite &&= Number.isFinite(v[i]);
-            if (i % 4 !== 3 && (i / 4) % 48 >= 1) rough += Math.abs(v[i] - v[i - 4]);
-          }
-          return { rough, finite };
-        };
-        const raw = await roughness();
+        const twoSamples = async () => { await rt.reset(); await rt.render(2); return Array.from(await rt.image(48, 27)); };
+        const raw = await twoSamples();
         await rt.setOption('--denoise', '1');
-        const smooth = await roughness();
+        const smooth = await twoSamples();
         let refused = 'accepted';
         try { await rt.setOption('--denoise', 'maybe'); } catch (e) { refused = e.message; }
         await rt.setOption('--denoise', '');
-        return { raw: raw.rough, denoised: smooth.rough, finite: raw.finite && smooth.finite, refused };
+        return { raw, smooth, refused };
       } catch (e) { return { error: e.message }; }
     });
-    report(!denoised.error && denoised.finite && denoised.denoised * 1.5 < denoised.raw && /--denoise maybe/.test(denoised.refused ?? ''),
-           `${name}: --denoise smooths the path-traced image`, JSON.stringify(denoised));
+    const denoiseFigures = denoised.error ? denoised : { raw: roughness(denoised.raw, 48), denoised: roughness(denoised.smooth, 48), refused: denoised.refused };
+    report(!denoised.error && denoiseFigures.raw.finite && denoiseFigures.denoised.finite &&
+           denoiseFigures.denoised.rough * 1.5 < denoiseFigures.raw.rough && /--denoise maybe/.test(denoised.refused ?? ''),
+           `${name}: --denoise smooths the path-traced image`, JSON.stringify(denoiseFigures));
     // As `rtwave view`: --temporal blends a moving camera's frames, so a frame after a few small moves
     // is smoother than one without it.
     const temporal = await page.evaluate(async () => {
@@ -315,28 +318,24 @@ for (const name of browsers) {
         await rt.loadBuiltin('materials');
         await rt.setProgram('pathtracer');
         await rt.setSize(48, 27);
-        const roughness = async () => {
+        const moving = async () => {
           for (let k = 0; k < 8; ++k) {
             await rt.setCamera([0.02 * k, 2.6, 8.0], [0, 0.9, 0], [0, 1, 0], 42);
             await rt.render(1);
           }
-          const v = await rt.image(48, 27);
-          let rough = 0, finite = true;
-          for (let i = 0; i < v.length; ++i) {
-            finite &&= Number.isFinite(v[i]);
-            if (i % 4 !== 3 && (i / 4) % 48 >= 1) rough += Math.abs(v[i] - v[i - 4]);
-          }
-          return { rough, finite };
+          return Array.from(await rt.image(48, 27));
         };
-        const raw = await roughness();
+        const raw = await moving();
         await rt.setOption('--temporal', '1');
-        const blended = await roughness();
+        const blended = await moving();
         await rt.setOption('--temporal', '');
-        return { raw: raw.rough, temporal: blended.rough, finite: raw.finite && blended.finite };
+        return { raw, blended };
       } catch (e) { return { error: e.message }; }
     });
-    report(!temporal.error && temporal.finite && temporal.temporal * 1.5 < temporal.raw,
-           `${name}: --temporal blends a moving camera's frames`, JSON.stringify(temporal));
+    const temporalFigures = temporal.error ? temporal : { raw: roughness(temporal.raw, 48), temporal: roughness(temporal.blended, 48) };
+    report(!temporal.error && temporalFigures.raw.finite && temporalFigures.temporal.finite &&
+           temporalFigures.temporal.rough * 1.5 < temporalFigures.raw.rough,
+           `${name}: --temporal blends a moving camera's frames`, JSON.stringify(temporalFigures));
     const options = await page.evaluate(async ({ scene, size, spp, options }) => {
       const rt = window.rtwave;
       try {
