@@ -6,10 +6,10 @@
 // point, spot and directional lights, and emissive triangles.
 // Output is linear radiance (no resolve): `.png` gets the display transform, `.pfm`/`.exr` do not.
 //
-// Each vertex of a path emits at most one shadow ray (one light, rtSampleLight's: the kind by power, an
-// emissive triangle by the light tree) and one continuation: two ray slots per pixel. Sixteen rounds: a rough glass sphere
-// traps light for many (at 8 it keeps 95% of a white furnace, at 16 99.6%); Russian roulette ends
-// most paths long before.
+// Each vertex of a path emits at most one shadow ray (one light from rtSampleLight: the kind of light
+// mostly by power, an emissive triangle down the light tree) and one continuation: two ray slots per
+// pixel. Sixteen rounds: a rough glass sphere traps light for many (at 8 it keeps 95% of a white
+// furnace, at 16 99.6%); Russian roulette ends most paths long before.
 // rtwave: max-depth 16
 // Direct light needs two rounds: the camera ray, then its shadow ray.
 // rtwave: min-depth 2
