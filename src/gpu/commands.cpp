@@ -1,5 +1,7 @@
 #include "gpu/commands.h"
 
+#include <algorithm>
+
 #include "gpu/strings.h"
 #include "rtwave/error.h"
 
@@ -43,6 +45,12 @@ ComputePass& ComputePass::bindGroup(uint32_t index, WGPUBindGroup group,
 ComputePass& ComputePass::dispatch(uint32_t x, uint32_t y, uint32_t z) {
   wgpuComputePassEncoderDispatchWorkgroups(handle_.get(), x, y, z);
   return *this;
+}
+
+std::array<uint32_t, 2> groupGrid(const Device& device, uint64_t threads, uint32_t groupSize) {
+  const uint32_t groups = std::max(1u, groupsFor(threads, groupSize));
+  const uint32_t x = std::min(groups, device.limits().maxComputeWorkgroupsPerDimension);
+  return {x, groupsFor(groups, x)};
 }
 
 ComputePass& ComputePass::dispatchIndirect(WGPUBuffer arguments, uint64_t offset) {

@@ -1,6 +1,7 @@
 // Command recording: an encoder, compute passes with optional timestamp writes, dispatches.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <initializer_list>
 #include <string_view>
@@ -45,5 +46,9 @@ class ComputePass {
 constexpr uint32_t groupsFor(uint64_t threads, uint32_t groupSize) {
   return static_cast<uint32_t>((threads + groupSize - 1) / groupSize);
 }
+
+// The same as a 2D grid (x, y) of at least one group within the device's
+// maxComputeWorkgroupsPerDimension: kernels fold gid.y back in (gid.x + gid.y * x * groupSize).
+std::array<uint32_t, 2> groupGrid(const Device& device, uint64_t threads, uint32_t groupSize);
 
 }  // namespace rtwave::gpu

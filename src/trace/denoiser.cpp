@@ -114,11 +114,9 @@ void Denoiser::record(WGPUCommandEncoder encoder, const std::vector<Renderer::Fr
     const uint32_t stride = std::max<uint32_t>(sizeof(TileParams), device_->limits().minUniformBufferOffsetAlignment);
     std::vector<uint8_t> ring(size_t(stride) * tiles.size(), 0);
     for (size_t t = 0; t < tiles.size(); ++t) {
-      const uint32_t groups = std::max(1u, groupsFor(tiles[t].pixels, 64));
-      const uint32_t x = std::min(groups, device_->limits().maxComputeWorkgroupsPerDimension);
-      const TileParams p{tiles[t].first, tiles[t].pixels, x, 0};
+      tileGroups_.push_back(groupGrid(*device_, tiles[t].pixels, 64));
+      const TileParams p{tiles[t].first, tiles[t].pixels, tileGroups_.back()[0], 0};
       std::memcpy(&ring[t * stride], &p, sizeof p);
-      tileGroups_.push_back({x, groupsFor(groups, x)});
     }
     tileParams_ = Buffer::create(*device_, std::max<size_t>(ring.size(), 16), WGPUBufferUsage_Uniform | WGPUBufferUsage_CopyDst,
                                  "denoiser tile params");

@@ -77,8 +77,8 @@ void FramePresenter::present(const Renderer& renderer, const std::optional<Displ
   CommandEncoder encoder(device_, "present");
   for (size_t t = 0; t < tiles.size(); ++t) {
     ComputePass pass(encoder.get(), "present");
-    const uint32_t g = groupsFor(tiles[t].pixels, 64), gx = std::min(g, device_.limits().maxComputeWorkgroupsPerDimension);
-    pass.pipeline(pipeline_.get()).bindGroup(0, groups_[t].get(), {uint32_t(t * paramStride_)}).dispatch(gx, groupsFor(g, gx));
+    const std::array<uint32_t, 2> grid = groupGrid(device_, tiles[t].pixels, 64);
+    pass.pipeline(pipeline_.get()).bindGroup(0, groups_[t].get(), {uint32_t(t * paramStride_)}).dispatch(grid[0], grid[1]);
   }
   WGPUTexelCopyBufferInfo src{};
   src.buffer = rows_.get();

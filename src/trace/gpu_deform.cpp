@@ -39,9 +39,8 @@ uint32_t appendFloats(std::vector<uint32_t>& words, const std::vector<V>& values
 }
 
 void dispatch1D(gpu::ComputePass& pass, const gpu::Device& device, uint32_t threads) {
-  const uint32_t groups = std::max(1u, gpu::groupsFor(threads, kGroupSize));
-  const uint32_t gx = std::min(groups, device.limits().maxComputeWorkgroupsPerDimension);
-  pass.dispatch(gx, gpu::groupsFor(groups, gx));
+  const std::array<uint32_t, 2> grid = gpu::groupGrid(device, threads, kGroupSize);
+  pass.dispatch(grid[0], grid[1]);
 }
 
 }  // namespace

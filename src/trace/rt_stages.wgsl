@@ -448,7 +448,7 @@ fn rtResolve(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroups)
   // A frame adds one sample to each pixel: what the luminance of its sums gained since the last
   // resolve is that sample's.
   let m = base + RT_FRAME_MOMENT_WORD;
-  let luminance = dot(sum, vec3f(0.2126, 0.7152, 0.0722));
+  let luminance = rtLuminance(sum);
   let gained = luminance - bitcast<f32>(atomicLoad(&rtFrame[m]));
   let squares = bitcast<f32>(atomicLoad(&rtFrame[m + 1u])) + gained * gained;
   let n = f32(max(rtParams.samples, 1u));

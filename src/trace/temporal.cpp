@@ -94,9 +94,7 @@ void TemporalAccumulator::record(WGPUCommandEncoder encoder, const Renderer& ren
         pair[from] = createBindGroup(*device_, layout_.get(), bindings, "temporal");
       }
       groups_.push_back(std::move(pair));
-      const uint32_t groups = std::max(1u, groupsFor(t.pixels, 64));
-      const uint32_t x = std::min(groups, device_->limits().maxComputeWorkgroupsPerDimension);
-      dispatch_.push_back({x, groupsFor(groups, x)});
+      dispatch_.push_back(groupGrid(*device_, t.pixels, 64));
     }
   }
   const float aspect = float(width_) / float(height_);

@@ -456,42 +456,34 @@ void Renderer::waitFrame() const {
   if (stageProgress_ && work.stagesDone > 0) stageProgress_(work.stage, work.stagesDone, work.stagesTotal);
 }
 
-std::vector<float> Renderer::readImage() const {
+std::vector<uint32_t> Renderer::readFrameWords(uint32_t first, uint32_t count) const {
   waitFrame();
-  std::vector<float> image(size_t(target_.width) * target_.height * 4);
+  std::vector<uint32_t> out(size_t(target_.width) * target_.height * count);
   for (const Tile& tile : tiles_) {
     const std::vector<uint32_t> words =
         gpu::readArray<uint32_t>(device_, tile.frame, size_t(tile.pixels) * kFrameWordsPerPixel);
     for (uint32_t i = 0; i < tile.pixels; ++i)
-      std::memcpy(&image[(size_t(tile.first) + i) * 4], &words[size_t(i) * kFrameWordsPerPixel + kFrameOutputWord], 16);
+      std::memcpy(&out[(size_t(tile.first) + i) * count], &words[size_t(i) * kFrameWordsPerPixel + first], count * 4);
   }
+  return out;
+}
+
+std::vector<float> Renderer::readImage() const {
+  const std::vector<uint32_t> words = readFrameWords(kFrameOutputWord, 4);
+  std::vector<float> image(words.size());
+  std::memcpy(image.data(), words.data(), words.size() * 4);
   return image;
 }
 
 std::vector<float> Renderer::readLuminanceVariance() const {
-  waitFrame();
-  std::vector<float> variance(size_t(target_.width) * target_.height);
-  for (const Tile& tile : tiles_) {
-    const std::vector<uint32_t> words =
-        gpu::readArray<uint32_t>(device_, tile.frame, size_t(tile.pixels) * kFrameWordsPerPixel);
-    for (uint32_t i = 0; i < tile.pixels; ++i)
-      std::memcpy(&variance[size_t(tile.first) + i], &words[size_t(i) * kFrameWordsPerPixel + kFrameVarianceWord], 4);
-  }
+  const std::vector<uint32_t> words = readFrameWords(kFrameVarianceWord, 1);
+  std::vector<float> variance(words.size());
+  std::memcpy(variance.data(), words.data(), words.size() * 4);
   return variance;
 }
 
 PixelSums Renderer::readSums() const {
-  waitFrame();
-  PixelSums sums{target_.width, target_.height, firstSample_, samples_, {}};
-  sums.words.resize(size_t(target_.width) * target_.height * kSumWordsPerPixel);
-  for (const Tile& tile : tiles_) {
-    const std::vector<uint32_t> words =
-        gpu::readArray<uint32_t>(device_, tile.frame, size_t(tile.pixels) * kFrameWordsPerPixel);
-    for (uint32_t i = 0; i < tile.pixels; ++i)
-      std::memcpy(&sums.words[(size_t(tile.first) + i) * kSumWordsPerPixel], &words[size_t(i) * kFrameWordsPerPixel],
-                  kSumWordsPerPixel * 4);
-  }
-  return sums;
+  return PixelSums{target_.width, target_.height, firstSample_, samples_, readFrameWords(0, kSumWordsPerPixel)};
 }
 
 std::vector<Ray> Renderer::readRays(uint32_t buffer, uint32_t count, RayKind kind) const {

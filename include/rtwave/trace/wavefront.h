@@ -235,6 +235,8 @@ class Renderer {
     gpu::Buffer frame;
     gpu::BindGroupHandle group0;
   };
+  // Blocks: per pixel, `count` frame words from word `first`, in image order.
+  std::vector<uint32_t> readFrameWords(uint32_t first, uint32_t count) const;
   void assignUserBuffer(const gpu::BufferBinding& binding, uint32_t bytesPerPixel);
   void rebuildUserGroup();
   // "SHADE round 2 (closesthit or miss) of tile 3/21": what a timeout names.
