@@ -54,6 +54,7 @@ set(RTWAVE_GPU_PORTABLE_SOURCES
   src/trace/temporal.cpp
   src/trace/gpu_deform.cpp
   src/trace/gpu_scene.cpp
+  src/trace/scene_footprint.cpp
   src/trace/module_source.cpp
   src/trace/program_checks.cpp
   src/trace/wgsl_tokens.cpp

@@ -67,6 +67,7 @@ add_executable(rtwave_trace_tests
   trace/trace_gpu_test.cpp
   trace/pipeline_test.cpp
   trace/gpu_scene_test.cpp
+  trace/scene_footprint_test.cpp
   trace/deform_gpu_test.cpp
   trace/program_checks_test.cpp
 )

@@ -17,6 +17,7 @@
 #include <tuple>
 
 #include "programs/builtin_programs.h"
+#include "rtwave/trace/scene_footprint.h"
 #include "scene/render_options.h"
 
 namespace rtwave::cli {
@@ -280,7 +281,7 @@ void applyLighting(const FrameOptions& o, Scene& scene) {
 }
 
 void addFrameOptions(CLI::App* cmd, FrameOptions& o) {
-  cmd->add_option("scene", o.scene, "triangle, cubes:N (1..64), atrium, atrium:N (N copies, 1..64), materials, lamps:N (N lamps), or a .gltf/.glb/.obj file")
+  cmd->add_option("scene", o.scene, "triangle, cubes:N (1..64), atrium, atrium:N (N copies, 1..64), materials, lamps:N (N lamps), terrain:N (one mesh of about N triangles), or a .gltf/.glb/.obj file")
       ->required();
   std::string programs;
   for (const BuiltinProgram& p : builtinPrograms()) programs += (programs.empty() ? "" : ", ") + p.name;
@@ -442,6 +443,7 @@ FrameSetup prepareFrame(const FrameOptions& o, StatusLine& status, const std::st
   if (!o.variant.empty()) s.scene.selectVariant(o.variant);
   if (!o.animation.empty()) s.scene.animation.select(o.animation);
   applyLighting(o, s.scene);
+  requireSceneFits(s.scene, measureSceneFootprint(s.scene), s.device.limits(), s.device.adapterInfo().name());
   status.set("building the BVHs of " + std::to_string(s.scene.meshes.size()) + " meshes (" +
              std::to_string(s.scene.meshTriangleCount()) + " triangles)");
   BlasBuildSettings blasSettings;

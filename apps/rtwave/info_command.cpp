@@ -17,6 +17,7 @@
 #include "rtwave/accel/scene_accel.h"
 #include "rtwave/error.h"
 #include "rtwave/loaders.h"
+#include "rtwave/trace/scene_footprint.h"
 
 namespace rtwave::cli {
 
@@ -143,9 +144,22 @@ std::string bytesText(uint64_t bytes) {
   return out.str();
 }
 
+// How the scene maps onto a device's bindings (SPEC §11), from the scene alone; and whether it fits.
+void printFootprint(const Scene& scene, const SceneFootprint& footprint, const WGPULimits& limits, const std::string& limitsName,
+                    const std::string& adapterName) {
+  const std::vector<std::string> lines = describeSceneFootprint(footprint, limits, limitsName);
+  for (size_t i = 0; i < lines.size(); ++i) std::cout << (i == 0 ? "gpu memory:   " : "  ") << lines[i] << "\n";
+  try {
+    requireSceneFits(scene, footprint, limits, adapterName);
+    std::cout << "  fits: yes\n";
+  } catch (const Error& e) {
+    std::cout << "  fits: no: " << e.what() << "\n";
+  }
+}
+
 // The BLAS of every instanced mesh and the PLOC TLAS, on the CPU (the GPU rebuilds the TLAS every
 // frame, bit for bit the same). A scene that cannot be built says why.
-void printAccelInfo(const Scene& scene) {
+void printAccelInfo(const Scene& scene, const SceneFootprint& footprint) {
   try {
     const SceneAccel accel = buildSceneAccel(scene, {}, TlasBuilder::Ploc);
     uint64_t nodes = 0, triangles = 0, leaves = 0, meshTriangles = 0;
@@ -166,6 +180,13 @@ void printAccelInfo(const Scene& scene) {
               << std::fixed << std::setprecision(1) << double(triangles) / double(std::max<uint64_t>(leaves, 1))
               << " a leaf); deepest leaf " << deepest
               << " binary levels down; built in " << std::setprecision(2) << accel.blasBuildSeconds << " s\n"
+              << std::defaultfloat;
+    // What the GPU holds a unique triangle: its BLAS share and its geometry in the scene data.
+    const uint64_t blasBytes = accel.blasRecords.size() * sizeof(BlasRecord);
+    const double unique = double(std::max<uint64_t>(footprint.uniqueTriangles, 1));
+    std::cout << "bytes:        " << std::fixed << std::setprecision(1) << double(blasBytes + footprint.geometryBytes()) / unique
+              << " a unique triangle on the GPU (BLAS " << double(blasBytes) / unique << ", geometry "
+              << double(footprint.geometryBytes()) / unique << "; textures and materials not counted)\n"
               << std::defaultfloat;
     // The sweep tree's depth is log2 of the padded instance count, which every TlasBuild records.
     std::cout << "tlas:         " << accel.tlas.instanceCount << " instances, rebuilt on the GPU every frame; ploc (the default): height "
@@ -192,14 +213,26 @@ Command addInfoCommand(CLI::App& app) {
       ->needs(sceneOption);
   cmd->add_option("--adapter", *adapter,
                   "cpu, gpu, or a substring of the adapter name (default: $RTWAVE_ADAPTER, else a GPU "
-                  "if present, else the CPU adapter)")
+                  "if present, else the CPU adapter); with a SCENE, map the scene onto that device's limits "
+                  "instead of WebGPU's defaults")
       ->option_text("cpu|gpu|NAME");
   return {cmd, [adapter, scene, bvh] {
             if (!scene->empty()) {
               LoadWarnings warnings;
               const Scene loaded = loadScene(*scene, &warnings);
               printSceneInfo(*scene, loaded, warnings);
-              if (*bvh) printAccelInfo(loaded);
+              const SceneFootprint footprint = measureSceneFootprint(loaded);
+              if (adapter->empty()) {
+                printFootprint(loaded, footprint, webgpuDefaultLimits(), "WebGPU's default limits (--adapter for a device's)",
+                               "any, at WebGPU's default limits");
+              } else {
+                gpu::DeviceOptions options;
+                options.adapter = *adapter;
+                const gpu::Device device = gpu::Device::create(options);
+                printFootprint(loaded, footprint, device.limits(), "the limits of " + device.adapterInfo().name(),
+                               device.adapterInfo().name());
+              }
+              if (*bvh) printAccelInfo(loaded, footprint);
               return 0;
             }
             gpu::DeviceOptions options;

@@ -28,5 +28,6 @@
 #include "rtwave/trace/denoiser.h"     // IWYU pragma: export
 #include "rtwave/trace/gpu_scene.h"    // IWYU pragma: export
 #include "rtwave/trace/ray_query.h"    // IWYU pragma: export
+#include "rtwave/trace/scene_footprint.h"  // IWYU pragma: export
 #include "rtwave/trace/wavefront.h"    // IWYU pragma: export
 

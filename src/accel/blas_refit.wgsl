@@ -19,6 +19,7 @@ struct RefitParams {
 }
 
 const NONE: u32 = 0xFFFFFFFFu;
+const MESH_WORDS: u32 = 12u;  // kMeshRecordWords: first index word, first vertex, ...
 const NODE_ENTRY: u32 = 8u;  // record, box slot, root mesh (NONE), mesh, child box slots[4]
 const LEAF_ENTRY: u32 = 4u;  // first triangle record, triangles, mesh, box slot
 
@@ -47,7 +48,7 @@ fn refitLeaves(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgroup
   }
   let entry = i * LEAF_ENTRY;
   let first = entries[entry];
-  let mesh = refit.meshWord + entries[entry + 2u] * 8u;
+  let mesh = refit.meshWord + entries[entry + 2u] * MESH_WORDS;
   let base = sceneData[mesh + 1u];
   var lo = vec3f(3.0e38);
   var hi = vec3f(-3.0e38);

@@ -744,6 +744,39 @@ Scene lampsScene(int count) {
   return scene;
 }
 
+// ---- terrain:N ----
+// One heightfield mesh of about N unique triangles (a k x k grid of quads, 2k^2 >= N), 200 m across,
+// of rolling hills from a few octaves of waves, under the sun: the unique-geometry scale scene, whose
+// triangles all sit in one BLAS.
+Scene terrainScene(int triangles) {
+  Scene scene;
+  scene.name = "terrain:" + std::to_string(triangles);
+  Material grass;
+  grass.name = "grass";
+  grass.baseColorFactor = {0.32f, 0.42f, 0.18f, 1};
+  grass.roughness = 0.85f;
+  scene.materials.push_back(grass);
+  int k = 1;
+  while (2 * int64_t(k) * k < triangles) ++k;
+  constexpr float kHalf = 100;
+  const auto height = [](float x, float z) {
+    return 6.0f * std::sin(0.031f * x) * std::cos(0.027f * z) + 2.0f * std::sin(0.11f * x + 0.7f * std::cos(0.05f * z)) +
+           0.4f * std::sin(0.53f * z + 0.3f * x);
+  };
+  MeshBuilder b("terrain");
+  b.surface(k, k, [&](float u, float v) {
+    const float x = (2 * u - 1) * kHalf, z = (1 - 2 * v) * kHalf;
+    return Vec3{x, height(x, z), z};
+  }, 0, {40, 40});
+  scene.meshes.push_back(b.take());
+  scene.instances.push_back({0, Mat3x4::identity(), 0, 0xFF});
+  scene.sun.direction = normalize(Vec3{-0.5f, 0.6f, 0.4f});
+  scene.sun.color = {3.0f, 2.9f, 2.7f};
+  scene.environment.color = {0.35f, 0.45f, 0.6f};
+  scene.camera = {{-60, 28, 70}, {10, 0, -10}, {0, 1, 0}, 50.0f};
+  return scene;
+}
+
 int parseCount(std::string_view name, std::string_view prefix, int max) {
   const std::string_view digits = name.substr(prefix.size());
   int n = 0;
@@ -758,7 +791,7 @@ int parseCount(std::string_view name, std::string_view prefix, int max) {
 
 bool isProceduralScene(std::string_view name) {
   return name == "triangle" || name == "atrium" || name == "materials" || name.rfind("cubes:", 0) == 0 ||
-         name.rfind("atrium:", 0) == 0 || name.rfind("lamps:", 0) == 0;
+         name.rfind("atrium:", 0) == 0 || name.rfind("lamps:", 0) == 0 || name.rfind("terrain:", 0) == 0;
 }
 
 Scene makeProceduralScene(std::string_view name) {
@@ -768,9 +801,10 @@ Scene makeProceduralScene(std::string_view name) {
   if (name.rfind("cubes:", 0) == 0) return cubesScene(parseCount(name, "cubes:", 64));
   if (name.rfind("atrium:", 0) == 0) return atriumCopies(parseCount(name, "atrium:", 64));
   if (name.rfind("lamps:", 0) == 0) return lampsScene(parseCount(name, "lamps:", 1 << 20));
+  if (name.rfind("terrain:", 0) == 0) return terrainScene(parseCount(name, "terrain:", 1 << 26));
   throw SceneError("unknown scene \"" + std::string(name) +
-                   "\": built-in scenes are triangle, cubes:N (1 <= N <= 64), atrium, atrium:N (N copies), materials and lamps:N (N lamps, "
-                   "1 <= N <= 1048576); or give a .gltf, .glb "
+                   "\": built-in scenes are triangle, cubes:N (1 <= N <= 64), atrium, atrium:N (N copies), materials, lamps:N (N lamps, "
+                   "1 <= N <= 1048576) and terrain:N (one mesh of about N triangles, 1 <= N <= 67108864); or give a .gltf, .glb "
                    "or .obj file");
 }
 

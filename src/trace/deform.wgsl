@@ -120,11 +120,15 @@ fn deformVertices(@builtin(global_invocation_id) gid: vec3u, @builtin(num_workgr
     t = vec3f(dot(r0.xyz, t), dot(r1.xyz, t), dot(r2.xyz, t));
   }
   storeScene3(params.positionWord + 3u * sceneVertex, p);
-  if (restNormalWord != NONE && params.normalWord != NONE) {
-    storeScene3(params.normalWord + 3u * sceneVertex, safeNormalize(n, restN));
+  // The mesh's own normals and tangents, where it has them (a mesh stores only its attributes).
+  let sceneNormal = deformData[rec + 14u];
+  let sceneTangent = deformData[rec + 15u];
+  if (restNormalWord != NONE && sceneNormal != NONE && params.normalWord != NONE) {
+    storeScene3(params.normalWord + 3u * (sceneNormal + v), safeNormalize(n, restN));
   }
-  if (restTangentWord != NONE && params.tangentWord != NONE) {
-    storeScene3(params.tangentWord + 4u * sceneVertex, safeNormalize(t, restT.xyz));
-    sceneData[params.tangentWord + 4u * sceneVertex + 3u] = bitcast<u32>(restT.w);
+  if (restTangentWord != NONE && sceneTangent != NONE && params.tangentWord != NONE) {
+    let w = params.tangentWord + 4u * (sceneTangent + v);
+    storeScene3(w, safeNormalize(t, restT.xyz));
+    sceneData[w + 3u] = bitcast<u32>(restT.w);
   }
 }

@@ -50,8 +50,7 @@ GpuDeformer::GpuDeformer(const gpu::Device& device, const Scene& scene, const Sc
     : device_(&device) {
   const std::vector<MeshDeformation>& deformations = scene.animation.deformations;
   using namespace gpu;
-  std::vector<uint32_t> firstVertex(scene.meshes.size() + 1, 0);
-  for (size_t m = 0; m < scene.meshes.size(); ++m) firstVertex[m + 1] = firstVertex[m] + uint32_t(scene.meshes[m].positions.size());
+  const SceneSections sections = layoutSceneSections(scene);
 
   // DEFORM's records and data; the pose's layout.
   std::vector<uint32_t> data(deformations.size() * kDeformRecordWords, 0u);
@@ -61,7 +60,8 @@ GpuDeformer::GpuDeformer(const gpu::Device& device, const Scene& scene, const Sc
     const auto field = [&](uint32_t k, uint32_t value) { data[d * kDeformRecordWords + k] = value; };
     field(0, vertexThreads_);
     field(1, uint32_t(def.restPositions.size()));
-    field(2, firstVertex[def.mesh]);
+    const MeshSections& mesh = sections.meshes[def.mesh];
+    field(2, mesh.firstVertex);
     field(3, appendFloats(data, def.restPositions));
     field(4, appendFloats(data, def.restNormals));
     field(5, appendFloats(data, def.restTangents));
@@ -84,6 +84,8 @@ GpuDeformer::GpuDeformer(const gpu::Device& device, const Scene& scene, const Sc
     const uint32_t matrices = skinned ? uint32_t(skin->joints.size()) + 1 : 0;
     field(13, matrices);
     poseWords_ += 12 * matrices;
+    field(14, mesh.attributes & kMeshHasNormals ? mesh.firstNormal : kNone);
+    field(15, mesh.attributes & kMeshHasTangents ? mesh.firstTangent : kNone);
     vertexThreads_ += uint32_t(def.restPositions.size());
     poseLayout_.push_back({def.node, uint32_t(def.targets.size()), skinned});
   }

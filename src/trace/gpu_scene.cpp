@@ -291,60 +291,98 @@ void packMaterial(const Material& mat, std::vector<uint32_t>& words) {
   assert(words.size() - first == kMaterialRecordWords);
 }
 
+}  // namespace
+
+SceneSections layoutSceneSections(const Scene& scene) {
+  SceneSections out;
+  const auto next = [&](uint64_t& total, size_t count, const char* what) {
+    const uint64_t first = total;
+    total += count;
+    if (total * 4 >= (uint64_t{1} << 32))
+      throw Error("scene \"" + scene.name + "\": its meshes' " + what + " come to " + std::to_string(total) +
+                  ", over the 2^30 that rtwave's 32-bit word offsets address");
+    return uint32_t(first);
+  };
+  for (const Mesh& mesh : scene.meshes) {
+    MeshSections m;
+    const size_t vertices = mesh.positions.size();
+    m.attributes = (mesh.colors.size() == vertices && vertices ? kMeshHasColors : 0u) |
+                   (mesh.tangents.size() == vertices && vertices ? kMeshHasTangents : 0u) |
+                   (mesh.normals.size() == vertices && vertices ? kMeshHasNormals : 0u) |
+                   (mesh.uvs.size() == vertices && vertices ? kMeshHasUvs : 0u);
+    m.firstIndexWord = next(out.indexWords, mesh.indices.size(), "index words");
+    m.firstVertex = next(out.vertices, vertices, "vertices");
+    m.firstNormal = m.attributes & kMeshHasNormals ? next(out.normals, vertices, "normals") : 0;
+    m.firstUv = m.attributes & kMeshHasUvs ? next(out.uvs, vertices, "UVs") : 0;
+    m.firstColor = m.attributes & kMeshHasColors ? next(out.colors, vertices, "colours") : 0;
+    m.firstTangent = m.attributes & kMeshHasTangents ? next(out.tangents, vertices, "tangents") : 0;
+    m.firstTriangle = next(out.triangles, mesh.triangleCount(), "triangles");
+    m.triangleCount = uint32_t(mesh.triangleCount());
+    m.vertexCount = uint32_t(vertices);
+    out.meshes.push_back(m);
+  }
+  return out;
+}
+
+namespace {
+
 // Scene data words; textures are shrunk (largest first, one mip level at a time) to fit `limit`.
 std::vector<uint32_t> packSceneData(const Scene& scene, GpuSceneInfo& info, uint64_t limit,
                                     std::vector<std::string>& notes) {
   std::vector<uint32_t> words;
   auto at = [&] { return uint32_t(words.size()); };
+  const SceneSections sections = layoutSceneSections(scene);
   info.meshWord = at();
-  words.resize(words.size() + scene.meshes.size() * kMeshRecordWords);
-  uint32_t indexBase = 0, vertexBase = 0, triangleBase = 0;
-  // Indices, normals, uvs and triangle materials each in one section; a mesh record points into them.
-  std::vector<uint32_t> indices, positions, normals, uvs, colors, tangents, materials;
-  for (size_t m = 0; m < scene.meshes.size(); ++m) {
-    const Mesh& mesh = scene.meshes[m];
-    uint32_t* rec = &words[info.meshWord + m * kMeshRecordWords];
-    rec[0] = indexBase;
-    rec[1] = vertexBase;
-    rec[2] = mesh.normals.empty() ? 0 : 1;
-    rec[3] = mesh.uvs.empty() ? 0 : 1;
-    rec[4] = triangleBase;
-    rec[5] = uint32_t(mesh.triangleCount());
-    rec[6] = uint32_t(mesh.positions.size());
-    rec[7] = (mesh.colors.empty() ? 0u : 1u) | (mesh.tangents.empty() ? 0u : 2u);  // which optional attributes
-    indices.insert(indices.end(), mesh.indices.begin(), mesh.indices.end());
-    for (size_t v = 0; v < mesh.positions.size(); ++v) {
-      const Vec3 p = mesh.positions[v];
-      positions.insert(positions.end(), {floatBits(p.x), floatBits(p.y), floatBits(p.z)});
-      const Vec3 n = mesh.normals.empty() ? Vec3{0, 0, 0} : mesh.normals[v];
-      normals.insert(normals.end(), {floatBits(n.x), floatBits(n.y), floatBits(n.z)});
-      const Vec2 uv = mesh.uvs.empty() ? Vec2{} : mesh.uvs[v];
-      uvs.insert(uvs.end(), {floatBits(uv.x), floatBits(uv.y)});
-      const Vec4 c = mesh.colors.empty() ? Vec4{1, 1, 1, 1} : mesh.colors[v];
-      colors.insert(colors.end(), {floatBits(c.x), floatBits(c.y), floatBits(c.z), floatBits(c.w)});
-      const Vec4 t = mesh.tangents.empty() ? Vec4{1, 0, 0, 1} : mesh.tangents[v];
-      tangents.insert(tangents.end(), {floatBits(t.x), floatBits(t.y), floatBits(t.z), floatBits(t.w)});
-    }
-    for (size_t t = 0; t < mesh.triangleCount(); ++t)
-      materials.push_back(t < mesh.triangleMaterial.size() ? mesh.triangleMaterial[t] : 0);
-    indexBase += uint32_t(mesh.indices.size());
-    vertexBase += uint32_t(mesh.positions.size());
-    triangleBase += uint32_t(mesh.triangleCount());
+  for (const MeshSections& m : sections.meshes) {
+    words.insert(words.end(), {m.firstIndexWord, m.firstVertex, m.firstNormal, m.firstUv, m.firstTriangle, m.triangleCount,
+                               m.vertexCount, m.attributes, m.firstColor, m.firstTangent, 0u, 0u});
   }
-  info.indexWord = at();
-  words.insert(words.end(), indices.begin(), indices.end());
-  info.positionWord = at();
-  words.insert(words.end(), positions.begin(), positions.end());
-  info.normalWord = at();
-  words.insert(words.end(), normals.begin(), normals.end());
-  info.uvWord = at();
-  words.insert(words.end(), uvs.begin(), uvs.end());
-  info.colorWord = at();
-  words.insert(words.end(), colors.begin(), colors.end());
-  info.tangentWord = at();
-  words.insert(words.end(), tangents.begin(), tangents.end());
-  info.triangleMaterialWord = at();
-  words.insert(words.end(), materials.begin(), materials.end());
+  static_assert(kMeshRecordWords == 12);
+  // Each section holds the meshes in order, each mesh only the attributes it has.
+  const auto section = [&](uint32_t& word, uint64_t elements, uint32_t wordsPerElement, auto&& fill) {
+    word = at();
+    const size_t first = words.size();
+    words.resize(first + elements * wordsPerElement);
+    for (size_t m = 0; m < scene.meshes.size(); ++m) fill(scene.meshes[m], sections.meshes[m], &words[first]);
+  };
+  const auto put = [](uint32_t* out, std::initializer_list<float> values) {
+    for (float v : values) *out++ = floatBits(v);
+  };
+  section(info.indexWord, sections.indexWords, 1, [](const Mesh& mesh, const MeshSections& m, uint32_t* out) {
+    std::copy(mesh.indices.begin(), mesh.indices.end(), out + m.firstIndexWord);
+  });
+  section(info.positionWord, sections.vertices, kPositionWords, [&](const Mesh& mesh, const MeshSections& m, uint32_t* out) {
+    for (size_t v = 0; v < mesh.positions.size(); ++v)
+      put(out + kPositionWords * (m.firstVertex + v), {mesh.positions[v].x, mesh.positions[v].y, mesh.positions[v].z});
+  });
+  section(info.normalWord, sections.normals, kNormalWords, [&](const Mesh& mesh, const MeshSections& m, uint32_t* out) {
+    if (!(m.attributes & kMeshHasNormals)) return;
+    for (size_t v = 0; v < mesh.normals.size(); ++v)
+      put(out + kNormalWords * (m.firstNormal + v), {mesh.normals[v].x, mesh.normals[v].y, mesh.normals[v].z});
+  });
+  section(info.uvWord, sections.uvs, kUvWords, [&](const Mesh& mesh, const MeshSections& m, uint32_t* out) {
+    if (!(m.attributes & kMeshHasUvs)) return;
+    for (size_t v = 0; v < mesh.uvs.size(); ++v) put(out + kUvWords * (m.firstUv + v), {mesh.uvs[v].x, mesh.uvs[v].y});
+  });
+  section(info.colorWord, sections.colors, kColorWords, [&](const Mesh& mesh, const MeshSections& m, uint32_t* out) {
+    if (!(m.attributes & kMeshHasColors)) return;
+    for (size_t v = 0; v < mesh.colors.size(); ++v) {
+      const Vec4 c = mesh.colors[v];
+      put(out + kColorWords * (m.firstColor + v), {c.x, c.y, c.z, c.w});
+    }
+  });
+  section(info.tangentWord, sections.tangents, kTangentWords, [&](const Mesh& mesh, const MeshSections& m, uint32_t* out) {
+    if (!(m.attributes & kMeshHasTangents)) return;
+    for (size_t v = 0; v < mesh.tangents.size(); ++v) {
+      const Vec4 t = mesh.tangents[v];
+      put(out + kTangentWords * (m.firstTangent + v), {t.x, t.y, t.z, t.w});
+    }
+  });
+  section(info.triangleMaterialWord, sections.triangles, kTriangleMaterialWords,
+          [](const Mesh& mesh, const MeshSections& m, uint32_t* out) {
+            for (size_t t = 0; t < mesh.triangleCount(); ++t)
+              out[m.firstTriangle + t] = t < mesh.triangleMaterial.size() ? mesh.triangleMaterial[t] : 0;
+          });
 
   info.materialWord = at();
   info.materialCount = uint32_t(scene.materials.size());

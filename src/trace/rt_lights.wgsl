@@ -257,7 +257,7 @@ struct RtWorldTriangle {
 fn rtWorldTriangle(instance: u32, primitive: u32) -> RtWorldTriangle {
   let info = rtInstanceInfo(instance);
   let m = rtScene.meshWord + info.y * RT_MESH_WORDS;
-  let hasUvs = rtSceneData[m + 3u] != 0u;
+  let hasUvs = rtMeshHas(m, RT_MESH_HAS_UVS);
   let triangleBase = rtSceneData[m + 4u];
   let i = rtTriangleVertices(m, primitive);
   let o2w = rtObjectToWorld(instance);
@@ -266,9 +266,9 @@ fn rtWorldTriangle(instance: u32, primitive: u32) -> RtWorldTriangle {
   t.p1 = rtTransformPoint(o2w, rtWordVec3(rtScene.positionWord + 3u * i.y));
   t.p2 = rtTransformPoint(o2w, rtWordVec3(rtScene.positionWord + 3u * i.z));
   if (hasUvs) {
-    t.uv0 = rtVertexUv(i.x);
-    t.uv1 = rtVertexUv(i.y);
-    t.uv2 = rtVertexUv(i.z);
+    t.uv0 = rtVertexUv(m, i.x);
+    t.uv1 = rtVertexUv(m, i.y);
+    t.uv2 = rtVertexUv(m, i.z);
   }
   t.material = rtSceneData[rtScene.triangleMaterialWord + triangleBase + primitive];
   return t;

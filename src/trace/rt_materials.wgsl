@@ -55,8 +55,40 @@ fn rtTriangleVertices(meshRecord: u32, primitive: u32) -> vec3u {
   return vec3u(rtSceneData[k], rtSceneData[k + 1u], rtSceneData[k + 2u]) + vec3u(rtSceneData[meshRecord + 1u]);
 }
 
-fn rtVertexUv(vertex: u32) -> vec2f {
-  return vec2f(rtWordF(rtScene.uvWord + 2u * vertex), rtWordF(rtScene.uvWord + 2u * vertex + 1u));
+// A mesh record's attributes word (kMeshHas* in gpu_scene.h): a mesh stores only the vertex
+// attributes it has, each section indexed from the mesh's own first element.
+const RT_MESH_HAS_COLORS: u32 = 1u;
+const RT_MESH_HAS_TANGENTS: u32 = 2u;
+const RT_MESH_HAS_NORMALS: u32 = 4u;
+const RT_MESH_HAS_UVS: u32 = 8u;
+
+fn rtMeshHas(meshRecord: u32, which: u32) -> bool {
+  return (rtSceneData[meshRecord + 7u] & which) != 0u;
+}
+
+// The element of `vertex` (as rtTriangleVertices gives it) in the section whose first element for
+// this mesh is at word `firstSlot` of its record.
+fn rtMeshElement(meshRecord: u32, firstSlot: u32, vertex: u32) -> u32 {
+  return rtSceneData[meshRecord + firstSlot] + (vertex - rtSceneData[meshRecord + 1u]);
+}
+
+fn rtVertexNormal(meshRecord: u32, vertex: u32) -> vec3f {
+  return rtWordVec3(rtScene.normalWord + 3u * rtMeshElement(meshRecord, 2u, vertex));
+}
+
+fn rtVertexUv(meshRecord: u32, vertex: u32) -> vec2f {
+  let w = rtScene.uvWord + 2u * rtMeshElement(meshRecord, 3u, vertex);
+  return vec2f(rtWordF(w), rtWordF(w + 1u));
+}
+
+fn rtVertexColor(meshRecord: u32, vertex: u32) -> vec4f {
+  let w = rtScene.colorWord + 4u * rtMeshElement(meshRecord, 8u, vertex);
+  return vec4f(rtWordF(w), rtWordF(w + 1u), rtWordF(w + 2u), rtWordF(w + 3u));
+}
+
+fn rtVertexTangent(meshRecord: u32, vertex: u32) -> vec4f {
+  let w = rtScene.tangentWord + 4u * rtMeshElement(meshRecord, 9u, vertex);
+  return vec4f(rtWordF(w), rtWordF(w + 1u), rtWordF(w + 2u), rtWordF(w + 3u));
 }
 
 // The first word of material `id`'s record (packMaterial in src/trace/gpu_scene.cpp): factors, then
@@ -248,14 +280,13 @@ fn rtAlphaAccepts(ray: RtRayDesc, instance: u32, mesh: u32, primitive: u32, b1: 
   let i = rtTriangleVertices(m, primitive);
   let b0 = 1.0 - b1 - b2;
   var uv = vec2f(b1, b2);
-  if (rtSceneData[m + 3u] != 0u) {
-    uv = b0 * rtVertexUv(i.x) + b1 * rtVertexUv(i.y) + b2 * rtVertexUv(i.z);
+  if (rtMeshHas(m, RT_MESH_HAS_UVS)) {
+    uv = b0 * rtVertexUv(m, i.x) + b1 * rtVertexUv(m, i.y) + b2 * rtVertexUv(m, i.z);
   }
   var alpha = rtWordF(w + 3u) * rtSampleTexture(rtSlotTexture(w, RT_BASE_COLOR_TEXTURE),
                                                 rtTransformUv(w, RT_BASE_COLOR_TEXTURE, uv), 0u).a;
-  if (rtSceneData[m + 7u] != 0u) {
-    let c = rtScene.colorWord + 3u;
-    alpha *= b0 * rtWordF(c + 4u * i.x) + b1 * rtWordF(c + 4u * i.y) + b2 * rtWordF(c + 4u * i.z);
+  if (rtMeshHas(m, RT_MESH_HAS_COLORS)) {
+    alpha *= b0 * rtVertexColor(m, i.x).a + b1 * rtVertexColor(m, i.y).a + b2 * rtVertexColor(m, i.z).a;
   }
   if (mode == 1u) {
     return alpha >= rtWordF(w + 8u);

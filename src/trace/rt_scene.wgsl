@@ -13,7 +13,7 @@ const RT_NO_HIT: u32 = 0xFFFFFFFFu;
 const RT_WIDE_EMPTY: u32 = 0xFFu;     // kWideEmpty
 const RT_STACK: u32 = 64u;            // entries of the TLAS and the BLAS stacks (kMaxBlasDepth; tlas.h)
 const RT_INSTANCE_ROWS: u32 = 7u;
-const RT_MESH_WORDS: u32 = 8u;
+const RT_MESH_WORDS: u32 = 12u;
 const RT_MATERIAL_WORDS: u32 = 192u;  // kMaterialRecordWords
 const RT_TEXTURE_WORDS: u32 = 20u;
 

@@ -270,8 +270,8 @@ fn rtMakeHit(ray: RtRayState) -> RtHit {
   let info = rtInstanceInfo(ray.hitInstance);
   let mesh = info.y;
   let m = rtScene.meshWord + mesh * RT_MESH_WORDS;
-  let hasNormals = rtSceneData[m + 2u] != 0u;
-  let hasUvs = rtSceneData[m + 3u] != 0u;
+  let hasNormals = rtMeshHas(m, RT_MESH_HAS_NORMALS);
+  let hasUvs = rtMeshHas(m, RT_MESH_HAS_UVS);
   let triangleBase = rtSceneData[m + 4u];
   let tri = ray.hitPrimitive;
   let i = rtTriangleVertices(m, tri);
@@ -296,9 +296,9 @@ fn rtMakeHit(ray: RtRayState) -> RtHit {
   let pObject = w.x * p0 + w.y * p1 + w.z * p2;
   var smoothObject = pObject;
   if (hasNormals) {
-    let n0 = rtWordVec3(rtScene.normalWord + 3u * i.x);
-    let n1 = rtWordVec3(rtScene.normalWord + 3u * i.y);
-    let n2 = rtWordVec3(rtScene.normalWord + 3u * i.z);
+    let n0 = rtVertexNormal(m, i.x);
+    let n1 = rtVertexNormal(m, i.y);
+    let n2 = rtVertexNormal(m, i.z);
     let nObject = w.x * n0 + w.y * n1 + w.z * n2;
     n = rtNormalToWorld(w2o, nObject);
     // Vertex normals turned towards the side the ray arrives from; each pulls the point out of the
@@ -312,30 +312,19 @@ fn rtMakeHit(ray: RtRayState) -> RtHit {
   }
   var uv = vec2f(ray.hitB1, ray.hitB2);
   if (hasUvs) {
-    uv = w.x * rtVertexUv(i.x) + w.y * rtVertexUv(i.y) + w.z * rtVertexUv(i.z);
+    uv = w.x * rtVertexUv(m, i.x) + w.y * rtVertexUv(m, i.y) + w.z * rtVertexUv(m, i.z);
   }
-  let optional = rtSceneData[m + 7u];  // bit 0: colours, bit 1: tangents
   var tangent = vec4f(0.0);
-  if ((optional & 2u) != 0u) {
-    let t = rtScene.tangentWord;
-    let t0 = bitcast<vec4f>(vec4u(rtSceneData[t + 4u * i.x], rtSceneData[t + 4u * i.x + 1u], rtSceneData[t + 4u * i.x + 2u],
-                                  rtSceneData[t + 4u * i.x + 3u]));
-    let t1 = bitcast<vec3f>(vec3u(rtSceneData[t + 4u * i.y], rtSceneData[t + 4u * i.y + 1u], rtSceneData[t + 4u * i.y + 2u]));
-    let t2 = bitcast<vec3f>(vec3u(rtSceneData[t + 4u * i.z], rtSceneData[t + 4u * i.z + 1u], rtSceneData[t + 4u * i.z + 2u]));
-    let tw = rtTransformVector(o2w, w.x * t0.xyz + w.y * t1 + w.z * t2);
+  if (rtMeshHas(m, RT_MESH_HAS_TANGENTS)) {
+    let t0 = rtVertexTangent(m, i.x);
+    let tw = rtTransformVector(o2w, w.x * t0.xyz + w.y * rtVertexTangent(m, i.y).xyz + w.z * rtVertexTangent(m, i.z).xyz);
     if (dot(tw, tw) > 0.0) {
       tangent = vec4f(normalize(tw), select(-1.0, 1.0, t0.w >= 0.0));
     }
   }
   var color = vec4f(1.0);
-  if ((optional & 1u) != 0u) {
-    let c = rtScene.colorWord;
-    color = w.x * bitcast<vec4f>(vec4u(rtSceneData[c + 4u * i.x], rtSceneData[c + 4u * i.x + 1u], rtSceneData[c + 4u * i.x + 2u],
-                                       rtSceneData[c + 4u * i.x + 3u])) +
-            w.y * bitcast<vec4f>(vec4u(rtSceneData[c + 4u * i.y], rtSceneData[c + 4u * i.y + 1u], rtSceneData[c + 4u * i.y + 2u],
-                                       rtSceneData[c + 4u * i.y + 3u])) +
-            w.z * bitcast<vec4f>(vec4u(rtSceneData[c + 4u * i.z], rtSceneData[c + 4u * i.z + 1u], rtSceneData[c + 4u * i.z + 2u],
-                                       rtSceneData[c + 4u * i.z + 3u]));
+  if (rtMeshHas(m, RT_MESH_HAS_COLORS)) {
+    color = w.x * rtVertexColor(m, i.x) + w.y * rtVertexColor(m, i.y) + w.z * rtVertexColor(m, i.z);
   }
   let material = rtSceneData[rtScene.triangleMaterialWord + triangleBase + tri];
   let position = ray.origin + ray.direction * ray.hitT;

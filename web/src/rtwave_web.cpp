@@ -17,6 +17,7 @@
 #include "programs/builtin_programs.h"
 #include "rtwave/rtwave.h"
 #include "rtwave/trace/frame_present.h"
+#include "rtwave/trace/scene_footprint.h"
 #include "gpu/commands.h"
 #include "image/image_decode.h"
 #include "scene/render_options.h"
@@ -119,6 +120,7 @@ void useScene(Scene scene, const std::string& name) {
   s.sceneName = name;
   s.sceneSun = s.scene.sun;
   s.sceneEnvironment = s.scene.environment;
+  requireSceneFits(s.scene, measureSceneFootprint(s.scene), device().limits(), device().adapterInfo().name());
   BlasBuildSettings blasSettings;
   blasSettings.maxRecordBytes = device().limits().maxStorageBufferBindingSize;
   s.accel = buildSceneAccel(s.scene, blasSettings);

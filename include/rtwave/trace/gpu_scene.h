@@ -79,7 +79,34 @@ inline constexpr uint32_t kInstanceMoving = 1u << 9;
 inline constexpr uint32_t kInstanceDeforming = 1u << 10;
 
 // Words per record in sceneData (mirrored in rt_scene.wgsl and rt_materials.wgsl).
-inline constexpr uint32_t kMeshRecordWords = 8;
+inline constexpr uint32_t kMeshRecordWords = 12;
+// A mesh record's attributes word: the optional vertex attributes the mesh has. A mesh stores only
+// those, so one without colours, tangents, normals or UVs takes no bytes for them.
+inline constexpr uint32_t kMeshHasColors = 1, kMeshHasTangents = 2, kMeshHasNormals = 4, kMeshHasUvs = 8;
+// Words per element of sceneData's geometry sections.
+inline constexpr uint32_t kIndexWordsPerTriangle = 3, kPositionWords = 3, kNormalWords = 3, kUvWords = 2, kColorWords = 4,
+                          kTangentWords = 4, kTriangleMaterialWords = 1;
+
+// Where a mesh's data sits in sceneData's geometry sections, in elements of each section (a mesh
+// record holds these, in this order): its first index word, first vertex (positions), first normal,
+// first UV, first triangle (triangle materials), its counts, which attributes it has (kMeshHas*),
+// first colour and first tangent. An attribute the mesh lacks has no elements and its first is 0.
+struct MeshSections {
+  uint32_t firstIndexWord = 0, firstVertex = 0, firstNormal = 0, firstUv = 0, firstTriangle = 0;
+  uint32_t triangleCount = 0, vertexCount = 0, attributes = 0, firstColor = 0, firstTangent = 0;
+};
+// Every mesh's sections, and each section's total elements.
+struct SceneSections {
+  std::vector<MeshSections> meshes;
+  uint64_t indexWords = 0, vertices = 0, normals = 0, uvs = 0, colors = 0, tangents = 0, triangles = 0;
+  [[nodiscard]] uint64_t words() const {
+    return indexWords + kPositionWords * vertices + kNormalWords * normals + kUvWords * uvs + kColorWords * colors +
+           kTangentWords * tangents + kTriangleMaterialWords * triangles;
+  }
+};
+// The sections of `scene`'s meshes, as GpuScene lays them out. Throws rtwave::Error where a section's
+// element count passes what a 32-bit index can address.
+SceneSections layoutSceneSections(const Scene& scene);
 inline constexpr uint32_t kMaterialFactorWords = 48;   // then 8 words per TextureSlot
 inline constexpr uint32_t kMaterialRecordWords = kMaterialFactorWords + 8 * uint32_t(kTextureSlotCount);
 inline constexpr uint32_t kTextureRecordWords = 20;
@@ -124,6 +151,11 @@ class GpuScene {
   [[nodiscard]] WGPUBindGroup bindGroup() const noexcept { return group_.get(); }
   [[nodiscard]] const GpuSceneInfo& info() const noexcept { return info_; }
   [[nodiscard]] const std::vector<std::string>& notes() const noexcept { return notes_; }
+  // The bytes of group 1's storage bindings, as SceneFootprint predicts them.
+  struct BindingBytes {
+    uint64_t accel, blas, sceneData;
+  };
+  [[nodiscard]] BindingBytes bindingBytes() const noexcept { return {accel_.size(), blas_.size(), sceneData_.size()}; }
   [[nodiscard]] uint32_t buildDispatchCount() const noexcept { return uint32_t(steps_.size()); }
 
   // Blocks: the TLAS as the last recorded build left it.
