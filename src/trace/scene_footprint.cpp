@@ -14,6 +14,7 @@ namespace {
 
 constexpr uint64_t kRecordBytes = sizeof(BlasRecord);
 constexpr uint64_t kLeafTriangles = 4;  // BlasBuildSettings::maxLeafSize: a node with more is always split
+constexpr double kExpectedRecordsPerTriangle = 1.27;  // SceneFootprint::blasExpectedBytes
 
 // The fewest wide nodes a BLAS over `triangles` can have: its leaves hold at most kLeafTriangles each,
 // and a node has at most kBlasWidth children.
@@ -82,6 +83,7 @@ SceneFootprint measureSceneFootprint(const Scene& scene) {
     blasRecords += triangles + leastBlasNodes(triangles);
   }
   f.blasLeastBytes = blasRecords * kRecordBytes;
+  f.blasExpectedBytes = std::max(f.blasLeastBytes, uint64_t(double(f.uniqueTriangles) * kExpectedRecordsPerTriangle) * kRecordBytes);
 
   const uint64_t n = scene.instances.size();
   f.instances = n;
@@ -145,8 +147,9 @@ void requireSceneFits(const Scene& scene, const SceneFootprint& f, const WGPULim
   const std::string head = "scene \"" + scene.name + "\" does not fit this device, refused before building its BVHs: ";
   const std::string larger = "or use an adapter that offers " + limitName + " of at least ";
   if (f.blasLeastBytes > limit || f.blasLeastBytes / kRecordBytes > kMaxBlasRecords) {
-    // The least a triangle costs, with its share of the fewest nodes: 48 x (1 + 1/12) bytes.
-    const uint64_t fitting = std::min<uint64_t>(limit, kMaxBlasRecords * kRecordBytes) * 12 / (13 * kRecordBytes);
+    // What typically fits: a triangle takes 1.27 records.
+    const uint64_t fitting =
+        uint64_t(double(std::min<uint64_t>(limit, kMaxBlasRecords * kRecordBytes)) / (kExpectedRecordsPerTriangle * kRecordBytes));
     throw Error(head + "its BLAS records need at least " + bytesAndMib(f.blasLeastBytes) + " for " + thousands(f.uniqueTriangles) +
                 " unique triangles (" + std::to_string(kRecordBytes) + " bytes each, and their nodes)" + over +
                 ". It would fit with at most about " + thousands(fitting) +
@@ -190,7 +193,8 @@ std::vector<std::string> describeSceneFootprint(const SceneFootprint& f, const W
   std::vector<std::string> lines;
   lines.push_back("against " + limitsName + ": " + mebibytes(limit) + " a binding (maxStorageBufferBindingSize " +
                   mebibytes(limits.maxStorageBufferBindingSize) + ", maxBufferSize " + mebibytes(limits.maxBufferSize) + ")");
-  lines.push_back("blas        at least " + mebibytes(f.blasLeastBytes) + ", " + share(f.blasLeastBytes) + " (" +
+  lines.push_back("blas        about " + mebibytes(f.blasExpectedBytes) + ", " + share(f.blasExpectedBytes) + ", at least " +
+                  mebibytes(f.blasLeastBytes) + ", " + share(f.blasLeastBytes) + " (" + perTriangle(f.blasExpectedBytes) + " and " +
                   perTriangle(f.blasLeastBytes) + " bytes a unique triangle; spatial splits add up to 48 more where they fit)");
   lines.push_back("accel       " + mebibytes(f.accelBytes) + ", " + share(f.accelBytes) + " (" + thousands(f.instances) + " instances)");
   lines.push_back("scene data  " + mebibytes(f.sceneDataBytes()) + ", " + share(f.sceneDataBytes()) + "; at least " +

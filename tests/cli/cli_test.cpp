@@ -32,6 +32,28 @@ TEST_F(Cli, RenderWritesAPngOfTheRequestedSize) {
   EXPECT_EQ(h, 40);
 }
 
+// SPEC §11: a scene that cannot fit is refused before any BVH build (which takes ~30 s for this one),
+// with the limit, the size it needs and what would make it fit; `info` says so without a GPU.
+TEST_F(Cli, ASceneOverTheDeviceIsRefusedBeforeItsBvhsAreBuilt) {
+  const Result adapter = run("info");
+  if (adapter.output.find("maxStorageBufferBindingSize                    134217728 / 134217728") == std::string::npos)
+    GTEST_SKIP() << "the device's binding is not WebGPU's default 128 MiB";
+  const auto start = std::chrono::steady_clock::now();
+  const Result r = run("render terrain:3000000 -o " + path("big.png"));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 15.0);
+  EXPECT_EQ(r.exitCode, 1) << r.output;
+  for (const char* part : {"terrain:3000000", "refused before building its BVHs", "maxStorageBufferBindingSize of 134,217,728",
+                           "156,064,992", "at most about 2,201,734 unique triangles"})
+    EXPECT_NE(r.output.find(part), std::string::npos) << part << " not in: " << r.output;
+  EXPECT_FALSE(fs::exists(path("big.png")));
+  const Result info = run("info terrain:3000000");
+  EXPECT_EQ(info.exitCode, 0) << info.output;
+  EXPECT_NE(info.output.find("fits: no"), std::string::npos) << info.output;
+  EXPECT_NE(info.output.find("at least 148.8 MiB, 116.3% (does not fit)"), std::string::npos) << info.output;
+  const Result fits = run("info terrain:1000000");
+  EXPECT_NE(fits.output.find("fits: yes"), std::string::npos) << fits.output;
+}
+
 TEST_F(Cli, TriangleImageIsBitIdenticalAcrossRuns) {
   ASSERT_EQ(run("render triangle --size 96x64 -o " + path("a.png")).exitCode, 0);
   ASSERT_EQ(run("render triangle --size 96x64 -o " + path("b.png")).exitCode, 0);

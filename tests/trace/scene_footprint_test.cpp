@@ -51,19 +51,26 @@ TEST(SceneFootprint, RefusesAMeshOverTheBindingBeforeBuildingAndSaysWhatFits) {
   } catch (const Error& e) {
     message = e.what();
   }
+  // Loading and measuring only: the BVH build of this scene takes ~30 s.
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);
   for (const char* part : {"terrain:3000000", "before building", "BLAS records", "maxStorageBufferBindingSize",
                            "134,217,728", "test adapter", "at most about"})
     EXPECT_NE(message.find(part), std::string::npos) << part << " not in: " << message;
-  // The count it names fits; a tenth more does not.
+  // The count it names builds within the binding (without spatial splits, which buildSceneAccel then
+  // drops); a scene a tenth over the least it could take is refused.
   const size_t at = message.find("at most about ") + 14;
   std::string digits;
   for (size_t i = at; i < message.size() && (std::isdigit(static_cast<unsigned char>(message[i])) || message[i] == ','); ++i)
     if (message[i] != ',') digits += message[i];
   const int fitting = std::stoi(digits);
-  const Scene fits = loadScene("terrain:" + std::to_string(fitting - 5000));
+  const Scene fits = loadScene("terrain:" + std::to_string(fitting));
   EXPECT_NO_THROW(requireSceneFits(fits, measureSceneFootprint(fits), limits, "test adapter"));
-  const Scene over = loadScene("terrain:" + std::to_string(fitting + fitting / 10));
+  BlasBuildSettings settings;
+  settings.maxRecordBytes = limits.maxStorageBufferBindingSize;
+  const SceneAccel accel = buildSceneAccel(fits, settings);
+  EXPECT_LE(accel.blasRecords.size() * sizeof(BlasRecord), limits.maxStorageBufferBindingSize);
+  const uint64_t leastTriangles = limits.maxStorageBufferBindingSize / 52;
+  const Scene over = loadScene("terrain:" + std::to_string(leastTriangles + leastTriangles / 10));
   EXPECT_THROW(requireSceneFits(over, measureSceneFootprint(over), limits, "test adapter"), Error);
 }
 

@@ -21,6 +21,9 @@ struct SceneFootprint {
   // record per triangle, and are dropped where they would not fit (buildSceneAccel), so the least is
   // without them, with the fewest nodes a tree of leaves of at most 4 triangles can have.
   uint64_t blasLeastBytes = 0;
+  // What a build without spatial splits typically takes: 0.23-0.26 wide nodes a triangle in the
+  // atrium, 2CylinderEngine and terrain:1000000 (leaves of 2 triangles on average), so 1.27 records.
+  uint64_t blasExpectedBytes = 0;
   // Binding "accel": TLAS nodes (both forms) over the padded instance count, instance records, motion keys.
   uint64_t accelBytes = 0;
   // Binding "scene data", exact: the geometry sections (mesh records, indices, positions, normals,
