@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
     rtwave::LoadWarnings warnings;
     const rtwave::Scene scene = rtwave::loadScene(sceneName, &warnings);
     for (const std::string& w : warnings.messages) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    // A scene the device cannot hold is refused here, before the BVH build, saying what would fit.
+    rtwave::requireSceneFits(scene, rtwave::measureSceneFootprint(scene), device.limits(), device.adapterInfo().name());
     const rtwave::SceneAccel accel = rtwave::buildSceneAccel(scene);
     rtwave::GpuScene gpuScene(device, scene, accel);
     const rtwave::WavefrontProgram program(device, {source.str(), "pathtracer.wgsl"});
