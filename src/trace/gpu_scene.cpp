@@ -212,7 +212,7 @@ void packLightSelection(const LightPowers& p, GpuSceneInfo& info, std::vector<ui
 // The map halved (2x2 box filter) until its texels and CDFs take at most `budget` bytes.
 EnvironmentMap fitEnvironmentMap(const EnvironmentMap& in, uint64_t budget, std::vector<std::string>& notes) {
   EnvironmentMap map = in;
-  const auto bytes = [](const EnvironmentMap& m) { return (uint64_t(m.width) + 2) * (uint64_t(m.height) + 1) * 16; };
+  const auto bytes = [](const EnvironmentMap& m) { return environmentMapBytes(m.width, m.height); };
   while (!map.empty() && bytes(map) > budget && map.width > 1 && map.height > 1) {
     EnvironmentMap half;
     half.width = map.width / 2;

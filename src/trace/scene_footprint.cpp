@@ -23,9 +23,6 @@ uint64_t leastBlasNodes(uint64_t triangles) {
   return std::max<uint64_t>(1, (leaves + kBlasWidth - 3) / (kBlasWidth - 1));
 }
 
-// The bytes fitEnvironmentMap (gpu_scene.cpp) gives a map of w x h: texels and both CDFs.
-uint64_t environmentMapBytes(uint64_t w, uint64_t h) { return (w + 2) * (h + 1) * 16; }
-
 std::string thousands(uint64_t n) {
   std::string digits = std::to_string(n), out;
   for (size_t i = 0; i < digits.size(); ++i) {

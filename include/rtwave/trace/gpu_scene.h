@@ -107,6 +107,8 @@ struct SceneSections {
 // The sections of `scene`'s meshes, as GpuScene lays them out. Throws rtwave::Error where a section's
 // element count passes what a 32-bit index can address.
 SceneSections layoutSceneSections(const Scene& scene);
+// The bytes an environment map of w x h takes in sceneData: its RGB texels and the CDFs that sample it.
+inline uint64_t environmentMapBytes(uint64_t w, uint64_t h) { return (w + 2) * (h + 1) * 16; }
 inline constexpr uint32_t kMaterialFactorWords = 48;   // then 8 words per TextureSlot
 inline constexpr uint32_t kMaterialRecordWords = kMaterialFactorWords + 8 * uint32_t(kTextureSlotCount);
 inline constexpr uint32_t kTextureRecordWords = 20;

@@ -51,8 +51,9 @@ SceneFootprint measureSceneFootprint(const Scene& scene);
 void requireSceneFits(const Scene& scene, const SceneFootprint& footprint, const WGPULimits& limits,
                       const std::string& adapterName);
 
-// WebGPU's default limits, the ones every device has (maxStorageBufferBindingSize 128 MiB,
-// maxBufferSize 256 MiB): the baseline a scene is described against without a device.
+// The limits the footprint reads, at WebGPU's defaults (maxStorageBufferBindingSize 128 MiB,
+// maxBufferSize 256 MiB, 8 storage buffers a stage; other fields 0): the baseline a scene is
+// described against without a device.
 WGPULimits webgpuDefaultLimits();
 
 // `rtwave info`'s lines for the footprint: each binding's bytes against `limits`, and the scene-data
